@@ -35,9 +35,10 @@ endif()
 
 # poses: only where the simulated robot is built.
 if(TARGET poise_ga_poses)
-  add_executable(tools_ga_poses_tests sim_pose_problem_test.cpp)
+  find_package(nlohmann_json 3 REQUIRED)
+  add_executable(tools_ga_poses_tests poses_table_test.cpp sim_pose_problem_test.cpp)
   target_link_libraries(tools_ga_poses_tests PRIVATE poise_ga_poses GTest::gtest_main
-                        poise::warnings)
+                        nlohmann_json::nlohmann_json yaml-cpp poise::warnings)
   target_compile_definitions(tools_ga_poses_tests PRIVATE POISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(tools_ga_poses_tests DISCOVERY_TIMEOUT 60)
 

@@ -1,14 +1,14 @@
 # poise-ga poses: a run writes the table; the same run with --resume finds the cell done and
 # optimises nothing; a table from another seed is refused with exit 2.
 file(REMOVE ${OUT})
-set(run ${EXE} poses --config ${CONFIG} --out ${OUT} --cells sagittal_front_soft --evals 50
+set(run ${EXE} poses --config ${CONFIG} --out ${OUT} --cells chest_front_soft --evals 50
     --settle-s 0.5 --threads 2 --no-progress)
 execute_process(COMMAND ${run} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "first run failed (${rc}):\n${out}\n${err}")
 endif()
 file(READ ${OUT} table)
-if(NOT table MATCHES "name: sagittal_front_soft" OR NOT table MATCHES "l_knee:")
+if(NOT table MATCHES "chest_front_soft \\(R1:" OR NOT table MATCHES "group: side_knee, direction: from_left, magnitude: hard, q: {")
   message(FATAL_ERROR "table lacks the cell:\n${table}")
 endif()
 execute_process(COMMAND ${run} --resume RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)

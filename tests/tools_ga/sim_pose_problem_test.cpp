@@ -43,7 +43,7 @@ TEST(PosesConfig, a_missing_file_is_a_config_error) {
 
 TEST(SimPoseProblem, is_deterministic_and_the_standing_pose_survives_a_soft_push) {
   const PosesConfig c = shipped();
-  const SimPoseProblem p = cell_problem(c, "sagittal_front_soft");
+  const SimPoseProblem p = cell_problem(c, "chest_front_soft");
   const std::vector<double> q = p.standing();
   const PoseOutcome a = p.simulate(q);
   const PoseOutcome b = p.simulate(q);
@@ -55,7 +55,7 @@ TEST(SimPoseProblem, is_deterministic_and_the_standing_pose_survives_a_soft_push
 
 TEST(SimPoseProblem, a_pose_at_the_bounds_falls_and_scores_worse_than_standing) {
   const PosesConfig c = shipped();
-  const SimPoseProblem p = cell_problem(c, "sagittal_front_medium");
+  const SimPoseProblem p = cell_problem(c, "chest_front_medium");
   std::vector<double> wild(p.dimension());
   for (std::size_t i = 0; i < wild.size(); ++i) {
     // Hips fully back, knees straight, ankles fully forward: a lean nothing can hold.

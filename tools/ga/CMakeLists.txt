@@ -24,10 +24,11 @@ target_link_libraries(poise_ga
 
 # The pose table from the simulator: only where the simulated robot is built.
 if(TARGET poise_sim)
-  add_library(poise_ga_poses STATIC poses_command.cpp poses_config.cpp sim_pose_problem.cpp)
+  add_library(poise_ga_poses STATIC
+    policy_table_entry.cpp poses_command.cpp poses_config.cpp sim_pose_problem.cpp)
   add_library(poise::ga_poses ALIAS poise_ga_poses)
   target_link_libraries(poise_ga_poses
-    PUBLIC poise_ga poise::sim
+    PUBLIC poise_ga poise::sim poise::policy poise::model
     PRIVATE TBB::tbb nlohmann_json::nlohmann_json yaml-cpp poise::warnings)
 endif()
 

@@ -13,11 +13,15 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 #include <thread>
 
+#include "estimators/model/robot_model.hpp"
+#include "policy/balance/pose_table.hpp"
 #include "rt/config_error.hpp"
 #include "tools/ga/convergence_trace.hpp"
 #include "tools/ga/pagmo_optimiser.hpp"
+#include "tools/ga/policy_table_entry.hpp"
 #include "tools/ga/poses_config.hpp"
 #include "tools/ga/progress_bar.hpp"
 #include "tools/ga/thesis_ga.hpp"
@@ -77,9 +81,11 @@ nlohmann::json run_cell(const PosesConfig& cfg, std::size_t cell_index, const st
   ConvergenceTrace trace(evals);
   const std::uint64_t cell_seed = seed + cell_index;
   const OptimiseResult r =
-      algo == "thesis" ? run_thesis_ga(ThesisGaConfig{}, cell_seed, counted, evaluator, trace)
-                       : run_pagmo(*parse_pagmo_algorithm(algo), ThesisGaConfig{}.population,
-                                   cell_seed, counted, trace, cfg.cmaes_sigma0);
+      algo == "thesis"
+          ? run_thesis_ga(ThesisGaConfig{}, cell_seed, counted, evaluator, trace)
+          : run_pagmo(*parse_pagmo_algorithm(algo),
+                      algo == "cmaes" ? cfg.cmaes_population : ThesisGaConfig{}.population,
+                      cell_seed, counted, trace, cfg.cmaes_sigma0);
   const std::vector<double> best(r.best_x.data(), r.best_x.data() + r.best_x.size());
   const PoseOutcome outcome = problem.simulate(best);
   const PoseOutcome standing = problem.simulate(problem.standing());
@@ -88,6 +94,9 @@ nlohmann::json run_cell(const PosesConfig& cfg, std::size_t cell_index, const st
   nlohmann::json out = outcome_json(outcome);
   out["name"] = cell.name;
   out["push"] = cell.push;
+  out["entry"] = {{"group", cell.entry.group},
+                  {"direction", cell.entry.direction},
+                  {"magnitude", cell.entry.magnitude}};
   out["evaluations"] = r.evaluations;
   out["standing"] = outcome_json(standing);
   out["q_rad"] = q;
@@ -99,88 +108,105 @@ nlohmann::json run_cell(const PosesConfig& cfg, std::size_t cell_index, const st
 // window's means undefined) as null.
 double num(const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; }
 
-// The table as YAML, cells in the config's order.
+// The run's record beside the table (OUT.run.json): the settings that must match for --resume
+// and every finished cell's outcome and pose at full precision.
+std::string record_path(const PosesOptions& o) { return o.out_path + ".run.json"; }
+
+nlohmann::json run_settings(const PosesConfig& cfg, const std::string& algo, std::uint64_t evals,
+                            std::uint64_t seed) {
+  nlohmann::json s = {{"algo", algo}, {"evals_per_cell", evals}, {"seed", seed}};
+  if (algo == "cmaes") {
+    s["cmaes_population"] = cfg.cmaes_population;
+    s["cmaes_sigma0"] = cfg.cmaes_sigma0;
+  }
+  return s;
+}
+
+// Writes through a temporary file and a rename: a reader never sees half a file.
+void write_atomically(const std::string& path, const std::string& text, const char* flag) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    if (!f) throw ConfigError(path, flag, "cannot open for writing");
+    f << text;
+    if (!f) throw std::runtime_error(tmp + ": write failed");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+// The table in the policy's own format (policy::pose_table_yaml), so that config/policy/
+// poise.yaml can name it: the base table with the finished cells' entries replaced. Read back
+// through the policy's loader before it replaces the old file.
 void write_table(const PosesOptions& o, const PosesConfig& cfg, const std::string& algo,
                  std::uint64_t evals, std::uint64_t seed,
                  const std::map<std::string, nlohmann::json>& done) {
-  YAML::Emitter e;
-  e << YAML::Comment(
-      "Balancing poses found by poise-ga poses in the simulated robot "
-      "(docs/ga.md). Angles in rad, the robot description's joint names.");
-  e << YAML::BeginMap;
-  e << YAML::Key << "generator" << YAML::Value << "poise-ga poses";
-  e << YAML::Key << "config" << YAML::Value << cfg.file;
-  e << YAML::Key << "algo" << YAML::Value << algo;
-  e << YAML::Key << "evals_per_cell" << YAML::Value << evals;
-  e << YAML::Key << "seed" << YAML::Value << seed;
-  e << YAML::Key << "poses" << YAML::Value << YAML::BeginSeq;
+  policy::PoseTable table = cfg.base_table;
+  std::ostringstream head;
+  head.precision(4);
+  head << "# Balancing poses found by poise-ga poses in the simulated robot (docs/ga.md), in the\n"
+       << "# policy's pose table format (docs/policy.md); load with config/policy/poise.yaml's\n"
+       << "# pose_table. config " << cfg.file << ", " << run_settings(cfg, algo, evals, seed).dump()
+       << "\n# Entries not listed below are the base table's (" << cfg.base_table_path << ").\n";
+  nlohmann::json record = {{"generator", "poise-ga poses"},
+                           {"config", cfg.file},
+                           {"base_table", cfg.base_table_path},
+                           {"settings", run_settings(cfg, algo, evals, seed)},
+                           {"cells", nlohmann::json::array()}};
   for (const PoseCell& cell : cfg.cells) {
     const auto it = done.find(cell.name);
     if (it == done.end()) continue;
     const nlohmann::json& c = it->second;
-    e << YAML::BeginMap;
-    for (const char* key : {"name", "push"}) {
-      e << YAML::Key << key << YAML::Value << c[key].get<std::string>();
-    }
-    e << YAML::Key << "evaluations" << YAML::Value << c["evaluations"].get<std::uint64_t>();
-    for (const char* key : {"objective", "gyro_rms_radps", "mean_current_A", "max_tilt_deg"}) {
-      e << YAML::Key << key << YAML::Value << num(c[key]);
-    }
-    e << YAML::Key << "fallen" << YAML::Value << c["fallen"].get<bool>();
-    e << YAML::Key << "standing" << YAML::Value << YAML::Flow << YAML::BeginMap;
-    e << YAML::Key << "objective" << YAML::Value << num(c["standing"]["objective"]);
-    e << YAML::Key << "fallen" << YAML::Value << c["standing"]["fallen"].get<bool>();
-    e << YAML::Key << "max_tilt_deg" << YAML::Value << num(c["standing"]["max_tilt_deg"]);
-    e << YAML::EndMap;
-    e << YAML::Key << "q_rad" << YAML::Value << YAML::BeginMap;
-    for (const PoseJoint& j : cfg.joints) {
-      e << YAML::Key << j.name << YAML::Value << num(c["q_rad"][j.name]);
-    }
-    e << YAML::EndMap << YAML::EndMap;
+    std::vector<double> q;
+    for (const PoseJoint& j : cfg.joints) q.push_back(num(c["q_rad"][j.name]));
+    set_table_entry(table, cfg.policy_joints, cell.entry, cfg.joints, q);
+    head << "#   " << cell.name << " (" << cell.push << "): objective " << num(c["objective"])
+         << (c["fallen"].get<bool>() ? " (falls)" : "") << ", standing pose "
+         << num(c["standing"]["objective"])
+         << (c["standing"]["fallen"].get<bool>() ? " (falls)" : "") << ", "
+         << c["evaluations"].get<std::uint64_t>() << " evaluations\n";
+    record["cells"].push_back(c);
   }
-  e << YAML::EndSeq << YAML::EndMap;
-  const std::string tmp = o.out_path + ".tmp";
+  const std::string text = head.str() + policy::pose_table_yaml(table, cfg.policy_joints);
+  write_atomically(record_path(o), record.dump(1) + "\n", "--out");
+  const std::string check = o.out_path + ".check";
+  write_atomically(check, text, "--out");
   {
-    std::ofstream f(tmp);
-    if (!f) throw ConfigError(o.out_path, "--out", "cannot open for writing");
-    f << e.c_str() << '\n';
-    if (!f) throw std::runtime_error(tmp + ": write failed");
+    const model::RobotModel robot = model::load_robot_model(cfg.sim.robot.file);
+    policy::load_pose_table(check, cfg.policy_joints, &robot);  // throws if the policy cannot
   }
-  std::filesystem::rename(tmp, o.out_path);  // a reader never sees half a table
+  std::filesystem::rename(check, o.out_path);
 }
 
-// Cells already in --out from an equal earlier run (same algo, evals, seed).
+// Cells already done by an equal earlier run (same settings), from OUT.run.json.
 std::map<std::string, nlohmann::json> load_done(const PosesOptions& o, const PosesConfig& cfg,
                                                 const std::string& algo, std::uint64_t evals,
                                                 std::uint64_t seed) {
   std::map<std::string, nlohmann::json> done;
-  if (!o.resume || !std::filesystem::exists(o.out_path)) return done;
-  YAML::Node root;
+  const std::string path = record_path(o);
+  if (!o.resume || !std::filesystem::exists(path)) return done;
+  nlohmann::json record;
   try {
-    root = YAML::LoadFile(o.out_path);
-    if (root["algo"].as<std::string>() != algo ||
-        root["evals_per_cell"].as<std::uint64_t>() != evals ||
-        root["seed"].as<std::uint64_t>() != seed) {
-      throw ConfigError(o.out_path, "--resume",
-                        "was written with another algo, evals or seed; remove it or match them");
+    std::ifstream f(path);
+    record = nlohmann::json::parse(f);
+  } catch (const nlohmann::json::exception& e) {
+    throw ConfigError(path, "--resume", std::string("cannot read the run record: ") + e.what());
+  }
+  if (record.value("settings", nlohmann::json()) != run_settings(cfg, algo, evals, seed)) {
+    throw ConfigError(path, "--resume",
+                      "was written with other settings (" +
+                          record.value("settings", nlohmann::json()).dump() +
+                          "); remove it or match them");
+  }
+  for (const nlohmann::json& c : record.value("cells", nlohmann::json::array())) {
+    if (!c.contains("name") || !c.contains("q_rad")) {
+      throw ConfigError(path, "--resume", "a cell without name or q_rad");
     }
-    for (const YAML::Node& p : root["poses"]) {
-      nlohmann::json c;
-      c["name"] = p["name"].as<std::string>();
-      c["push"] = p["push"].as<std::string>();
-      c["evaluations"] = p["evaluations"].as<std::uint64_t>();
-      for (const char* key : {"objective", "gyro_rms_radps", "mean_current_A", "max_tilt_deg"}) {
-        c[key] = p[key].as<double>();
+    for (const PoseJoint& j : cfg.joints) {
+      if (!c["q_rad"].contains(j.name)) {
+        throw ConfigError(path, "--resume", "cell " + c["name"].dump() + " lacks " + j.name);
       }
-      c["fallen"] = p["fallen"].as<bool>();
-      c["standing"] = {{"objective", p["standing"]["objective"].as<double>()},
-                       {"fallen", p["standing"]["fallen"].as<bool>()},
-                       {"max_tilt_deg", p["standing"]["max_tilt_deg"].as<double>()}};
-      for (const PoseJoint& j : cfg.joints) c["q_rad"][j.name] = p["q_rad"][j.name].as<double>();
-      done[c["name"].get<std::string>()] = c;
     }
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(o.out_path, "--resume", std::string("cannot read the table: ") + e.what());
+    done[c["name"].get<std::string>()] = c;
   }
   return done;
 }
@@ -189,7 +215,8 @@ std::map<std::string, nlohmann::json> load_done(const PosesOptions& o, const Pos
 
 std::string poses_usage() {
   return "usage: poise-ga poses --config FILE --out POSES.yaml [--algo thesis|cmaes|sga|de|pso] "
-         "[--evals N] [--seed S] [--settle-s S] [--cells a,b,...] [--threads T] [--resume] "
+         "[--evals N] [--seed S] [--settle-s S] [--cmaes-sigma0 F] "
+         "[--cmaes-population L] [--cells a,b,...] [--threads T] [--resume] "
          "[--no-progress] [--json TRACES.json]\n";
 }
 
@@ -228,6 +255,16 @@ PosesOptions parse_poses_options(const std::vector<std::string>& args) {
       if (!(*o.settle_s >= 0.0 && *o.settle_s <= 60.0)) {
         throw ConfigError(kWhere, flag, "must be in [0, 60]");
       }
+    } else if (flag == "--cmaes-sigma0") {
+      o.cmaes_sigma0 = parse_number<double>(flag, v);
+      if (!(*o.cmaes_sigma0 > 0.0 && *o.cmaes_sigma0 <= 1.0)) {
+        throw ConfigError(kWhere, flag, "must be in (0, 1]");
+      }
+    } else if (flag == "--cmaes-population") {
+      o.cmaes_population = parse_number<std::size_t>(flag, v);
+      if (*o.cmaes_population < 5 || *o.cmaes_population > 1000) {
+        throw ConfigError(kWhere, flag, "must be in 5..1000");
+      }
     } else if (flag == "--threads") {
       o.threads = parse_number<std::size_t>(flag, v);
       if (o.threads > 1024) throw ConfigError(kWhere, flag, "must be in 0..1024");
@@ -250,6 +287,8 @@ PosesOptions parse_poses_options(const std::vector<std::string>& args) {
 int run_poses(const PosesOptions& o, const MpiSession& mpi) {
   PosesConfig cfg = load_poses_config(o.config_path);
   if (o.settle_s) cfg.sim.settle_s = *o.settle_s;
+  if (o.cmaes_sigma0) cfg.cmaes_sigma0 = *o.cmaes_sigma0;
+  if (o.cmaes_population) cfg.cmaes_population = *o.cmaes_population;
   const std::string algo = o.algo.value_or(cfg.algo);
   const std::uint64_t evals = o.evals.value_or(cfg.evals);
   const std::uint64_t seed = o.seed.value_or(cfg.seed);

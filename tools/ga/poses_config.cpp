@@ -4,6 +4,7 @@
 #include <set>
 
 #include "drivers/sim/yaml_fields.hpp"
+#include "estimators/model/robot_model.hpp"
 #include "tools/ga/pagmo_optimiser.hpp"
 
 namespace poise::ga {
@@ -28,6 +29,10 @@ PosesConfig load_poses_config(const std::string& path) {
   y::opt(root, "cmaes_sigma0", path, "", c.cmaes_sigma0);
   if (!(c.cmaes_sigma0 > 0.0 && c.cmaes_sigma0 <= 1.0)) {
     throw ConfigError(path, "cmaes_sigma0", "must be in (0, 1]");
+  }
+  y::opt(root, "cmaes_population", path, "", c.cmaes_population);
+  if (c.cmaes_population < 5 || c.cmaes_population > 1000) {
+    throw ConfigError(path, "cmaes_population", "must be in 5..1000 (pagmo's cmaes needs 5)");
   }
 
   if (const YAML::Node t = root["timeline"]) {
@@ -74,17 +79,40 @@ PosesConfig load_poses_config(const std::string& path) {
     c.joints.push_back({name, index, bounds[0], bounds[1]});
   }
 
+  // The policy reads the same robot YAML as the sim; its loader is the one poised uses.
+  c.base_table_path = (std::filesystem::path(path).parent_path() /
+                       y::get<std::string>(root, "base_table", path, ""))
+                          .lexically_normal()
+                          .string();
+  c.policy_joints = policy::load_policy_joints(c.sim.robot.file);
+  {
+    const model::RobotModel robot = model::load_robot_model(c.sim.robot.file);
+    c.base_table = policy::load_pose_table(c.base_table_path, c.policy_joints, &robot);
+  }
+  for (const PoseJoint& j : c.joints) {
+    const int i = c.policy_joints.index(j.name);
+    if (i < 0) throw ConfigError(path, "joints." + j.name, "is not a joint of the policy");
+    const double q_policy = c.policy_joints.standing_rad[static_cast<std::size_t>(i)];
+    const double q_sim = c.sim.robot.standing_q_rad[static_cast<std::size_t>(j.index)];
+    if (q_policy != q_sim) {
+      throw ConfigError(path, "joints." + j.name, "the policy's and the sim's standing differ");
+    }
+  }
+
   const YAML::Node cells = root["cells"];
   if (!cells || !cells.IsSequence() || cells.size() == 0) {
-    throw ConfigError(path, "cells", "must be a list of {name, push}");
+    throw ConfigError(path, "cells", "must be a list of {group, direction, magnitude, push}");
   }
   std::set<std::string> names;
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const std::string field = "cells[" + std::to_string(i) + "]";
     PoseCell cell;
-    cell.name = y::get<std::string>(cells[i], "name", path, field);
+    cell.entry.group = y::get<std::string>(cells[i], "group", path, field);
+    cell.entry.direction = y::get<std::string>(cells[i], "direction", path, field);
+    cell.entry.magnitude = y::get<std::string>(cells[i], "magnitude", path, field);
+    cell.name = cell.entry.name();
     cell.push = y::get<std::string>(cells[i], "push", path, field);
-    if (!names.insert(cell.name).second) throw ConfigError(path, field + ".name", "is repeated");
+    if (!names.insert(cell.name).second) throw ConfigError(path, field, cell.name + " is repeated");
     try {
       cell.spec = sim::parse_push_spec(cell.push);
       if (!c.sim.regions[static_cast<std::size_t>(cell.spec.region - 1)].defined) {
@@ -94,6 +122,7 @@ PosesConfig load_poses_config(const std::string& path) {
     } catch (const ConfigError& e) {
       throw ConfigError(path, field + ".push", e.reason());
     }
+    check_table_entry(cell.entry, cell.spec, c.sim, c.base_table, path, field);
     c.cells.push_back(std::move(cell));
   }
   return c;

@@ -1,0 +1,113 @@
+// `poise-ga poses` writes the policy's own pose table format: the table it writes loads through
+// the policy's loader (load_policy_setup, as poised does from config/policy/poise.yaml) and
+// gives the poses the optimiser found, mirrored where the loader mirrors, and the base table's
+// entries elsewhere.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "estimators/model/robot_model.hpp"
+#include "policy/balance/make_controller.hpp"
+#include "rt/config_error.hpp"
+#include "tools/ga/policy_table_entry.hpp"
+#include "tools/ga/poses_command.hpp"
+#include "tools/ga/poses_config.hpp"
+
+namespace poise::ga {
+namespace {
+
+const std::string kSource = POISE_SOURCE_DIR;
+const std::string kConfig = kSource + "/tools/ga/poses.yaml";
+
+// A copy of the shipped policy config whose pose_table is `table`.
+std::string policy_config_for(const std::string& table, const std::string& dir) {
+  YAML::Node root = YAML::LoadFile(kSource + "/config/policy/poise.yaml");
+  root["robot"] = kSource + "/config/robots/tigerbot/tigerbot.yaml";
+  root["pose_table"] = table;
+  const std::string path = dir + "/poise.yaml";
+  std::ofstream(path) << YAML::Dump(root) << '\n';
+  return path;
+}
+
+TEST(PosesTable, a_table_written_by_poses_loads_through_the_policy_with_the_optimised_poses) {
+  const std::string dir = testing::TempDir() + "/poses_table_test";
+  std::filesystem::create_directories(dir);
+  const std::string out = dir + "/poses.yaml";
+  std::filesystem::remove(out);
+  std::filesystem::remove(out + ".run.json");
+  // A one-sided sagittal entry (mirrored to the right thigh) and a coronal one (mirrored to the
+  // push from the right), one generation each.
+  const PosesOptions o = parse_poses_options(
+      {"--config", kConfig, "--out", out, "--cells", "thigh_front_medium,side_knee_from_left_hard",
+       "--evals", "50", "--settle-s", "0.5", "--threads", "2", "--no-progress"});
+  int argc = 0;
+  char** argv = nullptr;
+  const MpiSession mpi(&argc, &argv);
+  ASSERT_EQ(run_poses(o, mpi), 0);
+
+  const policy::PolicySetup setup = policy::load_policy_setup(policy_config_for(out, dir));
+  const PosesConfig cfg = load_poses_config(kConfig);
+  const policy::PolicyJoints& pj = setup.joints;
+  nlohmann::json record;
+  std::ifstream(out + ".run.json") >> record;
+  ASSERT_EQ(record["cells"].size(), 2U);
+
+  std::set<std::string> optimised;
+  for (const nlohmann::json& c : record["cells"]) {
+    const TableEntry e{c["entry"]["group"], c["entry"]["direction"], c["entry"]["magnitude"]};
+    optimised.insert(e.name());
+    policy::JointVec want{};
+    for (const PoseJoint& j : cfg.joints) {
+      const auto i = static_cast<std::size_t>(pj.index(j.name));
+      want[i] = c["q_rad"][j.name].get<double>() - pj.standing_rad[i];
+    }
+    const policy::JointVec& got = table_entry(setup.table, e);
+    const policy::JointVec twin =
+        e.group == "thigh"
+            ? setup.table.sagittal(policy::SagittalGroup::kThighRight, policy::SagittalDir::kFront,
+                                   policy::MagnitudeBin::kMedium)
+            : setup.table.coronal(policy::CoronalGroup::kKnee, policy::CoronalSide::kFromRight,
+                                  policy::MagnitudeBin::kHard);
+    const policy::JointVec want_twin = policy::mirrored(pj, want);
+    for (int i = 0; i < pj.nq; ++i) {
+      const auto u = static_cast<std::size_t>(i);
+      // The policy's writer keeps 6 significant digits.
+      EXPECT_NEAR(got[u], want[u], 5e-6) << e.name() << " " << pj.names[u];
+      EXPECT_NEAR(twin[u], want_twin[u], 5e-6) << e.name() << " mirrored " << pj.names[u];
+    }
+  }
+  EXPECT_EQ(optimised, (std::set<std::string>{"thigh_front_medium", "side_knee_from_left_hard"}));
+
+  // Every other entry is the base table's.
+  for (const TableEntry& e : all_table_entries()) {
+    if (optimised.count(e.name())) continue;
+    const policy::JointVec& got = table_entry(setup.table, e);
+    const policy::JointVec& base = table_entry(cfg.base_table, e);
+    for (int i = 0; i < pj.nq; ++i) {
+      EXPECT_NEAR(got[static_cast<std::size_t>(i)], base[static_cast<std::size_t>(i)], 5e-6)
+          << e.name() << " " << pj.names[static_cast<std::size_t>(i)];
+    }
+  }
+}
+
+TEST(PosesConfig, a_cell_whose_push_is_not_its_entry_is_a_config_error) {
+  const PosesConfig cfg = load_poses_config(kConfig);
+  const auto check = [&](const TableEntry& e, const std::string& push) {
+    check_table_entry(e, sim::parse_push_spec(push), cfg.sim, cfg.base_table, "f", "cells[0]");
+  };
+  EXPECT_NO_THROW(check({"chest", "front", "hard"}, "R1:8Nm@0.2"));
+  EXPECT_NO_THROW(check({"shin", "behind", "soft"}, "R7:0.5Nm@0.2,from=back"));
+  EXPECT_THROW(check({"chest", "front", "hard"}, "R2:8Nm@0.2"), ConfigError);            // region
+  EXPECT_THROW(check({"chest", "front", "hard"}, "R1:8Nm@0.2,from=back"), ConfigError);  // dir
+  EXPECT_THROW(check({"chest", "front", "soft"}, "R1:1.2Nm@0.2"), ConfigError);  // medium bin
+  EXPECT_THROW(check({"side_knee", "from_right", "soft"}, "R10:0.4Nm@0.2,from=right"),
+               ConfigError);  // the table writes coronal entries from the left
+  EXPECT_THROW(check({"elbow", "front", "soft"}, "R1:0.4Nm@0.2"), ConfigError);
+  EXPECT_THROW(check({"chest", "front", "soft"}, "R1:10N@0.2"), ConfigError);  // no N·m to bin
+}
+
+}  // namespace
+}  // namespace poise::ga

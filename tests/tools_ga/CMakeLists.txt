@@ -1,4 +1,5 @@
 add_executable(tools_ga_tests
+  fitness_plot_test.cpp
   ga_operators_test.cpp
   pagmo_optimiser_test.cpp
   pose_score_test.cpp
@@ -36,7 +37,8 @@ endif()
 # poses: only where the simulated robot is built.
 if(TARGET poise_ga_poses)
   find_package(nlohmann_json 3 REQUIRED)
-  add_executable(tools_ga_poses_tests poses_table_test.cpp sim_pose_problem_test.cpp)
+  add_executable(tools_ga_poses_tests
+    pose_picture_test.cpp poses_table_test.cpp sim_pose_problem_test.cpp)
   target_link_libraries(tools_ga_poses_tests PRIVATE poise_ga_poses GTest::gtest_main
                         nlohmann_json::nlohmann_json yaml-cpp poise::warnings)
   target_compile_definitions(tools_ga_poses_tests PRIVATE POISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -8,9 +8,11 @@ find_package(nlohmann_json 3 REQUIRED)
 add_library(poise_ga STATIC
   bench_command.cpp
   convergence_trace.cpp
+  fitness_plot.cpp
   ga_operators.cpp
   mpi_evaluator.cpp
   pagmo_optimiser.cpp
+  plot_command.cpp
   pose_score.cpp
   progress_bar.cpp
   test_function.cpp
@@ -24,12 +26,16 @@ target_link_libraries(poise_ga
 
 # The pose table from the simulator: only where the simulated robot is built.
 if(TARGET poise_sim)
+  find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
+  find_package(PNG REQUIRED)
+  find_package(mujoco REQUIRED)
   add_library(poise_ga_poses STATIC
-    policy_table_entry.cpp poses_command.cpp poses_config.cpp sim_pose_problem.cpp)
+    offscreen_renderer.cpp png_file.cpp policy_table_entry.cpp pose_picture.cpp
+    poses_command.cpp poses_config.cpp render_command.cpp sim_pose_problem.cpp)
   add_library(poise::ga_poses ALIAS poise_ga_poses)
   target_link_libraries(poise_ga_poses
     PUBLIC poise_ga poise::sim poise::policy poise::model
-    PRIVATE TBB::tbb nlohmann_json::nlohmann_json yaml-cpp poise::warnings)
+    PRIVATE OpenGL::EGL OpenGL::OpenGL PNG::PNG mujoco::mujoco TBB::tbb nlohmann_json::nlohmann_json yaml-cpp poise::warnings)
 endif()
 
 add_executable(poise-ga main.cpp)

@@ -9,17 +9,21 @@
 #include "rt/config_error.hpp"
 #include "tools/ga/bench_command.hpp"
 #include "tools/ga/mpi_evaluator.hpp"
+#include "tools/ga/plot_command.hpp"
 #if POISE_GA_WITH_POSES
 #include "tools/ga/poses_command.hpp"
+#include "tools/ga/render_command.hpp"
 #endif
 
 namespace {
 
 std::string usage() {
 #if POISE_GA_WITH_POSES
-  return poise::ga::bench_usage() + poise::ga::poses_usage();
+  return poise::ga::bench_usage() + poise::ga::poses_usage() + poise::ga::render_usage() +
+         poise::ga::plot_usage();
 #else
-  return poise::ga::bench_usage() + "(poses: built only with the simulator, POISE_WITH_SIM)\n";
+  return poise::ga::bench_usage() + poise::ga::plot_usage() +
+         "(poses, render: built only with the simulator, POISE_WITH_SIM)\n";
 #endif
 }
 
@@ -30,20 +34,28 @@ int main(int argc, char** argv) {
   const bool root = mpi.rank() == 0;
   try {
     if (argc < 2) {
-      throw poise::ConfigError("command line", "subcommand", "missing (bench, poses)");
+      throw poise::ConfigError("command line", "subcommand",
+                               "missing (bench, poses, render, plot)");
     }
     const std::string command = argv[1];
     const std::vector<std::string> args(argv + 2, argv + argc);
     if (command == "bench") {
       return poise::ga::run_bench(poise::ga::parse_bench_options(args), mpi);
     }
+    if (command == "plot") {
+      return root ? poise::ga::run_plot(poise::ga::parse_plot_options(args)) : poise::kExitOk;
+    }
 #if POISE_GA_WITH_POSES
     if (command == "poses") {
       return poise::ga::run_poses(poise::ga::parse_poses_options(args), mpi);
     }
+    if (command == "render") {
+      if (!root) return poise::kExitOk;  // one picture set, not one a rank
+      return poise::ga::run_render(poise::ga::parse_render_options(args));
+    }
 #else
-    if (command == "poses") {
-      throw poise::ConfigError("command line", "poses",
+    if (command == "poses" || command == "render") {
+      throw poise::ConfigError("command line", command,
                                "not in this build: it needs the simulator (POISE_WITH_SIM)");
     }
 #endif
@@ -52,7 +64,7 @@ int main(int argc, char** argv) {
       return poise::kExitOk;
     }
     throw poise::ConfigError("command line", "subcommand",
-                             "unknown '" + command + "' (bench, poses)");
+                             "unknown '" + command + "' (bench, poses, render, plot)");
   } catch (const poise::ConfigError& e) {
     if (root) std::cerr << "poise-ga: " << e.what() << "\n" << usage();
     return poise::kExitBadInput;

@@ -5,14 +5,19 @@
 // full ring fails at once and is counted in dropped(). Storage is allocated once in the
 // constructor; push and pop never allocate.
 //
-// Memory ordering: each side owns one index and publishes it with release; the other side
-// reads it with acquire, which makes the slot contents visible. Each side keeps a cached copy
-// of the other's index so that the shared cache line is only touched when the cached value
-// says the ring looks full (producer) or empty (consumer). Each index, each cache, the
-// read-only state and the drop counter sit on cache lines of their own, so that no write by
-// one side invalidates a line the other side is using for something else.
+// Each slot carries a sequence word that says whose turn it is (Vyukov's bounded queue,
+// specialised to one producer and one consumer). Slot i holds position p = i (mod capacity):
+// its sequence is p while it waits for the producer, p + 1 once written, p + capacity once
+// read. So each side looks only at the slot it is about to use, a line it must touch anyway
+// to move the element: there is no shared index line bouncing between the cores on every
+// element, which is what an index-based ring (boost::lockfree::spsc_queue, or a ring with
+// cached indices) pays, and what dominates for small elements (docs/realtime.md has the
+// figures). The acquire load of the sequence makes the other side's last use of the slot
+// visible; the release store hands the slot over.
+//
+// Each side's position lives on a cache line of its own, as does the drop counter; the
+// counts each side publishes there are read only by size_approx(), off the hot path.
 
-#include <algorithm>
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -37,12 +42,12 @@ class SpscRing final {
     while (c < capacity) c <<= 1;
     if (c > (std::size_t{1} << 30)) throw std::invalid_argument("SpscRing: capacity too large");
     mask_ = c - 1;
-    // A batch is at most an eighth of the ring, so batching never costs more than 1/8 of it.
-    release_mask_ = std::min<uint64_t>(kReleaseBatch, std::max<std::size_t>(c / 8, 1)) - 1;
-    // Slots start on a cache line, so an element no larger than a line never straddles two
-    // and each transfer moves as few lines between the cores as possible.
-    slots_.reset(static_cast<T*>(::operator new[](c * sizeof(T), std::align_val_t{kCacheLine})));
-    for (std::size_t i = 0; i < c; ++i) new (&slots_[i]) T{};
+    slots_.reset(
+        static_cast<Slot*>(::operator new[](c * sizeof(Slot), std::align_val_t{kCacheLine})));
+    for (std::size_t i = 0; i < c; ++i) {
+      new (&slots_[i]) Slot{};
+      slots_[i].seq.store(i, std::memory_order_relaxed);
+    }
   }
   SpscRing(const SpscRing&) = delete;
   SpscRing& operator=(const SpscRing&) = delete;
@@ -53,76 +58,69 @@ class SpscRing final {
 
   // RT-safe, producer only. False (and one more drop counted) when the ring is full.
   [[nodiscard]] bool try_push(const T& value) {
-    const uint64_t head = producer_.index.load(std::memory_order_relaxed);
-    if (head - producer_.cached_other > mask_) {
-      producer_.cached_other = consumer_.index.load(std::memory_order_acquire);
-      if (head - producer_.cached_other > mask_) {
-        dropped_.store(dropped_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
-        return false;
-      }
+    const uint64_t head = producer_.position;
+    Slot& slot = slots_[head & mask_];
+    // Not yet read since the producer's previous lap: full.
+    if (slot.seq.load(std::memory_order_acquire) != head) {
+      dropped_.store(dropped_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+      return false;
     }
-    slots_[head & mask_] = value;
-    producer_.index.store(head + 1, std::memory_order_release);
+    slot.value = value;
+    slot.seq.store(head + 1, std::memory_order_release);
+    producer_.position = head + 1;
+    producer_.count.store(head + 1, std::memory_order_release);
     return true;
   }
 
   // RT-safe, consumer only. False when the ring is empty.
-  //
-  // The consumer publishes its index in batches of up to kReleaseBatch pops (at most an eighth
-  // of the capacity), and always before it
-  // reports empty. Publishing every pop would hand the producer one slot at a time, right
-  // behind the consumer, and the two would fight over the same cache line of slots; in
-  // batches, the producer refills lines the consumer finished with. A consumer that goes idle
-  // has always published everything (it saw the ring empty), so no space is ever lost.
   [[nodiscard]] bool try_pop(T& out) {
-    const uint64_t tail = consumer_.local;
-    if (tail == consumer_.cached_other) {
-      if (consumer_.index.load(std::memory_order_relaxed) != tail) {
-        consumer_.index.store(tail, std::memory_order_release);
-      }
-      consumer_.cached_other = producer_.index.load(std::memory_order_acquire);
-      if (tail == consumer_.cached_other) return false;
-    }
-    out = slots_[tail & mask_];
-    consumer_.local = tail + 1;
-    if (((tail + 1) & release_mask_) == 0) {
-      consumer_.index.store(tail + 1, std::memory_order_release);
-    }
+    const uint64_t tail = consumer_.position;
+    Slot& slot = slots_[tail & mask_];
+    if (slot.seq.load(std::memory_order_acquire) != tail + 1) return false;  // not written yet
+    out = slot.value;
+    slot.seq.store(tail + capacity(), std::memory_order_release);  // the producer's next lap
+    consumer_.position = tail + 1;
+    consumer_.count.store(tail + 1, std::memory_order_release);
     return true;
   }
 
   // Either side: pushes refused because the ring was full, since construction.
   uint64_t dropped() const { return dropped_.load(std::memory_order_relaxed); }
 
-  // Either side: an estimate of the number of queued elements (exact when both sides idle;
-  // up to kReleaseBatch − 1 high while the consumer is mid-batch).
+  // Either side: the number of queued elements, exact when both sides are idle. Reads the
+  // pops first: pushes only grow, so the result is never negative.
   std::size_t size_approx() const {
-    const uint64_t head = producer_.index.load(std::memory_order_acquire);
-    const uint64_t tail = consumer_.index.load(std::memory_order_acquire);
-    return static_cast<std::size_t>(head - tail);
+    const uint64_t popped = consumer_.count.load(std::memory_order_acquire);
+    const uint64_t pushed = producer_.count.load(std::memory_order_acquire);
+    return static_cast<std::size_t>(pushed - popped);
   }
 
  private:
+  // A large element is moved line by line; starting its slot on a line of its own keeps the
+  // producer, writing the next slot, off the line the consumer is still reading. A small one
+  // is left packed: padding it to a line would multiply the lines moved per element.
+  static constexpr std::size_t kSlotAlign =
+      sizeof(T) >= 4 * kCacheLine ? kCacheLine : alignof(std::atomic<uint64_t>);
+  struct alignas(kSlotAlign) Slot {
+    std::atomic<uint64_t> seq;  // 64-bit: never wraps in practice
+    T value;
+  };
   struct AlignedDelete {
-    void operator()(T* p) const { ::operator delete[](p, std::align_val_t{kCacheLine}); }
+    void operator()(Slot* p) const { ::operator delete[](p, std::align_val_t{kCacheLine}); }
+  };
+  // One side's private position and the count it publishes for size_approx(); a line each.
+  struct alignas(kCacheLine) Side {
+    uint64_t position = 0;
+    std::atomic<uint64_t> count{0};
   };
 
   // Read-only after construction, read by both sides: a line of its own, never invalidated.
   alignas(kCacheLine) std::size_t mask_ = 0;
-  uint64_t release_mask_ = 0;  // consumer publishes when (tail & release_mask_) == 0
-  std::unique_ptr<T[], AlignedDelete> slots_;
-  // Producer's index (written by the producer, read by the consumer) and, on a separate line
-  // that only the producer touches, its cached view of the consumer's index.
-  struct Side {
-    alignas(kCacheLine) std::atomic<uint64_t> index{0};  // 64-bit: never wraps in practice
-    alignas(kCacheLine) uint64_t cached_other = 0;
-    uint64_t local = 0;  // consumer: its true position (index lags it by < kReleaseBatch)
-  };
-  static constexpr uint64_t kReleaseBatch = 16;
-  Side producer_;  // head: next slot to write
-  Side consumer_;  // tail: next slot to read
+  std::unique_ptr<Slot[], AlignedDelete> slots_;
+  Side producer_;  // head: next position to write
+  Side consumer_;  // tail: next position to read
   alignas(kCacheLine) std::atomic<uint64_t> dropped_{0};
-  char pad_[kCacheLine - sizeof(std::atomic<uint64_t>)]{};  // keep neighbours off our lines
+  char pad_[kCacheLine - sizeof(std::atomic<uint64_t>)]{};  // keep neighbours off our line
 };
 
 }  // namespace poise::rt

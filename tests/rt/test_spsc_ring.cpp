@@ -41,6 +41,37 @@ TEST(SpscRing, fifo_order_and_drop_counter_when_full) {
   EXPECT_EQ(v, 5);
 }
 
+// Many laps round a tiny ring, fill level varying: each slot's turn-taking sequence has to
+// stay right lap after lap. Checked against a plain counter model.
+TEST(SpscRing, many_laps_keep_order_size_and_drops_exact) {
+  SpscRing<uint64_t> r(4);
+  uint64_t next_in = 0, next_out = 0, drops = 0;
+  for (int step = 0; step < 5000; ++step) {
+    const int pushes = step % 6;      // 0..5: sometimes more than fit
+    const int pops = (step * 7) % 5;  // 0..4
+    for (int k = 0; k < pushes; ++k) {
+      if (next_in - next_out < 4) {
+        ASSERT_TRUE(r.try_push(next_in++));
+      } else {
+        ASSERT_FALSE(r.try_push(12345));
+        ++drops;
+      }
+    }
+    for (int k = 0; k < pops; ++k) {
+      uint64_t v = 0;
+      if (next_out < next_in) {
+        ASSERT_TRUE(r.try_pop(v));
+        ASSERT_EQ(v, next_out++);
+      } else {
+        ASSERT_FALSE(r.try_pop(v));
+      }
+    }
+    ASSERT_EQ(r.size_approx(), next_in - next_out);
+  }
+  EXPECT_EQ(r.dropped(), drops);
+  EXPECT_GT(next_out, 4000u);  // many laps really happened
+}
+
 // Two threads, small ring so that it is full and empty often: every element that was pushed
 // successfully arrives exactly once, in order, intact; pushes that failed are exactly the
 // drops counted.

@@ -7,6 +7,7 @@
 #include <pthread.h>
 #include <sched.h>
 
+#include <atomic>
 #include <boost/lockfree/spsc_queue.hpp>
 #include <cstdint>
 #include <memory>
@@ -38,6 +39,13 @@ void pin(int cpu) {
   pthread_setaffinity_np(pthread_self(), sizeof(set), &set);
 }
 
+void unpin() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  for (unsigned c = 0; c < std::thread::hardware_concurrency(); ++c) CPU_SET(c, &set);
+  pthread_setaffinity_np(pthread_self(), sizeof(set), &set);
+}
+
 // The two queues behind one shape, so that the transfer loop is the same code for both.
 template <typename T>
 struct PoiseQueue {
@@ -56,14 +64,20 @@ struct BoostQueue {
 template <typename Queue, typename T>
 void BM_throughput(benchmark::State& state) {
   auto queue = std::make_unique<Queue>();
-  pin(0);
   uint64_t sum = 0;
   Queue* const q = queue.get();
   for (auto _ : state) {
-    // The producer captures only by value: a reference into this stack frame would share a
-    // cache line with the consumer's locals and measure false sharing instead of the queue.
-    std::thread producer([q] {
+    // A new thread inherits its creator's CPU set. Were the consumer already pinned to CPU 0,
+    // the producer would start there, and under SCHED_FIFO (`chrt -f`, the way to measure on
+    // a loaded machine) the spinning consumer would never let it run to move itself away.
+    unpin();
+    // During the transfer the producer uses only what it captured by value: a reference into
+    // this stack frame would share a cache line with the consumer's locals and measure false
+    // sharing instead of the queue. The start flag is touched once, before the transfer.
+    std::atomic<bool> producer_pinned{false};
+    std::thread producer([q, &producer_pinned] {
       pin(1);
+      producer_pinned.store(true, std::memory_order_release);
       T e{};
       for (uint64_t s = 0; s < kTransfer; ++s) {
         e.seq = s;
@@ -71,6 +85,9 @@ void BM_throughput(benchmark::State& state) {
         }
       }
     });
+    // yield, not spin: a same-priority FIFO producer sharing our CPU gets to run and move.
+    while (!producer_pinned.load(std::memory_order_acquire)) std::this_thread::yield();
+    pin(0);
     T e{};
     for (uint64_t got = 0; got < kTransfer;) {
       if (q->pop(e)) {

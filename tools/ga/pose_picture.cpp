@@ -57,8 +57,8 @@ RgbImage PosePicture::render(const std::vector<double>& q_rad, const std::string
   CameraView view;
   view.lookat_m[0] = d->xpos[3 * root + 0];
   view.lookat_m[1] = d->xpos[3 * root + 1];
-  view.lookat_m[2] = 0.45 * height_m;
-  view.distance_m = 1.9 * height_m;
+  view.lookat_m[2] = 0.6 * height_m;
+  view.distance_m = 2.2 * height_m;
   view.elevation_deg = -18.0;
   view.azimuth_deg = 180.0;  // from the front (the robot faces +x)
   const RgbImage front = renderer_.render(d, view, label);

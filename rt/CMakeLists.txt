@@ -25,3 +25,9 @@ add_library(poise_alloc_counter OBJECT alloc_counter.cpp)
 add_library(poise::alloc_counter ALIAS poise_alloc_counter)
 target_include_directories(poise_alloc_counter PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(poise_alloc_counter PRIVATE poise::warnings)
+
+# Reading configuration YAML: typed, range-checked fields with the file and the dotted field
+# path in every ConfigError. Every loader reads through it (start-up only).
+add_library(poise_yaml_fields STATIC yaml_fields.cpp)
+add_library(poise::yaml_fields ALIAS poise_yaml_fields)
+target_link_libraries(poise_yaml_fields PUBLIC poise::rt yaml-cpp PRIVATE poise::warnings)

@@ -5,7 +5,7 @@ target_include_directories(poise_hw_robot PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(poise_hw_robot
   PUBLIC poise::current_board poise::imu poise::ssc32 poise::dynamixel poise::serial
          poise::driver_io poise::rt
-  PRIVATE yaml-cpp poise::warnings)
+  PRIVATE poise::yaml_fields poise::warnings)
 
 if(POISE_WITH_BENCH)
   target_sources(poise-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench_hw_parsers.cpp)

@@ -10,89 +10,20 @@
 
 #include "drivers/ssc32/ssc32_command.hpp"
 #include "rt/config_error.hpp"
+#include "rt/yaml_fields.hpp"
 
 namespace poise::hw {
 namespace {
 
-// Typed access to one mapping, with field paths in every message.
-class Fields {
- public:
-  Fields(const YAML::Node& node, std::string file, std::string prefix)
-      : node_(node), file_(std::move(file)), prefix_(std::move(prefix)) {
-    if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap()) fail("", "must be a mapping");
-  }
-  std::string path(const std::string& key) const {
-    return prefix_.empty() ? key : (key.empty() ? prefix_ : prefix_ + "." + key);
-  }
-  [[noreturn]] void fail(const std::string& key, const std::string& reason) const {
-    throw ConfigError(file_, path(key), reason);
-  }
-  bool has(const std::string& key) const {
-    return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull();
-  }
-  YAML::Node node(const std::string& key) const {
-    return has(key) ? node_[key] : YAML::Node(YAML::NodeType::Undefined);
-  }
-
-  template <typename T>
-  T get(const std::string& key, const T& fallback) const {
-    if (!has(key)) return fallback;
-    return as<T>(key);
-  }
-  template <typename T>
-  T need(const std::string& key) const {
-    if (!has(key)) fail(key, "missing");
-    return as<T>(key);
-  }
-  double number(const std::string& key, double fallback, double lo, double hi) const {
-    const double v = get<double>(key, fallback);
-    if (!std::isfinite(v) || v < lo || v > hi) {
-      std::ostringstream s;
-      s << "must be in [" << lo << ", " << hi << "], got " << v;
-      fail(key, s.str());
-    }
-    return v;
-  }
-  int integer(const std::string& key, int fallback, int lo, int hi) const {
-    const int v = get<int>(key, fallback);
-    if (v < lo || v > hi) {
-      fail(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-                    std::to_string(v));
-    }
-    return v;
-  }
-  std::string choice(const std::string& key, const std::string& fallback,
-                     std::initializer_list<const char*> options) const {
-    const std::string v = get<std::string>(key, fallback);
-    std::string list;
-    for (const char* o : options) {
-      if (v == o) return v;
-      list += list.empty() ? o : std::string(", ") + o;
-    }
-    fail(key, "must be one of " + list + ", got '" + v + "'");
-  }
-  const std::string& file() const { return file_; }
-
- private:
-  template <typename T>
-  T as(const std::string& key) const {
-    try {
-      return node_[key].as<T>();
-    } catch (const YAML::Exception&) {
-      fail(key, "wrong type");
-    }
-  }
-  const YAML::Node node_;
-  std::string file_, prefix_;
-};
+using yaml::Fields;
 
 int64_t ms_field(const Fields& f, const std::string& key, double fallback_ms) {
-  return static_cast<int64_t>(std::llround(f.number(key, fallback_ms, 0.1, 60000.0) * 1e6));
+  return static_cast<int64_t>(std::llround(f.number(key, 0.1, 60000.0, fallback_ms) * 1e6));
 }
 
 SerialLinkConfig link_fields(const Fields& f, int default_baud) {
   SerialLinkConfig l;
-  l.path = f.need<std::string>("device");
+  l.path = f.get<std::string>("device");
   if (l.path.empty()) f.fail("device", "must not be empty");
   l.baud = f.get<int>("baud", default_baud);
   if (!baud_to_speed(l.baud))
@@ -102,82 +33,76 @@ SerialLinkConfig link_fields(const Fields& f, int default_baud) {
 
 // SSC-32 channels from the robot description's YAML (config/robots/*/<robot>.yaml).
 void ssc32_from_robot(const std::string& robot_path, Ssc32Config& out) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(robot_path);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(robot_path, "", std::string("cannot read: ") + e.what());
-  }
-  const Fields servo(root["servo"], robot_path, "servo");
-  const double neutral = servo.number("neutral_us", 1500, 500, 2500);
-  const double scale = servo.number("us_per_rad", 2000.0 / std::numbers::pi, 1, 10000);
-  const YAML::Node joints = root["joints"];
-  if (!joints || !joints.IsSequence()) throw ConfigError(robot_path, "joints", "missing list");
+  const Fields root = Fields::load(robot_path);
+  const Fields servo = root.at("servo");
+  const double neutral = servo.number("neutral_us", 500, 2500, 1500);
+  const double scale = servo.number("us_per_rad", 1, 10000, 2000.0 / std::numbers::pi);
+  const Fields joints = root.list("joints");
   for (std::size_t i = 0; i < joints.size(); ++i) {
-    const Fields j(joints[i], robot_path, "joints[" + std::to_string(i) + "]");
+    const Fields j = joints[i];
     Ssc32Channel c;
     c.joint = static_cast<int>(i);
-    c.channel = j.integer("servo_channel", 0, 0, kSsc32Channels - 1);
-    c.direction = j.integer("sign", 1, -1, 1);
+    c.channel = j.integer("servo_channel", 0, kSsc32Channels - 1, 0);
+    c.direction = j.integer("sign", -1, 1, 1);
     if (c.direction == 0) j.fail("sign", "must be +1 or -1");
-    const double offset = j.number("offset_rad", 0.0, -std::numbers::pi, std::numbers::pi);
+    const double offset = j.number("offset_rad", -std::numbers::pi, std::numbers::pi, 0.0);
     // pulse = neutral + sign·scale·(q − offset), written as centre + sign·scale·q.
     c.centre_us = neutral - c.direction * scale * offset;
     c.us_per_rad = scale;
     c.q_min_rad =
-        j.number("min_rad", -std::numbers::pi / 2, -2 * std::numbers::pi, 2 * std::numbers::pi);
+        j.number("min_rad", -2 * std::numbers::pi, 2 * std::numbers::pi, -std::numbers::pi / 2);
     c.q_max_rad =
-        j.number("max_rad", std::numbers::pi / 2, -2 * std::numbers::pi, 2 * std::numbers::pi);
+        j.number("max_rad", -2 * std::numbers::pi, 2 * std::numbers::pi, std::numbers::pi / 2);
     out.channels.push_back(c);
   }
-  const YAML::Node held = root["held_servos"];
-  if (held && held.IsSequence()) {
+  const Fields held = root.at("held_servos");
+  if (held.node().IsSequence()) {
     for (std::size_t i = 0; i < held.size(); ++i) {
-      const Fields h(held[i], robot_path, "held_servos[" + std::to_string(i) + "]");
-      out.held.push_back({h.integer("servo_channel", 0, 0, kSsc32Channels - 1),
-                          h.integer("pulse_us", 1500, kSsc32MinPulseUs, kSsc32MaxPulseUs)});
+      const Fields h = held[i];
+      out.held.push_back({h.integer("servo_channel", 0, kSsc32Channels - 1, 0),
+                          h.integer("pulse_us", kSsc32MinPulseUs, kSsc32MaxPulseUs, 1500)});
     }
   }
 }
 
 void ssc32_from_list(const Fields& servos, Ssc32Config& out) {
-  const YAML::Node joints = servos.node("joints");
-  if (!joints || !joints.IsSequence() || joints.size() == 0) {
+  const Fields joints = servos.at("joints");
+  if (!joints.node().IsSequence() || joints.size() == 0) {
     servos.fail("joints", "a non-empty list is needed when no robot file is given");
   }
   for (std::size_t i = 0; i < joints.size(); ++i) {
-    const Fields j(joints[i], servos.file(), servos.path("joints[" + std::to_string(i) + "]"));
+    const Fields j = joints[i];
     Ssc32Channel c;
-    c.joint = j.integer("joint", 0, 0, kMaxJoints - 1);
-    c.channel = j.integer("channel", 0, 0, kSsc32Channels - 1);
-    c.centre_us = j.number("centre_us", 1500, kSsc32MinPulseUs, kSsc32MaxPulseUs);
-    c.direction = j.integer("direction", 1, -1, 1);
+    c.joint = j.integer("joint", 0, kMaxJoints - 1, 0);
+    c.channel = j.integer("channel", 0, kSsc32Channels - 1, 0);
+    c.centre_us = j.number("centre_us", kSsc32MinPulseUs, kSsc32MaxPulseUs, 1500);
+    c.direction = j.integer("direction", -1, 1, 1);
     if (c.direction == 0) j.fail("direction", "must be +1 or -1");
-    c.us_per_rad = j.number("us_per_rad", 2000.0 / std::numbers::pi, 1, 10000);
+    c.us_per_rad = j.number("us_per_rad", 1, 10000, 2000.0 / std::numbers::pi);
     c.q_min_rad =
-        j.number("min_rad", -std::numbers::pi / 2, -2 * std::numbers::pi, 2 * std::numbers::pi);
+        j.number("min_rad", -2 * std::numbers::pi, 2 * std::numbers::pi, -std::numbers::pi / 2);
     c.q_max_rad =
-        j.number("max_rad", std::numbers::pi / 2, -2 * std::numbers::pi, 2 * std::numbers::pi);
+        j.number("max_rad", -2 * std::numbers::pi, 2 * std::numbers::pi, std::numbers::pi / 2);
     if (c.q_min_rad >= c.q_max_rad) j.fail("min_rad", "must be below max_rad");
     out.channels.push_back(c);
   }
 }
 
 void dxl_from_list(const Fields& servos, DxlConfig& out) {
-  const YAML::Node joints = servos.node("joints");
-  if (!joints || !joints.IsSequence() || joints.size() == 0)
+  const Fields joints = servos.at("joints");
+  if (!joints.node().IsSequence() || joints.size() == 0)
     servos.fail("joints", "a non-empty list is needed");
   for (std::size_t i = 0; i < joints.size(); ++i) {
-    const Fields j(joints[i], servos.file(), servos.path("joints[" + std::to_string(i) + "]"));
+    const Fields j = joints[i];
     DxlJoint d;
-    d.joint = j.integer("joint", 0, 0, kMaxJoints - 1);
-    d.id = static_cast<uint8_t>(j.integer("id", 1, 0, 252));
-    d.zero_ticks = j.integer("zero_ticks", 2048, -1'000'000, 1'000'000);
-    d.direction = j.integer("direction", 1, -1, 1);
+    d.joint = j.integer("joint", 0, kMaxJoints - 1, 0);
+    d.id = static_cast<uint8_t>(j.integer("id", 0, 252, 1));
+    d.zero_ticks = j.integer("zero_ticks", -1'000'000, 1'000'000, 2048);
+    d.direction = j.integer("direction", -1, 1, 1);
     if (d.direction == 0) j.fail("direction", "must be +1 or -1");
-    d.current_A_per_lsb = j.number("current_A_per_lsb", 0.00269, 1e-6, 1.0);
-    d.q_min_rad = j.number("min_rad", -3.0, -100, 100);
-    d.q_max_rad = j.number("max_rad", 3.0, -100, 100);
+    d.current_A_per_lsb = j.number("current_A_per_lsb", 1e-6, 1.0, 0.00269);
+    d.q_min_rad = j.number("min_rad", -100, 100, -3.0);
+    d.q_max_rad = j.number("max_rad", -100, 100, 3.0);
     if (d.q_min_rad >= d.q_max_rad) j.fail("min_rad", "must be below max_rad");
     out.joints.push_back(d);
   }
@@ -192,15 +117,15 @@ HwRobotConfig parse_hw_robot_config(const YAML::Node& node, const std::string& f
   HwRobotConfig cfg;
   cfg.device_lost_after_ns = ms_field(top, "device_lost_after_ms", 1000);
 
-  const Fields board(top.node("current_board"), file, "hw.current_board");
+  const Fields board = top.at("current_board");
   if (top.has("current_board") && board.get<bool>("enabled", true)) {
     cfg.board_enabled = true;
     cfg.board_link = link_fields(board, 115200);
-    const std::string proto = board.choice("protocol", "framed", {"framed", "legacy"});
+    const std::string proto = board.choice("protocol", {"framed", "legacy"}, "framed");
     cfg.board.protocol =
         proto == "legacy" ? BoardProtocolKind::kLegacy : BoardProtocolKind::kFramed;
-    cfg.board.n_channels = board.integer("channels", 11, 1, kMaxCurrentChannels);
-    cfg.board.poll_hz = board.number("poll_hz", 100, 1, 1000);
+    cfg.board.n_channels = board.integer("channels", 1, kMaxCurrentChannels, 11);
+    cfg.board.poll_hz = board.number("poll_hz", 1, 1000, 100);
     cfg.current_max_age_ns = ms_field(board, "max_age_ms", 50);
     // A legacy reply must fit the poll period on the line (10 bits a byte).
     if (cfg.board.protocol == BoardProtocolKind::kLegacy) {
@@ -212,8 +137,8 @@ HwRobotConfig parse_hw_robot_config(const YAML::Node& node, const std::string& f
     }
   }
 
-  const Fields imu(top.node("imu"), file, "hw.imu");
-  const std::string src = imu.choice("source", "none", {"none", "serial", "i2c"});
+  const Fields imu = top.at("imu");
+  const std::string src = imu.choice("source", {"none", "serial", "i2c"}, "none");
   cfg.imu_max_age_ns = ms_field(imu, "max_age_ms", 25);
   if (src == "serial") {
     if (!cfg.board_enabled || cfg.board.protocol != BoardProtocolKind::kFramed) {
@@ -223,26 +148,26 @@ HwRobotConfig parse_hw_robot_config(const YAML::Node& node, const std::string& f
   } else if (src == "i2c") {
     cfg.imu_source = ImuSource::kI2c;
     cfg.i2c_imu.device = imu.get<std::string>("device", "/dev/i2c-1");
-    const int g = imu.integer("gyro_address", itg3200::kAddrAd0Low, 0, 127);
+    const int g = imu.integer("gyro_address", 0, 127, itg3200::kAddrAd0Low);
     if (g != itg3200::kAddrAd0Low && g != itg3200::kAddrAd0High) {
       imu.fail("gyro_address", "the ITG-3200 answers at 0x68 or 0x69 only");
     }
-    const int a = imu.integer("accel_address", adxl345::kAddrAltLow, 0, 127);
+    const int a = imu.integer("accel_address", 0, 127, adxl345::kAddrAltLow);
     if (a != adxl345::kAddrAltLow && a != adxl345::kAddrAltHigh) {
       imu.fail("accel_address", "the ADXL345 answers at 0x53 or 0x1D only");
     }
     cfg.i2c_imu.chips.gyro_addr = static_cast<uint8_t>(g);
     cfg.i2c_imu.chips.accel_addr = static_cast<uint8_t>(a);
-    cfg.i2c_imu.rate_hz = imu.number("rate_hz", 200, 1, 1000);
+    cfg.i2c_imu.rate_hz = imu.number("rate_hz", 1, 1000, 200);
   }
 
-  const Fields servos(top.node("servos"), file, "hw.servos");
-  const std::string kind = servos.choice("kind", "none", {"none", "ssc32", "dynamixel"});
+  const Fields servos = top.at("servos");
+  const std::string kind = servos.choice("kind", {"none", "ssc32", "dynamixel"}, "none");
   if (kind == "ssc32") {
     cfg.servo_kind = ServoKind::kSsc32;
     cfg.servo_link = link_fields(servos, 115200);
-    cfg.ssc32.rate_hz = servos.number("rate_hz", 50, 1, 500);
-    cfg.ssc32.query_every = servos.integer("query_every", 10, 0, 100000);
+    cfg.ssc32.rate_hz = servos.number("rate_hz", 1, 500, 50);
+    cfg.ssc32.query_every = servos.integer("query_every", 0, 100000, 10);
     if (top.has("robot")) {
       std::filesystem::path p = top.get<std::string>("robot", "");
       if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
@@ -275,8 +200,8 @@ HwRobotConfig parse_hw_robot_config(const YAML::Node& node, const std::string& f
   } else if (kind == "dynamixel") {
     cfg.servo_kind = ServoKind::kDynamixel;
     cfg.servo_link = link_fields(servos, 1000000);
-    cfg.dxl.rate_hz = servos.number("rate_hz", 100, 1, 1000);
-    cfg.dxl.reply_timeout_ms = servos.integer("reply_timeout_ms", 8, 1, 1000);
+    cfg.dxl.rate_hz = servos.number("rate_hz", 1, 1000, 100);
+    cfg.dxl.reply_timeout_ms = servos.integer("reply_timeout_ms", 1, 1000, 8);
     cfg.dxl.torque_on_open = servos.get<bool>("torque_on_open", true);
     cfg.joints_max_age_ns = ms_field(servos, "max_age_ms", 30);
     dxl_from_list(servos, cfg.dxl);
@@ -290,12 +215,7 @@ HwRobotConfig parse_hw_robot_config(const YAML::Node& node, const std::string& f
 }
 
 HwRobotConfig load_hw_robot_config(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path, "", std::string("cannot read: ") + e.what());
-  }
+  const YAML::Node root = yaml::load_file(path);
   const std::string dir = std::filesystem::path(path).parent_path().string();
   const YAML::Node hw = root.IsMap() && root["hw"] ? root["hw"] : root;
   return parse_hw_robot_config(hw, path, dir.empty() ? "." : dir);

@@ -14,7 +14,7 @@ add_library(poise::model ALIAS poise_model)
 target_include_directories(poise_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(poise_model
   PUBLIC Eigen3::Eigen poise::rt
-  PRIVATE PkgConfig::URDFDOM yaml-cpp poise::warnings)
+  PRIVATE PkgConfig::URDFDOM poise::yaml_fields poise::warnings)
 
 if(POISE_WITH_BENCH)
   target_sources(poise-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench_model.cpp)

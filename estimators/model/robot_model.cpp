@@ -2,7 +2,6 @@
 
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,6 +11,7 @@
 #include <set>
 
 #include "rt/config_error.hpp"
+#include "rt/yaml_fields.hpp"
 
 namespace poise::model {
 namespace {
@@ -33,38 +33,6 @@ class CapturingHandler final : public console_bridge::OutputHandler {
     }
   }
   std::string messages;
-};
-
-class YamlReader {
- public:
-  explicit YamlReader(std::string file) : file_(std::move(file)) {}
-
-  YAML::Node required(const YAML::Node& parent, const std::string& key,
-                      const std::string& where) const {
-    if (!parent.IsMap()) throw ConfigError(file_, where, "must be a mapping");
-    YAML::Node n = parent[key];
-    if (!n) throw ConfigError(file_, join(where, key), "missing");
-    return n;
-  }
-  template <typename T>
-  T as(const YAML::Node& n, const std::string& where) const {
-    try {
-      return n.as<T>();
-    } catch (const YAML::Exception& e) {
-      throw ConfigError(file_, where, "wrong type (" + std::string(e.what()) + ")");
-    }
-  }
-  template <typename T>
-  T get(const YAML::Node& parent, const std::string& key, const std::string& where) const {
-    return as<T>(required(parent, key, where), join(where, key));
-  }
-  static std::string join(const std::string& a, const std::string& b) {
-    return a.empty() ? b : a + "." + b;
-  }
-  const std::string& file() const { return file_; }
-
- private:
-  std::string file_;
 };
 
 Pose to_pose(const urdf::Pose& u) {
@@ -146,22 +114,12 @@ RobotModel load_robot_model(const std::string& yaml_path) {
   namespace fs = std::filesystem;
   RobotModel m;
   m.yaml_path = yaml_path;
-  const YamlReader y(yaml_path);
 
   // ---- YAML ----
-  if (!fs::is_regular_file(yaml_path)) throw ConfigError(yaml_path, "file", "not found");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(yaml_path);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(yaml_path, "line " + std::to_string(e.mark.line + 1),
-                      "malformed YAML: " + e.msg);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(yaml_path, "file", std::string("cannot read: ") + e.what());
-  }
-  if (!root.IsMap()) throw ConfigError(yaml_path, "document", "must be a mapping");
-  m.robot_name = root["robot"] ? y.as<std::string>(root["robot"], "robot") : "";
-  const std::string urdf_rel = y.get<std::string>(root, "urdf", "");
+  const yaml::Fields root = yaml::Fields::load(yaml_path);
+  if (!root.node().IsMap()) root.fail("document", "must be a mapping");
+  m.robot_name = root.get<std::string>("robot", "");
+  const auto urdf_rel = root.get<std::string>("urdf");
   const fs::path urdf_path = fs::path(urdf_rel).is_absolute()
                                  ? fs::path(urdf_rel)
                                  : fs::path(yaml_path).parent_path() / urdf_rel;
@@ -187,8 +145,8 @@ RobotModel load_robot_model(const std::string& yaml_path) {
   }
   const urdf::LinkConstSharedPtr root_link = u->getRoot();
   if (!root_link) throw ConfigError(uf, "robot", "no root link");
-  if (root["root_link"]) {
-    const auto want = y.as<std::string>(root["root_link"], "root_link");
+  if (root.has("root_link")) {
+    const auto want = root.get<std::string>("root_link");
     if (root_link->name != want) {
       throw ConfigError(uf, "link " + root_link->name,
                         "is the URDF's root, but " + yaml_path + " says root_link: " + want);
@@ -274,31 +232,30 @@ RobotModel load_robot_model(const std::string& yaml_path) {
   m.height_m = zmax > zmin ? zmax - zmin : 0.0;
 
   // ---- joints (YAML order) ----
-  const YAML::Node jn = y.required(root, "joints", "");
-  if (!jn.IsSequence()) throw ConfigError(yaml_path, "joints", "must be a list");
+  const yaml::Fields jn = root.list("joints");
   std::set<std::string> seen, seen_short;
   for (size_t k = 0; k < jn.size(); ++k) {
-    const std::string where = "joints[" + std::to_string(k) + "]";
     Joint j;
-    j.name = y.get<std::string>(jn[k], "name", where);
+    j.name = jn[k].get<std::string>("name");
     const std::string wj = "joints." + j.name;
+    const yaml::Fields jf(jn[k].node(), yaml_path, wj);  // named by the joint from here on
     const urdf::JointConstSharedPtr uj = u->getJoint(j.name);
     if (!uj) throw ConfigError(yaml_path, wj, "unknown joint: not in " + uf);
     if (uj->type == urdf::Joint::FIXED) {
       throw ConfigError(yaml_path, wj, "is a fixed joint in " + uf);
     }
     if (!seen.insert(j.name).second) throw ConfigError(yaml_path, wj, "listed twice");
-    j.short_name = y.get<std::string>(jn[k], "short", wj);
+    j.short_name = jf.get<std::string>("short");
     if (!seen_short.insert(j.short_name).second) {
       throw ConfigError(yaml_path, wj + ".short", "short name " + j.short_name + " used twice");
     }
-    j.servo_channel = y.get<int>(jn[k], "servo_channel", wj);
+    j.servo_channel = jf.get<int>("servo_channel");
     if (j.servo_channel < 0 || j.servo_channel > 31) {
       throw ConfigError(yaml_path, wj + ".servo_channel", "must be 0..31 (SSC-32)");
     }
-    j.sign = y.get<int>(jn[k], "sign", wj);
+    j.sign = jf.get<int>("sign");
     if (j.sign != 1 && j.sign != -1) throw ConfigError(yaml_path, wj + ".sign", "must be 1 or -1");
-    j.offset_rad = y.get<double>(jn[k], "offset_rad", wj);
+    j.offset_rad = jf.get<double>("offset_rad");
     j.link = m.link_index(uj->child_link_name);
     if (uj->limits) {
       j.lower_rad = uj->limits->lower;
@@ -322,7 +279,7 @@ RobotModel load_robot_model(const std::string& yaml_path) {
   }
 
   // ---- legs ----
-  const YAML::Node feet = y.required(root, "feet", "");
+  const yaml::Fields feet = root.map("feet");
   const std::array<const char*, 2> side = {"left", "right"};
   static constexpr std::array<const char*, 6> kRole = {"hip yaw", "hip roll",    "hip pitch",
                                                        "knee",    "ankle pitch", "ankle roll"};
@@ -332,7 +289,7 @@ RobotModel load_robot_model(const std::string& yaml_path) {
   for (int s = 0; s < 2; ++s) {
     Leg& leg = m.legs[static_cast<size_t>(s)];
     const std::string wf = std::string("feet.") + side[static_cast<size_t>(s)];
-    leg.foot_link = y.get<std::string>(feet, side[static_cast<size_t>(s)], "feet");
+    leg.foot_link = feet.get<std::string>(side[static_cast<size_t>(s)]);
     leg.foot = m.link_index(leg.foot_link);
     if (leg.foot < 0) throw ConfigError(yaml_path, wf, "unknown link " + leg.foot_link);
     std::vector<int> chain;  // links from the foot up to (not including) the root
@@ -408,51 +365,39 @@ RobotModel load_robot_model(const std::string& yaml_path) {
     leg.dh = derive_dh_table(axes, X_P_zero[static_cast<size_t>(leg.foot)]);
   }
 
-  if (root["imu_link"]) {
-    const auto name = y.as<std::string>(root["imu_link"], "imu_link");
+  if (root.has("imu_link")) {
+    const auto name = root.get<std::string>("imu_link");
     m.imu_link = m.link_index(name);
     if (m.imu_link < 0) throw ConfigError(yaml_path, "imu_link", "unknown link " + name);
   }
 
   // ---- current-sense channel map ----
-  const YAML::Node cs = y.required(root, "current_sense", "");
-  const YAML::Node ch = y.required(cs, "channels", "current_sense");
-  if (!ch.IsSequence()) throw ConfigError(yaml_path, "current_sense.channels", "must be a list");
+  const yaml::Fields ch = root.map("current_sense").list("channels");
   std::set<int> seen_ch;
   for (size_t k = 0; k < ch.size(); ++k) {
-    const std::string where = "current_sense.channels[" + std::to_string(k) + "]";
     CurrentChannel c;
-    c.channel = y.get<int>(ch[k], "channel", where);
-    const auto name = y.get<std::string>(ch[k], "joint", where);
+    c.channel = ch[k].get<int>("channel");
+    const auto name = ch[k].get<std::string>("joint");
     c.joint = m.joint_index(name);
-    if (c.joint < 0) throw ConfigError(yaml_path, where + ".joint", "unknown joint " + name);
-    if (!seen_ch.insert(c.channel).second) {
-      throw ConfigError(yaml_path, where + ".channel", "channel used twice");
-    }
+    if (c.joint < 0) ch[k].fail("joint", "unknown joint " + name);
+    if (!seen_ch.insert(c.channel).second) ch[k].fail("channel", "channel used twice");
     m.current_channels.push_back(c);
   }
 
   // ---- poses ----
-  const YAML::Node poses = y.required(root, "poses", "");
-  if (!poses.IsMap()) throw ConfigError(yaml_path, "poses", "must be a mapping");
-  for (const auto& kv : poses) {
-    const auto pname = y.as<std::string>(kv.first, "poses");
-    const std::string wp = "poses." + pname;
+  root.map("poses").each([&](const std::string& pname, const yaml::Fields& pose) {
     std::vector<double> q(static_cast<size_t>(m.nq()), 0.0);
-    if (!kv.second.IsMap()) throw ConfigError(yaml_path, wp, "must be a mapping joint: angle");
-    for (const auto& jv : kv.second) {
-      const auto jname = y.as<std::string>(jv.first, wp);
+    if (!pose.node().IsMap()) pose.fail("", "must be a mapping joint: angle");
+    pose.each([&](const std::string& jname, const yaml::Fields& angle) {
       const int j = m.joint_index(jname);
-      if (j < 0) throw ConfigError(yaml_path, wp + "." + jname, "unknown joint");
-      const double v = y.as<double>(jv.second, wp + "." + jname);
+      if (j < 0) angle.fail("", "unknown joint");
+      const double v = angle.value<double>();
       const Joint& J = m.joints[static_cast<size_t>(j)];
-      if (v < J.lower_rad || v > J.upper_rad) {
-        throw ConfigError(yaml_path, wp + "." + jname, "outside the joint's URDF limits");
-      }
+      if (v < J.lower_rad || v > J.upper_rad) angle.fail("", "outside the joint's URDF limits");
       q[static_cast<size_t>(j)] = v;
-    }
+    });
     m.poses[pname] = std::move(q);
-  }
+  });
   if (!m.poses.count("standing")) throw ConfigError(yaml_path, "poses.standing", "missing");
   return m;
 }

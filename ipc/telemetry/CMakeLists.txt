@@ -17,7 +17,7 @@ add_library(poise_telemetry_types STATIC
   telemetry_topics.cpp)
 target_link_libraries(poise_telemetry_types
   PRIVATE poise_telemetry_idl poise::warnings
-  PUBLIC CycloneDDS::ddsc poise::rt poise::driver_io yaml-cpp)
+  PUBLIC CycloneDDS::ddsc poise::rt poise::driver_io poise::yaml_fields)
 target_include_directories(poise_telemetry_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 add_dependencies(poise_telemetry_types poise_telemetry_idl_generate)
 

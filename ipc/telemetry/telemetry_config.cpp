@@ -4,68 +4,17 @@
 
 #include <cstdlib>
 #include <filesystem>
-#include <initializer_list>
-#include <limits>
 
 #include "rt/config_error.hpp"
+#include "rt/yaml_fields.hpp"
 
 namespace poise {
 namespace {
 
-// Every key of a mapping must be one we know: a typo must not silently fall back to a default.
-void check_keys(const YAML::Node& node, const std::string& file, const std::string& path,
-                std::initializer_list<const char*> known) {
-  if (!node.IsMap()) throw ConfigError(file, path, "expected a mapping");
-  for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
-    bool ok = false;
-    for (const char* k : known) ok = ok || key == k;
-    if (!ok) throw ConfigError(file, path.empty() ? key : path + "." + key, "unknown field");
-  }
-}
-
-std::string join(const std::string& path, const char* key) {
-  return path.empty() ? std::string(key) : path + "." + key;
-}
-
-void read_uint(const YAML::Node& node, const char* key, const std::string& file,
-               const std::string& path, uint32_t min, uint32_t max, uint32_t& out) {
-  const YAML::Node v = node[key];
-  if (!v) return;
-  const std::string field = join(path, key);
-  if (!v.IsScalar()) throw ConfigError(file, field, "expected an integer");
-  long long x = 0;
-  try {
-    x = v.as<long long>();
-  } catch (const YAML::Exception&) {
-    throw ConfigError(file, field, "expected an integer, got '" + v.Scalar() + "'");
-  }
-  if (x < static_cast<long long>(min) || x > static_cast<long long>(max)) {
-    throw ConfigError(file, field,
-                      "must be in [" + std::to_string(min) + ", " + std::to_string(max) +
-                          "], got " + std::to_string(x));
-  }
-  out = static_cast<uint32_t>(x);
-}
-
-void read_bool(const YAML::Node& node, const char* key, const std::string& file,
-               const std::string& path, bool& out) {
-  const YAML::Node v = node[key];
-  if (!v) return;
-  try {
-    out = v.as<bool>();
-  } catch (const YAML::Exception&) {
-    throw ConfigError(file, join(path, key), "expected true or false");
-  }
-}
-
-void read_string(const YAML::Node& node, const char* key, const std::string& file,
-                 const std::string& path, bool allow_empty, std::string& out) {
-  const YAML::Node v = node[key];
-  if (!v) return;
-  if (!v.IsScalar()) throw ConfigError(file, join(path, key), "expected a string");
-  out = v.Scalar();
-  if (!allow_empty && out.empty()) throw ConfigError(file, join(path, key), "must not be empty");
+// A string that must not be empty when given.
+void read_name(const yaml::Fields& f, const char* key, std::string& out) {
+  f.opt(key, out);
+  if (out.empty()) f.fail(key, "must not be empty");
 }
 
 // DDS topic names may hold letters, digits, '_' and '/'; keep the prefix to that.
@@ -89,63 +38,55 @@ constexpr uint32_t kMaxDomainId = 232;
 TelemetryConfig parse_telemetry_config(const YAML::Node& node, const std::string& file,
                                        const std::string& base_dir) {
   TelemetryConfig c;
-  const std::string p = "telemetry";
   if (!node || node.IsNull()) return c;
-  check_keys(node, file, p,
-             {"enabled", "domain_id", "dds_config", "topic_prefix", "decimation", "event_history",
-              "poll_period_us", "status_period_ms", "max_batch", "ros2"});
-  read_bool(node, "enabled", file, p, c.enabled);
-  read_uint(node, "domain_id", file, p, 0, kMaxDomainId, c.domain_id);
-  read_string(node, "dds_config", file, p, true, c.dds_config);
+  const yaml::Fields t(node, file, "telemetry");
+  t.known({"enabled", "domain_id", "dds_config", "topic_prefix", "decimation", "event_history",
+           "poll_period_us", "status_period_ms", "max_batch", "ros2"});
+  t.opt("enabled", c.enabled);
+  c.domain_id = t.integer<uint32_t>("domain_id", 0, kMaxDomainId, c.domain_id);
+  t.opt("dds_config", c.dds_config);
   if (!c.dds_config.empty()) {
     std::filesystem::path dds(c.dds_config);
     if (dds.is_relative() && !base_dir.empty()) dds = std::filesystem::path(base_dir) / dds;
     if (!std::filesystem::is_regular_file(dds)) {
-      throw ConfigError(file, p + ".dds_config", "no such file: " + dds.string());
+      t.fail("dds_config", "no such file: " + dds.string());
     }
     c.dds_config = dds.string();
   }
-  read_string(node, "topic_prefix", file, p, false, c.topic_prefix);
-  check_name(c.topic_prefix, file, p + ".topic_prefix");
-  read_uint(node, "event_history", file, p, 1, 100000, c.event_history);
-  read_uint(node, "poll_period_us", file, p, 50, 1000000, c.poll_period_us);
-  read_uint(node, "status_period_ms", file, p, 10, 3600000, c.status_period_ms);
-  read_uint(node, "max_batch", file, p, 1, 1000000, c.max_batch);
+  read_name(t, "topic_prefix", c.topic_prefix);
+  check_name(c.topic_prefix, file, t.field("topic_prefix"));
+  c.event_history = t.integer<uint32_t>("event_history", 1, 100000, c.event_history);
+  c.poll_period_us = t.integer<uint32_t>("poll_period_us", 50, 1000000, c.poll_period_us);
+  c.status_period_ms = t.integer<uint32_t>("status_period_ms", 10, 3600000, c.status_period_ms);
+  c.max_batch = t.integer<uint32_t>("max_batch", 1, 1000000, c.max_batch);
 
-  if (const YAML::Node d = node["decimation"]) {
-    const std::string dp = p + ".decimation";
-    check_keys(d, file, dp, {"currents", "commands", "imu", "estimates", "state", "timing"});
-    read_uint(d, "currents", file, dp, 0, kMaxDecimation, c.decimation.currents);
-    read_uint(d, "commands", file, dp, 0, kMaxDecimation, c.decimation.commands);
-    read_uint(d, "imu", file, dp, 0, kMaxDecimation, c.decimation.imu);
-    read_uint(d, "estimates", file, dp, 0, kMaxDecimation, c.decimation.estimates);
-    read_uint(d, "state", file, dp, 0, kMaxDecimation, c.decimation.state);
-    read_uint(d, "timing", file, dp, 0, kMaxDecimation, c.decimation.timing);
+  if (const yaml::Fields d = t.at("decimation"); d.defined()) {
+    d.known({"currents", "commands", "imu", "estimates", "state", "timing"});
+    auto& n = c.decimation;
+    n.currents = d.integer<uint32_t>("currents", 0, kMaxDecimation, n.currents);
+    n.commands = d.integer<uint32_t>("commands", 0, kMaxDecimation, n.commands);
+    n.imu = d.integer<uint32_t>("imu", 0, kMaxDecimation, n.imu);
+    n.estimates = d.integer<uint32_t>("estimates", 0, kMaxDecimation, n.estimates);
+    n.state = d.integer<uint32_t>("state", 0, kMaxDecimation, n.state);
+    n.timing = d.integer<uint32_t>("timing", 0, kMaxDecimation, n.timing);
   }
-  if (const YAML::Node r = node["ros2"]) {
-    const std::string rp = p + ".ros2";
-    check_keys(r, file, rp,
-               {"enabled", "namespace", "imu_frame_id", "joint_states", "imu", "external_torque"});
-    read_bool(r, "enabled", file, rp, c.ros2.enabled);
-    read_string(r, "namespace", file, rp, false, c.ros2.ns);
-    check_name(c.ros2.ns, file, rp + ".namespace");
-    read_string(r, "imu_frame_id", file, rp, true, c.ros2.imu_frame_id);
-    read_uint(r, "joint_states", file, rp, 0, kMaxDecimation, c.ros2.joint_states);
-    read_uint(r, "imu", file, rp, 0, kMaxDecimation, c.ros2.imu);
-    read_uint(r, "external_torque", file, rp, 0, kMaxDecimation, c.ros2.external_torque);
+  if (const yaml::Fields r = t.at("ros2"); r.defined()) {
+    r.known({"enabled", "namespace", "imu_frame_id", "joint_states", "imu", "external_torque"});
+    r.opt("enabled", c.ros2.enabled);
+    read_name(r, "namespace", c.ros2.ns);
+    check_name(c.ros2.ns, file, r.field("namespace"));
+    r.opt("imu_frame_id", c.ros2.imu_frame_id);
+    c.ros2.joint_states =
+        r.integer<uint32_t>("joint_states", 0, kMaxDecimation, c.ros2.joint_states);
+    c.ros2.imu = r.integer<uint32_t>("imu", 0, kMaxDecimation, c.ros2.imu);
+    c.ros2.external_torque =
+        r.integer<uint32_t>("external_torque", 0, kMaxDecimation, c.ros2.external_torque);
   }
   return c;
 }
 
 TelemetryConfig load_telemetry_config(const std::string& file) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(file, "(file)", "cannot be read");
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(file, "(file)", std::string("not valid YAML: ") + e.what());
-  }
+  const YAML::Node root = yaml::load_file(file);
   const std::string base = std::filesystem::path(file).parent_path().string();
   if (root.IsMap() && root["telemetry"])
     return parse_telemetry_config(root["telemetry"], file, base);

@@ -19,7 +19,7 @@ add_library(poise::policy ALIAS poise_policy)
 target_include_directories(poise_policy PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(poise_policy
   PUBLIC poise::rt poise::model
-  PRIVATE yaml-cpp PkgConfig::POLICY_URDFDOM poise::warnings)
+  PRIVATE poise::yaml_fields PkgConfig::POLICY_URDFDOM poise::warnings)
 
 if(POISE_WITH_BENCH)
   target_sources(poise-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench_policy.cpp)

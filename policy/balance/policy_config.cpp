@@ -1,63 +1,40 @@
 #include "policy/balance/policy_config.hpp"
 
-#include <yaml-cpp/yaml.h>
-
-#include <cmath>
-#include <filesystem>
-#include <functional>
-#include <map>
+#include <string_view>
+#include <utility>
+#include <vector>
 
 #include "rt/config_error.hpp"
+#include "rt/yaml_fields.hpp"
 
 namespace poise::policy {
 
 namespace {
 
-// One YAML section: each known key bound to a double with its allowed range; unknown keys
-// are errors (a typo must not silently keep a default).
+// One YAML section: each known key read into its value (kept when absent) within its range;
+// done() refuses any other key (a typo must not silently keep a default).
 class Section {
  public:
-  Section(const std::string& file, const std::string& name, const YAML::Node& node)
-      : file_(file), name_(name), node_(node) {}
+  explicit Section(yaml::Fields f) : f_(std::move(f)) {}
   Section& num(const char* key, double& v, double lo, double hi) {
-    known_[key] = true;
-    if (const YAML::Node n = node_[key]) {
-      try {
-        v = n.as<double>();
-      } catch (const YAML::Exception&) {
-        throw ConfigError(file_, name_ + "." + key, "not a number");
-      }
-      if (!std::isfinite(v) || v < lo || v > hi)
-        throw ConfigError(
-            file_, name_ + "." + key,
-            "must be within [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-    }
+    keys_.push_back(key);
+    v = f_.number(key, lo, hi, v);
     return *this;
   }
   Section& integer(const char* key, int& v, int lo, int hi) {
-    double d = v;
-    num(key, d, lo, hi);
-    if (d != std::floor(d)) throw ConfigError(file_, name_ + "." + key, "must be an integer");
-    v = static_cast<int>(d);
+    keys_.push_back(key);
+    v = f_.integer(key, lo, hi, v);
     return *this;
   }
-  void done() const {
-    if (!node_) return;
-    if (!node_.IsMap()) throw ConfigError(file_, name_, "must be a map");
-    for (const auto& kv : node_) {
-      const std::string k = kv.first.as<std::string>();
-      if (!known_.count(k)) throw ConfigError(file_, name_ + "." + k, "unknown field");
-    }
-  }
+  void done() const { f_.known(keys_); }
 
  private:
-  std::string file_, name_;
-  YAML::Node node_;
-  std::map<std::string, bool> known_;
+  yaml::Fields f_;
+  std::vector<std::string_view> keys_;
 };
 
-void read_pd(const std::string& file, const char* name, const YAML::Node& n, PdSettings& pd) {
-  Section(file, name, n)
+void read_pd(const yaml::Fields& f, PdSettings& pd) {
+  Section(f)
       .num("kp_pitch", pd.kp_pitch, -50, 50)
       .num("kd_pitch", pd.kd_pitch, -5, 5)
       .num("kp_roll", pd.kp_roll, -50, 50)
@@ -69,41 +46,23 @@ void read_pd(const std::string& file, const char* name, const YAML::Node& n, PdS
 }  // namespace
 
 PolicyConfig load_policy_config(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path, "(file)", std::string("cannot read YAML: ") + e.what());
-  }
-  if (!root.IsMap()) throw ConfigError(path, "(file)", "must be a map");
+  const yaml::Fields root = yaml::Fields::load(path);
+  if (!root.node().IsMap()) root.fail("(file)", "must be a map");
   PolicyConfig c;
   c.path = path;
-  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  const auto rel = [&](const char* key) {
-    if (!root[key]) throw ConfigError(path, key, "missing");
-    const std::filesystem::path p = root[key].as<std::string>();
-    return (p.is_absolute() ? p : dir / p).lexically_normal().string();
-  };
-  c.robot_yaml = rel("robot");
-  c.pose_table_yaml = rel("pose_table");
-  if (root["controller"]) c.controller = root["controller"].as<std::string>();
+  c.robot_yaml = root.file_path("robot");
+  c.pose_table_yaml = root.file_path("pose_table");
+  root.opt("controller", c.controller);
+  root.known({"robot", "pose_table", "controller", "limits", "thesis", "damped", "ankle", "hip",
+              "return", "safe"});
 
-  static const char* kTop[] = {"robot",  "pose_table", "controller", "limits", "thesis",
-                               "damped", "ankle",      "hip",        "return", "safe"};
-  for (const auto& kv : root) {
-    const std::string k = kv.first.as<std::string>();
-    bool ok = false;
-    for (const char* t : kTop) ok = ok || k == t;
-    if (!ok) throw ConfigError(path, k, "unknown field");
-  }
-
-  Section(path, "limits", root["limits"])
+  Section(root.at("limits"))
       .num("servo_speed_radps", c.limits.servo_speed_radps, 0.01, 100)
       .num("max_dt_s", c.limits.max_dt_s, 1e-4, 1.0)
       .num("margin_rad", c.limits.margin_rad, 0, 0.5)
       .done();
   auto& t = c.thesis;
-  Section(path, "thesis", root["thesis"])
+  Section(root.at("thesis"))
       .num("forward_counts", t.forward_counts, 0, 20000)
       .num("backward_counts", t.backward_counts, 0, 20000)
       .num("coronal_counts", t.coronal_counts, 0, 20000)
@@ -115,7 +74,7 @@ PolicyConfig load_policy_config(const std::string& path) {
       .num("counts_to_Nm", t.counts_to_Nm, 1e-6, 1)
       .done();
   auto& d = c.damped;
-  Section(path, "damped", root["damped"])
+  Section(root.at("damped"))
       .num("onset_Nm", d.onset_Nm, 0.01, 50)
       .num("full_Nm", d.full_Nm, 0.01, 50)
       .num("omega_in_radps", d.omega_in_radps, 0.1, 500)
@@ -128,9 +87,9 @@ PolicyConfig load_policy_config(const std::string& path) {
       .num("hold_max_s", d.hold_max_s, 0, 60)
       .done();
   if (d.hold_max_s < d.hold_min_s) throw ConfigError(path, "damped.hold_max_s", "below hold_min_s");
-  read_pd(path, "ankle", root["ankle"], c.ankle);
-  read_pd(path, "hip", root["hip"], c.hip);
-  Section(path, "return", root["return"])
+  read_pd(root.at("ankle"), c.ankle);
+  read_pd(root.at("hip"), c.hip);
+  Section(root.at("return"))
       .num("approach_rad", c.ret.approach_rad, 0, 0.2)
       .num("approach_side", c.ret.approach_side, -1, 1)
       .num("settle_speed_radps", c.ret.settle_speed_radps, 0.01, 20)
@@ -140,7 +99,7 @@ PolicyConfig load_policy_config(const std::string& path) {
     throw ConfigError(path, "return.approach_side", "must be +1 or -1");
   if (c.ret.approach_rad > 0 && c.ret.at_stance_rad >= c.ret.approach_rad)
     throw ConfigError(path, "return.at_stance_rad", "must be below approach_rad");
-  Section(path, "safe", root["safe"])
+  Section(root.at("safe"))
       .integer("recover_cycles", c.safe.recover_cycles, 1, 100000)
       .num("speed_radps", c.safe.speed_radps, 0.01, 100)
       .done();

@@ -2,12 +2,12 @@
 
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <filesystem>
 
 #include "rt/config_error.hpp"
+#include "rt/yaml_fields.hpp"
 
 namespace poise::policy {
 
@@ -26,27 +26,17 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 }  // namespace
 
 PolicyJoints load_policy_joints(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path, "(file)", std::string("cannot read YAML: ") + e.what());
-  }
-  if (!root["urdf"]) throw ConfigError(path, "urdf", "missing");
-  const std::filesystem::path urdf_path =
-      std::filesystem::path(path).parent_path() / root["urdf"].as<std::string>();
+  const yaml::Fields root = yaml::Fields::load(path);
+  const std::filesystem::path urdf_path = root.file_path("urdf");
   const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDFFile(urdf_path.string());
   if (!urdf) throw ConfigError(urdf_path.string(), "(file)", "cannot parse URDF");
 
   PolicyJoints pj;
-  const YAML::Node joints = root["joints"];
-  if (!joints || !joints.IsSequence() || joints.size() == 0)
-    throw ConfigError(path, "joints", "missing or empty list");
+  const yaml::Fields joints = root.list("joints", 1);
   if (joints.size() > static_cast<size_t>(kMaxJoints))
-    throw ConfigError(path, "joints", "more than kMaxJoints entries");
-  for (const auto& j : joints) {
-    if (!j["name"]) throw ConfigError(path, "joints[].name", "missing");
-    const std::string name = j["name"].as<std::string>();
+    joints.fail("", "more than kMaxJoints entries");
+  for (std::size_t k = 0; k < joints.size(); ++k) {
+    const auto name = joints[k].get<std::string>("name");
     const urdf::JointConstSharedPtr uj = urdf->getJoint(name);
     if (!uj || uj->type != urdf::Joint::REVOLUTE || !uj->limits)
       throw ConfigError(urdf_path.string(), "joint " + name, "not a revolute joint with limits");
@@ -81,14 +71,11 @@ PolicyJoints load_policy_joints(const std::string& path) {
     pj.mirror_sign[i] = (ends_with(n, "_roll") || ends_with(n, "_yaw")) ? -1.0 : 1.0;
   }
 
-  const YAML::Node standing = root["poses"]["standing"];
-  if (!standing || !standing.IsMap()) throw ConfigError(path, "poses.standing", "missing");
-  for (const auto& kv : standing) {
-    const std::string name = kv.first.as<std::string>();
+  root.map("poses").map("standing").each([&](const std::string& name, const yaml::Fields& v) {
     const int i = pj.index(name);
-    if (i < 0) throw ConfigError(path, "poses.standing." + name, "no such joint");
-    pj.standing_rad[i] = kv.second.as<double>();
-  }
+    if (i < 0) v.fail("", "no such joint");
+    pj.standing_rad[i] = v.value<double>();
+  });
   for (int i = 0; i < pj.nq; ++i) {
     if (pj.standing_rad[i] < pj.lower_rad[i] || pj.standing_rad[i] > pj.upper_rad[i])
       throw ConfigError(path, "poses.standing." + pj.names[i], "outside the joint limits");

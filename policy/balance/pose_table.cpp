@@ -8,6 +8,7 @@
 
 #include "policy/balance/pelvis_shift.hpp"
 #include "rt/config_error.hpp"
+#include "rt/yaml_fields.hpp"
 
 namespace poise::policy {
 
@@ -36,17 +37,6 @@ constexpr YamlGroup kGroups[] = {
     {"side_shoulder", true, static_cast<int>(CoronalGroup::kShoulder), -1},
     {"side_knee", true, static_cast<int>(CoronalGroup::kKnee), -1},
 };
-
-double finite_or_throw(const YAML::Node& n, const std::string& file, const std::string& field) {
-  double v = 0;
-  try {
-    v = n.as<double>();
-  } catch (const YAML::Exception&) {
-    throw ConfigError(file, field, "not a number");
-  }
-  if (!std::isfinite(v)) throw ConfigError(file, field, "not finite");
-  return v;
-}
 
 }  // namespace
 
@@ -91,110 +81,83 @@ JointVec mirrored(const PolicyJoints& pj, const JointVec& dq) {
 
 PoseTable load_pose_table(const std::string& path, const PolicyJoints& pj,
                           const model::RobotModel* model) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path, "(file)", std::string("cannot read YAML: ") + e.what());
-  }
+  const yaml::Fields root = yaml::Fields::load(path);
   PoseTable t;
+  const yaml::Fields bins = root.at("bins");
   const auto read_edges = [&](const char* key, std::array<double, 2>& e) {
-    const YAML::Node n = root["bins"][key];
-    if (!n || !n.IsSequence() || n.size() != 2)
-      throw ConfigError(path, std::string("bins.") + key,
-                        "needs two edges [soft|medium, medium|hard]");
-    e[0] = finite_or_throw(n[0], path, std::string("bins.") + key + "[0]");
-    e[1] = finite_or_throw(n[1], path, std::string("bins.") + key + "[1]");
-    if (!(0 < e[0] && e[0] < e[1]))
-      throw ConfigError(path, std::string("bins.") + key,
-                        "edges must be 0 < soft|medium < medium|hard");
+    if (!bins.at(key).node().IsSequence() || bins.at(key).size() != 2)
+      bins.fail(key, "needs two edges [soft|medium, medium|hard]");
+    const std::vector<double> v = bins.numbers(key, 2);
+    e = {v[0], v[1]};
+    if (!(0 < e[0] && e[0] < e[1])) bins.fail(key, "edges must be 0 < soft|medium < medium|hard");
   };
   read_edges("sagittal_Nm", t.sag_edges_Nm_);
   read_edges("coronal_Nm", t.cor_edges_Nm_);
 
-  const YAML::Node poses = root["poses"];
-  if (!poses || !poses.IsSequence()) throw ConfigError(path, "poses", "missing list");
+  const yaml::Fields poses = root.list("poses");
   std::set<std::string> seen;
-  int k = 0;
-  for (const auto& e : poses) {
-    const std::string where = "poses[" + std::to_string(k++) + "]";
-    const std::string g = e["group"] ? e["group"].as<std::string>() : "";
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    const yaml::Fields e = poses[k];
+    const std::string& where = e.path();
+    const auto g = e.get<std::string>("group", "");
     const YamlGroup* yg = nullptr;
     for (const auto& c : kGroups)
       if (g == c.name) yg = &c;
-    if (!yg) throw ConfigError(path, where + ".group", "unknown group '" + g + "'");
-    const std::string d = e["direction"] ? e["direction"].as<std::string>() : "";
+    if (!yg) e.fail("group", "unknown group '" + g + "'");
+    const auto d = e.get<std::string>("direction", "");
     int dir = -1;
     if (!yg->coronal && d == "front") dir = static_cast<int>(SagittalDir::kFront);
     if (!yg->coronal && d == "behind") dir = static_cast<int>(SagittalDir::kBehind);
     if (yg->coronal && d == "from_left") dir = static_cast<int>(CoronalSide::kFromLeft);
     if (dir < 0)
-      throw ConfigError(
-          path, where + ".direction",
-          yg->coronal ? "coronal entries are written for 'from_left' (the right side is mirrored)"
-                      : "must be 'front' or 'behind'");
-    const std::string m = e["magnitude"] ? e["magnitude"].as<std::string>() : "";
+      e.fail("direction",
+             yg->coronal
+                 ? "coronal entries are written for 'from_left' (the right side is mirrored)"
+                 : "must be 'front' or 'behind'");
+    const auto m = e.get<std::string>("magnitude", "");
     int bin = -1;
     for (int b = 0; b < kBins; ++b)
       if (m == kBinNames[b]) bin = b;
-    if (bin < 0) throw ConfigError(path, where + ".magnitude", "must be soft, medium or hard");
+    if (bin < 0) e.fail("magnitude", "must be soft, medium or hard");
     const std::string key = g + "/" + d + "/" + m;
-    if (!seen.insert(key).second) throw ConfigError(path, where, "duplicate entry " + key);
+    if (!seen.insert(key).second) e.fail("", "duplicate entry " + key);
 
     JointVec dq{};
-    if (e["pelvis"] || e["lift_m"]) {
-      if (!model) throw ConfigError(path, where + ".pelvis", "needs the robot model (IK)");
+    if (e.has("pelvis") || e.has("lift_m")) {
+      if (!model) e.fail("pelvis", "needs the robot model (IK)");
       PelvisShift sh;
-      const YAML::Node pel = e["pelvis"];
       const std::pair<const char*, double*> fields[] = {{"x_m", &sh.x_m},
                                                         {"y_m", &sh.y_m},
                                                         {"z_m", &sh.z_m},
                                                         {"roll_rad", &sh.roll_rad},
                                                         {"pitch_rad", &sh.pitch_rad}};
-      if (pel) {
-        for (const auto& kv : pel) {
-          const std::string f = kv.first.as<std::string>();
-          bool ok = false;
-          for (const auto& [name, dst] : fields)
-            if (f == name)
-              *dst = finite_or_throw(kv.second, path, where + ".pelvis." + f), ok = true;
-          if (!ok)
-            throw ConfigError(path, where + ".pelvis." + f,
-                              "unknown field (x_m, y_m, z_m, roll_rad, pitch_rad)");
-        }
-      }
-      if (const YAML::Node lift = e["lift_m"]) {
-        for (const auto& kv : lift) {
-          const std::string f = kv.first.as<std::string>();
-          if (f != "left" && f != "right")
-            throw ConfigError(path, where + ".lift_m." + f, "left or right");
-          sh.lift_m[f == "left" ? kLegLeft : kLegRight] =
-              finite_or_throw(kv.second, path, where + ".lift_m." + f);
-        }
-      }
+      e.at("pelvis").each([&](const std::string& f, const yaml::Fields& v) {
+        bool ok = false;
+        for (const auto& [name, dst] : fields)
+          if (f == name) *dst = v.finite(), ok = true;
+        if (!ok) v.fail("", "unknown field (x_m, y_m, z_m, roll_rad, pitch_rad)");
+      });
+      e.at("lift_m").each([&](const std::string& f, const yaml::Fields& v) {
+        if (f != "left" && f != "right") v.fail("", "left or right");
+        sh.lift_m[f == "left" ? kLegLeft : kLegRight] = v.finite();
+      });
       dq = pelvis_shift_offsets(*model, pj, sh, path, where);
     }
-    if (const YAML::Node both = e["both"]) {
-      for (const auto& kv : both) {
-        const std::string slot = kv.first.as<std::string>();
-        int s = -1;
-        for (int i = 0; i < kLegSlots; ++i)
-          if (slot == kSlotNames[i]) s = i;
-        if (s < 0) throw ConfigError(path, where + ".both." + slot, "not a leg joint slot");
-        const double v = finite_or_throw(kv.second, path, where + ".both." + slot);
-        // Through the mirror so that "both" means the symmetric motion of the two legs.
-        dq[pj.leg[kLegLeft][s]] += v;
-        dq[pj.leg[kLegRight][s]] += pj.mirror_sign[pj.leg[kLegLeft][s]] * v;
-      }
-    }
-    if (const YAML::Node q = e["q"]) {
-      for (const auto& kv : q) {
-        const std::string name = kv.first.as<std::string>();
-        const int i = pj.index(name);
-        if (i < 0) throw ConfigError(path, where + ".q." + name, "no such joint");
-        dq[i] += finite_or_throw(kv.second, path, where + ".q." + name);
-      }
-    }
+    e.at("both").each([&](const std::string& slot, const yaml::Fields& v) {
+      int s = -1;
+      for (int i = 0; i < kLegSlots; ++i)
+        if (slot == kSlotNames[i]) s = i;
+      if (s < 0) v.fail("", "not a leg joint slot");
+      const double x = v.finite();
+      // Through the mirror so that "both" means the symmetric motion of the two legs.
+      dq[pj.leg[kLegLeft][s]] += x;
+      dq[pj.leg[kLegRight][s]] += pj.mirror_sign[pj.leg[kLegLeft][s]] * x;
+    });
+    e.at("q").each([&](const std::string& name, const yaml::Fields& v) {
+      const int i = pj.index(name);
+      if (i < 0) v.fail("", "no such joint");
+      dq[i] += v.finite();
+    });
     for (int i = 0; i < pj.nq; ++i) {
       const double q = pj.standing_rad[i] + dq[i];
       if (q < pj.lower_rad[i] || q > pj.upper_rad[i])

@@ -1,43 +1,24 @@
 #include "tools/campaign/campaign_config.hpp"
 
-#include <yaml-cpp/yaml.h>
-
 #include <cmath>
 #include <filesystem>
 #include <sstream>
 
 #include "rt/cli_args.hpp"
 #include "rt/config_error.hpp"
+#include "rt/yaml_fields.hpp"
 
 namespace poise::campaign {
 namespace {
 
 namespace fs = std::filesystem;
 
-double num(const std::string& file, const YAML::Node& n, const std::string& field, double lo,
-           double hi) {
-  if (!n) throw ConfigError(file, field, "missing");
-  double v = 0;
-  try {
-    v = n.as<double>();
-  } catch (const YAML::Exception&) {
-    throw ConfigError(file, field, "not a number");
-  }
-  if (!std::isfinite(v) || v < lo || v > hi) {
-    std::ostringstream os;
-    os << "must be in [" << lo << ", " << hi << "], got " << v;
-    throw ConfigError(file, field, os.str());
-  }
-  return v;
-}
-
-std::array<double, 2> range(const std::string& file, const YAML::Node& n, const std::string& field,
-                            double lo, double hi) {
-  if (!n || !n.IsSequence() || n.size() != 2) throw ConfigError(file, field, "must be [min, max]");
-  std::array<double, 2> r{num(file, n[0], field + "[0]", lo, hi),
-                          num(file, n[1], field + "[1]", lo, hi)};
-  if (r[1] < r[0]) throw ConfigError(file, field, "max below min");
-  return r;
+// [min, max], each in [lo, hi].
+std::array<double, 2> range(const yaml::Fields& f, const std::string& key, double lo, double hi) {
+  if (!f.at(key).node().IsSequence() || f.at(key).size() != 2) f.fail(key, "must be [min, max]");
+  const std::vector<double> r = f.numbers(key, 2, lo, hi);
+  if (r[1] < r[0]) f.fail(key, "max below min");
+  return {r[0], r[1]};
 }
 
 std::vector<std::string> split(const std::vector<std::string>& args) {
@@ -88,40 +69,29 @@ CampaignConfig load_campaign_config(int argc, char** argv) {
   CampaignConfig c;
   c.file = args.required("--config");
   const std::string& f = c.file;
-  if (!fs::exists(f)) throw ConfigError(f, "", "file not found");
-  YAML::Node y;
-  try {
-    y = YAML::LoadFile(f);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(f, "", std::string("not valid YAML: ") + e.what());
-  }
+  const yaml::Fields y = yaml::Fields::load(f);
   const fs::path dir = fs::path(f).parent_path();
-  if (!y["sim"]) throw ConfigError(f, "sim", "missing");
-  if (!y["estimator"]) throw ConfigError(f, "estimator", "missing");
-  c.sim_yaml = (dir / y["sim"].as<std::string>()).lexically_normal().string();
-  c.estimator_yaml = (dir / y["estimator"].as<std::string>()).lexically_normal().string();
-  c.rate_hz = num(f, y["rate_hz"], "rate_hz", 50, 1000);
-  const auto pt = range(f, y["push_time_s"], "push_time_s", 0.6, 100);
+  c.sim_yaml = y.file_path("sim");
+  c.estimator_yaml = y.file_path("estimator");
+  c.rate_hz = y.number("rate_hz", 50, 1000);
+  const auto pt = range(y, "push_time_s", 0.6, 100);
   c.push_t_min_s = pt[0];
   c.push_t_max_s = pt[1];
-  c.after_push_s = num(f, y["after_push_s"], "after_push_s", 0.5, 100);
-  c.quiet_trial_s = num(f, y["quiet_trial_s"], "quiet_trial_s", 1, 3600);
-  c.direction_jitter_deg = num(f, y["direction_jitter_deg"], "direction_jitter_deg", 0, 80);
-  const auto d = range(f, y["duration_s"], "duration_s", 0.01, 1);
+  c.after_push_s = y.number("after_push_s", 0.5, 100);
+  c.quiet_trial_s = y.number("quiet_trial_s", 1, 3600);
+  c.direction_jitter_deg = y.number("direction_jitter_deg", 0, 80);
+  const auto d = range(y, "duration_s", 0.01, 1);
   c.duration_min_s = d[0];
   c.duration_max_s = d[1];
-  const YAML::Node m = y["magnitudes"];
-  if (!m) throw ConfigError(f, "magnitudes", "missing");
+  const yaml::Fields m = y.map("magnitudes");
   for (int k = 0; k < kClasses; ++k) {
-    const std::string name = class_name(k + 1);
-    const std::string field = "magnitudes." + name;
-    if (!m[name]) throw ConfigError(f, field, "missing");
-    c.sagittal_Nm[k] = range(f, m[name]["sagittal_Nm"], field + ".sagittal_Nm", 0.01, 100);
-    c.coronal_Nm[k] = range(f, m[name]["coronal_Nm"], field + ".coronal_Nm", 0.01, 100);
+    const yaml::Fields mk = m.map(class_name(k + 1));
+    c.sagittal_Nm[k] = range(mk, "sagittal_Nm", 0.01, 100);
+    c.coronal_Nm[k] = range(mk, "coronal_Nm", 0.01, 100);
   }
-  c.saturation_Nm = num(f, y["saturation_Nm"], "saturation_Nm", 0, 100);
+  c.saturation_Nm = y.number("saturation_Nm", 0, 100);
   {
-    const fs::path p = args.str("--policy", y["policy"] ? y["policy"].as<std::string>() : "../policy/poise.yaml");
+    const fs::path p = args.str("--policy", y.get<std::string>("policy", "../policy/poise.yaml"));
     c.policy_yaml = (p.is_absolute() ? p : (args.has("--policy") ? fs::path(p) : dir / p)).lexically_normal().string();
   }
   c.sweep = args.str("--sweep", "");

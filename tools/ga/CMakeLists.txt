@@ -28,7 +28,7 @@ if(TARGET poise_sim)
   add_library(poise::ga_poses ALIAS poise_ga_poses)
   target_link_libraries(poise_ga_poses
     PUBLIC poise_ga poise::sim
-    PRIVATE TBB::tbb nlohmann_json::nlohmann_json yaml-cpp poise::warnings)
+    PRIVATE TBB::tbb nlohmann_json::nlohmann_json poise::yaml_fields poise::warnings)
 endif()
 
 add_executable(poise-ga main.cpp)

@@ -4,7 +4,7 @@ if(POISE_WITH_SIM)
   add_library(poise_stance STATIC stance_search.cpp)
   target_include_directories(poise_stance PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(poise_stance PUBLIC poise::sim poise::policy
-                        PRIVATE yaml-cpp poise::warnings)
+                        PRIVATE poise::yaml_fields poise::warnings)
   add_executable(poise-stance main.cpp)
   target_link_libraries(poise-stance PRIVATE poise_stance nlohmann_json::nlohmann_json poise::warnings)
 endif()

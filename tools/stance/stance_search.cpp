@@ -1,7 +1,5 @@
 #include "tools/stance/stance_search.hpp"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -10,6 +8,7 @@
 #include "drivers/sim/sim_robot.hpp"
 #include "policy/balance/policy_joints.hpp"
 #include "rt/config_error.hpp"
+#include "rt/yaml_fields.hpp"
 
 namespace poise::stance {
 
@@ -18,82 +17,49 @@ namespace {
 constexpr const char* kNames[kParams] = {"knee_rad", "ankle_rad", "hip_rad", "width_rad"};
 constexpr int64_t kCycle_ns = 5'000'000;  // the controller's 200 Hz
 
-double num(const YAML::Node& n, const std::string& file, const std::string& field, double lo,
-           double hi) {
-  double v = 0;
-  try {
-    v = n.as<double>();
-  } catch (const YAML::Exception&) {
-    throw ConfigError(file, field, "not a number");
-  }
-  if (!std::isfinite(v) || v < lo || v > hi)
-    throw ConfigError(file, field,
-                      "must be within [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  return v;
-}
-
 }  // namespace
 
 const char* param_name(int k) { return kNames[k]; }
 
 StanceSearchConfig load_stance_search_config(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path, "(file)", std::string("cannot read YAML: ") + e.what());
-  }
+  const yaml::Fields root = yaml::Fields::load(path);
   StanceSearchConfig c;
   c.file = path;
-  if (!root["sim"]) throw ConfigError(path, "sim", "missing");
-  const std::filesystem::path sim = root["sim"].as<std::string>();
-  c.sim_yaml = (sim.is_absolute() ? sim : std::filesystem::path(path).parent_path() / sim)
-                   .lexically_normal()
-                   .string();
-  static const char* kKnown[] = {"sim",          "settle_s",       "wait_s",       "measure_s",
-                                 "max_tilt_deg", "max_rate_radps", "check_pushes", "check_s",
-                                 "finalists",    "refine_rounds",  "params"};
-  for (const auto& kv : root) {
-    const std::string k = kv.first.as<std::string>();
-    if (std::none_of(std::begin(kKnown), std::end(kKnown), [&](const char* s) { return k == s; }))
-      throw ConfigError(path, k, "unknown field");
-  }
-  if (root["settle_s"]) c.settle_s = num(root["settle_s"], path, "settle_s", 0.1, 30);
-  if (root["wait_s"]) c.wait_s = num(root["wait_s"], path, "wait_s", 0, 30);
-  if (root["measure_s"]) c.measure_s = num(root["measure_s"], path, "measure_s", 0.05, 30);
-  if (root["max_tilt_deg"])
-    c.max_tilt_deg = num(root["max_tilt_deg"], path, "max_tilt_deg", 0.1, 45);
-  if (root["max_rate_radps"])
-    c.max_rate_radps = num(root["max_rate_radps"], path, "max_rate_radps", 0.001, 10);
-  if (root["check_s"]) c.check_s = num(root["check_s"], path, "check_s", 0.1, 30);
-  if (root["finalists"])
-    c.finalists = static_cast<int>(num(root["finalists"], path, "finalists", 1, 100));
-  if (root["refine_rounds"])
-    c.refine_rounds = static_cast<int>(num(root["refine_rounds"], path, "refine_rounds", 0, 20));
-  if (const YAML::Node pushes = root["check_pushes"]) {
+  c.sim_yaml = root.file_path("sim");
+  root.known({"sim", "settle_s", "wait_s", "measure_s", "max_tilt_deg", "max_rate_radps",
+              "check_pushes", "check_s", "finalists", "refine_rounds", "params"});
+  c.settle_s = root.number("settle_s", 0.1, 30, c.settle_s);
+  c.wait_s = root.number("wait_s", 0, 30, c.wait_s);
+  c.measure_s = root.number("measure_s", 0.05, 30, c.measure_s);
+  c.max_tilt_deg = root.number("max_tilt_deg", 0.1, 45, c.max_tilt_deg);
+  c.max_rate_radps = root.number("max_rate_radps", 0.001, 10, c.max_rate_radps);
+  c.check_s = root.number("check_s", 0.1, 30, c.check_s);
+  c.finalists = root.integer("finalists", 1, 100, c.finalists);
+  c.refine_rounds = root.integer("refine_rounds", 0, 20, c.refine_rounds);
+  if (root.has("check_pushes")) {
+    const yaml::Fields pushes = root.list("check_pushes");
     c.check_pushes.clear();
-    for (const auto& p : pushes) {
-      const std::string s = p.as<std::string>();
+    for (std::size_t i = 0; i < pushes.size(); ++i) {
+      const auto s = pushes[i].value<std::string>();
       try {
         sim::parse_push_spec(s);
       } catch (const ConfigError& e) {
-        throw ConfigError(path, "check_pushes", e.reason());
+        root.fail("check_pushes", e.reason());
       }
       c.check_pushes.push_back(s);
     }
   }
-  if (const YAML::Node ps = root["params"]) {
-    for (int k = 0; k < kParams; ++k) {
-      const YAML::Node n = ps[kNames[k]];
-      if (!n) continue;
-      const std::string f = std::string("params.") + kNames[k];
-      if (!n.IsMap() || !n["range"] || n["range"].size() != 2)
-        throw ConfigError(path, f, "needs range: [lo, hi] and grid: N");
-      c.lo[k] = num(n["range"][0], path, f + ".range[0]", -1.5, 1.5);
-      c.hi[k] = num(n["range"][1], path, f + ".range[1]", -1.5, 1.5);
-      if (c.lo[k] > c.hi[k]) throw ConfigError(path, f + ".range", "lo above hi");
-      if (n["grid"]) c.grid[k] = static_cast<int>(num(n["grid"], path, f + ".grid", 1, 50));
-    }
+  const yaml::Fields ps = root.at("params");
+  for (int k = 0; k < kParams; ++k) {
+    if (!ps.has(kNames[k])) continue;
+    const yaml::Fields n = ps.at(kNames[k]);
+    if (!n.node().IsMap() || !n.has("range") || n.at("range").size() != 2)
+      n.fail("", "needs range: [lo, hi] and grid: N");
+    const std::vector<double> r = n.numbers("range", 2, -1.5, 1.5);
+    c.lo[k] = r[0];
+    c.hi[k] = r[1];
+    if (c.lo[k] > c.hi[k]) n.fail("range", "lo above hi");
+    c.grid[k] = n.integer("grid", 1, 50, c.grid[k]);
   }
   return c;
 }

@@ -11,6 +11,7 @@ packages=(
   liburdfdom-dev                   # robot description
   cyclonedds-dev cyclonedds-tools  # telemetry (idlc)
   libmujoco-dev libqhull-dev libgl-dev libegl-dev libgles-dev libglx-dev  # simulated robot
+  libegl-mesa0 libgl1-mesa-dri libpng-dev  # offscreen pictures (EGL surfaceless, PNG) in poise-ga
   libgtest-dev libgmock-dev libbenchmark-dev  # tests and benchmarks
   libboost-dev                     # boost::lockfree reference in poise-bench
   libsystemd-dev                   # sd_notify watchdog for the systemd unit

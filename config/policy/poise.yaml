@@ -23,20 +23,36 @@ thesis:
 
 # poise's damped law (default).
 damped:
-  onset_Nm: 0.5              # external torque that starts countering
-  full_Nm: 2.0               # torque for the full pose
+  onset_Nm: 1.0              # external torque that starts countering
+  full_Nm: 50               # torque for the full pose
   omega_in_radps: 25.0       # critically damped going in
   omega_out_radps: 5.0       # ... and coming back (slower)
   gyro_ff_s: 0.4             # progress rate per rad/s of fall rate
   still_radps: 0.25          # the body is still below this gyro rate
   rising_Nmps: 0.5
   release_fraction: 0.5
+  again_fraction: 1.0        # holding/returning: a new push must exceed the last one's peak
   hold_min_s: 0.15
   hold_max_s: 1.5
 
-# IMU PD baselines: offset = clamp(kp*tilt + kd*rate, +-max_rad), URDF signs.
+# poise's body feedback (docs/policy.md): offsets on both legs in every state but safe and the
+# last approach to the stance. URDF joint senses, pitch about +y, roll about +x: positive
+# gains are stabilising. tilt against the standing tilt (low-passed while standing).
+feedback:
+  ankle_kp_pitch: 0.0        # rad per rad of tilt
+  ankle_kd_pitch: 0.2        # rad per rad/s of pitch rate
+  hip_kd_pitch: 0.1
+  ankle_kp_roll: 0.0
+  ankle_kd_roll: 0.0
+  hip_kd_roll: 0.0
+  max_rad: 0.35
+  tilt_ref_tau_s: 0.5
+  deadband_radps: 0.05       # gyro rates within this count as still
+
+# IMU PD baselines: offset = clamp(kp*(tilt - standing tilt) + kd*rate, +-max_rad), URDF joint
+# senses (pitch about +y, roll about +x): positive gains are stabilising.
 ankle: {kp_pitch: 1.0, kd_pitch: 0.05, kp_roll: 1.0, kd_roll: 0.05, max_rad: 0.35}
-hip: {kp_pitch: -1.5, kd_pitch: -0.08, kp_roll: -1.0, kd_roll: -0.05, max_rad: 0.5}
+hip: {kp_pitch: 1.5, kd_pitch: 0.08, kp_roll: 1.0, kd_roll: 0.05, max_rad: 0.5}
 
 # Back to the same stance every time despite backlash: last approach from approach_side.
 return:

@@ -9,6 +9,8 @@ namespace {
 double finite(double v) { return std::isfinite(v) ? v : 0.0; }
 }  // namespace
 
+double DampedLaw::peak_any() const { return std::max(plane_[0].peak_Nm, plane_[1].peak_Nm); }
+
 void DampedLaw::reset() {
   ResponseLaw::reset();
   r_ = {};
@@ -24,10 +26,19 @@ double DampedLaw::fall_rate_radps(const Estimate& est, int k) const {
 void DampedLaw::observe(const Estimate& est, BalanceState state, double t_in_state_s,
                         BalanceSignals& sig) {
   bool push = false, rising = false, over = false;
+  const bool standing = state == BalanceState::kStanding;
+  const bool countering = state == BalanceState::kCountering;
   for (int k = 0; k < 2; ++k) {
     const double tau = finite(plane_Nm(est, k)), rate = finite(plane_rate_Nmps(est, k));
     push = push || tau > s_.onset_Nm;
-    rising = rising || (tau > s_.onset_Nm && rate > s_.rising_Nmps);
+    // While countering: still rising. Once held or returning, only a torque beyond
+    // again_fraction of the push's peak is a new push: the body's sway after a push keeps the
+    // plane sums well above the onset, with a rate as noisy as a push's rise.
+    const double again = standing || countering ? s_.onset_Nm
+                         : plane_[k].engaged
+                             ? std::max(s_.onset_Nm, s_.again_fraction * plane_[k].peak_Nm)
+                             : std::max(s_.onset_Nm, s_.again_fraction * peak_any());
+    rising = rising || (tau > again && rate > s_.rising_Nmps);
     if (plane_[k].engaged && tau >= s_.release_fraction * plane_[k].peak_Nm && tau > s_.onset_Nm)
       over = true;
   }

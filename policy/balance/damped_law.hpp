@@ -9,6 +9,8 @@
 // still_radps): the thesis returned on falling currents alone, while the body still carried
 // momentum, and swung past standing (§13.7). The return is critically damped at the slower
 // omega_out with no feed-forward, and p is never driven below 0, so it never crosses standing.
+// Once holding or returning, a push again needs a torque beyond again_fraction of the peak (the
+// sway after a push keeps the plane sums above the onset).
 
 #include "policy/balance/policy_config.hpp"
 #include "policy/balance/response_law.hpp"
@@ -27,6 +29,7 @@ class DampedLaw final : public ResponseLaw {
  private:
   // The body's rotation rate towards the plane's latched fall direction (positive: falling).
   double fall_rate_radps(const Estimate& est, int k) const;
+  double peak_any() const;  // the larger plane peak of the push in progress
   DampedLawSettings s_;
   const PoseTable& table_;
   std::array<double, 2> r_{};

@@ -7,7 +7,8 @@ namespace poise::policy {
 
 namespace {
 
-double finite(double v) { return std::isfinite(v) ? v : 0.0; }
+// The standing tilt's low-pass while the baseline stands (as poise's feedback default).
+constexpr double kTiltRefTau_s = 0.5;
 
 // Shared by the baselines: the state report with the transition reason.
 void report(BalanceState& state, BalanceState next, TransitionReason why, PolicyOutput& out) {
@@ -53,11 +54,13 @@ void ImuPdController::step(const Estimate& est, const SensorFrame&, int64_t t_ns
     speed = cfg_.safe.speed_radps;
   } else {
     const double m = pd_.max_rad;
-    const double pitch = std::clamp(
-        pd_.kp_pitch * finite(est.tilt_pitch_rad) + pd_.kd_pitch * finite(est.pitch_rate_radps), -m,
-        m);
+    if (state_ == BalanceState::kStanding) ref_.track(est, dt_s, kTiltRefTau_s);
+    const double pitch = std::clamp(pd_.kp_pitch * (pitch_tilt_rad(est) - ref_.pitch_rad) +
+                                        pd_.kd_pitch * pitch_rate_radps(est),
+                                    -m, m);
     const double roll = std::clamp(
-        pd_.kp_roll * finite(est.tilt_roll_rad) + pd_.kd_roll * finite(est.roll_rate_radps), -m, m);
+        pd_.kp_roll * (roll_tilt_rad(est) - ref_.roll_rad) + pd_.kd_roll * roll_rate_radps(est), -m,
+        m);
     const int pitch_slot = strategy_ == PdStrategy::kAnkle ? kAnklePitch : kHipPitch;
     const int roll_slot = strategy_ == PdStrategy::kAnkle ? kAnkleRoll : kHipRoll;
     for (int leg = 0; leg < 2; ++leg) {

@@ -2,10 +2,15 @@
 // The IMU-driven baselines (issue 6): a PD law on the estimator's tilt and rate, added to the
 // standing pose at the ankles (ankle strategy: both ankle pitch and ankle roll joints) or at
 // the hips (hip strategy: both hip pitch and hip roll joints):
-//     offset = clamp(kp * tilt + kd * rate, +-max_rad).
-// No currents, no pose table. The same limiter and safe stance as the pose controller; the
+//     offset = clamp(kp * (tilt - tilt_standing) + kd * rate, +-max_rad)
+// per axis, in the URDF's joint senses (imu_axes.hpp: pitch about +y, roll about +x), so that
+// positive gains are stabilising (adding d to an ankle or hip joint turns the body above it by
+// -d). The standing tilt is low-passed while the controller stands (IMU mounting and bias
+// errors cancel; the baseline holds the standing pose when nothing happens). No currents, no
+// pose table. The same limiter and safe stance as the pose controller; the
 // state is standing, or countering while the offset is larger than 0.01 rad.
 
+#include "policy/balance/imu_axes.hpp"
 #include "policy/balance/joint_limiter.hpp"
 #include "policy/balance/policy_config.hpp"
 #include "policy/balance/policy_joints.hpp"
@@ -27,6 +32,7 @@ class ImuPdController final : public PolicyStage {
   PdSettings pd_;
   PdStrategy strategy_;
   JointLimiter limiter_;
+  TiltReference ref_;
   BalanceState state_ = BalanceState::kStanding;
   int64_t last_t_ns_ = 0;
   bool started_ = false;

@@ -88,8 +88,8 @@ PolicyConfig load_policy_config(const std::string& path) {
   c.pose_table_yaml = rel("pose_table");
   if (root["controller"]) c.controller = root["controller"].as<std::string>();
 
-  static const char* kTop[] = {"robot",  "pose_table", "controller", "limits", "thesis",
-                               "damped", "ankle",      "hip",        "return", "safe"};
+  static const char* kTop[] = {"robot",    "pose_table", "controller", "limits", "thesis", "damped",
+                               "feedback", "ankle",      "hip",        "return", "safe"};
   for (const auto& kv : root) {
     const std::string k = kv.first.as<std::string>();
     bool ok = false;
@@ -124,10 +124,23 @@ PolicyConfig load_policy_config(const std::string& path) {
       .num("still_radps", d.still_radps, 0, 10)
       .num("rising_Nmps", d.rising_Nmps, 0, 1000)
       .num("release_fraction", d.release_fraction, 0, 1)
+      .num("again_fraction", d.again_fraction, 0, 10)
       .num("hold_min_s", d.hold_min_s, 0, 10)
       .num("hold_max_s", d.hold_max_s, 0, 60)
       .done();
   if (d.hold_max_s < d.hold_min_s) throw ConfigError(path, "damped.hold_max_s", "below hold_min_s");
+  auto& f = c.feedback;
+  Section(path, "feedback", root["feedback"])
+      .num("ankle_kp_pitch", f.ankle_kp_pitch, -10, 10)
+      .num("ankle_kd_pitch", f.ankle_kd_pitch, -2, 2)
+      .num("hip_kd_pitch", f.hip_kd_pitch, -2, 2)
+      .num("ankle_kp_roll", f.ankle_kp_roll, -10, 10)
+      .num("ankle_kd_roll", f.ankle_kd_roll, -2, 2)
+      .num("hip_kd_roll", f.hip_kd_roll, -2, 2)
+      .num("max_rad", f.max_rad, 0, 1.0)
+      .num("tilt_ref_tau_s", f.tilt_ref_tau_s, 0.001, 100)
+      .num("deadband_radps", f.deadband_radps, 0, 5)
+      .done();
   read_pd(path, "ankle", root["ankle"], c.ankle);
   read_pd(path, "hip", root["hip"], c.hip);
   Section(path, "return", root["return"])

@@ -41,11 +41,31 @@ struct DampedLawSettings {
   double still_radps = 0.25;      // the body is still when |pitch|,|roll| rate below this
   double rising_Nmps = 0.5;       // torque rate above which the push is still rising
   double release_fraction = 0.5;  // return once the torque fell below this share of its peak
+  double again_fraction = 1.0;    // holding/returning: a new push needs this share of the peak
   double hold_min_s = 0.15;       // hold at least this long after the torque stopped rising
   double hold_max_s = 1.5;        // and at most this long
 };
 
-// The IMU-driven baselines: joint offset = -(kp*tilt + kd*rate), saturated at max_rad.
+// poise's body feedback, added to the pose in every state but safe and the last approach to the
+// stance. Per leg, in the URDF's joint senses (pitch about +y, roll about +x):
+//   ankle pitch += ankle_kp_pitch*(tilt - tilt_standing) + ankle_kd_pitch*pitch_rate
+//   hip pitch   += hip_kd_pitch*pitch_rate
+//   ankle roll  += ankle_kp_roll*(roll tilt about +x) + ankle_kd_roll*roll_rate,  hip roll likewise
+// each clamped to +-max_rad. A positive gain is stabilising: with the feet flat, adding d to an
+// ankle or hip pitch joint turns the body above it by -d about +y, against a tilt or rate of +d.
+// The rate terms damp the sway that carries a holding robot past upright after a push; rates are
+// taken beyond a deadband (the gyro's noise), so a robot standing still gets no offset at all and
+// stands in exactly the standing pose.
+struct FeedbackSettings {
+  double ankle_kp_pitch = 0.0, ankle_kd_pitch = 0.2, hip_kd_pitch = 0.1;
+  double ankle_kp_roll = 0.0, ankle_kd_roll = 0.0, hip_kd_roll = 0.0;
+  double max_rad = 0.35;
+  double tilt_ref_tau_s = 0.5;   // the standing tilt: low-passed while standing
+  double deadband_radps = 0.05;  // rates within this are 0 (standing still: the exact stance)
+};
+
+// The IMU-driven baselines: joint offset = kp*(tilt - tilt_standing) + kd*rate per axis (pitch
+// about +y, roll about +x; the same stabilising sense as FeedbackSettings), saturated at max_rad.
 struct PdSettings {
   double kp_pitch = 1.0, kd_pitch = 0.05;
   double kp_roll = 1.0, kd_roll = 0.05;
@@ -74,6 +94,7 @@ struct PolicyConfig {
   LimitSettings limits;
   ThesisLawSettings thesis;
   DampedLawSettings damped;
+  FeedbackSettings feedback;
   PdSettings ankle{1.0, 0.05, 1.0, 0.05, 0.35};
   PdSettings hip{1.5, 0.08, 1.0, 0.05, 0.5};
   ReturnSettings ret;

@@ -1,5 +1,7 @@
 #include "policy/balance/pose_controller.hpp"
 
+#include <algorithm>
+
 #include "policy/balance/damped_law.hpp"
 #include "policy/balance/mult_law.hpp"
 
@@ -7,17 +9,31 @@ namespace poise::policy {
 
 PoseController::PoseController(const PolicyJoints& pj, const PoseTable& table,
                                const PolicyConfig& cfg, bool thesis_law)
-    : pj_(pj), table_(table), cfg_(cfg) {
+    : pj_(pj), table_(table), cfg_(cfg), feedback_(cfg.feedback), use_feedback_(!thesis_law) {
   if (thesis_law)
     law_ = std::make_unique<MultLaw>(cfg_.thesis, table_);
   else
     law_ = std::make_unique<DampedLaw>(cfg_.damped, table_);
   limiter_.init(pj_, cfg_.limits);
+  // The approach point is a posture, not just a side per joint: the leg joints move in a pattern
+  // that keeps the soles flat and the trunk's lean unchanged (knee +a with hip and ankle pitch
+  // -a/2 each: a slight squat; hip roll +a with ankle roll -a), mirror-symmetric between the legs
+  // (roll and yaw mirrored), so going there pushes the body neither way. An offset all of one
+  // sign (hip + knee + ankle pitch = 3a) would lean the trunk by 3a for the whole approach.
+  static constexpr double kPattern[kLegSlots] = {1.0, 1.0, -0.5, 1.0, -0.5, -1.0};
+  JointVec side{};
+  for (int i = 0; i < pj_.nq; ++i) side[i] = 1.0;
+  for (int leg = 0; leg < 2; ++leg)
+    for (int s = 0; s < kLegSlots; ++s) {
+      const int i = pj_.leg[leg][s];
+      side[i] = kPattern[s] * (leg == kLegRight && pj_.mirror_sign[i] < 0 ? -1.0 : 1.0);
+    }
   for (int i = 0; i < pj_.nq; ++i) {
-    approach_[i] = pj_.standing_rad[i] + cfg_.ret.approach_side * cfg_.ret.approach_rad;
+    const double d = cfg_.ret.approach_side * side[i] * cfg_.ret.approach_rad;
+    approach_[i] = pj_.standing_rad[i] + d;
     // A stance at a joint limit can only be approached from inside it.
     if (approach_[i] > limiter_.upper(i) || approach_[i] < limiter_.lower(i))
-      approach_[i] = pj_.standing_rad[i] - cfg_.ret.approach_side * cfg_.ret.approach_rad;
+      approach_[i] = pj_.standing_rad[i] - d;
   }
 }
 
@@ -43,6 +59,7 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
     started_ = true;
     last_t_ns_ = t_ns;
     sm_.reset(t_ns);
+    feedback_.reset();
     // Start from where the servos are, when the hardware says so.
     if (in.joints.flags == 0 && in.joints.n_joints == pj_.nq) {
       JointVec q{};
@@ -74,6 +91,7 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
     q_d = pj_.standing_rad;
     speed = cfg_.safe.speed_radps;
     settling_ = false;
+    approach_w_ = 0;
   } else if (state == BalanceState::kReturning) {
     desired(q_d);
     if (!settling_ && law_->progress() <= 0.0 &&
@@ -83,16 +101,26 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
       q_d = pj_.standing_rad;
       speed = cfg_.ret.settle_speed_radps;
     } else {
-      const double a = cfg_.ret.approach_rad > 0 ? 1.0 : 0.0;
+      // The approach offset comes in as a ramp over 1/omega_out (a step would jolt the body,
+      // and the estimator would read the jolt as a new push).
+      approach_w_ = std::min(1.0, approach_w_ + dt_s * cfg_.damped.omega_out_radps);
+      const double a = cfg_.ret.approach_rad > 0 ? approach_w_ : 0.0;
       for (int i = 0; i < pj_.nq; ++i) q_d[i] += a * (approach_[i] - pj_.standing_rad[i]);
     }
   } else {
     settling_ = false;
+    approach_w_ = 0;
     if (state == BalanceState::kStanding) {
       q_d = pj_.standing_rad;
     } else {
       desired(q_d);
     }
+  }
+  if (use_feedback_ && state != BalanceState::kSafe) {
+    if (state == BalanceState::kStanding) feedback_.track_standing(est, dt_s);
+    // On in every state but the last approach to the stance (so that approach starts from the
+    // exact approach point and the stance is reached the same way every time).
+    if (!(state == BalanceState::kReturning && settling_)) feedback_.add(pj_, est, 1.0, q_d);
   }
   limiter_.step(q_d, dt_s, speed);
 

@@ -5,11 +5,14 @@
 // the joint limiter bounds it by servo speed and joint limits. On the way back every joint
 // makes its last approach to the stance from the same side (ReturnSettings), so that servo
 // backlash leaves the robot in the same standing pose every time. On an unsafe estimate the
-// safe stance is the standing pose, approached at the safe speed.
+// safe stance is the standing pose, approached at the safe speed. poise (not the thesis's law)
+// adds its body feedback (body_feedback.hpp) to the pose from the push's detection until the
+// last approach to the stance.
 
 #include <memory>
 
 #include "policy/balance/balance_state_machine.hpp"
+#include "policy/balance/body_feedback.hpp"
 #include "policy/balance/joint_limiter.hpp"
 #include "policy/balance/policy_config.hpp"
 #include "policy/balance/policy_joints.hpp"
@@ -29,6 +32,7 @@ class PoseController final : public PolicyStage {
   const ResponseLaw& law() const { return *law_; }
   const JointLimiter& limiter() const { return limiter_; }
   bool settling() const { return settling_; }
+  const JointVec& approach_point() const { return approach_; }
 
  private:
   void desired(JointVec& q_d) const;
@@ -38,9 +42,12 @@ class PoseController final : public PolicyStage {
   std::unique_ptr<ResponseLaw> law_;
   BalanceStateMachine sm_;
   JointLimiter limiter_;
+  BodyFeedback feedback_;
+  bool use_feedback_ = false;
   JointVec approach_{};  // standing + side * approach_rad: where the last approach starts
   bool started_ = false;
   bool settling_ = false;  // returning: past the approach point, closing in on the stance
+  double approach_w_ = 0;  // returning: how much of the approach offset is in (ramps 0 -> 1)
   int64_t last_t_ns_ = 0;
   int valid_cycles_ = 0;
 };

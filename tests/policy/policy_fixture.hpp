@@ -14,6 +14,21 @@ inline const PolicySetup& setup() {
   return s;
 }
 
+// The shipped settings with the damped law's thresholds at the synthetic pushes' scale (onset
+// 0.5 N·m, full pose at 2 N·m) and the body feedback off: for tests of the law, the poses and
+// the return, which the shipped (simulator-tuned) thresholds and the gyro feedback would mask.
+inline const PolicyConfig& law_cfg() {
+  static const PolicyConfig c = [] {
+    PolicyConfig k = setup().cfg;
+    k.damped.onset_Nm = 0.5;
+    k.damped.full_Nm = 2.0;
+    k.feedback = FeedbackSettings{};
+    k.feedback.ankle_kd_pitch = k.feedback.hip_kd_pitch = 0.0;
+    return k;
+  }();
+  return c;
+}
+
 inline Estimate quiet() {
   Estimate e;
   e.flags = 0;

@@ -54,7 +54,7 @@ std::vector<TransitionReason> reasons(const Trace& tr) {
 
 TEST(PoiseController, front_push_runs_the_whole_cycle_with_reasons_and_returns_to_standing) {
   const auto& s = setup();
-  PoseController ctl(s.joints, s.table, s.cfg, false);
+  PoseController ctl(s.joints, s.table, test::law_cfg(), false);
   const Trace tr = run_push(ctl, 1.5, -1);
   const std::vector<TransitionReason> want = {
       TransitionReason::kPushDetected, TransitionReason::kCurrentsSteady,
@@ -70,7 +70,7 @@ TEST(PoiseController, front_push_runs_the_whole_cycle_with_reasons_and_returns_t
 
 TEST(PoiseController, front_push_squats_and_leans_forward) {
   const auto& s = setup();
-  PoseController ctl(s.joints, s.table, s.cfg, false);
+  PoseController ctl(s.joints, s.table, test::law_cfg(), false);
   const Trace tr = run_push(ctl, 1.5, -1, 0.5);
   const auto& q = tr.out.back().q_target_rad;
   const int knee = s.joints.leg[kLegLeft][kKnee], hip = s.joints.leg[kLegLeft][kHipPitch];
@@ -81,7 +81,7 @@ TEST(PoiseController, front_push_squats_and_leans_forward) {
 TEST(PoiseController, return_never_swings_past_standing_and_ends_from_the_approach_side) {
   const auto& s = setup();
   for (int8_t dir : {int8_t{-1}, int8_t{1}}) {
-    PoseController ctl(s.joints, s.table, s.cfg, false);
+    PoseController ctl(s.joints, s.table, test::law_cfg(), false);
     const Trace tr = run_push(ctl, 2.5, dir);
     double last_progress = 2;
     JointVec last_q{};
@@ -95,10 +95,15 @@ TEST(PoiseController, return_never_swings_past_standing_and_ends_from_the_approa
       }
       if (tr.settling[k]) {
         for (int i = 0; i < s.joints.nq; ++i) {
-          // The last approach comes from above (approach_side +1) and only goes down.
-          EXPECT_GE(o.q_target_rad[i], s.joints.standing_rad[i]) << s.joints.names[i];
+          // The last approach comes from the approach point's side of the stance and only moves
+          // towards the stance.
+          const double side = ctl.approach_point()[i] - s.joints.standing_rad[i];
+          ASSERT_NE(side, 0.0) << s.joints.names[i];
+          EXPECT_GE((o.q_target_rad[i] - s.joints.standing_rad[i]) * side, 0.0)
+              << s.joints.names[i];
           if (was_settling) {
-            EXPECT_LE(o.q_target_rad[i], last_q[i] + 1e-15);
+            EXPECT_LE(std::abs(o.q_target_rad[i] - s.joints.standing_rad[i]),
+                      std::abs(last_q[i] - s.joints.standing_rad[i]) + 1e-15);
           }
         }
         was_settling = true;
@@ -107,6 +112,56 @@ TEST(PoiseController, return_never_swings_past_standing_and_ends_from_the_approa
     }
     EXPECT_TRUE(was_settling);
     EXPECT_EQ(tr.out.back().state, BalanceState::kStanding);
+  }
+}
+
+TEST(PoiseController, approach_point_keeps_the_soles_flat_the_lean_and_the_symmetry) {
+  const auto& s = setup();
+  const auto& pj = s.joints;
+  PoseController ctl(pj, s.table, s.cfg, false);
+  const JointVec& a = ctl.approach_point();
+  const auto d = [&](int leg, int slot) {
+    const int i = pj.leg[leg][slot];
+    return a[i] - pj.standing_rad[i];
+  };
+  for (int leg = 0; leg < 2; ++leg) {
+    EXPECT_NEAR(d(leg, kHipPitch) + d(leg, kKnee) + d(leg, kAnklePitch), 0.0, 1e-12);
+    EXPECT_NEAR(d(leg, kHipRoll) + d(leg, kAnkleRoll), 0.0, 1e-12);
+    EXPECT_GT(std::abs(d(leg, kKnee)), 0.0);
+  }
+  for (int slot = 0; slot < kLegSlots; ++slot) {
+    const int i = pj.leg[kLegLeft][slot];
+    EXPECT_NEAR(d(kLegRight, slot), pj.mirror_sign[i] * d(kLegLeft, slot), 1e-12);
+  }
+}
+
+TEST(PoiseController, feedback_damps_the_sway_with_stabilising_sign_and_is_silent_when_still) {
+  const auto& s = setup();
+  const auto& pj = s.joints;
+  const FeedbackSettings& f = s.cfg.feedback;
+  ASSERT_GT(f.ankle_kd_pitch, 0.0);
+  PoseController ctl(pj, s.table, s.cfg, false);
+  SensorFrame in{};
+  PolicyOutput o{};
+  int i = 0;
+  // Standing still with gyro noise inside the deadband: exactly the stance.
+  for (; i < 50; ++i) {
+    Estimate e = test::quiet();
+    e.pitch_rate_radps = (i % 2 ? 0.9 : -0.9) * f.deadband_radps;
+    e.roll_rate_radps = -e.pitch_rate_radps;
+    ctl.step(e, in, i * kDt_ns, o);
+    ASSERT_EQ(o.q_target_rad, pj.standing_rad);
+  }
+  // Falling forwards (pitch rate > 0): both ankles and hips pitch up (+), which turns the body
+  // above them backwards, against the fall.
+  Estimate e = test::quiet();
+  e.pitch_rate_radps = 0.5;
+  for (int k = 0; k < 100; ++k, ++i) ctl.step(e, in, i * kDt_ns, o);
+  const double w = 0.5 - f.deadband_radps;
+  for (int leg = 0; leg < 2; ++leg) {
+    const int ap = pj.leg[leg][kAnklePitch], hp = pj.leg[leg][kHipPitch];
+    EXPECT_NEAR(o.q_target_rad[ap], pj.standing_rad[ap] + f.ankle_kd_pitch * w, 1e-12);
+    EXPECT_NEAR(o.q_target_rad[hp], pj.standing_rad[hp] + f.hip_kd_pitch * w, 1e-12);
   }
 }
 
@@ -129,7 +184,7 @@ TEST(PoiseController, comes_back_to_the_identical_stance_after_different_pushes)
 
 TEST(PoiseController, sagittal_and_coronal_pushes_compose_by_adding_their_poses) {
   const auto& s = setup();
-  PoseController ctl(s.joints, s.table, s.cfg, false);
+  PoseController ctl(s.joints, s.table, test::law_cfg(), false);
   SensorFrame in{};
   PolicyOutput o{};
   for (int i = 0; i < 200; ++i) {  // 1 s of a steady angled push: holding, limiter converged
@@ -239,18 +294,36 @@ TEST(Baselines, ankle_and_hip_strategies_move_only_their_joints_by_the_pd_law) {
     auto ctl = make_controller(name, pj, s.table, s.cfg);
     const PdSettings& pd = std::string(name) == "ankle" ? s.cfg.ankle : s.cfg.hip;
     const int slot = std::string(name) == "ankle" ? kAnklePitch : kHipPitch;
+    const int roll_slot = std::string(name) == "ankle" ? kAnkleRoll : kHipRoll;
     SensorFrame in{};
     PolicyOutput o{};
+    // Standing with the IMU reading a 0.02 rad lean: that is the reference, no offset.
     Estimate e = test::quiet();
-    e.tilt_pitch_rad = 0.05;
+    e.tilt_pitch_rad = 0.02;
+    e.tilt_roll_rad = -0.01;
+    int i = 0;
+    for (; i < 50; ++i) ctl->step(e, in, i * kDt_ns, o);
+    EXPECT_EQ(o.state, BalanceState::kStanding);
+    EXPECT_EQ(o.q_target_rad, pj.standing_rad);
+    // Tilted forwards by 0.05 more and rotating forwards; tilted to the robot's left by 0.04 more
+    // (tilt_roll_rad is positive towards the left, i.e. -0.04 about +x) and rolling right.
+    e.tilt_pitch_rad = 0.07;
     e.pitch_rate_radps = 0.2;
-    for (int i = 0; i < 100; ++i) ctl->step(e, in, i * kDt_ns, o);
+    e.tilt_roll_rad = 0.03;
+    e.roll_rate_radps = 0.1;
+    // The first cycle still finds the controller standing: the reference moves by k of the step.
+    const double k = 0.005 / (0.5 + 0.005);
+    for (int n = 0; n < 100; ++n, ++i) ctl->step(e, in, i * kDt_ns, o);
     EXPECT_EQ(o.state, BalanceState::kCountering);
-    for (int i = 0; i < pj.nq; ++i) {
-      double want = pj.standing_rad[i];
-      if (i == pj.leg[kLegLeft][slot] || i == pj.leg[kLegRight][slot])
-        want += pd.kp_pitch * 0.05 + pd.kd_pitch * 0.2;
-      EXPECT_NEAR(o.q_target_rad[i], want, 1e-12) << name << " " << pj.names[i];
+    const double pitch = pd.kp_pitch * 0.05 * (1 - k) + pd.kd_pitch * 0.2;
+    const double roll = pd.kp_roll * -0.04 * (1 - k) + pd.kd_roll * 0.1;
+    for (int j = 0; j < pj.nq; ++j) {
+      double want = pj.standing_rad[j];
+      for (int leg = 0; leg < 2; ++leg) {
+        if (j == pj.leg[leg][slot]) want += pitch;
+        if (j == pj.leg[leg][roll_slot]) want += roll;
+      }
+      EXPECT_NEAR(o.q_target_rad[j], want, 1e-12) << name << " " << pj.names[j];
     }
   }
 }

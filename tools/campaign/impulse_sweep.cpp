@@ -35,8 +35,11 @@ TrialSpec sweep_spec(const CampaignConfig& cfg, const SweepCell& c, double Nm, i
   s.magnitude_Nm = Nm;
   s.from_deg = c.from_deg;
   s.duration_s = cfg.sweep_duration_s;
-  s.t_push_s = cfg.push_t_min_s;
-  s.length_s = cfg.push_t_min_s + cfg.sweep_after_s;
+  // The latest push time of the campaign (1.5 s): the estimator flags the first second of a run
+  // as fallen (its start-up tilt), so at 1.0 s the active controllers were still leaving their
+  // safe stance when the push came, and passive was not. At 1.5 s all of them stand.
+  s.t_push_s = cfg.push_t_max_s;
+  s.length_s = cfg.push_t_max_s + cfg.sweep_after_s;
   s.controller = c.controller;
   return s;
 }

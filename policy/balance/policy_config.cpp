@@ -53,8 +53,8 @@ PolicyConfig load_policy_config(const std::string& path) {
   c.robot_yaml = root.file_path("robot");
   c.pose_table_yaml = root.file_path("pose_table");
   root.opt("controller", c.controller);
-  root.known({"robot", "pose_table", "controller", "limits", "thesis", "damped", "ankle", "hip",
-              "return", "safe"});
+  root.known({"robot", "pose_table", "controller", "limits", "thesis", "damped", "feedback",
+              "ankle", "hip", "return", "safe"});
 
   Section(root.at("limits"))
       .num("servo_speed_radps", c.limits.servo_speed_radps, 0.01, 100)
@@ -83,10 +83,23 @@ PolicyConfig load_policy_config(const std::string& path) {
       .num("still_radps", d.still_radps, 0, 10)
       .num("rising_Nmps", d.rising_Nmps, 0, 1000)
       .num("release_fraction", d.release_fraction, 0, 1)
+      .num("again_fraction", d.again_fraction, 0, 10)
       .num("hold_min_s", d.hold_min_s, 0, 10)
       .num("hold_max_s", d.hold_max_s, 0, 60)
       .done();
   if (d.hold_max_s < d.hold_min_s) throw ConfigError(path, "damped.hold_max_s", "below hold_min_s");
+  auto& f = c.feedback;
+  Section(root.at("feedback"))
+      .num("ankle_kp_pitch", f.ankle_kp_pitch, -10, 10)
+      .num("ankle_kd_pitch", f.ankle_kd_pitch, -2, 2)
+      .num("hip_kd_pitch", f.hip_kd_pitch, -2, 2)
+      .num("ankle_kp_roll", f.ankle_kp_roll, -10, 10)
+      .num("ankle_kd_roll", f.ankle_kd_roll, -2, 2)
+      .num("hip_kd_roll", f.hip_kd_roll, -2, 2)
+      .num("max_rad", f.max_rad, 0, 1.0)
+      .num("tilt_ref_tau_s", f.tilt_ref_tau_s, 0.001, 100)
+      .num("deadband_radps", f.deadband_radps, 0, 5)
+      .done();
   read_pd(root.at("ankle"), c.ankle);
   read_pd(root.at("hip"), c.hip);
   Section(root.at("return"))

@@ -23,8 +23,10 @@ thesis:
 
 # poise's damped law (default).
 damped:
-  onset_Nm: 1.0              # external torque that starts countering
-  full_Nm: 50               # torque for the full pose
+  onset_Nm: 1.0              # external torque that starts countering: ~14x the quiet-standing
+                             # peak of the plane sums in the sim (0.04-0.07 N·m, 8 seeds)
+  full_Nm: 50                # torque for the full pose: shallow poses (0.3 of the table at
+                             # 15 N·m); deeper ones (10, 5) survived no more and returned less
   omega_in_radps: 25.0       # critically damped going in
   omega_out_radps: 5.0       # ... and coming back (slower)
   gyro_ff_s: 0.4             # progress rate per rad/s of fall rate

@@ -35,7 +35,8 @@ if(TARGET poise_sim)
   add_library(poise::ga_poses ALIAS poise_ga_poses)
   target_link_libraries(poise_ga_poses
     PUBLIC poise_ga poise::sim poise::policy poise::model
-    PRIVATE OpenGL::EGL OpenGL::OpenGL PNG::PNG mujoco::mujoco TBB::tbb nlohmann_json::nlohmann_json yaml-cpp poise::warnings)
+    PRIVATE OpenGL::EGL OpenGL::OpenGL PNG::PNG mujoco::mujoco TBB::tbb
+            nlohmann_json::nlohmann_json poise::yaml_fields poise::warnings)
 endif()
 
 add_executable(poise-ga main.cpp)

@@ -3,7 +3,6 @@
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/task_arena.h>
 #include <unistd.h>
-#include <yaml-cpp/yaml.h>
 
 #include <charconv>
 #include <filesystem>

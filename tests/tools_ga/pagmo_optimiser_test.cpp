@@ -39,6 +39,18 @@ TEST(PagmoOptimiser, cmaes_solves_sphere_in_five_dimensions) {
   EXPECT_LT(r.best_f, 1e-6);
 }
 
+TEST(PagmoOptimiser, an_initial_sample_is_counted_in_the_budget_reproducible_and_used) {
+  TestFunction f(TestFunctionId::kSphere, 5);
+  ConvergenceTrace a(1000), b(1000), none(1000);
+  const OptimiseResult r = run_pagmo(PagmoAlgorithm::kCmaes, 10, 3, f, a, 0.3, 200);
+  run_pagmo(PagmoAlgorithm::kCmaes, 10, 3, f, b, 0.3, 200);
+  run_pagmo(PagmoAlgorithm::kCmaes, 10, 3, f, none, 0.3, 0);
+  EXPECT_EQ(r.evaluations, 1000U);  // the sample is part of the budget, nothing evaluated twice
+  EXPECT_EQ(a.best_so_far(), b.best_so_far());     // reproducible
+  EXPECT_NE(a.best_so_far(), none.best_so_far());  // the sample changes the run
+  EXPECT_LT(r.best_f, 1e-4);                       // and CMA-ES still converges after it
+}
+
 // Sphere centred on 3.0 with a guess at the optimum: an optimiser that uses the guess finds
 // the optimum with its first evaluation.
 class GuessedSphere final : public Problem {

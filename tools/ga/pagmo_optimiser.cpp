@@ -1,5 +1,6 @@
 #include "tools/ga/pagmo_optimiser.hpp"
 
+#include <algorithm>
 #include <pagmo/algorithm.hpp>
 #include <pagmo/algorithms/cmaes.hpp>
 #include <pagmo/algorithms/de.hpp>
@@ -102,7 +103,8 @@ std::string pagmo_algorithm_settings(PagmoAlgorithm algo) {
 }
 
 OptimiseResult run_pagmo(PagmoAlgorithm algo, std::size_t population, std::uint64_t seed,
-                         Problem& problem, ConvergenceTrace& trace, double cmaes_sigma0) {
+                         Problem& problem, ConvergenceTrace& trace, double cmaes_sigma0,
+                         std::size_t initial_sample) {
   problem.prepare(1);
   std::uint64_t next_eval_id = 0;
   PagmoAdapter adapter{&problem, &trace, &next_eval_id};
@@ -113,6 +115,21 @@ OptimiseResult run_pagmo(PagmoAlgorithm algo, std::size_t population, std::uint6
   if (!guess.empty()) {
     pop.push_back(guess);
     while (pop.size() < population) pop.push_back(pop.random_decision_vector());
+  }
+  if (initial_sample > population) {
+    // Evaluate the rest of the sample, then keep the best `population` (stable: ties keep the
+    // order of evaluation) without evaluating them again.
+    pagmo::population wide = pop;
+    while (wide.size() < initial_sample) wide.push_back(wide.random_decision_vector());
+    std::vector<std::size_t> order(wide.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    const auto& f = wide.get_f();
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return f[a][0] < f[b][0]; });
+    pop = pagmo::population(prob, 0U, derived_seed(seed, 0));
+    for (std::size_t k = 0; k < population; ++k) {
+      pop.push_back(wide.get_x()[order[k]], wide.get_f()[order[k]]);
+    }
   }
   const auto per_gen = static_cast<std::uint64_t>(population);
   const unsigned gen =

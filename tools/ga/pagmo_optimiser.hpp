@@ -26,7 +26,11 @@ std::string pagmo_algorithm_settings(PagmoAlgorithm algo);
 // until the trace's budget is used; the evaluations a generation makes past it are not counted.
 // cmaes_sigma0: CMA-ES's initial step as a fraction of each parameter's box width (pagmo scales
 // it by the width); 0.5 is pagmo's default, a pose search near standing wants less.
+// initial_sample: how many candidates (the guess, then random ones) are evaluated before the
+// algorithm starts, all counted in the budget; its first population is the best `population`
+// of them (a wide look before a narrow search). 0 or less than population: population.
 OptimiseResult run_pagmo(PagmoAlgorithm algo, std::size_t population, std::uint64_t seed,
-                         Problem& problem, ConvergenceTrace& trace, double cmaes_sigma0 = 0.5);
+                         Problem& problem, ConvergenceTrace& trace, double cmaes_sigma0 = 0.5,
+                         std::size_t initial_sample = 0);
 
 }  // namespace poise::ga

@@ -117,6 +117,9 @@ nlohmann::json run_settings(const PosesConfig& cfg, const std::string& algo, std
   if (algo == "cmaes") {
     s["cmaes_population"] = cfg.cmaes_population;
     s["cmaes_sigma0"] = cfg.cmaes_sigma0;
+    if (cfg.cmaes_initial_sample > cfg.cmaes_population) {
+      s["cmaes_initial_sample"] = cfg.cmaes_initial_sample;
+    }
   }
   return s;
 }
@@ -215,7 +218,8 @@ std::map<std::string, nlohmann::json> load_done(const PosesOptions& o, const Pos
 std::string poses_usage() {
   return "usage: poise-ga poses --config FILE --out POSES.yaml [--algo thesis|cmaes|sga|de|pso] "
          "[--evals N] [--seed S] [--settle-s S] [--cmaes-sigma0 F] "
-         "[--cmaes-population L] [--cells a,b,...] [--threads T] [--resume] "
+         "[--cmaes-population L] [--cmaes-initial-sample N] [--cells a,b,...] [--threads T] "
+         "[--resume] "
          "[--no-progress] [--json TRACES.json]\n";
 }
 
@@ -264,6 +268,9 @@ PosesOptions parse_poses_options(const std::vector<std::string>& args) {
       if (*o.cmaes_population < 5 || *o.cmaes_population > 1000) {
         throw ConfigError(kWhere, flag, "must be in 5..1000");
       }
+    } else if (flag == "--cmaes-initial-sample") {
+      o.cmaes_initial_sample = parse_number<std::size_t>(flag, v);
+      if (*o.cmaes_initial_sample > 100000) throw ConfigError(kWhere, flag, "must be <= 1e5");
     } else if (flag == "--threads") {
       o.threads = parse_number<std::size_t>(flag, v);
       if (o.threads > 1024) throw ConfigError(kWhere, flag, "must be in 0..1024");
@@ -288,8 +295,13 @@ int run_poses(const PosesOptions& o, const MpiSession& mpi) {
   if (o.settle_s) cfg.sim.settle_s = *o.settle_s;
   if (o.cmaes_sigma0) cfg.cmaes_sigma0 = *o.cmaes_sigma0;
   if (o.cmaes_population) cfg.cmaes_population = *o.cmaes_population;
+  if (o.cmaes_initial_sample) cfg.cmaes_initial_sample = *o.cmaes_initial_sample;
   const std::string algo = o.algo.value_or(cfg.algo);
   const std::uint64_t evals = o.evals.value_or(cfg.evals);
+  if (cfg.cmaes_initial_sample > evals) {
+    throw ConfigError(o.cmaes_initial_sample ? kWhere : cfg.file, "cmaes_initial_sample",
+                      "must not exceed the evaluations per cell");
+  }
   const std::uint64_t seed = o.seed.value_or(cfg.seed);
   if (evals < ThesisGaConfig{}.population || evals > 10000000) {
     throw ConfigError(o.evals ? kWhere : cfg.file, o.evals ? "--evals" : "evals",

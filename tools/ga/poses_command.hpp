@@ -26,11 +26,12 @@ struct PosesOptions {
   std::optional<std::string> algo;     // overrides the config's
   std::optional<std::uint64_t> evals;  // per cell, overrides the config's
   std::optional<std::uint64_t> seed;
-  std::optional<double> settle_s;               // overrides the config's
-  std::optional<double> cmaes_sigma0;           // overrides the config's
-  std::optional<std::size_t> cmaes_population;  // overrides the config's
-  std::vector<std::string> cells;               // only these (empty: all)
-  std::size_t threads = 0;                      // 0: all cores
+  std::optional<double> settle_s;                   // overrides the config's
+  std::optional<double> cmaes_sigma0;               // overrides the config's
+  std::optional<std::size_t> cmaes_population;      // overrides the config's
+  std::optional<std::size_t> cmaes_initial_sample;  // overrides the config's
+  std::vector<std::string> cells;                   // only these (empty: all)
+  std::size_t threads = 0;                          // 0: all cores
   bool resume = false;
   bool progress = true;
 };

@@ -27,6 +27,8 @@ PosesConfig load_poses_config(const std::string& path) {
     root.fail("cmaes_sigma0", "must be in (0, 1]");
   }
   c.cmaes_population = root.integer<std::size_t>("cmaes_population", 5, 1000, c.cmaes_population);
+  c.cmaes_initial_sample =
+      root.integer<std::size_t>("cmaes_initial_sample", 0, 100000, c.cmaes_initial_sample);
 
   const yaml::Fields t = root.at("timeline");
   t.opt("react_s", c.timeline.react_s);

@@ -84,7 +84,8 @@ nlohmann::json run_cell(const PosesConfig& cfg, std::size_t cell_index, const st
           ? run_thesis_ga(ThesisGaConfig{}, cell_seed, counted, evaluator, trace)
           : run_pagmo(*parse_pagmo_algorithm(algo),
                       algo == "cmaes" ? cfg.cmaes_population : ThesisGaConfig{}.population,
-                      cell_seed, counted, trace, cfg.cmaes_sigma0);
+                      cell_seed, counted, trace, cfg.cmaes_sigma0,
+                      algo == "cmaes" ? cfg.cmaes_initial_sample : 0);
   const std::vector<double> best(r.best_x.data(), r.best_x.data() + r.best_x.size());
   const PoseOutcome outcome = problem.simulate(best);
   const PoseOutcome standing = problem.simulate(problem.standing());

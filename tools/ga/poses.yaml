@@ -6,7 +6,7 @@ evals: 300             # per cell (6 generations of 50)
 seed: 1
 cmaes_sigma0: 0.3      # CMA-ES first step, fraction of each joint range (pagmo default 0.5)
 cmaes_population: 10   # CMA-ES lambda, its textbook 4 + 3 ln(10) (thesis GA, sga, de, pso: 50)
-cmaes_initial_sample: 0  # evaluate this many first (standing + random), start from the best
+cmaes_initial_sample: 50 # evaluate this many first (standing + random), start from the best
 base_table: ../../config/policy/pose_table.yaml   # the policy's table; entries not optimised stay
 
 timeline:

@@ -32,7 +32,7 @@ struct PosesConfig {
   std::uint64_t seed = 1;
   double cmaes_sigma0 = 0.3;             // CMA-ES first step, fraction of each joint range
   std::size_t cmaes_population = 10;     // CMA-ES lambda (the other optimisers use 50)
-  std::size_t cmaes_initial_sample = 0;  // evaluated first, best lambda start; 0: lambda
+  std::size_t cmaes_initial_sample = 50;  // evaluated first, best lambda start; 0: lambda
   PoseTimeline timeline;
   PoseScoreConfig score;
   std::vector<PoseJoint> joints;

@@ -13,7 +13,8 @@ if(POISE_WITH_SIM)
     sim_robot.cpp)
   add_library(poise::sim ALIAS poise_sim)
   target_include_directories(poise_sim PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(poise_sim PUBLIC poise::driver_io poise::rt mujoco::mujoco poise::yaml_fields
+  target_link_libraries(poise_sim PUBLIC poise::driver_io poise::rt poise::model mujoco::mujoco
+                        poise::yaml_fields
                         PRIVATE poise::warnings)
   if(POISE_WITH_BENCH)
     target_sources(poise-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench_sim_robot.cpp)

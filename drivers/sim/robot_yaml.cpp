@@ -1,6 +1,7 @@
 #include "drivers/sim/robot_yaml.hpp"
 
-#include "rt/yaml_fields.hpp"
+#include "estimators/model/robot_model.hpp"
+#include "rt/config_error.hpp"
 
 namespace poise::sim {
 
@@ -11,64 +12,52 @@ int RobotYaml::joint_index(const std::string& name) const {
   return -1;
 }
 
-RobotYaml load_robot_yaml(const std::string& path) {
-  const yaml::Fields root = yaml::Fields::load(path);
+RobotYaml robot_yaml_from_model(const model::RobotModel& m) {
   RobotYaml r;
-  r.file = path;
-  r.urdf_path = root.file_path("urdf");
-  r.root_link = root.get<std::string>("root_link");
-  r.imu_link = root.get<std::string>("imu_link");
-  const yaml::Fields feet = root.map("feet");
-  r.left_foot = feet.get<std::string>("left");
-  r.right_foot = feet.get<std::string>("right");
+  r.file = m.yaml_path;
+  r.urdf_path = m.urdf_path;
+  r.root_link = m.links.front().name;
+  if (m.imu_link < 0)
+    throw ConfigError(m.yaml_path, "imu_link", "is missing (the simulator's IMU)");
+  r.imu_link = m.links[static_cast<size_t>(m.imu_link)].name;
+  r.left_foot = m.legs[model::kLeft].foot_link;
+  r.right_foot = m.legs[model::kRight].foot_link;
 
-  const yaml::Fields servo = root.map("servo");
-  r.neutral_us = servo.get<double>("neutral_us");
-  r.us_per_rad = servo.positive("us_per_rad");
-  r.min_us = servo.get<double>("min_us");
-  r.max_us = servo.get<double>("max_us");
-
-  const yaml::Fields joints = root.list("joints", 1);
-  for (size_t i = 0; i < joints.size(); ++i) {
-    const yaml::Fields f = joints[i];
-    RobotJointYaml j;
-    j.name = f.get<std::string>("name");
-    f.opt("short", j.short_name);
-    j.servo_channel = f.get<int>("servo_channel");
-    j.sign = f.get<double>("sign");
-    f.opt("offset_rad", j.offset_rad);
-    if (j.sign != 1.0 && j.sign != -1.0) f.fail("sign", "must be 1 or -1");
-    if (r.joint_index(j.name) >= 0) f.fail("name", "repeats " + j.name);
-    r.joints.push_back(j);
+  r.neutral_us = m.servo.neutral_us;
+  r.us_per_rad = m.servo.us_per_rad;
+  r.min_us = m.servo.min_us;
+  r.max_us = m.servo.max_us;
+  for (const model::Joint& mj : m.joints) {
+    r.joints.push_back(
+        {mj.name, mj.short_name, mj.servo_channel, static_cast<double>(mj.sign), mj.offset_rad});
   }
 
-  const yaml::Fields cs = root.map("current_sense");
-  r.adc_bits = cs.get<double>("adc_bits");
-  r.vref_V = cs.get<double>("vref_V");
-  r.gain_V_per_V = cs.get<double>("gain_V_per_V");
-  r.shunt_ohm = cs.get<double>("shunt_ohm");
-  r.filter_tau_s = cs.get<double>("filter_tau_s");
-  r.torque_constant_Nm_per_A = cs.get<double>("torque_constant_Nm_per_A");
-  r.idle_A = cs.get<double>("idle_A");
-  const yaml::Fields chans = cs.list("channels", 1);
-  r.channel_joint.assign(chans.size(), -1);
-  for (size_t i = 0; i < chans.size(); ++i) {
-    const yaml::Fields f = chans[i];
-    const int ch = f.integer("channel", 0, static_cast<int>(chans.size()) - 1);
-    const auto jn = f.get<std::string>("joint");
-    if (r.channel_joint[ch] >= 0) f.fail("channel", "is used twice");
-    const int j = r.joint_index(jn);
-    if (j < 0) f.fail("joint", "names no joint in 'joints': " + jn);
-    r.channel_joint[ch] = j;
+  const model::CurrentSenseCalibration& cs = m.current_sense;
+  r.adc_bits = cs.adc_bits;
+  r.vref_V = cs.vref_V;
+  r.gain_V_per_V = cs.gain_V_per_V;
+  r.shunt_ohm = cs.shunt_ohm;
+  r.filter_tau_s = cs.filter_tau_s;
+  r.torque_constant_Nm_per_A = cs.torque_constant_Nm_per_A;
+  r.idle_A = cs.idle_A;
+  // The simulated board sends channels 0 .. n-1, each once (the model checks they are unique).
+  const int n = static_cast<int>(m.current_channels.size());
+  if (n == 0) throw ConfigError(m.yaml_path, "current_sense.channels", "must not be empty");
+  r.channel_joint.assign(m.current_channels.size(), -1);
+  for (size_t k = 0; k < m.current_channels.size(); ++k) {
+    const model::CurrentChannel& c = m.current_channels[k];
+    if (c.channel < 0 || c.channel >= n) {
+      throw ConfigError(m.yaml_path, "current_sense.channels[" + std::to_string(k) + "].channel",
+                        "must be in 0.." + std::to_string(n - 1));
+    }
+    r.channel_joint[static_cast<size_t>(c.channel)] = c.joint;
   }
-
-  r.standing_q_rad.assign(r.joints.size(), 0.0);
-  root.map("poses").map("standing").each([&](const std::string& jn, const yaml::Fields& v) {
-    const int j = r.joint_index(jn);
-    if (j < 0) v.fail("", "names no joint in 'joints'");
-    r.standing_q_rad[j] = v.value<double>();
-  });
+  r.standing_q_rad = m.standing();
   return r;
+}
+
+RobotYaml load_robot_yaml(const std::string& path) {
+  return robot_yaml_from_model(model::load_robot_model(path));
 }
 
 }  // namespace poise::sim

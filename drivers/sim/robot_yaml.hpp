@@ -1,11 +1,16 @@
 #pragma once
-// What the simulator needs from the robot YAML (config/robots/<robot>/<robot>.yaml): the joint
-// order, the SSC-32 pulse calibration, the current-sense channel map and calibration, the
+// What the simulator needs from the robot description (config/robots/<robot>/<robot>.yaml): the
+// joint order, the SSC-32 pulse calibration, the current-sense channel map and calibration, the
 // standing pose and the names of the root, IMU and foot links. Geometry and masses come from
-// the URDF that the YAML names.
+// the URDF that the YAML names. Taken from the robot model (estimators/model), which is the one
+// reader of that YAML, so that the simulator and the controller cannot read it differently.
 
 #include <string>
 #include <vector>
+
+namespace poise::model {
+struct RobotModel;
+}  // namespace poise::model
 
 namespace poise::sim {
 
@@ -32,8 +37,12 @@ struct RobotYaml {
   int joint_index(const std::string& name) const;  // -1 if unknown
 };
 
-// Not RT-safe. Throws ConfigError(file, field, reason) on a missing file, a missing or
-// malformed field, an unknown joint in the channel map or the pose.
+// The simulator's view of a loaded robot model. Throws ConfigError when the model lacks what
+// the simulator needs (an IMU link; current channels numbered 0 .. n-1). Not RT-safe.
+RobotYaml robot_yaml_from_model(const model::RobotModel& m);
+// load_robot_model(path), then robot_yaml_from_model. Throws ConfigError(file, field, reason)
+// on a missing file, a missing or malformed field, an unknown joint in the channel map or the
+// pose, or a URDF the model refuses. Not RT-safe.
 RobotYaml load_robot_yaml(const std::string& path);
 
 }  // namespace poise::sim

@@ -371,8 +371,24 @@ RobotModel load_robot_model(const std::string& yaml_path) {
     if (m.imu_link < 0) throw ConfigError(yaml_path, "imu_link", "unknown link " + name);
   }
 
-  // ---- current-sense channel map ----
-  const yaml::Fields ch = root.map("current_sense").list("channels");
+  // ---- servo pulse mapping ----
+  const yaml::Fields sv = root.map("servo");
+  m.servo.neutral_us = sv.get<double>("neutral_us");
+  m.servo.us_per_rad = sv.positive("us_per_rad");
+  m.servo.min_us = sv.get<double>("min_us");
+  m.servo.max_us = sv.get<double>("max_us");
+
+  // ---- current-sense chain and channel map ----
+  const yaml::Fields cs = root.map("current_sense");
+  CurrentSenseCalibration& cal = m.current_sense;
+  cal.adc_bits = cs.integer("adc_bits", 1, 16);
+  cal.vref_V = cs.get<double>("vref_V");
+  cal.gain_V_per_V = cs.get<double>("gain_V_per_V");
+  cal.shunt_ohm = cs.get<double>("shunt_ohm");
+  cal.filter_tau_s = cs.get<double>("filter_tau_s");
+  cal.torque_constant_Nm_per_A = cs.get<double>("torque_constant_Nm_per_A");
+  cal.idle_A = cs.get<double>("idle_A");
+  const yaml::Fields ch = cs.list("channels");
   std::set<int> seen_ch;
   for (size_t k = 0; k < ch.size(); ++k) {
     CurrentChannel c;

@@ -76,6 +76,26 @@ struct CurrentChannel {
   int joint = -1;  // index into joints
 };
 
+// The servos' pulse mapping, the same for every joint (robot YAML `servo:`):
+// pulse_us = neutral_us + sign * us_per_rad * (q_rad - offset_rad), within [min_us, max_us].
+struct ServoCalibration {
+  double neutral_us = 1500.0;
+  double us_per_rad = 636.62;
+  double min_us = 500.0, max_us = 2500.0;
+};
+
+// The current-sense chain's nominal values, the same for every channel (robot YAML
+// `current_sense:`); the estimator YAML may override them per channel.
+struct CurrentSenseCalibration {
+  int adc_bits = 10;
+  double vref_V = 5.0;
+  double gain_V_per_V = 20.0;
+  double shunt_ohm = 0.08;
+  double filter_tau_s = 0.047;  // the RC low-pass before the ADC
+  double torque_constant_Nm_per_A = 0.69;
+  double idle_A = 0.005;  // a servo's supply current at rest
+};
+
 struct RobotModel {
   std::string yaml_path, urdf_path;
   std::string robot_name;
@@ -86,6 +106,8 @@ struct RobotModel {
   double mass_kg = 0.0;
   double height_m = 0.0;                             // sole to the highest geometry, zero pose
   std::vector<CurrentChannel> current_channels;      // in the order the board sends them
+  ServoCalibration servo;
+  CurrentSenseCalibration current_sense;
   std::map<std::string, std::vector<double>> poses;  // named poses, full q vectors
 
   int nq() const { return static_cast<int>(joints.size()); }

@@ -2,6 +2,7 @@
 if(POISE_WITH_SIM)
   add_executable(test_drivers_sim
     test_push_spec.cpp
+    test_robot_yaml.cpp
     test_sensing_models.cpp
     test_sim_robot.cpp
     test_thesis_patterns.cpp)

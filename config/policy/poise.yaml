@@ -50,6 +50,8 @@ feedback:
   max_rad: 0.35
   tilt_ref_tau_s: 0.5
   deadband_radps: 0.05       # gyro rates within this count as still
+  push_ankle_kd_pitch: 0.4   # extra ankle damping for boost_s after the currents show a push
+  boost_s: 0.2
 
 # IMU PD baselines: offset = clamp(kp*(tilt - standing tilt) + kd*rate, +-max_rad), URDF joint
 # senses (pitch about +y, roll about +x): positive gains are stabilising.

@@ -20,8 +20,9 @@ class BodyFeedback final {
   void track_standing(const Estimate& est, double dt_s) {
     ref_.track(est, dt_s, s_.tilt_ref_tau_s);
   }
-  // Adds the feedback offsets to q_d (both legs alike), scaled by weight (0..1).
-  void add(const PolicyJoints& pj, const Estimate& est, double weight, JointVec& q_d) const;
+  // Adds the feedback offsets to q_d (both legs alike); boost: the push's extra ankle damping
+  // is on (FeedbackSettings::push_ankle_kd_pitch).
+  void add(const PolicyJoints& pj, const Estimate& est, bool boost, JointVec& q_d) const;
 
  private:
   FeedbackSettings s_;

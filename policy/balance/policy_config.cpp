@@ -140,6 +140,8 @@ PolicyConfig load_policy_config(const std::string& path) {
       .num("max_rad", f.max_rad, 0, 1.0)
       .num("tilt_ref_tau_s", f.tilt_ref_tau_s, 0.001, 100)
       .num("deadband_radps", f.deadband_radps, 0, 5)
+      .num("push_ankle_kd_pitch", f.push_ankle_kd_pitch, -5, 5)
+      .num("boost_s", f.boost_s, 0, 5)
       .done();
   read_pd(path, "ankle", root["ankle"], c.ankle);
   read_pd(path, "hip", root["hip"], c.hip);

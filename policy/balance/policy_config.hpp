@@ -62,6 +62,11 @@ struct FeedbackSettings {
   double max_rad = 0.35;
   double tilt_ref_tau_s = 0.5;   // the standing tilt: low-passed while standing
   double deadband_radps = 0.05;  // rates within this are 0 (standing still: the exact stance)
+  // For boost_s after the push is detected (from the currents), the ankle pitch damping is
+  // raised by push_ankle_kd_pitch: stiff damping while the push lasts, which as a standing gain
+  // would make the loop oscillate (servo and gyro lag).
+  double push_ankle_kd_pitch = 0.4;
+  double boost_s = 0.2;
 };
 
 // The IMU-driven baselines: joint offset = kp*(tilt - tilt_standing) + kd*rate per axis (pitch

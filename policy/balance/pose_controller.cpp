@@ -120,7 +120,13 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
     if (state == BalanceState::kStanding) feedback_.track_standing(est, dt_s);
     // On in every state but the last approach to the stance (so that approach starts from the
     // exact approach point and the stance is reached the same way every time).
-    if (!(state == BalanceState::kReturning && settling_)) feedback_.add(pj_, est, 1.0, q_d);
+    if (out.transition && (out.reason == TransitionReason::kPushDetected ||
+                           out.reason == TransitionReason::kPushAgain))
+      push_t_ns_ = t_ns, pushed_ = true;
+    const bool boost = pushed_ &&
+                       (state == BalanceState::kCountering || state == BalanceState::kHolding) &&
+                       static_cast<double>(t_ns - push_t_ns_) * 1e-9 < cfg_.feedback.boost_s;
+    if (!(state == BalanceState::kReturning && settling_)) feedback_.add(pj_, est, boost, q_d);
   }
   limiter_.step(q_d, dt_s, speed);
 

@@ -165,6 +165,49 @@ TEST(PoiseController, feedback_damps_the_sway_with_stabilising_sign_and_is_silen
   }
 }
 
+TEST(PoiseController, a_detected_push_raises_the_ankle_damping_for_boost_s) {
+  const auto& s = setup();
+  const auto& pj = s.joints;
+  const FeedbackSettings& f = s.cfg.feedback;
+  ASSERT_GT(f.push_ankle_kd_pitch, 0.0);
+  ASSERT_GT(f.boost_s, 0.02);
+  PoseController ctl(pj, s.table, s.cfg, false);
+  SensorFrame in{};
+  PolicyOutput o{};
+  const int ap = pj.leg[kLegLeft][kAnklePitch];
+  const double w = 0.1 - f.deadband_radps;
+  // Rotating backwards without a push in the currents: the standing gain only. The rate is
+  // small, so the servo-speed limit never holds the command back.
+  Estimate e = test::quiet();
+  e.pitch_rate_radps = -0.1;
+  int i = 0;
+  for (; i < 20; ++i) ctl.step(e, in, i * kDt_ns, o);
+  ASSERT_EQ(o.state, BalanceState::kStanding);
+  EXPECT_NEAR(o.q_target_rad[ap], pj.standing_rad[ap] - f.ankle_kd_pitch * w, 1e-12);
+  // The currents show a push from the front: the boosted gain, for boost_s.
+  e = test::sagittal(3.0 * s.cfg.damped.onset_Nm, 50.0, -1, -0.1);
+  ctl.step(e, in, i++ * kDt_ns, o);
+  ASSERT_EQ(o.reason, TransitionReason::kPushDetected);
+  const int64_t t_push = (i - 1) * kDt_ns;
+  bool saw_boost = false, saw_end = false;
+  for (; i < 200; ++i) {
+    ctl.step(e, in, i * kDt_ns, o);
+    if (o.state != BalanceState::kCountering && o.state != BalanceState::kHolding) break;
+    // The pose's own ankle offset: standing + progress * table entry.
+    const auto& p = ctl.law().plane(kSagittal);
+    const double pose =
+        p.progress * s.table.sagittal(SagittalGroup::kChest, SagittalDir::kFront, p.bin)[ap];
+    const double fb = o.q_target_rad[ap] - pj.standing_rad[ap] - pose;
+    const bool boosted = static_cast<double>(i * kDt_ns - t_push) * 1e-9 < f.boost_s;
+    EXPECT_NEAR(fb, -(f.ankle_kd_pitch + (boosted ? f.push_ankle_kd_pitch : 0.0)) * w, 1e-9)
+        << "t " << static_cast<double>(i * kDt_ns - t_push) * 1e-9;
+    saw_boost = saw_boost || boosted;
+    saw_end = saw_end || !boosted;
+  }
+  EXPECT_TRUE(saw_boost);
+  EXPECT_TRUE(saw_end);
+}
+
 TEST(PoiseController, comes_back_to_the_identical_stance_after_different_pushes) {
   const auto& s = setup();
   PoseController ctl(s.joints, s.table, s.cfg, false);

@@ -55,8 +55,15 @@ imu_only:                    # the baseline detector, tuned to the same false-al
   samples: 3
 
 classifier:
-  kind: lda                  # rules | lda (both always run; this one is reported)
+  kind: logistic             # rules | lda | logistic (the rules and the trained one always run;
+                             # this one is reported). lda / logistic: how --train fits the linear
+                             # classifier (the loop scores it alike)
   trained_file: tigerbot_trained.yaml   # written by poise-campaign --train
+  training:                  # poise-campaign --train's settings
+    lda_shrinkage: 0.05      # kind lda: pooled covariance shrunk this far to its diagonal
+    logistic_l2: 0.001       # kind logistic: L2 penalty on the standardised weights ...
+    logistic_iterations: 3000  # ... full-batch gradient steps from zero ...
+    logistic_step: 0.5       # ... of this size (deterministic)
   rules:                     # SPEC §7's trends; ratios tuned on the training seeds (docs)
     coronal_ratio: 0.5
     one_leg_ratio: 1.2

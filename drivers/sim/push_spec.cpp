@@ -119,8 +119,20 @@ PushSpec parse_push_spec(const std::string& text) {
       } else {
         fail(text, "shape '" + std::string(val) + "' is not halfsine or rect");
       }
+    } else if (key == "off") {
+      // DX/DY/DZ in metres; a push point must stay on the link, so keep it small.
+      std::string_view v = val;
+      for (int k = 0; k < 3; ++k) {
+        const auto slash = v.find('/');
+        if ((k < 2) == (slash == std::string_view::npos) ||
+            !parse_number(v.substr(0, slash), "", p.offset_B[static_cast<std::size_t>(k)]) ||
+            std::abs(p.offset_B[static_cast<std::size_t>(k)]) > 0.5)
+          fail(text,
+               "offset '" + std::string(val) + "' is not DX/DY/DZ in metres (each within 0.5)");
+        v = slash == std::string_view::npos ? std::string_view{} : v.substr(slash + 1);
+      }
     } else {
-      fail(text, "unknown option '" + std::string(key) + "' (known: from, dur, shape)");
+      fail(text, "unknown option '" + std::string(key) + "' (known: from, dur, shape, off)");
     }
   }
   return p;

@@ -1,7 +1,7 @@
 #pragma once
 // A push on the simulated robot, as the command line writes it (DESIGN: --push SPEC):
 //
-//   REGION:MAGNITUDE@TIME[,from=DIR][,dur=SECONDS][,shape=halfsine|rect]
+//   REGION:MAGNITUDE@TIME[,from=DIR][,dur=SECONDS][,shape=halfsine|rect][,off=DX/DY/DZ]
 //
 //   REGION     R1 .. R10 (SPEC §7; R8 is this project's pelvis push, docs/sim.md)
 //   MAGNITUDE  soft | medium (presets in the sim YAML), or <x>Nm (peak torque about the feet:
@@ -12,9 +12,12 @@
 //              (0 front, 90 left, 180 back, 270 right, seen from above); default per region
 //   dur        length of the push; default from the preset / sim YAML
 //   shape      halfsine (default) or rect
+//   off        where within the region's area: an offset from the region's point, in the
+//              link's frame, metres (campaigns draw it at random within each region's area)
 //
 // Examples: R1:medium@1.0   R9:2.5Nm@0.5   R9:12N@2,from=right,dur=0.05,shape=rect
 
+#include <array>
 #include <string>
 
 namespace poise::sim {
@@ -36,6 +39,7 @@ struct PushSpec {
   double duration_s = 0.0;  // <= 0: default
   bool has_shape = false;
   PushShape shape = PushShape::kHalfSine;
+  std::array<double, 3> offset_B{};  // from the region's point, link frame. Unit: [m]
 };
 
 // Parses one spec. Throws ConfigError("command line", "--push", reason) on a malformed spec,

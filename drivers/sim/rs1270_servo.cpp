@@ -28,15 +28,29 @@ double rs1270_step(const Rs1270Params& p, Rs1270State& s, double pulse_us, doubl
   if (p.backlash_rad <= 0.0) s.engaged = true;
 
   if (s.engaged) {
+    // Teeth in contact: the rotor turns with the output (an impact on engagement takes the
+    // rotor to the output's speed; its inertia is in the joint's armature).
     s.motor_speed_radps = theta_dot_radps;
     s.torque_Nm = tau_engaged;
+    s.motor_torque_Nm = tau_engaged;
   } else {
-    // Teeth apart: the (light) motor spins at its no-load speed for this duty and delivers
-    // nothing until it has crossed the play.
-    s.motor_speed_radps = s.duty * p.noload_speed_radps;
+    // Teeth apart: the motor delivers nothing until it has crossed the play; its torque
+    // accelerates the rotor, ω_m → duty·ω0 with the mechanical time constant J·ω0/stall, solved
+    // exactly over the step (stable at any dt). That torque is what draws the current.
+    const double w_target = s.duty * p.noload_speed_radps;
+    const double w0 = s.motor_speed_radps;
+    if (p.rotor_inertia_kgm2 > 0.0 && dt_s > 0.0) {
+      const double tm_s = p.rotor_inertia_kgm2 * p.noload_speed_radps / p.stall_torque_Nm;
+      s.motor_speed_radps = w_target + (w0 - w_target) * std::exp(-dt_s / tm_s);
+      s.motor_torque_Nm = std::clamp(p.rotor_inertia_kgm2 * (s.motor_speed_radps - w0) / dt_s,
+                                     -p.stall_torque_Nm, p.stall_torque_Nm);
+    } else {
+      s.motor_speed_radps = w_target;
+      s.motor_torque_Nm = 0.0;
+    }
     s.torque_Nm = 0.0;
-    s.gap_rad =
-        std::clamp(s.gap_rad + (s.motor_speed_radps - theta_dot_radps) * dt_s, -half_gap, half_gap);
+    s.gap_rad = std::clamp(s.gap_rad + (0.5 * (w0 + s.motor_speed_radps) - theta_dot_radps) * dt_s,
+                           -half_gap, half_gap);
   }
   // Explicit and smoothed rather than MuJoCo's frictionloss: one constraint row per joint
   // less in the solver, and with the servos' armature it is stable at 1 ms.

@@ -121,6 +121,12 @@ SimConfig load_sim_config(const std::string& path) {
     yaml::opt(n, "gear_friction_Nm", path, "servo", c.servo.gear_friction_Nm);
     yaml::opt(n, "friction_speed_radps", path, "servo", c.servo.friction_speed_radps);
   }
+  // The rotor is the joint's armature (the rotor reflected through the gears), unless given.
+  c.servo.rotor_inertia_kgm2 = c.physics.joint_armature_kgm2;
+  if (const YAML::Node n = root["servo"])
+    yaml::opt(n, "rotor_inertia_kgm2", path, "servo", c.servo.rotor_inertia_kgm2);
+  if (c.servo.rotor_inertia_kgm2 < 0)
+    throw ConfigError(path, "servo.rotor_inertia_kgm2", "must be >= 0");
   yaml::require_positive(c.servo.stall_torque_Nm, path, "servo.stall_torque_Nm");
   yaml::require_positive(c.servo.noload_speed_radps, path, "servo.noload_speed_radps");
   yaml::require_positive(c.servo.full_duty_error_rad, path, "servo.full_duty_error_rad");

@@ -186,6 +186,7 @@ void SimRobot::schedule_push(const PushSpec& spec) {
   }
   if (spec.duration_s > 0.0) dur_s = spec.duration_s;
   p.shape = spec.has_shape ? spec.shape : cfg_.push_shape;
+  p.offset_B = spec.offset_B;
   p.start_ns = static_cast<int64_t>(std::llround(spec.t_s * 1e9));
   p.dur_ns = std::max<int64_t>(step_ns_, static_cast<int64_t>(std::llround(dur_s * 1e9)));
 
@@ -198,6 +199,7 @@ void SimRobot::schedule_push(const PushSpec& spec) {
   rec.from_deg = p.from_deg;
   rec.duration_s = static_cast<double>(p.dur_ns) * 1e-9;
   rec.shape = p.shape;
+  rec.offset_B = p.offset_B;
   p.record = static_cast<int>(log_.size());
   log_.push_back(rec);
   pushes_.push_back(p);
@@ -212,7 +214,13 @@ void SimRobot::apply_pushes() {
       for (int k = 0; k < 6; ++k) f[k] = 0.0;
       continue;
     }
-    const mjtNum* p_W = d_->site_xpos + 3 * p.site;
+    // The push point: the region's site moved by the spec's offset (in the body's frame).
+    const mjtNum* s_W = d_->site_xpos + 3 * p.site;
+    const mjtNum* R_B = d_->xmat + 9 * p.body;
+    double p_W[3];
+    for (int i = 0; i < 3; ++i)
+      p_W[i] = s_W[i] + R_B[3 * i] * p.offset_B[0] + R_B[3 * i + 1] * p.offset_B[1] +
+               R_B[3 * i + 2] * p.offset_B[2];
     if (!p.started) {
       // Direction and size are fixed when the push starts: from the robot's heading then, and
       // the point's height over the floor (the lever about the feet for a horizontal force).
@@ -256,7 +264,8 @@ void SimRobot::step_physics() {
       const double tau = rs1270_step(cfg_.servo, j.servo, j.pulse_us, theta, theta_dot, dt_sub);
       d_->qfrc_applied[j.dof_adr] = j.sign * tau;
       j.tau_joint_Nm = j.sign * j.servo.torque_Nm;
-      j.i_supply_A = supply_current_A(cfg_.current, j.servo.torque_Nm, j.servo.motor_speed_radps);
+      j.i_supply_A =
+          supply_current_A(cfg_.current, j.servo.motor_torque_Nm, j.servo.motor_speed_radps);
       j.i_accum_A += j.i_supply_A;
     }
     mj_step(m_, d_);

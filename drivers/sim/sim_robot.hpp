@@ -63,10 +63,11 @@ struct PushRecord {
   double from_deg = 0.0;  // where it came from, robot frame (0 front, 90 left)
   double duration_s = 0.0;
   PushShape shape = PushShape::kHalfSine;
-  bool applied = false;       // the push has started
-  double magnitude_Nm = 0.0;  // peak torque about the feet (force x height above the floor)
-  double force_N = 0.0;       // peak force
-  double height_m = 0.0;      // the point's height above the floor at the push's start
+  bool applied = false;              // the push has started
+  double magnitude_Nm = 0.0;         // peak torque about the feet (force x height above the floor)
+  double force_N = 0.0;              // peak force
+  double height_m = 0.0;             // the point's height above the floor at the push's start
+  std::array<double, 3> offset_B{};  // the point's offset from the region's point (link frame)
 };
 
 class SimRobot final : public RobotIo {
@@ -139,6 +140,7 @@ class SimRobot final : public RobotIo {
     PushShape shape = PushShape::kHalfSine;
     bool started = false, done = false;
     std::array<double, 3> dir_W{};
+    std::array<double, 3> offset_B{};  // from the region's site, in the body's frame
     double force_N = 0.0;
   };
 

@@ -1,7 +1,8 @@
 # The push estimator (current-based) and the IMU-only baseline detector, their configuration and
 # the location classifiers (docs/estimation.md). Needs the robot model (estimators/model) for
 # gravity torque.
-add_library(poise_est_push_config STATIC estimator_config.cpp lda_classifier.cpp rule_classifier.cpp
+add_library(poise_est_push_config STATIC estimator_config.cpp lda_classifier.cpp
+            logistic_training.cpp rule_classifier.cpp
             imu_only_detector.cpp)
 add_library(poise::est_push_config ALIAS poise_est_push_config)
 target_include_directories(poise_est_push_config PUBLIC ${PROJECT_SOURCE_DIR})

@@ -166,7 +166,7 @@ uint32_t plane_mask(const Fields& f, const YAML::Node& n, const std::string& key
 
 }  // namespace
 
-EstimatorConfig load_estimator_config(const std::string& path) {
+EstimatorConfig load_estimator_config(const std::string& path, bool require_trained) {
   EstimatorConfig cfg;
   cfg.file = path;
   const Fields f(path);
@@ -260,8 +260,22 @@ EstimatorConfig load_estimator_config(const std::string& path) {
     cfg.classifier = ClassifierKind::kRules;
   } else if (kind == "lda") {
     cfg.classifier = ClassifierKind::kLda;
+  } else if (kind == "logistic") {
+    cfg.classifier = ClassifierKind::kLogistic;
   } else {
-    throw ConfigError(path, "classifier.kind", "must be 'rules' or 'lda', got '" + kind + "'");
+    throw ConfigError(path, "classifier.kind",
+                      "must be 'rules', 'lda' or 'logistic', got '" + kind + "'");
+  }
+  const bool trained_kind = cfg.classifier != ClassifierKind::kRules;
+  if (cl["training"]) {
+    const YAML::Node t = cl["training"];
+    TrainingParams& tp = cfg.training;
+    const std::string w = "classifier.training";
+    tp.lda_shrinkage = f.opt(t, "lda_shrinkage", w, 0, 1, tp.lda_shrinkage);
+    tp.logistic_l2 = f.opt(t, "logistic_l2", w, 0, 100, tp.logistic_l2);
+    tp.logistic_iterations =
+        f.integer(t, "logistic_iterations", w, 1, 1000000, tp.logistic_iterations);
+    tp.logistic_step = f.opt(t, "logistic_step", w, 1e-6, 10, tp.logistic_step);
   }
   if (cl["rules"]) {
     const YAML::Node r = cl["rules"];
@@ -279,18 +293,24 @@ EstimatorConfig load_estimator_config(const std::string& path) {
     cfg.trained_file = (dir / f.str(cl, "trained_file", "classifier")).lexically_normal().string();
     if (fs::exists(cfg.trained_file)) {
       cfg.trained = load_trained_params(cfg.trained_file);
+      if (!require_trained && trained_kind && cfg.trained.method != kind)
+        cfg.trained = TrainedParams{};  // retraining by another method: start from nothing
+      if (require_trained && trained_kind && cfg.trained.method != kind)
+        throw ConfigError(path, "classifier.kind",
+                          "'" + kind + "' but " + cfg.trained_file + " was trained as '" +
+                              cfg.trained.method + "' (retrain: poise-campaign --train)");
       if (cfg.trained.onset_Nm > 0) {
         cfg.onset_Nm = cfg.trained.onset_Nm;
         cfg.end_Nm = std::min(cfg.end_Nm, 0.5 * cfg.onset_Nm);
       }
       if (cfg.trained.imu_gyro_radps > 0) cfg.imu_gyro_radps = cfg.trained.imu_gyro_radps;
       if (cfg.trained.imu_accel_mps2 > 0) cfg.imu_accel_mps2 = cfg.trained.imu_accel_mps2;
-    } else if (cfg.classifier == ClassifierKind::kLda) {
+    } else if (trained_kind && require_trained) {
       throw ConfigError(path, "classifier.trained_file",
                         "'" + cfg.trained_file + "' not found (train it: poise-campaign --train)");
     }
-  } else if (cfg.classifier == ClassifierKind::kLda) {
-    throw ConfigError(path, "classifier.trained_file", "missing (needed for kind: lda)");
+  } else if (trained_kind) {
+    throw ConfigError(path, "classifier.trained_file", "missing (needed for kind: " + kind + ")");
   }
   return cfg;
 }
@@ -300,6 +320,11 @@ TrainedParams load_trained_params(const std::string& path) {
   const YAML::Node root = load_file(path);
   TrainedParams p;
   p.n_features = f.integer(root, "n_features", "", 1, 1000, 0);
+  if (root["method"]) {
+    p.method = f.str(root, "method", "");
+    if (p.method != "lda" && p.method != "logistic")
+      throw ConfigError(path, "method", "must be 'lda' or 'logistic', got '" + p.method + "'");
+  }
   auto vec = [&](const YAML::Node& n, const std::string& field, std::size_t size) {
     if (!n.IsSequence() || n.size() != size)
       throw ConfigError(path, field, "must be a list of " + std::to_string(size) + " numbers");
@@ -326,8 +351,9 @@ TrainedParams load_trained_params(const std::string& path) {
     if (!m.IsSequence() || m.size() != 10)
       throw ConfigError(path, "magnitude", "must list 10 regions");
     for (std::size_t r = 0; r < 10; ++r) {
-      const std::vector<double> row = vec(m[r], "magnitude[" + std::to_string(r) + "]", 4);
-      for (std::size_t k = 0; k < 4; ++k) p.magnitude[r][k] = row[k];
+      const std::vector<double> row =
+          vec(m[r], "magnitude[" + std::to_string(r) + "]", kMagnitudeInputs);
+      for (std::size_t k = 0; k < kMagnitudeInputs; ++k) p.magnitude[r][k] = row[k];
     }
   }
   if (root["tuned"]) {
@@ -353,6 +379,7 @@ void save_trained_params(const std::string& path, const TrainedParams& p,
   YAML::Emitter e;
   e.SetDoublePrecision(10);
   e << YAML::BeginMap;
+  e << YAML::Key << "method" << YAML::Value << p.method;
   e << YAML::Key << "n_features" << YAML::Value << p.n_features;
   e << YAML::Key << "feature_mean" << YAML::Value << YAML::Flow << p.feature_mean;
   e << YAML::Key << "feature_scale" << YAML::Value << YAML::Flow << p.feature_scale;

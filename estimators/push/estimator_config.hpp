@@ -16,7 +16,17 @@
 
 namespace poise::est {
 
-enum class ClassifierKind : uint8_t { kRules, kLda };
+// kRules: the thesis's trends. kLda, kLogistic: the trained linear classifier (the same scores in
+// the loop), trained as a linear discriminant or by logistic regression.
+enum class ClassifierKind : uint8_t { kRules, kLda, kLogistic };
+
+// How `poise-campaign --train` fits the linear classifier (estimator YAML classifier.training).
+struct TrainingParams {
+  double lda_shrinkage = 0.05;  // pooled covariance shrunk this far towards its diagonal
+  double logistic_l2 = 1e-3;    // L2 penalty on the standardised weights
+  int logistic_iterations = 3000;
+  double logistic_step = 0.5;  // gradient step on the mean log-loss
+};
 
 // The thesis's rule trends (SPEC §7), as ratios of external-torque increments. Defaults are the
 // values docs/estimation.md reports; the YAML may override each.
@@ -30,25 +40,30 @@ struct RuleParams {
   double knee_roll_ratio = 0.6;    // coronal: leg rolls / ankle rolls above this: knee (R10)
 };
 
-// What `poise-campaign --train` learns from simulated pushes (docs/estimation.md): the linear
-// discriminant, score_k = w_k · x + b_k over the feature vector (push_features.hpp), largest
-// wins; and the per-region gain from the ankle sums to the push's torque about the feet.
+// What `poise-campaign --train` learns from simulated pushes (docs/estimation.md): a linear
+// classifier, score_k = w_k · x + b_k over the feature vector (push_features.hpp), largest wins,
+// trained either as a linear discriminant or by multinomial logistic regression (method); and the
+// per-region regression from the window's features to the push's torque about the feet.
+inline constexpr std::size_t kMagnitudeInputs = 6;
 struct TrainedParams {
-  // [region − 1]: push_Nm = m0·leg peak sum + m1·ankle sum peak + m2·gyro peak + m3 (least
-  // squares on the training pushes); untrained: the ankle sum alone.
-  std::array<std::array<double, 4>, 10> magnitude{{{0, 1, 0, 0},
-                                                   {0, 1, 0, 0},
-                                                   {0, 1, 0, 0},
-                                                   {0, 1, 0, 0},
-                                                   {0, 1, 0, 0},
-                                                   {0, 1, 0, 0},
-                                                   {0, 1, 0, 0},
-                                                   {0, 1, 0, 0},
-                                                   {0, 1, 0, 0},
-                                                   {0, 1, 0, 0}}};
+  // [region − 1]: push_Nm = m0·(leg channels' peak sum) + m1·(ankle sums' peak) + m2·(gyro peak)
+  // + m3·(first segment's external torque) + m4·(second segment's) + m5, least squares on the
+  // relative error of the training pushes. The early segments carry the size of a hard push
+  // before the feet tip and the ankles plateau. Untrained: the ankle sum alone.
+  std::array<std::array<double, kMagnitudeInputs>, 10> magnitude{{{0, 1, 0, 0, 0, 0},
+                                                                  {0, 1, 0, 0, 0, 0},
+                                                                  {0, 1, 0, 0, 0, 0},
+                                                                  {0, 1, 0, 0, 0, 0},
+                                                                  {0, 1, 0, 0, 0, 0},
+                                                                  {0, 1, 0, 0, 0, 0},
+                                                                  {0, 1, 0, 0, 0, 0},
+                                                                  {0, 1, 0, 0, 0, 0},
+                                                                  {0, 1, 0, 0, 0, 0},
+                                                                  {0, 1, 0, 0, 0, 0}}};
   // Detection thresholds tuned to one false-alarm margin over quiet standing (both detectors
   // alike); 0 = not tuned, the estimator YAML's values stand.
   double onset_Nm = 0, imu_gyro_radps = 0, imu_accel_mps2 = 0;
+  std::string method = "lda";  // how w and b were trained: "lda" or "logistic"
   int n_features = 0;
   std::vector<int> classes;                         // region numbers, 1..10
   std::vector<std::vector<double>> w;               // [class][feature]
@@ -109,12 +124,15 @@ struct EstimatorConfig {
 
   ClassifierKind classifier = ClassifierKind::kRules;
   RuleParams rules{};
+  TrainingParams training{};
   TrainedParams trained{};
   std::string trained_file;  // resolved path, "" when not given
 };
 
-// Reads path and the robot YAML it names. Throws ConfigError(file, field, reason).
-EstimatorConfig load_estimator_config(const std::string& path);
+// Reads path and the robot YAML it names. Throws ConfigError(file, field, reason). A trained
+// classifier kind needs its trained_file, trained by the same method, unless require_trained is
+// false (poise-campaign --train, which writes it): then a missing or other file is ignored.
+EstimatorConfig load_estimator_config(const std::string& path, bool require_trained = true);
 
 // Reads an LDA parameter file (what --train writes). Throws ConfigError.
 TrainedParams load_trained_params(const std::string& path);

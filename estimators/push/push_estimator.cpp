@@ -381,6 +381,16 @@ void PushEstimator::detect(int64_t t_ns, double dt_s, Estimate& out) {
         feat_.pitch_int_rad += pitch_rate_ * dt_s;
         feat_.roll_int_rad += roll_rate_ * dt_s;
         feat_.yaw_int_rad += yaw_rate_ * dt_s;
+        // The time course, by segment of the window.
+        const double since_s = static_cast<double>(t_ns - onset_ns_) * 1e-9;
+        const int q = std::clamp(
+            static_cast<int>(since_s / std::max(1e-6, cfg_.classify_s) * kFeatureSegments), 0,
+            kFeatureSegments - 1);
+        for (int c = 0; c < n; ++c) feat_.seg_sum_Nm[q][c] += r_Nm_[c] - base_r_.mean(c);
+        ++feat_.seg_n[q];
+        feat_.seg_gyro_rad[q][0] += pitch_rate_ * dt_s;
+        feat_.seg_gyro_rad[q][1] += roll_rate_ * dt_s;
+        feat_.seg_gyro_rad[q][2] += yaw_rate_ * dt_s;
         window_gyro_peak_ = std::max(window_gyro_peak_, std::hypot(pitch_rate_, roll_rate_));
         feat_.gyro_peak_radps = window_gyro_peak_;
         if (reading_.saturated_mask != 0) feat_.saturated = true;
@@ -407,7 +417,7 @@ void PushEstimator::classify(Estimate& out) {
   classified_ = true;
   rule_region_ = classify_by_rules(cfg_, feat_);
   lda_region_ = classify_by_lda(cfg_.trained, feat_);
-  PushRegion r = cfg_.classifier == ClassifierKind::kLda ? lda_region_ : rule_region_;
+  PushRegion r = cfg_.classifier == ClassifierKind::kRules ? rule_region_ : lda_region_;
   // A foot that slipped sideways: one leg's roll channels spike, the other leg and the sagittal
   // joints stay quiet, and the body does not turn (SPEC §7, thesis §13.5.8).
   double roll_leg[2] = {0, 0}, sag_all = 0;
@@ -430,10 +440,13 @@ void PushEstimator::classify(Estimate& out) {
   held_.coronal_dir = static_cast<int8_t>(-sign_of(feat_.roll_int_rad, 1e-4));
   const int ri = static_cast<int>(r);
   if (ri >= 1 && ri <= 10) {
-    // Per region: a·(leg channels' peak sum) + b·(ankle sums' peak) + c·(gyro peak) + d.
-    const std::array<double, 4>& m = cfg_.trained.magnitude[ri - 1];
-    held_.push_Nm = std::max(0.0, m[0] * feat_.leg_sum_Nm + m[1] * ankle_sum_peak_Nm() +
-                                      m[2] * window_gyro_peak_ + m[3]);
+    // Per region, linear in the window's peaks and its early load (TrainedParams::magnitude).
+    const std::array<double, kMagnitudeInputs>& m = cfg_.trained.magnitude[ri - 1];
+    std::array<double, kMagnitudeInputs> u{};
+    feat_.magnitude_inputs(cfg_.waist_channel, u);
+    double est = 0;
+    for (std::size_t k = 0; k < kMagnitudeInputs; ++k) est += m[k] * u[k];
+    held_.push_Nm = std::max(0.0, est);
   } else {
     held_.push_Nm = ankle_sum_peak_Nm();
   }

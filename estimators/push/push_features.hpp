@@ -8,7 +8,11 @@
 // channels' peak magnitudes, then the log of that sum, then the gyro's integrated pitch, roll and
 // yaw over the window, each over the sum of their magnitudes (the direction of the fall, and the
 // twist that tells a shoulder from the chest when the waist hides it, SPEC §7 R2/R3), then the
-// log of the gyro's peak rate.
+// log of the gyro's peak rate; then the time course: the window cut into kFeatureSegments equal
+// segments, each channel's mean signed external torque in each (over the same peak sum), and the
+// gyro's pitch, roll and yaw integrals in each (over the same gyro sum). Peaks alone lose the
+// order in which the joints load: a push low on the leg loads that leg's ankle first and the
+// body's sway reaches the other joints later, a push high up tips the whole body at once.
 
 #include <array>
 #include <cmath>
@@ -18,6 +22,7 @@
 namespace poise::est {
 
 inline constexpr int kFeatureChannels = kMaxCurrentChannels;
+inline constexpr int kFeatureSegments = 4;
 
 struct PushFeatures {
   int n_channels = 0;
@@ -30,9 +35,34 @@ struct PushFeatures {
   double pitch_int_rad = 0, roll_int_rad = 0, yaw_int_rad = 0;  // ∫ rate dt over the window
   double ankle_sagittal_Nm = 0, ankle_coronal_Nm = 0;           // peaks of the ankle sums per plane
   bool saturated = false;  // a channel saturated within the window
+  // The time course: per segment of the window, Σ over fresh samples of each channel's signed
+  // external torque, how many samples, and ∫ pitch, roll, yaw rate dt.
+  std::array<std::array<double, kMaxCurrentChannels>, kFeatureSegments> seg_sum_Nm{};
+  std::array<int, kFeatureSegments> seg_n{};
+  std::array<std::array<double, 3>, kFeatureSegments> seg_gyro_rad{};
+
+  // Σ over the channels but skip of |mean signed external torque| in segment q: how hard the
+  // joints were loaded early on. Unit: [N·m]
+  double segment_load_Nm(int q, int skip) const {
+    const double n_q = seg_n[q] > 0 ? static_cast<double>(seg_n[q]) : 1.0;
+    double sum = 0;
+    for (int c = 0; c < n_channels; ++c)
+      if (c != skip) sum += std::abs(seg_sum_Nm[q][c]) / n_q;
+    return sum;
+  }
+  // What the magnitude regression (TrainedParams::magnitude) multiplies.
+  template <typename Out>
+  void magnitude_inputs(int skip, Out& u) const {
+    u[0] = leg_sum_Nm;
+    u[1] = std::hypot(ankle_sagittal_Nm, ankle_coronal_Nm);
+    u[2] = gyro_peak_radps;
+    u[3] = segment_load_Nm(0, skip);
+    u[4] = segment_load_Nm(1, skip);
+    u[5] = 1.0;
+  }
 
   // Number of entries in the vector for n channels.
-  static constexpr int size(int n) { return n + 5; }
+  static constexpr int size(int n) { return n + 5 + kFeatureSegments * (n + 3); }
 
   // RT-safe. Writes size(n_channels) values into x.
   template <typename Out>
@@ -47,6 +77,11 @@ struct PushFeatures {
     x[k++] = roll_int_rad / g;
     x[k++] = yaw_int_rad / g;
     x[k++] = std::log(gyro_peak_radps + 1e-3);
+    for (int q = 0; q < kFeatureSegments; ++q) {
+      const double n_q = seg_n[q] > 0 ? static_cast<double>(seg_n[q]) : 1.0;
+      for (int c = 0; c < n_channels; ++c) x[k++] = seg_sum_Nm[q][c] / n_q / s;
+      for (int a = 0; a < 3; ++a) x[k++] = seg_gyro_rad[q][a] / g;
+    }
   }
 };
 

@@ -53,6 +53,18 @@ void expect_rejected(const std::string& spec, const std::string& reason_part) {
   }
 }
 
+TEST(PushSpec, parses_a_point_offset_within_the_region) {
+  const PushSpec p = parse_push_spec("R1:1.5Nm@1.0,off=0.01/-0.02/0.005");
+  EXPECT_DOUBLE_EQ(p.offset_B[0], 0.01);
+  EXPECT_DOUBLE_EQ(p.offset_B[1], -0.02);
+  EXPECT_DOUBLE_EQ(p.offset_B[2], 0.005);
+  EXPECT_DOUBLE_EQ(parse_push_spec("R1:soft@1").offset_B[1], 0.0);
+  EXPECT_THROW(parse_push_spec("R1:soft@1,off=0.01/0.02"), ConfigError);
+  EXPECT_THROW(parse_push_spec("R1:soft@1,off=0.01/0.02/0.03/0.04"), ConfigError);
+  EXPECT_THROW(parse_push_spec("R1:soft@1,off=a/0/0"), ConfigError);
+  EXPECT_THROW(parse_push_spec("R1:soft@1,off=1/0/0"), ConfigError);  // off the robot
+}
+
 TEST(PushSpec, unknown_region_is_a_config_error) {
   expect_rejected("R11:soft@1", "unknown region 'R11'");
   expect_rejected("R0:soft@1", "unknown region");

@@ -68,6 +68,30 @@ TEST(Rs1270Servo, backlash_delivers_no_torque_until_the_play_is_crossed) {
   EXPECT_NEAR(s.gap_rad, -0.5 * p.backlash_rad, 1e-12);
 }
 
+TEST(Rs1270Servo, motor_draws_current_while_it_crosses_the_play) {
+  // The pot is on the output: an error drives the motor at once, and with the teeth apart its
+  // torque accelerates the rotor, which takes current although nothing reaches the output.
+  Rs1270Params p;
+  p.gear_friction_Nm = 0.0;
+  Rs1270State s;
+  s.gap_rad = 0.5 * p.backlash_rad;
+  rs1270_step(p, s, 1500.0 + 0.05 * p.us_per_rad, 0.0, 0.0, 1e-4);
+  ASSERT_TRUE(s.engaged);
+  const double out = rs1270_step(p, s, 1500.0 - 0.05 * p.us_per_rad, 0.0, 0.0, 1e-4);
+  EXPECT_FALSE(s.engaged);
+  EXPECT_EQ(out, 0.0);
+  EXPECT_LT(s.motor_torque_Nm, -0.5);  // about stall·duty at first: the rotor starts from rest
+  EXPECT_LT(s.motor_speed_radps, 0.0);
+  // A massless rotor (the old model) would draw nothing beyond the no-load current.
+  Rs1270Params massless = p;
+  massless.rotor_inertia_kgm2 = 0.0;
+  Rs1270State m;
+  m.gap_rad = 0.5 * p.backlash_rad;
+  rs1270_step(massless, m, 1500.0 + 0.05 * p.us_per_rad, 0.0, 0.0, 1e-4);
+  rs1270_step(massless, m, 1500.0 - 0.05 * p.us_per_rad, 0.0, 0.0, 1e-4);
+  EXPECT_EQ(m.motor_torque_Nm, 0.0);
+}
+
 TEST(SupplyCurrent, is_idle_plus_torque_over_k_whatever_the_sign) {
   const SupplyCurrentParams p;
   EXPECT_DOUBLE_EQ(supply_current_A(p, 0.0, 0.0), 0.005);

@@ -177,6 +177,28 @@ TEST(SimRobot, push_log_has_time_region_direction_and_magnitude) {
   EXPECT_FALSE(log[2].applied);  // not yet
 }
 
+TEST(SimRobot, a_point_offset_moves_the_push_within_its_region) {
+  // The same torque about the feet 3 cm lower on the chest: a lower point, a larger force.
+  auto applied = [](const std::string& spec) {
+    SimRobot robot(shipped_config());
+    robot.schedule_push(parse_push_spec(spec));
+    const JointCommand cmd = standing_command(robot);
+    SensorFrame f;
+    for (int k = 0; k <= 520; ++k) {
+      robot.read(int64_t{k} * 1'000'000, f);
+      robot.write(0, cmd);
+    }
+    return robot.push_log().front();
+  };
+  const PushRecord centre = applied("R1:2Nm@0.5");
+  const PushRecord low = applied("R1:2Nm@0.5,off=0/0.02/-0.03");
+  ASSERT_TRUE(centre.applied && low.applied);
+  EXPECT_NEAR(centre.height_m - low.height_m, 0.03, 2e-3);  // the torso stands upright
+  EXPECT_NEAR(low.force_N * low.height_m, 2.0, 1e-9);
+  EXPECT_GT(low.force_N, centre.force_N);
+  EXPECT_DOUBLE_EQ(low.offset_B[1], 0.02);
+}
+
 TEST(SimRobot, push_direction_sets_which_way_the_robot_leans) {
   // Pushed from the front, the robot rocks backwards: a negative pitch rate (about +y, with x
   // forward) in the gyro's first 50 ms after the push; from the back, the opposite.

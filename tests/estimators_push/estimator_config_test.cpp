@@ -70,7 +70,7 @@ TEST(EstimatorConfig, names_file_and_field_of_a_bad_value) {
   expect_config_error(variant("lag_smoothing_s: 0.008", "lag_smoothing_s: -1"),
                       "current.lag_smoothing_s");
   expect_config_error(variant("onset_samples: 3", "onset_samples: 2.5"), "detector.onset_samples");
-  expect_config_error(variant("kind: lda ", "kind: forest "), "classifier.kind");
+  expect_config_error(variant("kind: logistic ", "kind: forest "), "classifier.kind");
   expect_config_error(variant("sagittal: \\[LAL", "sagittal: [XYZ"), "planes.sagittal[0]");
   expect_config_error(variant("medium_max_Nm: 5.5", "medium_max_Nm: 1.0"),
                       "magnitude.medium_max_Nm");
@@ -88,10 +88,37 @@ TEST(EstimatorConfig, missing_file_is_a_config_error) {
   EXPECT_THROW(load_estimator_config("/nonexistent/x.yaml"), ConfigError);
 }
 
-TEST(EstimatorConfig, lda_without_a_trained_file_is_a_config_error) {
-  expect_config_error(variant("kind: rules", "kind: lda", "trained_file: tigerbot_trained.yaml",
+TEST(EstimatorConfig, a_trained_kind_without_its_trained_file_is_a_config_error) {
+  expect_config_error(variant("kind: logistic", "kind: lda", "trained_file: tigerbot_trained.yaml",
                               "trained_file: nope.yaml"),
                       "classifier.trained_file");
+  expect_config_error(variant("trained_file: tigerbot_trained.yaml", "trained_file: nope.yaml"),
+                      "classifier.trained_file");
+}
+
+TEST(EstimatorConfig, a_trained_file_of_another_method_is_a_config_error_unless_retraining) {
+  const std::string p = variant("kind: logistic", "kind: lda");
+  try {
+    load_estimator_config(p);
+    ADD_FAILURE() << "no ConfigError for the method";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(e.field().find("classifier.kind"), std::string::npos) << e.what();
+  }
+  // poise-campaign --train: the other method's file is ignored, not an error.
+  const EstimatorConfig cfg = load_estimator_config(p, /*require_trained=*/false);
+  EXPECT_EQ(cfg.classifier, ClassifierKind::kLda);
+  EXPECT_EQ(cfg.trained.n_features, 0);
+  std::filesystem::remove(p);
+}
+
+TEST(EstimatorConfig, loads_the_training_settings) {
+  const EstimatorConfig cfg = load_estimator_config(kYaml);
+  EXPECT_EQ(cfg.classifier, ClassifierKind::kLogistic);
+  EXPECT_EQ(cfg.trained.method, "logistic");
+  EXPECT_DOUBLE_EQ(cfg.training.logistic_l2, 0.001);
+  EXPECT_EQ(cfg.training.logistic_iterations, 3000);
+  expect_config_error(variant("logistic_step: 0.5", "logistic_step: -1"),
+                      "classifier.training.logistic_step");
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <random>
 
+#include "estimators/push/logistic_training.hpp"
 #include "estimators/push/rule_classifier.hpp"
 
 namespace poise::est {
@@ -65,13 +66,14 @@ TEST(LdaClassifier, parameters_survive_a_save_and_load) {
   for (int k = 0; k < 30; ++k)
     for (int r : {1, 5, 9}) train.push_back({vec(pattern(r, rng)), r});
   TrainedParams p = train_lda(train, 0.1);
-  p.magnitude[4] = {0.5, 1.7, 0.2, 0.1};
+  p.magnitude[4] = {0.5, 1.7, 0.2, 0.3, 0.4, 0.1};
   const std::string path = testing::TempDir() + "/trained_test.yaml";
   save_trained_params(path, p, "test");
   const TrainedParams q = load_trained_params(path);
   std::filesystem::remove(path);
   EXPECT_DOUBLE_EQ(q.magnitude[4][1], 1.7);
-  EXPECT_DOUBLE_EQ(q.magnitude[4][3], 0.1);
+  EXPECT_DOUBLE_EQ(q.magnitude[4][5], 0.1);
+  EXPECT_EQ(q.method, "lda");
   for (int k = 0; k < 20; ++k) {
     const PushFeatures f = pattern(1 + 4 * (k % 3), rng);
     EXPECT_EQ(classify_by_lda(p, f), classify_by_lda(q, f));
@@ -88,6 +90,64 @@ TEST(LdaClassifier, refuses_features_of_the_wrong_size) {
   f.n_channels = 9;
   EXPECT_EQ(classify_by_lda(p, f), PushRegion::kNone);
   EXPECT_THROW(train_lda({{vec(pattern(1, rng)), 1}}, 0.1), std::invalid_argument);
+}
+
+TEST(LogisticTraining, trained_on_separable_patterns_classifies_new_ones) {
+  std::mt19937 rng(3);
+  std::vector<LdaSample> train;
+  for (int k = 0; k < 60; ++k)
+    for (int r : {1, 5, 9}) train.push_back({vec(pattern(r, rng)), r});
+  const TrainingParams tp;
+  const TrainedParams p = train_logistic(train, tp);
+  EXPECT_EQ(p.method, "logistic");
+  ASSERT_EQ(p.classes.size(), 3u);
+  int right = 0, total = 0;
+  for (int k = 0; k < 50; ++k)
+    for (int r : {1, 5, 9}) {
+      right += classify_by_lda(p, pattern(r, rng)) == static_cast<PushRegion>(r);
+      ++total;
+    }
+  EXPECT_EQ(right, total);
+  // Deterministic: the same samples give the same weights.
+  const TrainedParams q = train_logistic(train, tp);
+  EXPECT_EQ(p.w, q.w);
+  EXPECT_EQ(p.b, q.b);
+}
+
+TEST(LogisticTraining, fits_a_boundary_a_shared_covariance_cannot) {
+  // Two classes with the same mean in x0 but different spreads along it, told apart by x1 only
+  // where the spread says so: logistic regression weighs x1, as the data ask.
+  std::mt19937 rng(4);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  std::vector<LdaSample> train, test;
+  for (int k = 0; k < 400; ++k) {
+    const int r = 1 + 4 * (k % 2);
+    const double x1 = (r == 1 ? -1.0 : 1.0) + 0.5 * n01(rng);
+    (k < 300 ? train : test).push_back({{n01(rng) * (r == 1 ? 1.0 : 3.0), x1}, r});
+  }
+  TrainingParams tp;
+  const TrainedParams p = train_logistic(train, tp);
+  int right = 0;
+  for (const LdaSample& s : test) {
+    double best = -1e300;
+    int cls = 0;
+    for (std::size_t k = 0; k < p.classes.size(); ++k) {
+      double z = p.b[k];
+      for (int i = 0; i < 2; ++i)
+        z += p.w[k][static_cast<std::size_t>(i)] *
+             (s.x[static_cast<std::size_t>(i)] - p.feature_mean[static_cast<std::size_t>(i)]) /
+             p.feature_scale[static_cast<std::size_t>(i)];
+      if (z > best) best = z, cls = p.classes[k];
+    }
+    right += cls == s.region;
+  }
+  EXPECT_GT(right, 90);  // of 100: x1 alone separates them to ~98 %
+}
+
+TEST(LogisticTraining, refuses_one_class_and_mixed_sizes) {
+  const TrainingParams tp;
+  EXPECT_THROW(train_logistic({{{1.0, 2.0}, 1}, {{1.5, 2.0}, 1}}, tp), std::invalid_argument);
+  EXPECT_THROW(train_logistic({{{1.0, 2.0}, 1}, {{1.5}, 5}}, tp), std::invalid_argument);
 }
 
 }  // namespace

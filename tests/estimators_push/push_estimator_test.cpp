@@ -175,6 +175,42 @@ TEST_F(Fixture, chest_push_is_detected_quickly_and_classified_r1_with_direction)
   EXPECT_GT(e.push_Nm, 1.0);
 }
 
+TEST_F(Fixture, features_keep_the_time_course_of_each_channel_over_the_window) {
+  run(1000);
+  // A push that loads the right ankle at once and the left hip only later.
+  bool seen = false;
+  PushFeatures f;
+  for (int k = 0; k < 400; ++k, t += kMs) {
+    robot->extra_Nm_.fill(0.0);
+    robot->extra_Nm_[ch("RAL")] = k < 100 ? 1.0 * std::sin(M_PI * k / 100.0) : 0.0;
+    robot->extra_Nm_[ch("LH")] = k >= 100 && k < 250 ? 0.6 : 0.0;
+    est.step(robot->frame(t), robot->command(), t, e);
+    if (est.classified()) {
+      seen = true;
+      f = est.features();
+    }
+  }
+  ASSERT_TRUE(seen);
+  const int ral = ch("RAL"), lh = ch("LH");
+  int n = 0;
+  for (int q = 0; q < kFeatureSegments; ++q) n += f.seg_n[q];
+  EXPECT_NEAR(n, cfg.classify_s * 1000, 2);  // every fresh sample of the window, once
+  auto mean = [&](int q, int c) { return f.seg_sum_Nm[q][c] / std::max(1, f.seg_n[q]); };
+  EXPECT_GT(mean(0, ral), 0.3);                    // the ankle first ...
+  EXPECT_LT(std::abs(mean(0, lh)), 0.05);          // ... the hip not yet ...
+  EXPECT_GT(mean(kFeatureSegments - 1, lh), 0.4);  // ... then the hip, the ankle done
+  EXPECT_LT(mean(kFeatureSegments - 1, ral), 0.2);
+  std::vector<double> x(static_cast<std::size_t>(PushFeatures::size(f.n_channels)));
+  f.to_vector(x);
+  for (double v : x) EXPECT_TRUE(std::isfinite(v));
+  // The magnitude regression's inputs: the early load is the first segments' sum.
+  std::array<double, kMagnitudeInputs> u{};
+  f.magnitude_inputs(cfg.waist_channel, u);
+  EXPECT_NEAR(u[3], f.segment_load_Nm(0, cfg.waist_channel), 1e-12);
+  EXPECT_GT(u[3], 0.3);
+  EXPECT_DOUBLE_EQ(u[5], 1.0);
+}
+
 TEST_F(Fixture, rules_tell_shin_thigh_shoulder_and_coronal_pushes_apart) {
   // The rules with their documented default ratios (the shipped YAML tunes them on the sim).
   cfg.rules = RuleParams{};

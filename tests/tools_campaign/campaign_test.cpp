@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -74,6 +76,38 @@ TEST(Campaign, the_same_seed_gives_the_same_trials_and_results) {
   const nlohmann::json s = summarize(c, ra);
   EXPECT_EQ(s["hold"]["pushed_trials"].get<int>(), 2);
   EXPECT_TRUE(s["hold"]["region"]["rules"]["rows"].contains("R9"));
+}
+
+TEST(Campaign, push_points_are_drawn_within_each_regions_area_or_fixed_on_request) {
+  const TrialContext ctx = context();
+  CampaignConfig c = ctx.campaign;
+  c.trials = 200;
+  c.quiet_trials = 0;
+  const auto specs = make_trial_specs(c);
+  std::array<std::array<double, 3>, 10> lo{}, hi{};
+  for (const TrialSpec& s : specs)
+    for (std::size_t ax = 0; ax < 3; ++ax) {
+      const auto& area = c.area_m[static_cast<std::size_t>(s.region - 1)][ax];
+      EXPECT_GE(s.offset_m[ax], area[0]);
+      EXPECT_LE(s.offset_m[ax], area[1]);
+      lo[static_cast<std::size_t>(s.region - 1)][ax] =
+          std::min(lo[static_cast<std::size_t>(s.region - 1)][ax], s.offset_m[ax]);
+      hi[static_cast<std::size_t>(s.region - 1)][ax] =
+          std::max(hi[static_cast<std::size_t>(s.region - 1)][ax], s.offset_m[ax]);
+    }
+  // The shipped areas: the chest spans 6 cm across, and 20 draws use most of it.
+  EXPECT_DOUBLE_EQ(c.area_m[0][1][1] - c.area_m[0][1][0], 0.06);
+  EXPECT_GT(hi[0][1] - lo[0][1], 0.04);
+  EXPECT_GT(hi[8][0] - lo[8][0], 0.03);  // R9 varies fore-aft
+  // Seeded: the same config gives the same points; --fixed-points puts every push at the sim's
+  // point and leaves the other draws as they were.
+  EXPECT_EQ(make_trial_specs(c)[7].offset_m, specs[7].offset_m);
+  c.fixed_points = true;
+  const auto fixed = make_trial_specs(c);
+  for (std::size_t i = 0; i < fixed.size(); ++i) {
+    EXPECT_EQ(fixed[i].offset_m, (std::array<double, 3>{0, 0, 0}));
+    EXPECT_EQ(fixed[i].magnitude_Nm, specs[i].magnitude_Nm);
+  }
 }
 
 int run_cli(const std::string& args) {

@@ -70,13 +70,15 @@ std::string usage() {
   return "usage: poise-campaign --config FILE [--json OUT] [--trials N] [--quiet-trials N]\n"
          "                      [--seed N] [--regions R1,R2,...] [--magnitudes soft,medium,hard]\n"
          "                      [--controllers hold,...] [--threads N] [--plots DIR]\n"
-         "                      [--train OUT.yaml] [--no-progress]\n"
+         "                      [--train OUT.yaml] [--no-progress] [--fixed-points]\n"
          "                      [--sweep impulse [--sweep-iterations N] [--sweep-max-Nm X]]\n"
          "                      [--policy FILE]\n"
          "  Runs seeded simulated pushes (trials spread round-robin over regions x magnitudes)\n"
          "  and quiet-standing trials; writes per-trial rows and summary tables to --json, SVG\n"
          "  plots of one trial per region to --plots, and with --train the classifier and\n"
-         "  magnitude parameters learned from these trials (docs/estimation.md).\n";
+         "  magnitude parameters learned from these trials (docs/estimation.md). Each push lands\n"
+         "  at a random point within its region's area (push_areas), or with --fixed-points at\n"
+         "  the sim's one point per region.\n";
 }
 
 CampaignConfig load_campaign_config(int argc, char** argv) {
@@ -84,7 +86,7 @@ CampaignConfig load_campaign_config(int argc, char** argv) {
                      {"--config", "--json", "--trials", "--quiet-trials", "--seed", "--regions",
                       "--magnitudes", "--controllers", "--threads", "--plots", "--train", "--sweep",
                       "--sweep-iterations", "--sweep-max-Nm", "--policy"},
-                     {"--no-progress"});
+                     {"--no-progress", "--fixed-points"});
   CampaignConfig c;
   c.file = args.required("--config");
   const std::string& f = c.file;
@@ -120,9 +122,27 @@ CampaignConfig load_campaign_config(int argc, char** argv) {
     c.coronal_Nm[k] = range(f, m[name]["coronal_Nm"], field + ".coronal_Nm", 0.01, 100);
   }
   c.saturation_Nm = num(f, y["saturation_Nm"], "saturation_Nm", 0, 100);
+  if (const YAML::Node a = y["push_areas"]) {
+    if (!a.IsMap()) throw ConfigError(f, "push_areas", "must map R1..R10 to {x, y, z} ranges");
+    for (const auto& kv : a) {
+      const std::string name = kv.first.as<std::string>();
+      int n = 0;
+      if (name.size() < 2 || name[0] != 'R' || std::sscanf(name.c_str() + 1, "%d", &n) != 1 ||
+          n < 1 || n > 10 || std::to_string(n) != name.substr(1))
+        throw ConfigError(f, "push_areas." + name, "not one of R1..R10");
+      static const char* const kAxes[3] = {"x", "y", "z"};
+      for (int ax = 0; ax < 3; ++ax)
+        if (kv.second[kAxes[ax]])
+          c.area_m[static_cast<std::size_t>(n - 1)][static_cast<std::size_t>(ax)] =
+              range(f, kv.second[kAxes[ax]], "push_areas." + name + "." + kAxes[ax], -0.2, 0.2);
+    }
+  }
   {
-    const fs::path p = args.str("--policy", y["policy"] ? y["policy"].as<std::string>() : "../policy/poise.yaml");
-    c.policy_yaml = (p.is_absolute() ? p : (args.has("--policy") ? fs::path(p) : dir / p)).lexically_normal().string();
+    const fs::path p =
+        args.str("--policy", y["policy"] ? y["policy"].as<std::string>() : "../policy/poise.yaml");
+    c.policy_yaml = (p.is_absolute() ? p : (args.has("--policy") ? fs::path(p) : dir / p))
+                        .lexically_normal()
+                        .string();
   }
   c.sweep = args.str("--sweep", "");
   if (!c.sweep.empty() && c.sweep != "impulse")
@@ -135,6 +155,7 @@ CampaignConfig load_campaign_config(int argc, char** argv) {
   c.seed = static_cast<uint64_t>(args.integer("--seed", 1, 0, 1'000'000'000));
   c.threads = static_cast<int>(args.integer("--threads", 0, 0, 256));
   c.progress = !args.has("--no-progress");
+  c.fixed_points = args.has("--fixed-points");
   c.json_out = args.str("--json", "");
   c.plots_dir = args.str("--plots", "");
   c.train_out = args.str("--train", "");

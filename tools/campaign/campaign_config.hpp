@@ -28,6 +28,11 @@ struct CampaignConfig {
   std::array<std::array<double, 2>, kClasses> coronal_Nm{{{1.0, 2.0}, {3.5, 5.0}, {6.0, 7.0}}};
   double saturation_Nm = 5.0;  // above this the standing robot's feet tip (docs/sim.md):
                                // magnitude error is measured only below it
+  // Where within each region a push lands: the offset from the sim's point for the region, in
+  // its link's frame, drawn uniformly in [lo, hi] per axis (x, y, z) for every trial.
+  // [region − 1][axis] = {lo, hi}. Unit: [m]
+  std::array<std::array<std::array<double, 2>, 3>, 10> area_m{};
+  bool fixed_points = false;  // --fixed-points: every push at the sim's point (no offset)
 
   // From the command line.
   int trials = 0;        // pushed trials, spread round-robin over regions × classes
@@ -43,12 +48,12 @@ struct CampaignConfig {
   // The policy's settings (campaign YAML `policy:`, default ../policy/poise.yaml).
   std::string policy_yaml;
   // --sweep impulse (impulse_sweep.hpp): bisection over the push's peak torque about the feet.
-  std::string sweep;                // "" or "impulse"
-  int sweep_iterations = 7;         // bisection steps after trying the cap
-  double sweep_max_Nm = 16.0;       // the cap
-  double sweep_duration_s = 0.1;    // half-sine length of every sweep push
-  double sweep_after_s = 3.0;       // the trial runs this long after the push starts
-  double sweep_swing_deg = 1.0;     // a second swing beyond this (and 20 % of the first) counts
+  std::string sweep;              // "" or "impulse"
+  int sweep_iterations = 7;       // bisection steps after trying the cap
+  double sweep_max_Nm = 16.0;     // the cap
+  double sweep_duration_s = 0.1;  // half-sine length of every sweep push
+  double sweep_after_s = 3.0;     // the trial runs this long after the push starts
+  double sweep_swing_deg = 1.0;   // a second swing beyond this (and 20 % of the first) counts
 };
 
 // Reads the YAML, then applies the command line (argv). Throws ConfigError.

@@ -89,6 +89,8 @@ json trial_row(const TrialResult& r) {
     j["from_deg"] = s.from_deg;
     j["duration_s"] = s.duration_s;
     j["t_push_s"] = s.t_push_s;
+    j["offset_m"] = s.offset_m;
+    j["supply_bound_ms"] = r.supply_bound_ms;
     j["current"] = {{"detected", r.current.detected},
                     {"latency_ms", r.current.latency_ms},
                     {"sagittal_dir", r.current.sagittal_dir},
@@ -185,7 +187,7 @@ json summarize(const CampaignConfig& cfg, const std::vector<TrialResult>& result
                             {"below_Nm", cfg.saturation_Nm}};
 
     // Detection latency: each detector on what it detected, and both on the pushes both did.
-    std::vector<double> lat_cur, lat_imu, both_cur, both_imu;
+    std::vector<double> lat_cur, lat_imu, both_cur, both_imu, bound;
     int det_cur = 0, det_imu = 0, dir_right = 0, dir_n = 0;
     for (const TrialResult* r : pushed) {
       if (r->current.detected) {
@@ -196,6 +198,7 @@ json summarize(const CampaignConfig& cfg, const std::vector<TrialResult>& result
         ++det_imu;
         lat_imu.push_back(r->imu.latency_ms);
       }
+      if (r->supply_bound_ms >= 0) bound.push_back(r->supply_bound_ms);
       if (r->current.detected && r->imu.detected) {
         both_cur.push_back(r->current.latency_ms);
         both_imu.push_back(r->imu.latency_ms);
@@ -213,6 +216,9 @@ json summarize(const CampaignConfig& cfg, const std::vector<TrialResult>& result
     det["imu"] = latency(lat_imu);
     det["imu"]["detected"] = det_imu;
     det["both_detected"] = {{"current", latency(both_cur)}, {"imu", latency(both_imu)}};
+    // What no current-based detector can beat: a sensed servo's true supply current one ADC
+    // count off its value at the push's start (no filter, no noise).
+    det["supply_one_count"] = latency(bound);
     const double p50i = both_imu.empty() ? 0 : percentile(both_imu, 50);
     const double p95i = both_imu.empty() ? 0 : percentile(both_imu, 95);
     det["ratio_p50"] = p50i > 0 ? percentile(both_cur, 50) / p50i : 0.0;
@@ -237,10 +243,11 @@ std::string summary_text(const json& summary) {
     std::snprintf(
         b, sizeof b,
         "controller %s: %d pushed trials, %d fallen\n"
-        "  region accuracy: rules %.3f (without R2/R3 %.3f), lda %.3f (without R2/R3 %.3f)\n"
+        "  region accuracy: rules %.3f (without R2/R3 %.3f), trained %.3f (without R2/R3 %.3f)\n"
         "  magnitude class accuracy %.3f; magnitude RMS relative error %.3f (n=%d, <= %.1f N·m)\n"
         "  detection: current %d p50 %.1f p95 %.1f ms; imu %d p50 %.1f p95 %.1f ms; "
         "ratio (both detected) p50 %.2f p95 %.2f\n"
+        "  bound: a supply current 1 count off p50 %.1f p95 %.1f ms\n"
         "  direction accuracy %.3f; false alarms in %.2f min: current %d, imu %d\n",
         ctl.c_str(), s["pushed_trials"].get<int>(), s["fallen"].get<int>(),
         s["region"]["rules"]["accuracy"].get<double>(),
@@ -255,9 +262,11 @@ std::string summary_text(const json& summary) {
         s["detection"]["current"]["p95_ms"].get<double>(),
         s["detection"]["imu"]["detected"].get<int>(), s["detection"]["imu"]["p50_ms"].get<double>(),
         s["detection"]["imu"]["p95_ms"].get<double>(), s["detection"]["ratio_p50"].get<double>(),
-        s["detection"]["ratio_p95"].get<double>(), s["direction_accuracy"].get<double>(),
-        s["false_alarms"]["quiet_minutes"].get<double>(), s["false_alarms"]["current"].get<int>(),
-        s["false_alarms"]["imu"].get<int>());
+        s["detection"]["ratio_p95"].get<double>(),
+        s["detection"]["supply_one_count"]["p50_ms"].get<double>(),
+        s["detection"]["supply_one_count"]["p95_ms"].get<double>(),
+        s["direction_accuracy"].get<double>(), s["false_alarms"]["quiet_minutes"].get<double>(),
+        s["false_alarms"]["current"].get<int>(), s["false_alarms"]["imu"].get<int>());
     os << b;
   }
   return os.str();

@@ -41,6 +41,13 @@ std::vector<TrialSpec> make_trial_specs(const CampaignConfig& cfg) {
     s.duration_s = uniform(cfg.duration_min_s, cfg.duration_max_s);
     s.t_push_s = uniform(cfg.push_t_min_s, cfg.push_t_max_s);
     s.length_s = s.t_push_s + cfg.after_push_s;
+    // Drawn last, so that the other draws are those of a campaign without areas.
+    if (!cfg.fixed_points) {
+      const auto& area = cfg.area_m[static_cast<std::size_t>(s.region - 1)];
+      for (std::size_t ax = 0; ax < 3; ++ax)
+        s.offset_m[ax] =
+            area[ax][1] > area[ax][0] ? uniform(area[ax][0], area[ax][1]) : area[ax][0];
+    }
     base.push_back(s);
   }
   std::vector<TrialSpec> specs;

@@ -22,7 +22,6 @@
 namespace {
 
 constexpr double kThresholdMargin = 1.3;  // both detectors: threshold = 1.3 × quiet peak
-constexpr double kShrinkage = 0.05;
 
 int run(int argc, char** argv) {
   using namespace poise;
@@ -34,7 +33,7 @@ int run(int argc, char** argv) {
   campaign::CampaignConfig cfg = campaign::load_campaign_config(argc, argv);
   campaign::TrialContext ctx;
   ctx.sim = sim::load_sim_config(cfg.sim_yaml);
-  ctx.est = est::load_estimator_config(cfg.estimator_yaml);
+  ctx.est = est::load_estimator_config(cfg.estimator_yaml, cfg.train_out.empty());
   ctx.model =
       std::make_shared<const model::RobotModel>(model::load_robot_model(ctx.est.robot_yaml));
   ctx.campaign = cfg;
@@ -47,11 +46,13 @@ int run(int argc, char** argv) {
     const std::vector<campaign::SweepCell> cells = campaign::run_impulse_sweep(ctx);
     const nlohmann::json summary = campaign::sweep_summary(cfg, cells);
     std::cout << campaign::sweep_summary_text(summary);
-    if (!cfg.plots_dir.empty()) campaign::write_sweep_svgs(cfg.plots_dir, cells, cfg.sweep_duration_s);
+    if (!cfg.plots_dir.empty())
+      campaign::write_sweep_svgs(cfg.plots_dir, cells, cfg.sweep_duration_s);
     if (!cfg.json_out.empty()) {
       nlohmann::json out;
-      out["config"] = {{"file", cfg.file}, {"sim", cfg.sim_yaml}, {"estimator", cfg.estimator_yaml},
-                       {"policy", cfg.policy_yaml}, {"seed", cfg.seed}, {"rate_hz", cfg.rate_hz}};
+      out["config"] = {
+          {"file", cfg.file},          {"sim", cfg.sim_yaml}, {"estimator", cfg.estimator_yaml},
+          {"policy", cfg.policy_yaml}, {"seed", cfg.seed},    {"rate_hz", cfg.rate_hz}};
       out["sweep"] = summary;
       out["trials"] = nlohmann::json::array();
       for (const campaign::SweepCell& c : cells)
@@ -84,7 +85,9 @@ int run(int argc, char** argv) {
       {"file", cfg.file},
       {"sim", cfg.sim_yaml},
       {"estimator", cfg.estimator_yaml},
-      {"classifier_reported", ctx.est.classifier == est::ClassifierKind::kLda ? "lda" : "rules"},
+      {"classifier_reported", ctx.est.classifier == est::ClassifierKind::kRules ? "rules"
+                              : ctx.est.classifier == est::ClassifierKind::kLda ? "lda"
+                                                                                : "logistic"},
       {"trained_file", ctx.est.trained_file},
       {"seed", cfg.seed},
       {"trials", cfg.trials},
@@ -110,7 +113,7 @@ int run(int argc, char** argv) {
     for (const campaign::TrialResult& r : results)
       if (r.spec.controller == cfg.controllers.front()) hold.push_back(r);
     const campaign::TrainingReport rep =
-        campaign::train_from_trials(ctx.est, hold, cfg.saturation_Nm, kThresholdMargin, kShrinkage);
+        campaign::train_from_trials(ctx.est, hold, cfg.saturation_Nm, kThresholdMargin);
     char comment[512];
     std::snprintf(
         comment, sizeof comment,

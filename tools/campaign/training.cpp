@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "estimators/push/lda_classifier.hpp"
+#include "estimators/push/logistic_training.hpp"
 
 namespace poise::campaign {
 namespace {
@@ -20,45 +21,52 @@ int direction_index(const TrialSpec& s) {
 
 TrainingReport train_from_trials(const est::EstimatorConfig& cfg,
                                  const std::vector<TrialResult>& results, double /*saturation_Nm*/,
-                                 double margin, double shrinkage) {
+                                 double margin) {
   TrainingReport rep;
   std::vector<est::LdaSample> samples;
-  // Per region: rows [leg peak sum, ankle sum peak, gyro peak, 1] and targets, weighted by the
-  // target's inverse so that the fit minimises the relative error (the campaign's figure).
-  std::array<std::vector<std::array<double, 5>>, 10> rows;
+  // Per region: rows of the magnitude inputs (PushFeatures::magnitude_inputs) and the target,
+  // weighted by the target's inverse so that the fit minimises the relative error (the
+  // campaign's figure).
+  std::array<std::vector<std::array<double, est::kMagnitudeInputs + 1>>, 10> rows;
   for (const TrialResult& r : results) {
     rep.quiet_peak_current_Nm = std::max(rep.quiet_peak_current_Nm, r.quiet_peak_current_Nm);
     rep.quiet_peak_imu_ratio = std::max(rep.quiet_peak_imu_ratio, r.quiet_peak_imu);
     if (r.spec.quiet || !r.classified || r.features.empty() || r.sim_fault) continue;
-    // The discriminant gets one class per region and push direction (a push from the back
+    // The classifier gets one class per region and push direction (a push from the back
     // loads other joints than one from the front), reported as the region.
     samples.push_back({r.features, r.spec.region + 100 * direction_index(r.spec)});
     if (r.true_Nm > 0 && !r.saturated) {
-      const double leg_sum = std::exp(r.features[static_cast<std::size_t>(cfg.current.n_channels)]);
-      rows[r.spec.region - 1].push_back(
-          {leg_sum, r.ankle_sum_peak_Nm, r.window_gyro_peak_radps, 1.0, r.true_Nm});
+      std::array<double, est::kMagnitudeInputs + 1> row{};
+      for (std::size_t k = 0; k < est::kMagnitudeInputs; ++k) row[k] = r.magnitude_inputs[k];
+      row[est::kMagnitudeInputs] = r.true_Nm;
+      rows[static_cast<std::size_t>(r.spec.region - 1)].push_back(row);
     }
   }
   rep.samples = static_cast<int>(samples.size());
-  rep.params = est::train_lda(samples, shrinkage);
+  rep.params = cfg.classifier == est::ClassifierKind::kLogistic
+                   ? est::train_logistic(samples, cfg.training)
+                   : est::train_lda(samples, cfg.training.lda_shrinkage);
   for (int& c : rep.params.classes) c %= 100;
-  for (int k = 0; k < 10; ++k) {
-    const auto& rk = rows[static_cast<std::size_t>(k)];
-    if (rk.size() < 6) {
+  constexpr auto M = static_cast<Eigen::Index>(est::kMagnitudeInputs);
+  for (std::size_t k = 0; k < 10; ++k) {
+    const auto& rk = rows[k];
+    if (rk.size() < 2 * est::kMagnitudeInputs) {
       rep.params.magnitude[k] = cfg.trained.magnitude[k];
       continue;
     }
-    Eigen::MatrixXd A(static_cast<Eigen::Index>(rk.size()), 4);
+    Eigen::MatrixXd A(static_cast<Eigen::Index>(rk.size()), M);
     Eigen::VectorXd b(static_cast<Eigen::Index>(rk.size()));
     for (std::size_t i = 0; i < rk.size(); ++i) {
-      const double w = 1.0 / rk[i][4];
-      for (int c = 0; c < 4; ++c) A(static_cast<Eigen::Index>(i), c) = w * rk[i][c];
+      const double w = 1.0 / rk[i][est::kMagnitudeInputs];
+      for (Eigen::Index c = 0; c < M; ++c)
+        A(static_cast<Eigen::Index>(i), c) = w * rk[i][static_cast<std::size_t>(c)];
       b(static_cast<Eigen::Index>(i)) = 1.0;  // w · target
     }
     // A little ridge keeps the fit sane on few samples.
-    const Eigen::MatrixXd AtA = A.transpose() * A + 1e-6 * Eigen::MatrixXd::Identity(4, 4);
+    const Eigen::MatrixXd AtA = A.transpose() * A + 1e-6 * Eigen::MatrixXd::Identity(M, M);
     const Eigen::VectorXd x = AtA.ldlt().solve(A.transpose() * b);
-    for (int c = 0; c < 4; ++c) rep.params.magnitude[k][c] = x(c);
+    for (Eigen::Index c = 0; c < M; ++c)
+      rep.params.magnitude[k][static_cast<std::size_t>(c)] = x(c);
   }
   rep.params.onset_Nm = margin * rep.quiet_peak_current_Nm;
   // The IMU statistic is in units of the thresholds it ran with: scale both alike.

@@ -1,9 +1,11 @@
 #pragma once
 // What `poise-campaign --train OUT` learns from its trials (run on training seeds only; the
-// figures are measured with other seeds): the linear discriminant over the push features, the
-// per-region gain from the ankle sums to the push's torque about the feet (least squares
-// through the origin, below saturation), and both detectors' thresholds set to the same margin
-// over the largest value their statistic reached in quiet standing.
+// figures are measured with other seeds): the linear classifier over the push features (as the
+// estimator YAML's classifier.kind says: a linear discriminant or logistic regression, with
+// classifier.training's settings), the per-region regression from the window's features to the
+// push's torque about the feet (least squares on the relative error), and both detectors'
+// thresholds set to the same margin over the largest value their statistic reached in quiet
+// standing.
 
 #include <string>
 #include <vector>
@@ -23,6 +25,6 @@ struct TrainingReport {
 // hold fewer than two regions.
 TrainingReport train_from_trials(const est::EstimatorConfig& cfg,
                                  const std::vector<TrialResult>& results, double saturation_Nm,
-                                 double margin, double shrinkage);
+                                 double margin);
 
 }  // namespace poise::campaign

@@ -1,11 +1,11 @@
 #include "tools/campaign/trial.hpp"
 
+#include <mujoco/mujoco.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-
-#include <mujoco/mujoco.h>
 
 #include "drivers/sim/push_spec.hpp"
 #include "drivers/sim/sim_robot.hpp"
@@ -25,10 +25,11 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec) {
   simcfg.mode = sim::SimMode::kLockstep;
   sim::SimRobot robot(simcfg);
   if (!spec.quiet) {
-    char text[128];
-    std::snprintf(text, sizeof text, "R%d:%.4fNm@%.4f,from=%.2f,dur=%.4f", spec.region,
-                  spec.magnitude_Nm, spec.t_push_s, std::fmod(spec.from_deg + 720.0, 360.0),
-                  spec.duration_s);
+    char text[192];
+    std::snprintf(text, sizeof text, "R%d:%.4fNm@%.4f,from=%.2f,dur=%.4f,off=%.4f/%.4f/%.4f",
+                  spec.region, spec.magnitude_Nm, spec.t_push_s,
+                  std::fmod(spec.from_deg + 720.0, 360.0), spec.duration_s, spec.offset_m[0],
+                  spec.offset_m[1], spec.offset_m[2]);
     robot.schedule_push(sim::parse_push_spec(text));
   }
 
@@ -56,6 +57,9 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec) {
   bool base_taken = false;
   int base_n = 0;
   double sag_prev = 0, cor_prev = 0;
+  std::vector<double> i_ref_A(static_cast<std::size_t>(nch), 0.0);
+  const est::ChannelCalibration& cal0 = ctx.est.current.cal[0];
+  const double amps_per_count = cal0.volts_per_count() / (cal0.gain_V_per_V * cal0.shunt_ohm);
   // The base's tilt: horizontal components of its z axis in the world (rad, small angles).
   double pre_x = 0, pre_y = 0, peak_x = 0, peak_y = 0, peak = 0, opposite = 0, dev = 0;
 
@@ -69,7 +73,8 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec) {
     }
     {
       const double* qr = robot.data()->qpos + 3;  // the free root joint's quaternion (w, x, y, z)
-      const double zx = 2 * (qr[1] * qr[3] + qr[0] * qr[2]), zy = 2 * (qr[2] * qr[3] - qr[0] * qr[1]);
+      const double zx = 2 * (qr[1] * qr[3] + qr[0] * qr[2]),
+                   zy = 2 * (qr[2] * qr[3] - qr[0] * qr[1]);
       if (t < push_ns || spec.quiet) {
         pre_x = zx, pre_y = zy;
       } else {
@@ -88,6 +93,19 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec) {
     robot.write(t, cmd);
 
     const double t_s = static_cast<double>(t) * 1e-9;
+    // The physical bound on any current-based detector: the first cycle at which a sensed
+    // servo's true supply current (the sim's, before shunt, filter, noise and ADC) has moved
+    // by one ADC count from its value when the push started.
+    if (!spec.quiet) {
+      if (t < push_ns) {
+        for (int c = 0; c < nch; ++c) i_ref_A[c] = robot.joint_supply_A(ctx.est.channel_joint[c]);
+      } else if (res.supply_bound_ms < 0) {
+        for (int c = 0; c < nch; ++c)
+          if (std::abs(robot.joint_supply_A(ctx.est.channel_joint[c]) - i_ref_A[c]) >
+              amps_per_count)
+            res.supply_bound_ms = static_cast<double>(t - push_ns) * 1e-6;
+      }
+    }
     const bool before_push = spec.quiet || t < push_ns;
     const bool learning = t_s < learn_s;
     // Current-based detector.
@@ -115,6 +133,7 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec) {
       const est::PushFeatures& f = estimator.features();
       res.features.assign(static_cast<std::size_t>(est::PushFeatures::size(f.n_channels)), 0.0);
       f.to_vector(res.features);
+      f.magnitude_inputs(ctx.est.waist_channel, res.magnitude_inputs);
     }
     // IMU-only detector.
     if (e_imu.push_onset) {
@@ -169,10 +188,12 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec) {
   res.first_swing_deg = peak * kDeg;
   res.second_swing_deg = opposite * kDeg;
   res.end_tilt_deg = dev * kDeg;
-  res.second_swing = res.second_swing_deg > std::max(ctx.campaign.sweep_swing_deg, 0.2 * res.first_swing_deg);
+  res.second_swing =
+      res.second_swing_deg > std::max(ctx.campaign.sweep_swing_deg, 0.2 * res.first_swing_deg);
   res.final_state = static_cast<int>(pout.state);
-  res.returned_to_standing = !res.fallen && !res.sim_fault && pout.state == BalanceState::kStanding &&
-                             res.end_tilt_deg < 1.0 && !res.second_swing;
+  res.returned_to_standing = !res.fallen && !res.sim_fault &&
+                             pout.state == BalanceState::kStanding && res.end_tilt_deg < 1.0 &&
+                             !res.second_swing;
   res.max_tilt_deg = robot.ground_truth().max_tilt_deg;
   if (!robot.push_log().empty() && robot.push_log().front().applied)
     res.true_Nm = robot.push_log().front().magnitude_Nm;

@@ -3,6 +3,7 @@
 // IMU-only detector side by side on the same frames, and a controller closing the loop, run
 // cycle by cycle. A pushed trial has one push; a quiet trial has none (false alarms).
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -25,6 +26,7 @@ struct TrialSpec {
   double from_deg = 0;      // where the push comes from (0 front, 90 left)
   double duration_s = 0.1;
   double t_push_s = 1.0;
+  std::array<double, 3> offset_m{};  // the push point's offset within its region (link frame)
   double length_s = 2.5;
   std::string controller = "hold";
   bool record = false;  // keep the time series (plots)
@@ -58,6 +60,10 @@ struct TrialResult {
   double quiet_s = 0;  // standing time in which a detection is a false alarm
 
   DetectorOutcome current, imu;
+  // The first time after the push's start at which a sensed servo's true supply current had
+  // moved by one ADC count (no filter, no noise): what no current-based detector can beat.
+  // -1: never within the trial. Unit: [ms]
+  double supply_bound_ms = -1;
   bool classified = false;
   int rule_region = 0, lda_region = 0, reported_region = 0;
   double est_Nm = 0;
@@ -66,7 +72,8 @@ struct TrialResult {
   bool slip = false;
   double ankle_sum_peak_Nm = 0;
   double window_gyro_peak_radps = 0;
-  std::vector<double> features;      // PushFeatures::to_vector, for training
+  std::vector<double> features;  // PushFeatures::to_vector, for training
+  std::array<double, est::kMagnitudeInputs> magnitude_inputs{};  // PushFeatures::magnitude_inputs
   double quiet_peak_imu = 0;         // the IMU statistic's quiet peak, in units of its threshold
   double quiet_peak_current_Nm = 0;  // the current statistic's quiet peak
   std::vector<SeriesPoint> series;
@@ -76,8 +83,9 @@ struct TrialResult {
   // excursion the other way beyond max(sweep_swing_deg, 20 % of the first).
   double first_swing_deg = 0, second_swing_deg = 0, end_tilt_deg = 0;
   bool second_swing = false;
-  int final_state = 0;              // BalanceState at the end
-  bool returned_to_standing = false;  // survived, state standing, tilt back within 1°, no second swing
+  int final_state = 0;  // BalanceState at the end
+  bool returned_to_standing =
+      false;  // survived, state standing, tilt back within 1°, no second swing
 };
 
 struct TrialContext {

@@ -5,11 +5,11 @@ hw: hw/tigerbot_hw.yaml                   # serial boards and IMU (--driver hw, 
 estimator: estimators/tigerbot_estimator.yaml
 estimator_kind: current                   # current | imu (the IMU-only baseline)
 policy: policy/poise.yaml                 # pose table and response laws
-# poise | thesis | passive | ankle | hip. The default holds the stance: in the simulated
-# campaign poise's damped law (and every active controller) still survives smaller pushes
-# than passive does (docs/policy.md), so on a real robot passive is the safe choice until
-# the laws are retuned. Choose another with --controller.
-controller: passive
+# poise | thesis | passive | ankle | hip. poise's damped law with its body feedback survives
+# larger chest pushes than holding still (passive), from the front and from behind, and comes
+# back to standing without a second swing (docs/policy.md has the sweep). --controller passive
+# holds the stance instead.
+controller: poise
 telemetry: dds/telemetry.yaml             # DDS topics, QoS, decimation
 
 rate_hz: 1000

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cstring>
+#include <string>
+#include <vector>
 
 namespace poise {
 namespace {
@@ -99,6 +101,51 @@ void fill_sample(const TelemetryEvent& e, uint32_t seq, poise_telemetry_Event& s
   // publish past the buffer.
   std::memcpy(s.text, e.text, sizeof(s.text));
   s.text[sizeof(s.text) - 1] = '\0';
+}
+
+void read_sample(const poise_telemetry_Event& s, TelemetryEvent& e) {
+  e.cycle = s.cycle;
+  e.t_ns = s.t_ns;
+  e.kind = static_cast<TelemetryEventKind>(s.kind);
+  e.region = s.region;
+  e.direction = s.direction;
+  e.magnitude_Nm = s.magnitude_Nm;
+  e.from_state = s.from_state;
+  e.to_state = s.to_state;
+  e.flags = s.flags;
+  e.set_text(s.text);
+}
+
+namespace {
+
+std::vector<std::string> strings(const dds_sequence_string& q) {
+  std::vector<std::string> v;
+  for (uint32_t i = 0; i < q._length; ++i) v.emplace_back(q._buffer[i] ? q._buffer[i] : "");
+  return v;
+}
+
+}  // namespace
+
+void read_sample(const poise_telemetry_Status& s, ReceivedStatus& out) {
+  out.realtime = s.realtime;
+  out.sched_policy = s.sched_policy ? s.sched_policy : "";
+  out.priority = s.priority;
+  out.cpu = s.cpu;
+  out.mlocked = s.mlocked;
+  out.rate_hz = s.rate_hz;
+  out.message = s.message ? s.message : "";
+  out.joint_names = strings(s.joint_names);
+  out.channel_names = strings(s.channel_names);
+  out.policy_state_names = strings(s.policy_state_names);
+  out.t_ns = s.t_ns;
+  out.status_seq = s.status_seq;
+  out.records_popped = s.records_popped;
+  out.ring_drops = s.ring_drops;
+  out.event_drops = s.event_drops;
+  out.samples_published = s.samples_published;
+  static_assert(sizeof(s.topic_published) / sizeof(s.topic_published[0]) == kTopicCount);
+  for (std::size_t i = 0; i < kTopicCount; ++i) out.topic_published[i] = s.topic_published[i];
+  out.final_status = s.final_status;
 }
 
 }  // namespace poise

@@ -1,10 +1,12 @@
 #pragma once
 // TelemetryRecord / TelemetryEvent -> the IDL samples of the per-cycle and event topics.
 // Pure copies into caller-owned, preallocated samples: no allocation (fixed-size types).
+// And back, for subscribers: an event or status sample -> TelemetryEvent / ReceivedStatus.
 
 #include <cstdint>
 
 #include "ipc/telemetry/telemetry_event.hpp"
+#include "ipc/telemetry/received_status.hpp"
 #include "ipc/telemetry/telemetry_record.hpp"
 #include "poise_telemetry.h"
 
@@ -19,5 +21,10 @@ void fill_sample(const TelemetryRecord& r, uint32_t seq, poise_telemetry_State& 
 void fill_sample(const TelemetryRecord& r, uint32_t seq, uint64_t ring_drops, uint64_t event_drops,
                  poise_telemetry_Timing& s);
 void fill_sample(const TelemetryEvent& e, uint32_t seq, poise_telemetry_Event& s);
+
+// The inverse of fill_sample for the event topic: no allocation.
+void read_sample(const poise_telemetry_Event& s, TelemetryEvent& e);
+// A status sample with its strings copied out (allocates: subscribers only).
+void read_sample(const poise_telemetry_Status& s, ReceivedStatus& out);
 
 }  // namespace poise

@@ -5,6 +5,7 @@
 #include "ipc/telemetry/dds_error.hpp"
 #include "ipc/telemetry/dds_participant.hpp"
 #include "ipc/telemetry/telemetry_config.hpp"
+#include "ipc/telemetry/telemetry_samples.hpp"
 
 namespace poise {
 namespace {
@@ -119,11 +120,21 @@ struct TelemetrySubscriber::Impl {
       case TopicId::kEvents:
         count_seq(st, static_cast<const poise_telemetry_Event*>(s)->seq);
         call(handlers.event, s);
+        if (handlers.decoded_event) {
+          TelemetryEvent e;
+          read_sample(*static_cast<const poise_telemetry_Event*>(s), e);
+          handlers.decoded_event(e);
+        }
         break;
       case TopicId::kStatus:
         // Keep-last 1: skipped status samples are superseded, not lost.
         ++st.received;
         call(handlers.status, s);
+        if (handlers.decoded_status) {
+          ReceivedStatus r;
+          read_sample(*static_cast<const poise_telemetry_Status*>(s), r);
+          handlers.decoded_status(r);
+        }
         break;
       case TopicId::kRosJointStates:
         ++st.received;

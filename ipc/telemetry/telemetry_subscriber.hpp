@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "ipc/telemetry/received_status.hpp"
+#include "ipc/telemetry/telemetry_event.hpp"
 #include "ipc/telemetry/telemetry_topics.hpp"
 #include "poise_telemetry.h"
 #include "ros2_msgs.h"
@@ -54,6 +56,10 @@ struct SubscriberHandlers {
   std::function<void(const poise_telemetry_Timing&)> timing;
   std::function<void(const poise_telemetry_Event&)> event;
   std::function<void(const poise_telemetry_Status&)> status;
+  // The event and status topics decoded (read_sample in telemetry_samples.hpp), for tools
+  // that want values rather than IDL samples: called after the raw handlers above.
+  std::function<void(const TelemetryEvent&)> decoded_event;
+  std::function<void(const ReceivedStatus&)> decoded_status;
   std::function<void(const sensor_msgs_msg_dds__JointState_&)> ros_joint_states;
   std::function<void(const sensor_msgs_msg_dds__Imu_&)> ros_imu;
   std::function<void(const sensor_msgs_msg_dds__JointState_&)> ros_external_torque;

@@ -106,11 +106,11 @@ TEST(MonitorView, labels_joints_channels_and_states_with_the_status_names) {
   fill_sample(r, 0, s.commands);
   fill_sample(r, 0, s.state);
   s.have_currents = s.have_estimates = s.have_commands = s.have_state = true;
-  s.status.have = true;
-  s.status.message = "running without real-time privileges";
-  s.status.joint_names = {"LAR", "LAL"};
-  s.status.channel_names = {"waist"};
-  s.status.policy_state_names = {"standing", "countering"};
+  s.status.emplace();
+  s.status->message = "running without real-time privileges";
+  s.status->joint_names = {"LAR", "LAL"};
+  s.status->channel_names = {"waist"};
+  s.status->policy_state_names = {"standing", "countering"};
   const std::string v = render_monitor_view(s, sub, 1.0);
   EXPECT_NE(v.find("NOT REAL-TIME"), std::string::npos);
   EXPECT_NE(v.find("running without real-time privileges"), std::string::npos);

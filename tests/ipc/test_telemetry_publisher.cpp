@@ -153,6 +153,8 @@ TEST(TelemetryPublisher, late_joining_subscriber_gets_latest_events_and_status) 
   std::string message;
   std::vector<std::string> names;
   SubscriberHandlers h;
+  std::vector<TelemetryEvent> decoded;
+  std::vector<std::string> decoded_names;
   h.event = [&](const poise_telemetry_Event& e) { events.push_back(e); };
   h.status = [&](const poise_telemetry_Status& s) {
     message = s.message;
@@ -161,6 +163,8 @@ TEST(TelemetryPublisher, late_joining_subscriber_gets_latest_events_and_status) 
       names.emplace_back(s.policy_state_names._buffer[i]);
     }
   };
+  h.decoded_event = [&](const TelemetryEvent& e) { decoded.push_back(e); };
+  h.decoded_status = [&](const ReceivedStatus& s) { decoded_names = s.policy_state_names; };
   sub.set_handlers(h);
   const bool got = test::poll_until(sub, [&] { return events.size() >= 4 && !message.empty(); });
   ASSERT_TRUE(got) << events.size() << " events, first seq "
@@ -177,6 +181,15 @@ TEST(TelemetryPublisher, late_joining_subscriber_gets_latest_events_and_status) 
   }
   EXPECT_EQ(message, "running without real-time privileges");
   EXPECT_EQ(names, (std::vector<std::string>{"standing", "countering"}));
+  // The decoded handlers see the same samples as values.
+  ASSERT_EQ(decoded.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(decoded[i].cycle, 6 + i);
+    EXPECT_EQ(decoded[i].region, static_cast<int32_t>(106 + i));
+    EXPECT_EQ(decoded[i].kind, TelemetryEventKind::kPolicyTransition);
+    EXPECT_STREQ(decoded[i].text, "demo transition");
+  }
+  EXPECT_EQ(decoded_names, names);
 }
 
 TEST(TelemetryPublisher, full_ring_counts_drops_and_publishes_the_count) {

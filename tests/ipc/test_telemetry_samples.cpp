@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <string>
+#include <vector>
 
 #include "ipc/telemetry/telemetry_samples.hpp"
 #include "rt/alloc_counter.hpp"
@@ -69,6 +71,80 @@ TEST(TelemetrySamples, event_text_is_truncated_and_always_terminated) {
   EXPECT_EQ(std::strlen(s.text), sizeof(s.text) - 1);
   e.set_text(nullptr);
   EXPECT_STREQ(e.text, "");
+}
+
+TEST(TelemetrySamples, event_and_status_samples_read_back_into_what_was_published) {
+  TelemetryEvent e;
+  e.cycle = 77;
+  e.t_ns = 123456789;
+  e.kind = TelemetryEventKind::kClassification;
+  e.region = 4;
+  e.direction = 2;
+  e.magnitude_Nm = 1.25;
+  e.from_state = 1;
+  e.to_state = 3;
+  e.flags = 0x9;
+  e.set_text("classified R4");
+  poise_telemetry_Event s{};
+  fill_sample(e, 5, s);
+  TelemetryEvent back;
+  rt::AllocScope scope;
+  read_sample(s, back);
+  EXPECT_EQ(scope.allocations(), 0u);
+  EXPECT_EQ(back.cycle, e.cycle);
+  EXPECT_EQ(back.t_ns, e.t_ns);
+  EXPECT_EQ(back.kind, e.kind);
+  EXPECT_EQ(back.region, e.region);
+  EXPECT_EQ(back.direction, e.direction);
+  EXPECT_EQ(back.magnitude_Nm, e.magnitude_Nm);
+  EXPECT_EQ(back.from_state, e.from_state);
+  EXPECT_EQ(back.to_state, e.to_state);
+  EXPECT_EQ(back.flags, e.flags);
+  EXPECT_STREQ(back.text, "classified R4");
+
+  char policy[] = "SCHED_FIFO", message[] = "ok", j0[] = "LAL", j1[] = "LAR", st0[] = "standing";
+  char* joints[] = {j0, j1};
+  char* states[] = {st0};
+  poise_telemetry_Status ss{};
+  ss.t_ns = 42;
+  ss.status_seq = 7;
+  ss.realtime = true;
+  ss.sched_policy = policy;
+  ss.priority = 80;
+  ss.cpu = 2;
+  ss.mlocked = true;
+  ss.rate_hz = 1000.0;
+  ss.message = message;
+  ss.joint_names._length = 2;
+  ss.joint_names._buffer = joints;
+  ss.policy_state_names._length = 1;
+  ss.policy_state_names._buffer = states;
+  ss.records_popped = 11;
+  ss.ring_drops = 3;
+  ss.event_drops = 1;
+  ss.samples_published = 66;
+  ss.topic_published[static_cast<std::size_t>(TopicId::kImu)] = 9;
+  ss.final_status = true;
+  ReceivedStatus r;
+  read_sample(ss, r);
+  EXPECT_TRUE(r.realtime);
+  EXPECT_EQ(r.sched_policy, "SCHED_FIFO");
+  EXPECT_EQ(r.priority, 80);
+  EXPECT_EQ(r.cpu, 2);
+  EXPECT_TRUE(r.mlocked);
+  EXPECT_EQ(r.rate_hz, 1000.0);
+  EXPECT_EQ(r.message, "ok");
+  EXPECT_EQ(r.joint_names, (std::vector<std::string>{"LAL", "LAR"}));
+  EXPECT_TRUE(r.channel_names.empty());
+  EXPECT_EQ(r.policy_state_names, (std::vector<std::string>{"standing"}));
+  EXPECT_EQ(r.t_ns, 42);
+  EXPECT_EQ(r.status_seq, 7u);
+  EXPECT_EQ(r.records_popped, 11u);
+  EXPECT_EQ(r.ring_drops, 3u);
+  EXPECT_EQ(r.event_drops, 1u);
+  EXPECT_EQ(r.samples_published, 66u);
+  EXPECT_EQ(r.topic_published[static_cast<std::size_t>(TopicId::kImu)], 9u);
+  EXPECT_TRUE(r.final_status);
 }
 
 }  // namespace

@@ -79,17 +79,17 @@ int run(const poise::MonitorOptions& o) {
     state.on_timing(s);
     if (w) w->add(s);
   };
-  h.event = [&](const poise_telemetry_Event& e) {
+  h.decoded_event = [&](const poise::TelemetryEvent& e) {
     state.on_event(e);
     // Events are rare and matter: in plain mode each gets its own line.
     if (o.plain || !isatty(STDOUT_FILENO)) {
       std::printf("event cycle %llu %s %d -> %d region %d %.2f N m %s\n",
                   static_cast<unsigned long long>(e.cycle),
-                  poise::to_string(static_cast<poise::TelemetryEventKind>(e.kind)), e.from_state,
+                  poise::to_string(e.kind), e.from_state,
                   e.to_state, e.region, e.magnitude_Nm, e.text);
     }
   };
-  h.status = [&](const poise_telemetry_Status& s) { state.on_status(s); };
+  h.decoded_status = [&](const poise::ReceivedStatus& s) { state.on_status(s); };
   sub.set_handlers(std::move(h));
 
   std::signal(SIGINT, on_signal);
@@ -104,7 +104,7 @@ int run(const poise::MonitorOptions& o) {
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
 
   while (g_stop == 0 && (o.duration_s <= 0 || elapsed() < o.duration_s) &&
-         !(o.until_stop && state.status.final_status)) {
+         !(o.until_stop && state.status && state.status->final_status)) {
     sub.poll(std::chrono::milliseconds(20));
     if (csv) csv->write_ready();
     if (Clock::now() >= next_refresh) {
@@ -136,13 +136,13 @@ int run(const poise::MonitorOptions& o) {
 
   std::printf("\npoise-monitor summary after %.1f s\n", t);
   std::fputs(poise::render_monitor_summary(sub, state.status, t).c_str(), stdout);
-  if (state.status.have) {
+  if (const auto& st = state.status) {
     std::printf(
         "publisher: %llu per-cycle samples published, ring drops %llu, event drops %llu%s\n",
-        static_cast<unsigned long long>(state.status.samples_published),
-        static_cast<unsigned long long>(state.status.ring_drops),
-        static_cast<unsigned long long>(state.status.event_drops),
-        state.status.final_status ? " (final)" : " (last status seen)");
+        static_cast<unsigned long long>(st->samples_published),
+        static_cast<unsigned long long>(st->ring_drops),
+        static_cast<unsigned long long>(st->event_drops),
+        st->final_status ? " (final)" : " (last status seen)");
   }
   if (csv) {
     std::printf("csv: %llu rows written to %s\n",

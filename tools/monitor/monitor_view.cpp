@@ -33,12 +33,13 @@ std::string render_monitor_view(const MonitorState& s, const TelemetrySubscriber
                                 double elapsed_s) {
   std::string out;
   appendf(out, "poise-monitor  t=%.1f s", elapsed_s);
-  if (s.status.have) {
-    appendf(out, "  %s prio %d cpu %d%s  %.0f Hz%s", s.status.sched_policy.c_str(),
-            s.status.priority, s.status.cpu, s.status.mlocked ? " mlocked" : "", s.status.rate_hz,
-            s.status.realtime ? "" : "  [NOT REAL-TIME]");
-    if (!s.status.message.empty()) appendf(out, "\n  status: %s", s.status.message.c_str());
-    if (s.status.final_status) out += "\n  publisher has stopped";
+  const ReceivedStatus no_status;  // names fall back to indices until a status arrives
+  const ReceivedStatus& st = s.status ? *s.status : no_status;
+  if (s.status) {
+    appendf(out, "  %s prio %d cpu %d%s  %.0f Hz%s", st.sched_policy.c_str(), st.priority, st.cpu,
+            st.mlocked ? " mlocked" : "", st.rate_hz, st.realtime ? "" : "  [NOT REAL-TIME]");
+    if (!st.message.empty()) appendf(out, "\n  status: %s", st.message.c_str());
+    if (st.final_status) out += "\n  publisher has stopped";
   } else {
     out += "  (no status yet)";
   }
@@ -60,7 +61,7 @@ std::string render_monitor_view(const MonitorState& s, const TelemetrySubscriber
   if (s.have_state) {
     const auto ps = static_cast<std::size_t>(s.state.policy_state < 0 ? 0 : s.state.policy_state);
     appendf(out, "state  %s (%d)  region %d  direction %d  pose %.2f  safe-mode reasons 0x%x\n",
-            name_or_index(s.status.policy_state_names, ps, "state").c_str(), s.state.policy_state,
+            name_or_index(st.policy_state_names, ps, "state").c_str(), s.state.policy_state,
             s.state.region, s.state.direction, s.state.pose_progress, s.state.safe_mode_reasons);
   }
   if (s.have_estimates) {
@@ -78,7 +79,7 @@ std::string render_monitor_view(const MonitorState& s, const TelemetrySubscriber
     out += "currents\n";
     for (std::size_t i = 0; i < s.currents.n_channels && i < 16; ++i) {
       appendf(out, "  %-10s %4u counts %6.3f A%s",
-              name_or_index(s.status.channel_names, i, "ch").c_str(), s.currents.counts[i],
+              name_or_index(st.channel_names, i, "ch").c_str(), s.currents.counts[i],
               s.currents.i_A[i], i % 2 == 1 ? "\n" : "   ");
     }
     if (s.currents.n_channels % 2 == 1) out += "\n";
@@ -90,7 +91,7 @@ std::string render_monitor_view(const MonitorState& s, const TelemetrySubscriber
         std::min<std::size_t>(s.have_estimates ? s.estimates.n_joints : s.commands.n_joints, 24);
     for (std::size_t j = 0; j < n; ++j) {
       const bool valid = s.have_estimates && ((s.estimates.joint_valid_mask >> j) & 1u) != 0;
-      appendf(out, "  %-12s", name_or_index(s.status.joint_names, j, "joint").c_str());
+      appendf(out, "  %-12s", name_or_index(st.joint_names, j, "joint").c_str());
       if (s.have_commands) {
         appendf(out, " %+9.4f", s.commands.q_cmd_rad[j]);
       } else {
@@ -106,21 +107,21 @@ std::string render_monitor_view(const MonitorState& s, const TelemetrySubscriber
   }
   if (!s.events.empty()) {
     appendf(out, "events (%llu seen)\n", static_cast<unsigned long long>(s.events_seen));
-    for (const MonitorEvent& e : s.events) {
+    for (const TelemetryEvent& e : s.events) {
       appendf(out, "  cycle %-8llu %-18s region %d dir %d %.2f N m  %d -> %d  %s\n",
               static_cast<unsigned long long>(e.cycle),
-              to_string(static_cast<TelemetryEventKind>(e.kind)), e.region, e.direction,
-              e.magnitude_Nm, e.from_state, e.to_state, e.text.c_str());
+              to_string(e.kind), e.region, e.direction, e.magnitude_Nm, e.from_state, e.to_state,
+              e.text);
     }
   }
   out += render_monitor_summary(sub, s.status, elapsed_s);
   return out;
 }
 
-std::string render_monitor_summary(const TelemetrySubscriber& sub, const MonitorStatus& status,
-                                   double elapsed_s) {
+std::string render_monitor_summary(const TelemetrySubscriber& sub,
+                                   const std::optional<ReceivedStatus>& status, double elapsed_s) {
   std::string out;
-  const bool stopped = status.have && status.final_status;
+  const bool stopped = status && status->final_status;
   appendf(out, "%-20s %10s %8s %8s %8s", "topic", "received", "gaps", "loss %", "rate Hz");
   out += stopped ? "  published  received %\n" : "\n";
   for (TopicId id : kAllTopics) {
@@ -130,7 +131,7 @@ std::string render_monitor_summary(const TelemetrySubscriber& sub, const Monitor
             static_cast<unsigned long long>(st.received), static_cast<unsigned long long>(st.gaps),
             100.0 * st.loss_fraction(),
             elapsed_s > 0 ? static_cast<double>(st.received) / elapsed_s : 0.0);
-    const uint64_t published = status.topic_published[static_cast<std::size_t>(id)];
+    const uint64_t published = stopped ? status->topic_published[static_cast<std::size_t>(id)] : 0;
     if (stopped && topic_kind(id) != TopicKind::kStatus && published > 0) {
       appendf(out, " %10llu %10.3f", static_cast<unsigned long long>(published),
               100.0 * static_cast<double>(st.received) / static_cast<double>(published));

@@ -2,6 +2,7 @@
 // The live terminal view of poise-monitor as text: per-joint currents and estimates, state,
 // loop timing, recent events, losses. The caller decides how to put it on the screen.
 
+#include <optional>
 #include <string>
 
 #include "ipc/telemetry/telemetry_subscriber.hpp"
@@ -15,7 +16,8 @@ std::string render_monitor_view(const MonitorState& state, const TelemetrySubscr
 // One line per subscribed topic: received, gaps, loss %; and, once the publisher's final
 // status has arrived, what it published and the fraction of that received (which also
 // counts losses before the first and after the last sample seen, invisible to gaps).
-std::string render_monitor_summary(const TelemetrySubscriber& sub, const MonitorStatus& status,
+std::string render_monitor_summary(const TelemetrySubscriber& sub,
+                                   const std::optional<ReceivedStatus>& status,
                                    double elapsed_s);
 
 }  // namespace poise

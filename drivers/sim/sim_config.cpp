@@ -111,6 +111,10 @@ SimConfig load_sim_config(const std::string& path) {
   sv.opt("backlash_rad", c.servo.backlash_rad);
   sv.opt("gear_friction_Nm", c.servo.gear_friction_Nm);
   sv.opt("friction_speed_radps", c.servo.friction_speed_radps);
+  // The rotor is the joint's armature (the rotor reflected through the gears), unless given.
+  c.servo.rotor_inertia_kgm2 = c.physics.joint_armature_kgm2;
+  sv.opt("rotor_inertia_kgm2", c.servo.rotor_inertia_kgm2);
+  if (c.servo.rotor_inertia_kgm2 < 0) sv.fail("rotor_inertia_kgm2", "must be >= 0");
   require_positive(sv, "stall_torque_Nm", c.servo.stall_torque_Nm);
   require_positive(sv, "noload_speed_radps", c.servo.noload_speed_radps);
   require_positive(sv, "full_duty_error_rad", c.servo.full_duty_error_rad);

@@ -1,4 +1,5 @@
 add_executable(tools_ga_tests
+  fitness_plot_test.cpp
   ga_operators_test.cpp
   pagmo_optimiser_test.cpp
   pose_score_test.cpp
@@ -35,9 +36,11 @@ endif()
 
 # poses: only where the simulated robot is built.
 if(TARGET poise_ga_poses)
-  add_executable(tools_ga_poses_tests sim_pose_problem_test.cpp)
+  find_package(nlohmann_json 3 REQUIRED)
+  add_executable(tools_ga_poses_tests
+    pose_picture_test.cpp poses_table_test.cpp sim_pose_problem_test.cpp)
   target_link_libraries(tools_ga_poses_tests PRIVATE poise_ga_poses GTest::gtest_main
-                        poise::warnings)
+                        nlohmann_json::nlohmann_json yaml-cpp poise::warnings)
   target_compile_definitions(tools_ga_poses_tests PRIVATE POISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(tools_ga_poses_tests DISCOVERY_TIMEOUT 60)
 

@@ -2,6 +2,7 @@
 
 #include <set>
 
+#include "estimators/model/robot_model.hpp"
 #include "rt/yaml_fields.hpp"
 #include "tools/ga/pagmo_optimiser.hpp"
 
@@ -25,6 +26,7 @@ PosesConfig load_poses_config(const std::string& path) {
   if (!(c.cmaes_sigma0 > 0.0 && c.cmaes_sigma0 <= 1.0)) {
     root.fail("cmaes_sigma0", "must be in (0, 1]");
   }
+  c.cmaes_population = root.integer<std::size_t>("cmaes_population", 5, 1000, c.cmaes_population);
 
   const yaml::Fields t = root.at("timeline");
   t.opt("react_s", c.timeline.react_s);
@@ -64,17 +66,35 @@ PosesConfig load_poses_config(const std::string& path) {
     c.joints.push_back({name, index, bounds[0], bounds[1]});
   });
 
+  // The policy reads the same robot YAML as the sim; its loader is the one poised uses.
+  c.base_table_path = root.file_path("base_table");
+  c.policy_joints = policy::load_policy_joints(c.sim.robot.file);
+  {
+    const model::RobotModel robot = model::load_robot_model(c.sim.robot.file);
+    c.base_table = policy::load_pose_table(c.base_table_path, c.policy_joints, &robot);
+  }
+  for (const PoseJoint& j : c.joints) {
+    const int i = c.policy_joints.index(j.name);
+    if (i < 0) joints.fail(j.name, "is not a joint of the policy");
+    const double q_policy = c.policy_joints.standing_rad[static_cast<std::size_t>(i)];
+    const double q_sim = c.sim.robot.standing_q_rad[static_cast<std::size_t>(j.index)];
+    if (q_policy != q_sim) joints.fail(j.name, "the policy's and the sim's standing differ");
+  }
+
   const yaml::Fields cells = root.at("cells");
   if (!cells.node().IsSequence() || cells.size() == 0) {
-    cells.fail("", "must be a list of {name, push}");
+    cells.fail("", "must be a list of {group, direction, magnitude, push}");
   }
   std::set<std::string> names;
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const yaml::Fields f = cells[i];
     PoseCell cell;
-    cell.name = f.get<std::string>("name");
+    cell.entry.group = f.get<std::string>("group");
+    cell.entry.direction = f.get<std::string>("direction");
+    cell.entry.magnitude = f.get<std::string>("magnitude");
+    cell.name = cell.entry.name();
     cell.push = f.get<std::string>("push");
-    if (!names.insert(cell.name).second) f.fail("name", "is repeated");
+    if (!names.insert(cell.name).second) f.fail("", cell.name + " is repeated");
     try {
       cell.spec = sim::parse_push_spec(cell.push);
       if (!c.sim.regions[static_cast<std::size_t>(cell.spec.region - 1)].defined) {
@@ -84,6 +104,7 @@ PosesConfig load_poses_config(const std::string& path) {
     } catch (const ConfigError& e) {
       f.fail("push", e.reason());
     }
+    check_table_entry(cell.entry, cell.spec, c.sim, c.base_table, path, f.path());
     c.cells.push_back(std::move(cell));
   }
   return c;

@@ -91,7 +91,7 @@ uint32_t plane_mask(const Fields& planes, const char* key, const EstimatorConfig
 
 }  // namespace
 
-EstimatorConfig load_estimator_config(const std::string& path) {
+EstimatorConfig load_estimator_config(const std::string& path, bool require_trained) {
   EstimatorConfig cfg;
   cfg.file = path;
   const Fields root = Fields::load(path);
@@ -172,8 +172,19 @@ EstimatorConfig load_estimator_config(const std::string& path) {
   cfg.imu_samples = io.integer("samples", 1, 1000, 3);
 
   const Fields cl = root.map("classifier");
-  cfg.classifier =
-      cl.choice("kind", {"rules", "lda"}) == "lda" ? ClassifierKind::kLda : ClassifierKind::kRules;
+  const std::string kind = cl.choice("kind", {"rules", "lda", "logistic"});
+  cfg.classifier = kind == "lda"        ? ClassifierKind::kLda
+                   : kind == "logistic" ? ClassifierKind::kLogistic
+                                        : ClassifierKind::kRules;
+  const bool trained_kind = cfg.classifier != ClassifierKind::kRules;
+  if (cl.has("training")) {
+    const Fields t = cl.at("training");
+    TrainingParams& tp = cfg.training;
+    tp.lda_shrinkage = t.number("lda_shrinkage", 0, 1, tp.lda_shrinkage);
+    tp.logistic_l2 = t.number("logistic_l2", 0, 100, tp.logistic_l2);
+    tp.logistic_iterations = t.integer("logistic_iterations", 1, 1000000, tp.logistic_iterations);
+    tp.logistic_step = t.number("logistic_step", 1e-6, 10, tp.logistic_step);
+  }
   if (cl.has("rules")) {
     const Fields r = cl.at("rules");
     RuleParams& p = cfg.rules;
@@ -189,18 +200,24 @@ EstimatorConfig load_estimator_config(const std::string& path) {
     cfg.trained_file = cl.file_path("trained_file");
     if (fs::exists(cfg.trained_file)) {
       cfg.trained = load_trained_params(cfg.trained_file);
+      if (trained_kind && cfg.trained.method != kind) {
+        if (require_trained)
+          cl.fail("kind", "'" + kind + "' but " + cfg.trained_file + " was trained as '" +
+                              cfg.trained.method + "' (retrain: poise-campaign --train)");
+        cfg.trained = TrainedParams{};  // retraining by another method: start from nothing
+      }
       if (cfg.trained.onset_Nm > 0) {
         cfg.onset_Nm = cfg.trained.onset_Nm;
         cfg.end_Nm = std::min(cfg.end_Nm, 0.5 * cfg.onset_Nm);
       }
       if (cfg.trained.imu_gyro_radps > 0) cfg.imu_gyro_radps = cfg.trained.imu_gyro_radps;
       if (cfg.trained.imu_accel_mps2 > 0) cfg.imu_accel_mps2 = cfg.trained.imu_accel_mps2;
-    } else if (cfg.classifier == ClassifierKind::kLda) {
+    } else if (trained_kind && require_trained) {
       cl.fail("trained_file",
               "'" + cfg.trained_file + "' not found (train it: poise-campaign --train)");
     }
-  } else if (cfg.classifier == ClassifierKind::kLda) {
-    cl.fail("trained_file", "missing (needed for kind: lda)");
+  } else if (trained_kind) {
+    cl.fail("trained_file", "missing (needed for kind: " + kind + ")");
   }
   return cfg;
 }
@@ -209,6 +226,7 @@ TrainedParams load_trained_params(const std::string& path) {
   const Fields root = Fields::load(path);
   TrainedParams p;
   p.n_features = root.integer("n_features", 1, 1000, 0);
+  if (root.has("method")) p.method = root.choice("method", {"lda", "logistic"});
   const auto nf = static_cast<std::size_t>(p.n_features);
   p.feature_mean = root.numbers("feature_mean", nf);
   p.feature_scale = root.numbers("feature_scale", nf);
@@ -220,8 +238,10 @@ TrainedParams load_trained_params(const std::string& path) {
     if (!m.node().IsSequence() || m.size() != 10) m.fail("", "must list 10 regions");
     for (std::size_t r = 0; r < 10; ++r) {
       const Fields row = m[r];
-      if (!row.node().IsSequence() || row.size() != 4) row.fail("", "must be a list of 4 numbers");
-      for (std::size_t k = 0; k < 4; ++k) p.magnitude[r][k] = row[k].finite();
+      if (!row.node().IsSequence() || row.size() != kMagnitudeInputs)
+        row.fail("", "must be a list of " + std::to_string(kMagnitudeInputs) +
+                         " numbers (an older file: retrain with poise-campaign --train)");
+      for (std::size_t k = 0; k < kMagnitudeInputs; ++k) p.magnitude[r][k] = row[k].finite();
     }
   }
   if (root.has("tuned")) {
@@ -244,6 +264,7 @@ void save_trained_params(const std::string& path, const TrainedParams& p,
   YAML::Emitter e;
   e.SetDoublePrecision(10);
   e << YAML::BeginMap;
+  e << YAML::Key << "method" << YAML::Value << p.method;
   e << YAML::Key << "n_features" << YAML::Value << p.n_features;
   e << YAML::Key << "feature_mean" << YAML::Value << YAML::Flow << p.feature_mean;
   e << YAML::Key << "feature_scale" << YAML::Value << YAML::Flow << p.feature_scale;

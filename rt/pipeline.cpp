@@ -66,7 +66,9 @@ void Pipeline::step(const CycleInfo& cycle, bool overran, CycleRecord& out) {
   if (open_event_ >= 0) {
     DetectedPush& e = events_[open_event_];
     if (out.est.flags & kEstFootSlip) e.foot_slip = true;
-    if (out.est.region != PushRegion::kNone) {
+    // Only while the push is active: on the cycle it ends, the estimate still carries the held
+    // region but its direction is the instantaneous one again (about zero by then).
+    if (out.est.push_active && out.est.region != PushRegion::kNone) {
       e.classified = true;
       e.region = out.est.region;
       e.magnitude = out.est.magnitude;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "drivers/current_board/current_board.hpp"
@@ -97,17 +98,27 @@ TEST(CurrentBoardPty, FramedStreamsCountsAndSerialImu) {
   EXPECT_GE(s.imu_samples, 1u);
 }
 
-// The remaining framed cases use a silent emulator and inject exact byte sequences.
-class FramedInjection : public ::testing::Test {
+// A silent emulated board, into which a test injects exact byte sequences, and the driver with
+// the given configuration, connected to it over a pseudo-terminal.
+class Injection : public ::testing::Test {
  protected:
-  FramedInjection()
-      : emu_(pty_.master(), 2, 10),
-        board_(config()),
-        link_(link_config(pty_.slave_path()), board_) {
+  explicit Injection(const CurrentBoardConfig& config)
+      : emu_(pty_.master(), 2, 10), board_(config), link_(link_config(pty_.slave_path()), board_) {
     emu_.set_silent(true);
     link_.start();
     EXPECT_TRUE(wait_until([&] { return link_.connected(); }));
   }
+  void send(const std::string& s) { emu_.send_raw(std::vector<uint8_t>(s.begin(), s.end())); }
+  PtyPair pty_;
+  BoardEmu emu_;
+  CurrentBoard board_;
+  SerialLink link_;
+};
+
+// The remaining framed cases.
+class FramedInjection : public Injection {
+ protected:
+  FramedInjection() : Injection(config()) {}
   static CurrentBoardConfig config() {
     CurrentBoardConfig c;
     c.protocol = BoardProtocolKind::kFramed;
@@ -115,10 +126,6 @@ class FramedInjection : public ::testing::Test {
     c.silence_timeout_ms = 60;
     return c;
   }
-  PtyPair pty_;
-  BoardEmu emu_;
-  CurrentBoard board_;
-  SerialLink link_;
 };
 
 TEST_F(FramedInjection, GarbageBytesAreCountedAndFramesStillArrive) {
@@ -190,16 +197,9 @@ TEST_F(FramedInjection, SilentBoardIsAskedToStartAgainAndCountsTimeouts) {
   EXPECT_FALSE(board_.currents().has_value());
 }
 
-class LegacyInjection : public ::testing::Test {
+class LegacyInjection : public Injection {
  protected:
-  LegacyInjection()
-      : emu_(pty_.master(), 2, 10),
-        board_(config()),
-        link_(link_config(pty_.slave_path()), board_) {
-    emu_.set_silent(true);
-    link_.start();
-    EXPECT_TRUE(wait_until([&] { return link_.connected(); }));
-  }
+  LegacyInjection() : Injection(config()) {}
   static CurrentBoardConfig config() {
     CurrentBoardConfig c;
     c.protocol = BoardProtocolKind::kLegacy;
@@ -208,11 +208,6 @@ class LegacyInjection : public ::testing::Test {
     c.response_timeout_ms = 2000;  // long: replies are injected by the test, not timed out
     return c;
   }
-  void send(const std::string& s) { emu_.send_raw(std::vector<uint8_t>(s.begin(), s.end())); }
-  PtyPair pty_;
-  BoardEmu emu_;
-  CurrentBoard board_;
-  SerialLink link_;
 };
 
 TEST_F(LegacyInjection, WrongDigitsTruncatedOverlongAndOutOfRangeAreCounted) {

@@ -190,6 +190,13 @@ class HwRobotPty : public ::testing::Test {
     c.device_lost_after_ns = 100'000'000;
     return c;
   }
+  // Reads the robot until a fresh current sample arrives (false if none comes in time).
+  static bool read_until_fresh(HwRobot& robot, SensorFrame& f) {
+    return test::wait_until([&] {
+      robot.read(monotonic_ns(), f);
+      return f.current.flags == 0;
+    });
+  }
   dev::PtyPair board_pty_, servo_pty_;
   dev::BoardEmu board_emu_;
   dev::Ssc32Emu servo_emu_;
@@ -234,10 +241,7 @@ TEST_F(HwRobotPty, SilentBoardGoesStaleThenRecovers) {
   HwRobot robot(config());
   robot.activate();
   SensorFrame f;
-  ASSERT_TRUE(test::wait_until([&] {
-    robot.read(monotonic_ns(), f);
-    return f.current.flags == 0;
-  }));
+  ASSERT_TRUE(read_until_fresh(robot, f));
   board_emu_.set_silent(true);
   ASSERT_TRUE(test::wait_until([&] {
     robot.read(monotonic_ns(), f);
@@ -246,20 +250,14 @@ TEST_F(HwRobotPty, SilentBoardGoesStaleThenRecovers) {
   EXPECT_EQ(f.current.counts[2], 300);   // the last value, marked stale
   EXPECT_EQ(f.fault, kDriverFaultNone);  // still plugged in
   board_emu_.set_silent(false);
-  ASSERT_TRUE(test::wait_until([&] {
-    robot.read(monotonic_ns(), f);
-    return f.current.flags == 0;
-  }));
+  ASSERT_TRUE(read_until_fresh(robot, f));
 }
 
 TEST_F(HwRobotPty, StalenessFollowsTheLoopTimeGiven) {
   HwRobot robot(config());
   robot.activate();
   SensorFrame f;
-  ASSERT_TRUE(test::wait_until([&] {
-    robot.read(monotonic_ns(), f);
-    return f.current.flags == 0;
-  }));
+  ASSERT_TRUE(read_until_fresh(robot, f));
   robot.read(f.current.t_rx_ns + 60'000'000, f);  // exactly at the limit: still fresh
   EXPECT_EQ(f.current.flags & kSampleStale, 0u);
   robot.read(f.current.t_rx_ns + 60'000'001, f);
@@ -270,10 +268,7 @@ TEST_F(HwRobotPty, UnpluggedBoardIsStaleThenADeviceLostFault) {
   HwRobot robot(config());
   robot.activate();
   SensorFrame f;
-  ASSERT_TRUE(test::wait_until([&] {
-    robot.read(monotonic_ns(), f);
-    return f.current.flags == 0;
-  }));
+  ASSERT_TRUE(read_until_fresh(robot, f));
   board_emu_.stop();
   board_pty_.close_master();
   ASSERT_TRUE(test::wait_until([&] {

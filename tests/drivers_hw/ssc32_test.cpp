@@ -116,78 +116,72 @@ Ssc32Config two_channels() {
   return cfg;
 }
 
-TEST(Ssc32Pty, SendsCalibratedGroupMovesAndQueriesThemBack) {
+// The driver under test and an emulated SSC-32 on the two ends of a pseudo-terminal, the link
+// started (a silent emulator is made silent first).
+struct Ssc32OnPty {
+  explicit Ssc32OnPty(const Ssc32Config& cfg, bool silent = false)
+      : emu(pty.master()), servo(cfg), link(link_to(pty.slave_path()), servo) {
+    emu.set_silent(silent);
+    link.start();
+  }
+  static SerialLinkConfig link_to(const std::string& path) {
+    SerialLinkConfig lc;
+    lc.path = path;
+    return lc;
+  }
   dev::PtyPair pty;
-  dev::Ssc32Emu emu(pty.master());
-  Ssc32 servo(two_channels());
-  SerialLinkConfig lc;
-  lc.path = pty.slave_path();
-  SerialLink link(lc, servo);
-  link.start();
+  dev::Ssc32Emu emu;
+  Ssc32 servo;
+  SerialLink link;
+};
+
+TEST(Ssc32Pty, SendsCalibratedGroupMovesAndQueriesThemBack) {
+  Ssc32OnPty s(two_channels());
   JointCommand cmd;
   cmd.n_joints = 3;
   cmd.q_rad[0] = 0.25 * pi;  // +500 µs at the default 2000 µs per 180°
   cmd.q_rad[2] = 0.1 * pi;   // reversed: 1400 - 200
-  servo.commands().publish(cmd);
-  ASSERT_TRUE(test::wait_until([&] { return emu.pulse(4) == 2000 && emu.pulse(17) == 1200; }));
-  EXPECT_EQ(emu.last_time_ms(), 10);  // T = one command period at 100 Hz
-  ASSERT_TRUE(test::wait_until([&] { return servo.stats().replies_ok >= 2; }));
-  EXPECT_EQ(emu.malformed(), 0u);
-  EXPECT_EQ(servo.stats().reply_timeouts, 0u);
-  EXPECT_EQ(servo.stats().clamped, 0u);
+  s.servo.commands().publish(cmd);
+  ASSERT_TRUE(test::wait_until([&] { return s.emu.pulse(4) == 2000 && s.emu.pulse(17) == 1200; }));
+  EXPECT_EQ(s.emu.last_time_ms(), 10);  // T = one command period at 100 Hz
+  ASSERT_TRUE(test::wait_until([&] { return s.servo.stats().replies_ok >= 2; }));
+  EXPECT_EQ(s.emu.malformed(), 0u);
+  EXPECT_EQ(s.servo.stats().reply_timeouts, 0u);
+  EXPECT_EQ(s.servo.stats().clamped, 0u);
 }
 
 TEST(Ssc32Pty, OutOfRangeCommandIsClampedAndCounted) {
-  dev::PtyPair pty;
-  dev::Ssc32Emu emu(pty.master());
-  Ssc32 servo(two_channels());
-  SerialLinkConfig lc;
-  lc.path = pty.slave_path();
-  SerialLink link(lc, servo);
-  link.start();
+  Ssc32OnPty s(two_channels());
   JointCommand cmd;
   cmd.n_joints = 3;
   cmd.q_rad[0] = 10.0;  // far beyond the +90° limit
-  servo.commands().publish(cmd);
-  ASSERT_TRUE(test::wait_until([&] { return emu.pulse(4) == 2500; }));
-  EXPECT_GT(servo.stats().clamped, 0u);
-  EXPECT_EQ(emu.malformed(), 0u);
+  s.servo.commands().publish(cmd);
+  ASSERT_TRUE(test::wait_until([&] { return s.emu.pulse(4) == 2500; }));
+  EXPECT_GT(s.servo.stats().clamped, 0u);
+  EXPECT_EQ(s.emu.malformed(), 0u);
 }
 
 TEST(Ssc32Pty, NoCommandMeansNoMoveAndSilentControllerTimesOut) {
-  dev::PtyPair pty;
-  dev::Ssc32Emu emu(pty.master());
-  emu.set_silent(true);
   Ssc32Config cfg = two_channels();
   cfg.reply_timeout_ms = 20;
-  Ssc32 servo(cfg);
-  SerialLinkConfig lc;
-  lc.path = pty.slave_path();
-  SerialLink link(lc, servo);
-  link.start();
+  Ssc32OnPty s(cfg, /*silent=*/true);
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  EXPECT_EQ(emu.moves(), 0u);  // nothing moves before the pipeline has said where to
+  EXPECT_EQ(s.emu.moves(), 0u);  // nothing moves before the pipeline has said where to
   JointCommand cmd;
   cmd.n_joints = 3;
-  servo.commands().publish(cmd);
-  ASSERT_TRUE(test::wait_until([&] { return servo.stats().reply_timeouts >= 2; }));
-  EXPECT_GT(emu.moves(), 0u);
+  s.servo.commands().publish(cmd);
+  ASSERT_TRUE(test::wait_until([&] { return s.servo.stats().reply_timeouts >= 2; }));
+  EXPECT_GT(s.emu.moves(), 0u);
 }
 
 TEST(Ssc32Pty, MissingJointInCommandIsSkippedAndCounted) {
-  dev::PtyPair pty;
-  dev::Ssc32Emu emu(pty.master());
-  Ssc32 servo(two_channels());
-  SerialLinkConfig lc;
-  lc.path = pty.slave_path();
-  SerialLink link(lc, servo);
-  link.start();
+  Ssc32OnPty s(two_channels());
   JointCommand cmd;
   cmd.n_joints = 1;  // joint 2 absent
-  servo.commands().publish(cmd);
-  ASSERT_TRUE(test::wait_until([&] { return emu.pulse(4) == 1500; }));
-  EXPECT_EQ(emu.pulse(17), 0);
-  EXPECT_GT(servo.stats().missing_joint, 0u);
+  s.servo.commands().publish(cmd);
+  ASSERT_TRUE(test::wait_until([&] { return s.emu.pulse(4) == 1500; }));
+  EXPECT_EQ(s.emu.pulse(17), 0);
+  EXPECT_GT(s.servo.stats().missing_joint, 0u);
 }
 
 }  // namespace
@@ -197,22 +191,16 @@ namespace poise::hw {
 namespace {
 
 TEST(Ssc32Pty, HeldServosAreSetOnceAfterOpen) {
-  dev::PtyPair pty;
-  dev::Ssc32Emu emu(pty.master());
   Ssc32Config cfg = two_channels();
   cfg.held = {{24, 1600}, {9, 1400}};
-  Ssc32 servo(cfg);
-  SerialLinkConfig lc;
-  lc.path = pty.slave_path();
-  SerialLink link(lc, servo);
-  link.start();
+  Ssc32OnPty s(cfg);
   JointCommand cmd;
   cmd.n_joints = 3;
-  servo.commands().publish(cmd);
-  ASSERT_TRUE(test::wait_until([&] { return emu.moves() >= 3; }));
-  EXPECT_EQ(emu.pulse(24), 1600);
-  EXPECT_EQ(emu.pulse(9), 1400);
-  EXPECT_EQ(emu.last_command().find("#24P"), std::string::npos);  // not resent every move
+  s.servo.commands().publish(cmd);
+  ASSERT_TRUE(test::wait_until([&] { return s.emu.moves() >= 3; }));
+  EXPECT_EQ(s.emu.pulse(24), 1600);
+  EXPECT_EQ(s.emu.pulse(9), 1400);
+  EXPECT_EQ(s.emu.last_command().find("#24P"), std::string::npos);  // not resent every move
 }
 
 }  // namespace

@@ -10,6 +10,8 @@
 #include <cstdlib>
 #include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "ipc/telemetry/telemetry_subscriber.hpp"
 
@@ -23,6 +25,15 @@ inline uint32_t test_domain() {
 }
 
 inline void use_loopback() { setenv("POISE_DDS_CONFIG", kLoopbackXml.c_str(), 1); }
+
+// A subscriber on this process's domain over loopback; no topics: every native topic.
+inline SubscriberConfig sub_config(std::vector<TopicId> topics = {}) {
+  use_loopback();
+  SubscriberConfig c;
+  c.domain_id = test_domain();
+  c.topics = std::move(topics);
+  return c;
+}
 
 // Polls the subscriber until done() or the timeout. Returns done().
 inline bool poll_until(TelemetrySubscriber& sub, const std::function<bool()>& done,

@@ -19,13 +19,7 @@ namespace {
 
 using std::chrono::seconds;
 
-SubscriberConfig sub_config(std::vector<TopicId> topics = {}) {
-  test::use_loopback();
-  SubscriberConfig c;
-  c.domain_id = test::test_domain();
-  c.topics = std::move(topics);
-  return c;
-}
+using test::sub_config;
 
 std::vector<std::string> demo_args(const std::string& cycles, const std::string& events_every,
                                    const std::string& linger_s) {

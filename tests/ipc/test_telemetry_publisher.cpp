@@ -26,13 +26,7 @@ TelemetryConfig pub_config() {
   return c;
 }
 
-SubscriberConfig sub_config(std::vector<TopicId> topics = {}) {
-  test::use_loopback();
-  SubscriberConfig c;
-  c.domain_id = test::test_domain();
-  c.topics = std::move(topics);
-  return c;
-}
+using test::sub_config;
 
 TelemetryRecord demo(uint64_t cycle) {
   TelemetryRecord r;

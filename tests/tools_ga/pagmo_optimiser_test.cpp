@@ -2,10 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/tools_ga/guessed_sphere.hpp"
 #include "tools/ga/test_function.hpp"
 
 namespace poise::ga {
 namespace {
+
+using test::GuessedSphere;
 
 constexpr PagmoAlgorithm kAll[] = {PagmoAlgorithm::kCmaes, PagmoAlgorithm::kSga,
                                    PagmoAlgorithm::kDe, PagmoAlgorithm::kPso};
@@ -38,26 +41,6 @@ TEST(PagmoOptimiser, cmaes_solves_sphere_in_five_dimensions) {
   const OptimiseResult r = run_pagmo(PagmoAlgorithm::kCmaes, 50, 2, f, trace);
   EXPECT_LT(r.best_f, 1e-6);
 }
-
-// Sphere centred on 3.0 with a guess at the optimum: an optimiser that uses the guess finds
-// the optimum with its first evaluation.
-class GuessedSphere final : public Problem {
- public:
-  std::string name() const override { return "guessed sphere"; }
-  std::size_t dimension() const override { return 3; }
-  const Eigen::VectorXd& lower() const override { return lo_; }
-  const Eigen::VectorXd& upper() const override { return hi_; }
-  std::vector<double> initial_guess() const override { return {3.0, 3.0, 3.0}; }
-  double evaluate(std::span<const double> x, std::uint64_t, std::size_t) const override {
-    double f = 0.0;
-    for (double xi : x) f += (xi - 3.0) * (xi - 3.0);
-    return f;
-  }
-
- private:
-  Eigen::VectorXd lo_ = Eigen::VectorXd::Constant(3, -4.0);
-  Eigen::VectorXd hi_ = Eigen::VectorXd::Constant(3, 6.0);
-};
 
 TEST(PagmoOptimiser, the_initial_guess_is_the_first_candidate_and_the_budget_still_exact) {
   for (const auto algo : kAll) {

@@ -2,11 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/tools_ga/guessed_sphere.hpp"
 #include "tools/ga/test_function.hpp"
 #include "tools/ga/thread_evaluator.hpp"
 
 namespace poise::ga {
 namespace {
+
+using test::GuessedSphere;
 
 struct GaRun {
   std::vector<double> trace;
@@ -66,26 +69,6 @@ TEST(ThesisGa, converges_on_sphere_in_two_dimensions_to_the_best_point_of_its_gr
     EXPECT_LT(r.result.best_f, 1e-2 * r.trace[49]) << "seed " << seed;  // vs the initial best
   }
 }
-
-// Sphere centred on 3.0 with a guess at the optimum: an optimiser that uses the guess finds
-// the optimum with its first evaluation.
-class GuessedSphere final : public Problem {
- public:
-  std::string name() const override { return "guessed sphere"; }
-  std::size_t dimension() const override { return 3; }
-  const Eigen::VectorXd& lower() const override { return lo_; }
-  const Eigen::VectorXd& upper() const override { return hi_; }
-  std::vector<double> initial_guess() const override { return {3.0, 3.0, 3.0}; }
-  double evaluate(std::span<const double> x, std::uint64_t, std::size_t) const override {
-    double f = 0.0;
-    for (double xi : x) f += (xi - 3.0) * (xi - 3.0);
-    return f;
-  }
-
- private:
-  Eigen::VectorXd lo_ = Eigen::VectorXd::Constant(3, -4.0);
-  Eigen::VectorXd hi_ = Eigen::VectorXd::Constant(3, 6.0);
-};
 
 TEST(ThesisGa, the_initial_guess_is_the_first_candidate) {
   GuessedSphere f;

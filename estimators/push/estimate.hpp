@@ -73,7 +73,9 @@ struct Estimate {
   int8_t sagittal_dir = 0;
   int8_t coronal_dir = 0;
   double pitch_rate_radps = 0, roll_rate_radps = 0;  // base frame
-  double tilt_pitch_rad = 0, tilt_roll_rad = 0;      // from the accelerometer + gyro
+  // From the accelerometer + gyro: pitch positive forwards (about +y), roll positive towards
+  // the robot's left (about −x, the sense of coronal_dir).
+  double tilt_pitch_rad = 0, tilt_roll_rad = 0;
   double load_share_left = 0.5;  // the model's share of the weight on the left foot (0..1)
 
   // Classification of the push in progress (kNone when quiet).

@@ -74,8 +74,8 @@ void ImuOnlyDetector::step(const SensorFrame& in, const JointCommand& /*last_cmd
   // Tilt, as the current-based estimator computes it, so both fill the same fields alike.
   const double pitch_acc = std::atan2(-cfg_.pitch_sign * m.accel_mps2[cfg_.pitch_axis == 1 ? 0 : 1],
                                       m.accel_mps2[yaw_axis]);
-  const double roll_acc = std::atan2(cfg_.roll_sign * m.accel_mps2[cfg_.pitch_axis == 1 ? 1 : 0],
-                                     m.accel_mps2[yaw_axis]);
+  const double roll_acc = std::atan2(-cfg_.roll_sign * m.accel_mps2[cfg_.pitch_axis == 1 ? 1 : 0],
+                                     m.accel_mps2[yaw_axis]);  // positive left, as the gyro term
   if (!tilt_primed_) {
     tilt_pitch_ = pitch_acc;
     tilt_roll_ = roll_acc;

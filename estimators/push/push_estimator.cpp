@@ -126,14 +126,16 @@ void PushEstimator::update_imu(const SensorFrame& in, double dt_s, Estimate& out
   const double ay = cfg_.roll_sign * a[cfg_.roll_axis == 0 ? 1 : 0];
   const double az = a[yaw_axis];
   const double pitch_acc = std::atan2(-ax, az);
-  const double roll_acc = std::atan2(ay, az);
+  // tilt_roll_ is positive towards the robot's left, a turn about −x (the sense of coronal_dir
+  // and of the gyro term below): tipping left tips gravity towards −y.
+  const double roll_acc = std::atan2(-ay, az);
   if (!base_i_.learned()) {
     // While standing still at start-up the tilt is the mean specific force's: one odd first
     // sample (a chip's filter starting up) must not take the filter seconds to forget.
     tilt_pitch_ = std::atan2(-cfg_.pitch_sign * accel_ref_[cfg_.roll_axis == 0 ? 0 : 1],
                              accel_ref_[yaw_axis]);
-    tilt_roll_ =
-        std::atan2(cfg_.roll_sign * accel_ref_[cfg_.roll_axis == 0 ? 1 : 0], accel_ref_[yaw_axis]);
+    tilt_roll_ = std::atan2(-cfg_.roll_sign * accel_ref_[cfg_.roll_axis == 0 ? 1 : 0],
+                            accel_ref_[yaw_axis]);
     tilt_primed_ = true;
   } else if (!tilt_primed_) {
     tilt_pitch_ = pitch_acc;
@@ -162,8 +164,9 @@ void PushEstimator::update_gravity(const SensorFrame& in, const JointCommand& la
   }  // else: keep the standing pose set at init
   // R_WP from the tilt (yaw does not matter for gravity). The IMU sits on the torso, above the
   // waist's yaw joint only, so its tilt is the pelvis's.
+  // tilt_roll_ is about −x (positive left), the rotation about +x is its negative.
   const Eigen::Matrix3d R_WP = (Eigen::AngleAxisd(tilt_pitch_, Eigen::Vector3d::UnitY()) *
-                                Eigen::AngleAxisd(tilt_roll_, Eigen::Vector3d::UnitX()))
+                                Eigen::AngleAxisd(-tilt_roll_, Eigen::Vector3d::UnitX()))
                                    .toRotationMatrix();
   model::gravity_torque(*model_, data_, std::span<const double>(q_rad_.data(), nq), R_WP,
                         model::Support::kDoubleByCom, std::span<double>(tau_g_Nm_.data(), nq));

@@ -259,6 +259,24 @@ TEST_F(Fixture, falling_is_flagged_and_is_no_push) {
   EXPECT_GT(e.tilt_pitch_rad, 0.7);
 }
 
+// The tilt's two parts agree on the roll sense: the robot leans 0.1 rad to its left over
+// 200 ms (gyro about −x, gravity tipping towards −y) and stays there; the tilt follows it and
+// stays, positive left, instead of the accelerometer pulling one way and the gyro the other.
+TEST_F(Fixture, roll_tilt_from_gyro_and_accelerometer_agree_positive_left) {
+  run(1000);
+  constexpr double kLean_rad = 0.1;
+  for (int k = 0; k < 200; ++k) {
+    const double a = kLean_rad * (k + 1) / 200.0;
+    robot->roll_rate_ = -kLean_rad / 0.2;
+    robot->accel_ = {0, -9.81 * std::sin(a), 9.81 * std::cos(a)};
+    run(1);
+  }
+  EXPECT_NEAR(e.tilt_roll_rad, kLean_rad, 0.015);
+  robot->roll_rate_ = 0;
+  run(2000);
+  EXPECT_NEAR(e.tilt_roll_rad, kLean_rad, 0.01);
+}
+
 TEST_F(Fixture, an_off_centre_pose_moves_the_expected_currents_not_the_push_detector) {
   run(1000);
   // The commanded pose leans on the left leg: hip rolls shift the pelvis over the left foot. The

@@ -23,7 +23,11 @@ struct CliRun {
 };
 
 CliRun run(const std::string& args) {
-  const fs::path err_file = fs::temp_directory_path() / "poise_model_cli_stderr.txt";
+  // One file per test: ctest -j runs these tests in parallel processes.
+  const fs::path err_file =
+      fs::temp_directory_path() /
+      ("poise_model_cli_" +
+       std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".err");
   const std::string cmd =
       std::string(POISE_MODEL_EXE) + " " + args + " 2>" + err_file.string() + " >/dev/null";
   const int st = std::system(cmd.c_str());

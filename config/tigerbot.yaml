@@ -5,11 +5,13 @@ hw: hw/tigerbot_hw.yaml                   # serial boards and IMU (--driver hw, 
 estimator: estimators/tigerbot_estimator.yaml
 estimator_kind: current                   # current | imu (the IMU-only baseline)
 policy: policy/poise.yaml                 # pose table and response laws
-# poise | thesis | passive | ankle | hip. poise's damped law with its body feedback survives
-# larger chest pushes than holding still (passive), from the front and from behind, and comes
-# back to standing without a second swing (docs/policy.md has the sweep). --controller passive
-# holds the stance instead.
-controller: poise
+# poise | thesis | passive | ankle | hip. The default holds the stance. poise's damped law
+# survives larger chest (R1) pushes than passive from the front and from behind and returns
+# without a second swing, but in the campaign's 150 pushes over all regions (seed 2) it fell
+# on 5 hard thigh/shin pushes (R4-R7, 6-7 N·m) that passive survived, with or without its
+# poses (docs/policy.md). Until it is at least as safe everywhere, passive is the default;
+# choose another with --controller.
+controller: passive
 telemetry: dds/telemetry.yaml             # DDS topics, QoS, decimation
 
 rate_hz: 1000

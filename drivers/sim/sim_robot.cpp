@@ -96,6 +96,12 @@ void SimRobot::apply_seed(uint64_t seed) {
   const double period_s = 1.0 / cfg_.chain.pwm_hz;
   for (Channel& c : channels_) c.chain.pwm_phase_s = rng_.uniform() * period_s;
   imu_.init(cfg_.imu, rng_);
+  // The chips' filters start from what the standing robot reads (its pose was forwarded, so
+  // sensordata is valid): unprimed, the frames before the first step would read 0 g, which an
+  // estimator takes for a robot lying at a random angle.
+  const mjtNum* g = d_->sensordata + gyro_adr_;
+  const mjtNum* a = d_->sensordata + accel_adr_;
+  imu_.advance({g[0], g[1], g[2]}, {a[0], a[1], a[2]}, 0.0);
 }
 
 void SimRobot::reset(uint64_t seed) {

@@ -64,6 +64,16 @@ TEST(SimRobot, stands_5s_without_falling) {
   }
 }
 
+// The very first frame, before any step, already reads a standing robot: an accelerometer
+// reading 0 g there would tell an estimator the robot lies at a random angle.
+TEST(SimRobot, first_frame_reads_gravity_before_any_step) {
+  SimRobot robot(shipped_config());
+  SensorFrame f;
+  robot.read(0, f);
+  EXPECT_NEAR(std::hypot(f.imu.accel_mps2[0], f.imu.accel_mps2[1], f.imu.accel_mps2[2]), 9.81, 0.8);
+  EXPECT_GT(f.imu.accel_mps2[2], 9.0);
+}
+
 TEST(SimRobot, write_sends_calibrated_pulses_clamped_to_the_servo_range) {
   SimRobot robot(shipped_config());
   const RobotYaml& r = shipped_config().robot;

@@ -121,21 +121,21 @@ void PushEstimator::update_imu(const SensorFrame& in, double dt_s, Estimate& out
   pitch_rate_ = cfg_.pitch_sign * (g[cfg_.pitch_axis] - gyro_bias_[cfg_.pitch_axis]);
   roll_rate_ = cfg_.roll_sign * (g[cfg_.roll_axis] - gyro_bias_[cfg_.roll_axis]);
   yaw_rate_ = g[yaw_axis] - gyro_bias_[yaw_axis];
-  // Tilt from the accelerometer (x forward, z up: pitching forward tips gravity towards −x).
-  const double ax = cfg_.pitch_sign * a[cfg_.roll_axis == 0 ? 0 : 1];
-  const double ay = cfg_.roll_sign * a[cfg_.roll_axis == 0 ? 1 : 0];
-  const double az = a[yaw_axis];
-  const double pitch_acc = std::atan2(-ax, az);
+  // Tilt from a specific force (x forward, z up): pitching forward tips gravity towards −x.
   // tilt_roll_ is positive towards the robot's left, a turn about −x (the sense of coronal_dir
   // and of the gyro term below): tipping left tips gravity towards −y.
-  const double roll_acc = std::atan2(-ay, az);
+  const auto tilt_of = [&](const std::array<double, 3>& f, double& pitch_rad, double& roll_rad) {
+    const double fx = cfg_.pitch_sign * f[cfg_.roll_axis == 0 ? 0 : 1];
+    const double fy = cfg_.roll_sign * f[cfg_.roll_axis == 0 ? 1 : 0];
+    pitch_rad = std::atan2(-fx, f[yaw_axis]);
+    roll_rad = std::atan2(-fy, f[yaw_axis]);
+  };
+  double pitch_acc = 0, roll_acc = 0;
+  tilt_of(a, pitch_acc, roll_acc);
   if (!base_i_.learned()) {
     // While standing still at start-up the tilt is the mean specific force's: one odd first
     // sample (a chip's filter starting up) must not take the filter seconds to forget.
-    tilt_pitch_ = std::atan2(-cfg_.pitch_sign * accel_ref_[cfg_.roll_axis == 0 ? 0 : 1],
-                             accel_ref_[yaw_axis]);
-    tilt_roll_ = std::atan2(-cfg_.roll_sign * accel_ref_[cfg_.roll_axis == 0 ? 1 : 0],
-                            accel_ref_[yaw_axis]);
+    tilt_of(accel_ref_, tilt_pitch_, tilt_roll_);
     tilt_primed_ = true;
   } else if (!tilt_primed_) {
     tilt_pitch_ = pitch_acc;

@@ -9,23 +9,13 @@
 #include <nlohmann/json.hpp>
 
 #include "rt/config_error.hpp"
+#include "tools/ga/cli_number.hpp"
 
 namespace poise::ga {
 
 namespace {
 
 constexpr const char* kWhere = "command line";
-
-template <typename T>
-T parse_number(const std::string& flag, const std::string& text) {
-  T value{};
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec != std::errc() || ptr != end) {
-    throw ConfigError(kWhere, flag, "'" + text + "' is not a valid number");
-  }
-  return value;
-}
 
 std::vector<std::uint64_t> checkpoints(std::uint64_t evals, std::size_t points) {
   std::vector<std::uint64_t> out;

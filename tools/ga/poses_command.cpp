@@ -18,6 +18,7 @@
 #include "estimators/model/robot_model.hpp"
 #include "policy/balance/pose_table.hpp"
 #include "rt/config_error.hpp"
+#include "tools/ga/cli_number.hpp"
 #include "tools/ga/convergence_trace.hpp"
 #include "tools/ga/pagmo_optimiser.hpp"
 #include "tools/ga/policy_table_entry.hpp"
@@ -31,17 +32,6 @@ namespace poise::ga {
 namespace {
 
 constexpr const char* kWhere = "command line";
-
-template <typename T>
-T parse_number(const std::string& flag, const std::string& text) {
-  T value{};
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec != std::errc() || ptr != end) {
-    throw ConfigError(kWhere, flag, "'" + text + "' is not a valid number");
-  }
-  return value;
-}
 
 // Forwards to a problem and counts its evaluations for the progress bar.
 class CountedProblem final : public Problem {

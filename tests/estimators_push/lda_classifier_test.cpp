@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <initializer_list>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "estimators/push/logistic_training.hpp"
 #include "estimators/push/rule_classifier.hpp"
@@ -44,28 +47,36 @@ std::vector<double> vec(const PushFeatures& f) {
   return x;
 }
 
-TEST(LdaClassifier, trained_on_separable_patterns_classifies_new_ones) {
-  std::mt19937 rng(1);
-  std::vector<LdaSample> train;
-  for (int k = 0; k < 60; ++k)
-    for (int r : {1, 5, 9}) train.push_back({vec(pattern(r, rng)), r});
-  const TrainedParams p = train_lda(train, 0.1);
-  ASSERT_EQ(p.classes.size(), 3u);
+// n patterns of each region, drawn round-robin over the regions.
+std::vector<LdaSample> samples(std::mt19937& rng, int n, std::initializer_list<int> regions) {
+  std::vector<LdaSample> out;
+  for (int k = 0; k < n; ++k)
+    for (int r : regions) out.push_back({vec(pattern(r, rng)), r});
+  return out;
+}
+
+// Fifty fresh patterns of each of R1, R5, R9: how many the classifier names right, of how many.
+std::pair<int, int> right_of_fresh(const TrainedParams& p, std::mt19937& rng) {
   int right = 0, total = 0;
   for (int k = 0; k < 50; ++k)
     for (int r : {1, 5, 9}) {
       right += classify_by_lda(p, pattern(r, rng)) == static_cast<PushRegion>(r);
       ++total;
     }
+  return {right, total};
+}
+
+TEST(LdaClassifier, trained_on_separable_patterns_classifies_new_ones) {
+  std::mt19937 rng(1);
+  const TrainedParams p = train_lda(samples(rng, 60, {1, 5, 9}), 0.1);
+  ASSERT_EQ(p.classes.size(), 3u);
+  const auto [right, total] = right_of_fresh(p, rng);
   EXPECT_EQ(right, total);
 }
 
 TEST(LdaClassifier, parameters_survive_a_save_and_load) {
   std::mt19937 rng(2);
-  std::vector<LdaSample> train;
-  for (int k = 0; k < 30; ++k)
-    for (int r : {1, 5, 9}) train.push_back({vec(pattern(r, rng)), r});
-  TrainedParams p = train_lda(train, 0.1);
+  TrainedParams p = train_lda(samples(rng, 30, {1, 5, 9}), 0.1);
   p.magnitude[4] = {0.5, 1.7, 0.2, 0.3, 0.4, 0.1};
   const std::string path = testing::TempDir() + "/trained_test.yaml";
   save_trained_params(path, p, "test");
@@ -82,10 +93,7 @@ TEST(LdaClassifier, parameters_survive_a_save_and_load) {
 
 TEST(LdaClassifier, refuses_features_of_the_wrong_size) {
   std::mt19937 rng(3);
-  std::vector<LdaSample> train;
-  for (int k = 0; k < 10; ++k)
-    for (int r : {1, 5}) train.push_back({vec(pattern(r, rng)), r});
-  const TrainedParams p = train_lda(train, 0.1);
+  const TrainedParams p = train_lda(samples(rng, 10, {1, 5}), 0.1);
   PushFeatures f = pattern(1, rng);
   f.n_channels = 9;
   EXPECT_EQ(classify_by_lda(p, f), PushRegion::kNone);
@@ -94,19 +102,12 @@ TEST(LdaClassifier, refuses_features_of_the_wrong_size) {
 
 TEST(LogisticTraining, trained_on_separable_patterns_classifies_new_ones) {
   std::mt19937 rng(3);
-  std::vector<LdaSample> train;
-  for (int k = 0; k < 60; ++k)
-    for (int r : {1, 5, 9}) train.push_back({vec(pattern(r, rng)), r});
+  const std::vector<LdaSample> train = samples(rng, 60, {1, 5, 9});
   const TrainingParams tp;
   const TrainedParams p = train_logistic(train, tp);
   EXPECT_EQ(p.method, "logistic");
   ASSERT_EQ(p.classes.size(), 3u);
-  int right = 0, total = 0;
-  for (int k = 0; k < 50; ++k)
-    for (int r : {1, 5, 9}) {
-      right += classify_by_lda(p, pattern(r, rng)) == static_cast<PushRegion>(r);
-      ++total;
-    }
+  const auto [right, total] = right_of_fresh(p, rng);
   EXPECT_EQ(right, total);
   // Deterministic: the same samples give the same weights.
   const TrainedParams q = train_logistic(train, tp);

@@ -142,9 +142,10 @@ bool PacketParser::finish() {
   Packet p;
   p.id = buf_[4];
   p.instruction = buf_[7];
-  // Destuff the parameters (bytes 8 .. len-3).
+  // Destuff the parameters (bytes 8 .. len-3). The stuffed field starts at the instruction
+  // (as build_packet stuffs it): an instruction byte of FF already begins an FF FF FD run.
   std::size_t n = 0;
-  int ff_run = 0;  // trailing FF FF FD seen in the output
+  int ff_run = p.instruction == 0xFF ? 1 : 0;  // trailing FF FF FD seen in the output
   bool bad = false;
   for (std::size_t i = 8; i + 2 < len_; ++i) {
     const uint8_t b = buf_[i];

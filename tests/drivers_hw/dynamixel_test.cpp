@@ -106,6 +106,19 @@ TEST(DxlProtocol, StuffsHeaderPatternInParamsAndParserRemovesIt) {
   EXPECT_EQ(Bytes(got[0].params.begin(), got[0].params.begin() + got[0].n_params), params);
 }
 
+// The stuffed field begins at the instruction: an FF instruction followed by FF FD is the
+// header pattern and gets its FD, which the parser must take out again (found by fuzzing).
+TEST(DxlProtocol, StuffingRunThatStartsAtTheInstructionRoundTrips) {
+  const Bytes params = {0xFF, 0xFD, 0x00, 0x01, 0x08};
+  const Bytes pkt = build(1, 0xFF, params);
+  EXPECT_EQ((Bytes(pkt.begin() + 7, pkt.end() - 2)),
+            (Bytes{0xFF, 0xFF, 0xFD, 0xFD, 0x00, 0x01, 0x08}));
+  dxl::PacketParser p;
+  const auto got = parse_all(p, pkt);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(Bytes(got[0].params.begin(), got[0].params.begin() + got[0].n_params), params);
+}
+
 TEST(DxlProtocol, ParserRejectsCrcErrorsBadLengthsGarbageAndMissingStuffing) {
   dxl::PacketParser p;
   Bytes good = build(1, dxl::kInstStatus, {0x00, 0x10, 0x20});

@@ -30,9 +30,16 @@ imu:                         # base-frame rates from the IMU's axes (x forward, 
   tilt_tau_s: 1.0
 
 detector:
-  onset_Nm: 0.12             # sum of external torque over all leg channels (over its floor) ...
-  onset_rate_Nmps: 2.0       # ... rising at least this fast ...
-  onset_samples: 3           # ... for this many samples
+  kind: ramp_fit             # lead_lag | ramp_fit (docs/estimation.md, "Onset detection")
+  ramp:                      # ramp_fit: the RC's step response fitted per channel ...
+    window_samples: 10       # ... to the last 10 raw samples ...
+    reference_samples: 20    # ... against the mean of the 20 before them
+    sample_period_s: 0.001   # the board's sample period
+    onset_roll_Nm: 0.1       # the roll channels' threshold (trained: tuned.onset_roll_Nm)
+  onset_Nm: 0.12             # lead_lag: leg channels' external torque sum over its floor ...
+                             # ramp_fit: the pitch channels' fitted torque change (trained)
+  onset_rate_Nmps: 2.0       # lead_lag: ... rising at least this fast ...
+  onset_samples: 1           # ... for this many samples in a row
   end_Nm: 0.06
   end_s: 0.15
   classify_s: 0.2            # region, class and N·m decided this long after the onset

@@ -103,17 +103,27 @@ EstimatorConfig load_estimator_config(const std::string& path, bool require_trai
   cfg.current.lag_smoothing_s = cur.number("lag_smoothing_s", 1e-4, 1.0);
   cfg.current.saturation_margin_counts = cur.integer("saturation_margin_counts", 0, 100, 0);
   cfg.max_current_age_s = cur.number("max_age_s", 1e-4, 10);
+  // A board other than the robot YAML's nominal one (every channel), then per channel.
+  const auto override_cal = [](const Fields& e, ChannelCalibration& k) {
+    k.offset_counts = e.number("offset_counts", -1000, 1000, k.offset_counts);
+    k.gain_V_per_V = e.number("gain_V_per_V", 0.1, 1e4, k.gain_V_per_V);
+    k.shunt_ohm = e.number("shunt_ohm", 1e-4, 10, k.shunt_ohm);
+    k.vref_V = e.number("vref_V", 0.5, 50, k.vref_V);
+    k.adc_bits = e.integer("adc_bits", 8, 16, k.adc_bits);
+    k.filter_tau_s = e.number("filter_tau_s", 0, 10, k.filter_tau_s);
+    k.idle_A = e.number("idle_A", 0, 10, k.idle_A);
+  };
+  if (cur.has("board")) {
+    const Fields b = cur.map("board");
+    b.known({"offset_counts", "gain_V_per_V", "shunt_ohm", "vref_V", "adc_bits", "filter_tau_s",
+             "idle_A"});
+    for (int c = 0; c < cfg.current.n_channels; ++c) override_cal(b, cfg.current.cal[c]);
+  }
   if (cur.has("calibration")) {
     const Fields cal = cur.list("calibration");
     for (std::size_t i = 0; i < cal.size(); ++i) {
       const Fields e = cal[i];
-      ChannelCalibration& k = cfg.current.cal[e.integer("channel", 0, cfg.current.n_channels - 1)];
-      k.offset_counts = e.number("offset_counts", -100, 100, k.offset_counts);
-      k.gain_V_per_V = e.number("gain_V_per_V", 0.1, 1e4, k.gain_V_per_V);
-      k.shunt_ohm = e.number("shunt_ohm", 1e-4, 10, k.shunt_ohm);
-      k.vref_V = e.number("vref_V", 0.5, 50, k.vref_V);
-      k.filter_tau_s = e.number("filter_tau_s", 0, 10, k.filter_tau_s);
-      k.idle_A = e.number("idle_A", 0, 10, k.idle_A);
+      override_cal(e, cfg.current.cal[e.integer("channel", 0, cfg.current.n_channels - 1)]);
     }
   }
   if (cfg.current.undo_filter_lag)
@@ -151,7 +161,22 @@ EstimatorConfig load_estimator_config(const std::string& path, bool require_trai
   cfg.end_s = d.number("end_s", 0, 10);
   cfg.classify_s = d.number("classify_s", 0, 2);
   cfg.rate_smoothing_s = d.number("rate_smoothing_s", 1e-4, 1);
-  if (cfg.end_Nm > cfg.onset_Nm) d.fail("end_Nm", "must not exceed detector.onset_Nm");
+  const std::string det_kind = d.choice("kind", {"lead_lag", "ramp_fit"}, "lead_lag");
+  cfg.onset_detector = det_kind == "ramp_fit" ? OnsetDetector::kRampFit : OnsetDetector::kLeadLag;
+  if (cfg.onset_detector == OnsetDetector::kLeadLag && cfg.end_Nm > cfg.onset_Nm)
+    d.fail("end_Nm", "must not exceed detector.onset_Nm");
+  if (d.has("ramp")) {
+    const Fields r = d.map("ramp");
+    cfg.ramp_window_samples = r.integer("window_samples", 1, kMaxRampSamples - 1, 10);
+    cfg.ramp_reference_samples = r.integer("reference_samples", 1, kMaxRampSamples - 1, 20);
+    if (cfg.ramp_window_samples + cfg.ramp_reference_samples > kMaxRampSamples)
+      r.fail("reference_samples",
+             "window + reference must be at most " + std::to_string(kMaxRampSamples));
+    cfg.ramp_sample_period_s = r.number("sample_period_s", 1e-5, 1.0, 0.001);
+    cfg.onset_roll_Nm = r.number("onset_roll_Nm", 0, 100, cfg.onset_roll_Nm);
+  } else if (cfg.onset_detector == OnsetDetector::kRampFit) {
+    d.fail("ramp", "missing (needed for kind: ramp_fit)");
+  }
 
   const Fields m = root.map("magnitude");
   cfg.soft_max_Nm = m.number("soft_max_Nm", 0, 100);
@@ -208,8 +233,11 @@ EstimatorConfig load_estimator_config(const std::string& path, bool require_trai
       }
       if (cfg.trained.onset_Nm > 0) {
         cfg.onset_Nm = cfg.trained.onset_Nm;
-        cfg.end_Nm = std::min(cfg.end_Nm, 0.5 * cfg.onset_Nm);
+        // The lead-lag's onset and end are on one statistic; the ramp fit's are not.
+        if (cfg.onset_detector == OnsetDetector::kLeadLag)
+          cfg.end_Nm = std::min(cfg.end_Nm, 0.5 * cfg.onset_Nm);
       }
+      if (cfg.trained.onset_roll_Nm > 0) cfg.onset_roll_Nm = cfg.trained.onset_roll_Nm;
       if (cfg.trained.imu_gyro_radps > 0) cfg.imu_gyro_radps = cfg.trained.imu_gyro_radps;
       if (cfg.trained.imu_accel_mps2 > 0) cfg.imu_accel_mps2 = cfg.trained.imu_accel_mps2;
     } else if (trained_kind && require_trained) {
@@ -247,6 +275,7 @@ TrainedParams load_trained_params(const std::string& path) {
   if (root.has("tuned")) {
     const Fields t = root.at("tuned");
     p.onset_Nm = t.number("onset_Nm", 0, 100, 0);
+    p.onset_roll_Nm = t.number("onset_roll_Nm", 0, 100, 0);
     p.imu_gyro_radps = t.number("imu_gyro_radps", 0, 100, 0);
     p.imu_accel_mps2 = t.number("imu_accel_mps2", 0, 1000, 0);
   }
@@ -274,6 +303,7 @@ void save_trained_params(const std::string& path, const TrainedParams& p,
   e << YAML::EndSeq;
   e << YAML::Key << "tuned" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "onset_Nm" << YAML::Value << p.onset_Nm;
+  if (p.onset_roll_Nm > 0) e << YAML::Key << "onset_roll_Nm" << YAML::Value << p.onset_roll_Nm;
   e << YAML::Key << "imu_gyro_radps" << YAML::Value << p.imu_gyro_radps;
   e << YAML::Key << "imu_accel_mps2" << YAML::Value << p.imu_accel_mps2 << YAML::EndMap;
   e << YAML::Key << "classes" << YAML::Value << YAML::BeginSeq;

@@ -20,6 +20,17 @@ namespace poise::est {
 // the loop), trained as a linear discriminant or by logistic regression.
 enum class ClassifierKind : uint8_t { kRules, kLda, kLogistic };
 
+// How a push's onset is found in the currents (docs/estimation.md, "Onset detection").
+// kLeadLag: the sum of every leg channel's external torque with the RC lag undone by the
+// lead-lag, over its quiet floor, above onset_Nm and rising. kRampFit: per channel, the RC's
+// step response fitted to the last window_samples raw (lagged) samples against the mean of the
+// reference_samples before them, which estimates the current's change without differentiating
+// the counts; the changes' norm over the pitch channels and over the roll channels, each against
+// its own threshold (the roll servos stand near zero torque, where they engage and disengage in
+// quiet standing, so they get their own false-alarm margin).
+enum class OnsetDetector : uint8_t { kLeadLag, kRampFit };
+inline constexpr int kMaxRampSamples = 128;  // window + reference, samples
+
 // How `poise-campaign --train` fits the linear classifier (estimator YAML classifier.training).
 struct TrainingParams {
   double lda_shrinkage = 0.05;  // pooled covariance shrunk this far towards its diagonal
@@ -63,6 +74,7 @@ struct TrainedParams {
   // Detection thresholds tuned to one false-alarm margin over quiet standing (both detectors
   // alike); 0 = not tuned, the estimator YAML's values stand.
   double onset_Nm = 0, imu_gyro_radps = 0, imu_accel_mps2 = 0;
+  double onset_roll_Nm = 0;    // kRampFit's roll-channel threshold
   std::string method = "lda";  // how w and b were trained: "lda" or "logistic"
   int n_features = 0;
   std::vector<int> classes;                         // region numbers, 1..10
@@ -104,6 +116,13 @@ struct EstimatorConfig {
   double end_s = 0.15;           // ... for this long
   double classify_s = 0.12;      // region and class decided this long after onset
   double rate_smoothing_s = 0.01;
+  // kRampFit (OnsetDetector): onset_Nm is then the pitch channels' threshold, onset_roll_Nm the
+  // roll channels' (hip and ankle roll); rate and floor are not used.
+  OnsetDetector onset_detector = OnsetDetector::kLeadLag;
+  int ramp_window_samples = 10;         // the fitted step response's length
+  int ramp_reference_samples = 20;      // the level before it
+  double ramp_sample_period_s = 0.001;  // the board's sample period (the fitted shape's time axis)
+  double onset_roll_Nm = 0.12;
 
   // Magnitude: push_Nm from the window's peaks by the region's trained regression
   // (TrainedParams::magnitude); class by thresholds on push_Nm.

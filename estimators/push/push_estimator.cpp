@@ -70,6 +70,55 @@ void PushEstimator::init(const EstimatorConfig& cfg,
   rule_region_ = lda_region_ = PushRegion::kNone;
   classified_ = started_ = false;
   held_ = {};
+  // The ramp fit's shape: an RC's response to a current step at the window's start, sampled at
+  // the board's period, g_j = 1 − exp(−j·T/τ). For τ ≫ window it is the ramp j·T/τ; for a fast
+  // board (τ ≪ window) it is a step, and the fit a difference of means.
+  ramp_roll_mask_ = 0;
+  for (int leg = 0; leg < 2; ++leg)
+    for (int role : {1, 4})
+      if (cfg_.leg_channel[leg][role] >= 0) ramp_roll_mask_ |= 1u << cfg_.leg_channel[leg][role];
+  for (int c = 0; c < cfg_.current.n_channels; ++c) {
+    const double tau_s = cfg_.current.cal[c].filter_tau_s;
+    ramp_w_sum_[c] = ramp_w2_[c] = 0;
+    for (int j = 0; j < cfg_.ramp_window_samples; ++j) {
+      const double tj = static_cast<double>(j + 1) * cfg_.ramp_sample_period_s;
+      const double g = tau_s > 0 ? 1.0 - std::exp(-tj / tau_s) : 1.0;
+      ramp_w_[c][j] = g;
+      ramp_w_sum_[c] += g;
+      ramp_w2_[c] += g * g;
+    }
+  }
+  for (auto& r : ramp_ring_A_) r.fill(0.0);
+  ramp_head_ = ramp_n_ = 0;
+  ramp_pitch_Nm_ = ramp_roll_Nm_ = 0;
+}
+
+void PushEstimator::update_ramp_fit() {
+  // Least squares of x_j − ref = A·g_j over the window, ref the reference samples' mean:
+  // A = Σ g_j (x_j − ref) / Σ g_j², the current's change (A) had it stepped at the window's start.
+  const int n = cfg_.current.n_channels;
+  const int N = cfg_.ramp_window_samples, M = cfg_.ramp_reference_samples, L = N + M;
+  for (int c = 0; c < n; ++c) ramp_ring_A_[c][ramp_head_] = reading_.raw_A[c];
+  ramp_head_ = (ramp_head_ + 1) % L;
+  if (ramp_n_ < L) ++ramp_n_;
+  ramp_pitch_Nm_ = ramp_roll_Nm_ = 0;
+  if (ramp_n_ < L) return;
+  double pitch2 = 0, roll2 = 0;
+  for (int c = 0; c < n; ++c) {
+    if (c == cfg_.waist_channel || (reading_.saturated_mask & (1u << c)) != 0) continue;
+    const std::array<double, kMaxRampSamples>& ring = ramp_ring_A_[c];
+    // ramp_head_ is now the oldest sample: M reference samples, then the N of the window.
+    double ref = 0;
+    for (int k = 0; k < M; ++k) ref += ring[(ramp_head_ + k) % L];
+    ref /= M;
+    double proj = 0;
+    for (int j = 0; j < N; ++j) proj += ramp_w_[c][j] * ring[(ramp_head_ + M + j) % L];
+    const double di_A = (proj - ref * ramp_w_sum_[c]) / ramp_w2_[c];
+    const double dtau_Nm = cfg_.current.cal[c].torque_constant_Nm_per_A * di_A;
+    ((ramp_roll_mask_ & (1u << c)) != 0 ? roll2 : pitch2) += dtau_Nm * dtau_Nm;
+  }
+  ramp_pitch_Nm_ = std::sqrt(pitch2);
+  ramp_roll_Nm_ = std::sqrt(roll2);
 }
 
 void PushEstimator::check_inputs(const SensorFrame& in, int64_t t_ns, Estimate& out) {
@@ -334,11 +383,15 @@ void PushEstimator::detect(int64_t t_ns, double dt_s, Estimate& out) {
   out.sagittal_rate_Nmps = sag_rate_;
   out.coronal_rate_Nmps = cor_rate_;
 
+  update_ramp_fit();
   const bool can_detect =
       base_r_.learned() && floor_primed_ && !fallen_ && (out.flags & kImuFlags) == 0;
+  const bool over = cfg_.onset_detector == OnsetDetector::kRampFit
+                        ? ramp_pitch_Nm_ > cfg_.onset_Nm || ramp_roll_Nm_ > cfg_.onset_roll_Nm
+                        : total > cfg_.onset_Nm && total_rate_ > cfg_.onset_rate_Nmps;
   switch (phase_) {
     case Phase::kIdle:
-      if (can_detect && total > cfg_.onset_Nm && total_rate_ > cfg_.onset_rate_Nmps)
+      if (can_detect && over)
         ++above_;
       else
         above_ = 0;

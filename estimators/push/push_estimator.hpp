@@ -63,8 +63,13 @@ class PushEstimator final : public EstimatorStage {
   double ankle_sum_peak_Nm() const {
     return std::hypot(feat_.ankle_sagittal_Nm, feat_.ankle_coronal_Nm);
   }
-  // The detection statistic (leg channels' external torque over its quiet floor). Unit: [N·m]
-  double detection_Nm() const { return total_Nm_; }
+  // The detection statistic: kLeadLag, the leg channels' external torque over its quiet floor;
+  // kRampFit, the pitch channels' fitted torque change (detection_roll_Nm: the roll channels').
+  // Unit: [N·m]
+  double detection_Nm() const {
+    return cfg_.onset_detector == OnsetDetector::kRampFit ? ramp_pitch_Nm_ : total_Nm_;
+  }
+  double detection_roll_Nm() const { return ramp_roll_Nm_; }
   const EstimatorConfig& config() const { return cfg_; }
   const model::RobotModel& robot_model() const { return *model_; }
 
@@ -76,6 +81,7 @@ class PushEstimator final : public EstimatorStage {
   void update_gravity(const SensorFrame& in, const JointCommand& last_cmd, Estimate& out);
   void update_currents(Estimate& out);
   void detect(int64_t t_ns, double dt_s, Estimate& out);
+  void update_ramp_fit();
   void classify(Estimate& out);
 
   EstimatorConfig cfg_{};
@@ -93,6 +99,15 @@ class PushEstimator final : public EstimatorStage {
   bool imu_ref_ = false, tilt_primed_ = false;
   double pitch_rate_ = 0, roll_rate_ = 0, yaw_rate_ = 0;
   double tilt_pitch_ = 0, tilt_roll_ = 0;
+
+  // kRampFit: the last window + reference raw samples per channel (a ring), the step
+  // response's weights per channel (they depend on its RC constant) and their squares' sum.
+  std::array<std::array<double, kMaxRampSamples>, kMaxCurrentChannels> ramp_ring_A_{};
+  std::array<std::array<double, kMaxRampSamples>, kMaxCurrentChannels> ramp_w_{};
+  std::array<double, kMaxCurrentChannels> ramp_w_sum_{}, ramp_w2_{};
+  uint32_t ramp_roll_mask_ = 0;
+  int ramp_head_ = 0, ramp_n_ = 0;
+  double ramp_pitch_Nm_ = 0, ramp_roll_Nm_ = 0;
 
   // Sums and detection.
   bool have_sums_ = false, floor_primed_ = false;

@@ -66,15 +66,38 @@ TEST(EstimatorConfig, per_channel_calibration_overrides_the_robot_nominal) {
   EXPECT_DOUBLE_EQ(cfg.current.cal[5].shunt_ohm, 0.08);
 }
 
+// A board other than the robot YAML's (current.board): every channel, before per-channel
+// calibration; e.g. an oversampling board whose frames carry 14-bit sums and a fast RC.
+TEST(EstimatorConfig, a_board_block_overrides_every_channel_then_calibration_one) {
+  const std::string p = variant("calibration: \\[\\]",
+                                "board: {adc_bits: 14, filter_tau_s: 0.001, offset_counts: -7.5}\n"
+                                "  calibration: [{channel: 4, filter_tau_s: 0.002}]",
+                                "undo_filter_lag: true", "undo_filter_lag: false");
+  const EstimatorConfig cfg = load_estimator_config(p);
+  std::filesystem::remove(p);
+  EXPECT_EQ(cfg.current.cal[0].adc_bits, 14);
+  EXPECT_EQ(cfg.current.cal[0].max_counts(), 16383);
+  EXPECT_DOUBLE_EQ(cfg.current.cal[10].offset_counts, -7.5);
+  EXPECT_DOUBLE_EQ(cfg.current.cal[3].filter_tau_s, 0.001);
+  EXPECT_DOUBLE_EQ(cfg.current.cal[4].filter_tau_s, 0.002);
+  EXPECT_DOUBLE_EQ(cfg.current.cal[4].shunt_ohm, 0.08);
+  expect_config_error(variant("calibration: \\[\\]", "board: {adc_bit: 14}"), "current.board");
+}
+
 TEST(EstimatorConfig, names_file_and_field_of_a_bad_value) {
   expect_config_error(variant("lag_smoothing_s: 0.008", "lag_smoothing_s: -1"),
                       "current.lag_smoothing_s");
-  expect_config_error(variant("onset_samples: 3", "onset_samples: 2.5"), "detector.onset_samples");
+  expect_config_error(variant("onset_samples: 1", "onset_samples: 2.5"), "detector.onset_samples");
+  expect_config_error(variant("kind: ramp_fit", "kind: wavelet"), "detector.kind");
+  expect_config_error(variant("reference_samples: 20", "reference_samples: 125"),
+                      "detector.ramp.reference_samples");
   expect_config_error(variant("kind: logistic ", "kind: forest "), "classifier.kind");
   expect_config_error(variant("sagittal: \\[LAL", "sagittal: [XYZ"), "planes.sagittal[0]");
   expect_config_error(variant("medium_max_Nm: 5.5", "medium_max_Nm: 1.0"),
                       "magnitude.medium_max_Nm");
-  expect_config_error(variant("  end_Nm: 0.06", "  end_Nm: 0.5"), "detector.end_Nm");
+  expect_config_error(
+      variant("kind: ramp_fit", "kind: lead_lag", "  end_Nm: 0.06", "  end_Nm: 0.5"),
+      "detector.end_Nm");
   expect_config_error(variant("calibration: \\[\\]", "calibration: [{channel: 30}]"),
                       "current.calibration[0].channel");
 }

@@ -87,6 +87,7 @@ struct Fixture : ::testing::Test {
     cfg.classifier = ClassifierKind::kRules;
     cfg.trained = TrainedParams{};
     cfg.onset_Nm = 0.12;
+    cfg.onset_roll_Nm = 0.12;
     cfg.end_Nm = 0.06;
     est.init(cfg);
     robot = std::make_unique<SyntheticRobot>(cfg, est.robot_model(), 11);
@@ -173,6 +174,53 @@ TEST_F(Fixture, chest_push_is_detected_quickly_and_classified_r1_with_direction)
   EXPECT_EQ(e.sagittal_dir, -1);
   EXPECT_EQ(e.magnitude, MagnitudeClass::kSoft);
   EXPECT_GT(e.push_Nm, 1.0);
+}
+
+// The ramp fit (detector.kind ramp_fit): a current step behind the 47 ms RC shows as the step's
+// size once the window lies wholly after it, long before the filtered counts get there
+// (after 10 ms they have 19 % of it).
+TEST_F(Fixture, ramp_fit_reads_a_current_step_through_the_rc_filter_within_its_window) {
+  ASSERT_EQ(cfg.onset_detector, OnsetDetector::kRampFit);
+  cfg.onset_Nm = cfg.onset_roll_Nm = 10.0;  // no onset: watch the statistic alone
+  est.init(cfg);
+  run(1000);
+  EXPECT_LT(est.detection_Nm(), 0.03);
+  EXPECT_LT(est.detection_roll_Nm(), 0.03);
+  robot->extra_Nm_[ch("RAL")] = 0.3;
+  run(cfg.ramp_window_samples);
+  // K·Δi with Δi the current's change: the extra torque (idle and gravity did not change).
+  EXPECT_NEAR(est.detection_Nm(), 0.3, 0.045);
+  EXPECT_LT(est.detection_roll_Nm(), 0.03);
+}
+
+TEST_F(Fixture, ramp_fit_judges_the_roll_channels_against_their_own_threshold) {
+  cfg.onset_Nm = 10.0;
+  cfg.onset_roll_Nm = 0.1;
+  est.init(cfg);
+  run(1000);
+  robot->extra_Nm_[ch("LAR")] = 0.3;
+  const int onset = run(100);
+  EXPECT_GE(onset, 0);
+  EXPECT_LT(onset, cfg.ramp_window_samples);
+  EXPECT_LT(est.detection_Nm(), 0.05);
+}
+
+TEST_F(Fixture, lead_lag_detector_still_finds_the_chest_push) {
+  cfg.onset_detector = OnsetDetector::kLeadLag;
+  cfg.onset_samples = 3;
+  est.init(cfg);
+  run(1000);
+  const int onset = [&] {
+    for (int k = 0; k < 100; ++k, t += kMs) {
+      const double s = std::sin(M_PI * k / 100.0);
+      robot->extra_Nm_[ch("LAL")] = robot->extra_Nm_[ch("RAL")] = 1.0 * s;
+      est.step(robot->frame(t), robot->command(), t, e);
+      if (e.push_onset) return k;
+    }
+    return -1;
+  }();
+  EXPECT_GE(onset, 0);
+  EXPECT_LT(onset, 40);
 }
 
 TEST_F(Fixture, features_keep_the_time_course_of_each_channel_over_the_window) {

@@ -54,13 +54,13 @@ std::string usage() {
          "                      [--controllers hold,...] [--threads N] [--plots DIR]\n"
          "                      [--train OUT.yaml] [--no-progress] [--fixed-points]\n"
          "                      [--sweep impulse [--sweep-iterations N] [--sweep-max-Nm X]]\n"
-         "                      [--policy FILE]\n"
+         "                      [--policy FILE] [--series]\n"
          "  Runs seeded simulated pushes (trials spread round-robin over regions x magnitudes)\n"
          "  and quiet-standing trials; writes per-trial rows and summary tables to --json, SVG\n"
          "  plots of one trial per region to --plots, and with --train the classifier and\n"
          "  magnitude parameters learned from these trials (docs/estimation.md). Each push lands\n"
          "  at a random point within its region's area (push_areas), or with --fixed-points at\n"
-         "  the sim's one point per region.\n";
+         "  the sim's one point per region. --series keeps every trial's time series in --json.\n";
 }
 
 CampaignConfig load_campaign_config(int argc, char** argv) {
@@ -68,7 +68,7 @@ CampaignConfig load_campaign_config(int argc, char** argv) {
                      {"--config", "--json", "--trials", "--quiet-trials", "--seed", "--regions",
                       "--magnitudes", "--controllers", "--threads", "--plots", "--train", "--sweep",
                       "--sweep-iterations", "--sweep-max-Nm", "--policy"},
-                     {"--no-progress", "--fixed-points"});
+                     {"--no-progress", "--fixed-points", "--series"});
   CampaignConfig c;
   c.file = args.required("--config");
   const std::string& f = c.file;
@@ -127,6 +127,7 @@ CampaignConfig load_campaign_config(int argc, char** argv) {
   c.threads = static_cast<int>(args.integer("--threads", 0, 0, 256));
   c.progress = !args.has("--no-progress");
   c.fixed_points = args.has("--fixed-points");
+  c.all_series = args.has("--series");
   c.json_out = args.str("--json", "");
   c.plots_dir = args.str("--plots", "");
   c.train_out = args.str("--train", "");

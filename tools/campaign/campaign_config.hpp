@@ -33,6 +33,7 @@ struct CampaignConfig {
   // [region − 1][axis] = {lo, hi}. Unit: [m]
   std::array<std::array<std::array<double, 2>, 3>, 10> area_m{};
   bool fixed_points = false;  // --fixed-points: every push at the sim's point (no offset)
+  bool all_series = false;    // --series: every trial's time series into --json (analysis)
 
   // From the command line.
   int trials = 0;        // pushed trials, spread round-robin over regions × classes

@@ -121,6 +121,7 @@ json trial_row(const TrialResult& r) {
     for (const SeriesPoint& p : r.series) {
       ser["t_s"].push_back(p.t_s);
       ser["counts_over"].push_back(p.counts_over);
+      ser["supply_counts"].push_back(p.supply_counts);
       ser["sagittal_counts"].push_back(p.sagittal_counts);
       ser["coronal_counts"].push_back(p.coronal_counts);
       ser["detection_Nm"].push_back(p.detection_Nm);

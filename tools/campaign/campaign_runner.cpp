@@ -57,6 +57,8 @@ std::vector<TrialSpec> make_trial_specs(const CampaignConfig& cfg) {
       specs.push_back(s);
     }
   // One recorded trial per region (the first controller's first trial of it), for the plots.
+  if (cfg.all_series)
+    for (TrialSpec& s : specs) s.record = true;
   if (!cfg.plots_dir.empty()) {
     std::vector<bool> seen(11, false);
     for (TrialSpec& s : specs)

@@ -94,6 +94,9 @@ int run(int argc, char** argv) {
       {"quiet_trials", cfg.quiet_trials},
       {"rate_hz", cfg.rate_hz},
       {"onset_Nm", ctx.est.onset_Nm},
+      {"onset_roll_Nm", ctx.est.onset_roll_Nm},
+      {"onset_detector",
+       ctx.est.onset_detector == est::OnsetDetector::kRampFit ? "ramp_fit" : "lead_lag"},
       {"imu_gyro_radps", ctx.est.imu_gyro_radps},
       {"imu_accel_mps2", ctx.est.imu_accel_mps2}};
   out["summary"] = summary;
@@ -104,7 +107,7 @@ int run(int argc, char** argv) {
     std::vector<std::string> names(ctx.est.channel_short.begin(),
                                    ctx.est.channel_short.begin() + ctx.est.current.n_channels);
     for (const campaign::TrialResult& r : results)
-      if (r.spec.record && !r.series.empty())
+      if (r.spec.record && !r.spec.quiet && !r.series.empty())
         campaign::write_trial_svg(cfg.plots_dir + "/R" + std::to_string(r.spec.region) + ".svg", r,
                                   names);
   }
@@ -118,14 +121,17 @@ int run(int argc, char** argv) {
     std::snprintf(
         comment, sizeof comment,
         "Trained by: poise-campaign --config %s --trials %d --quiet-trials %d --seed %llu "
-        "--train ... (%d pushes; quiet peaks: current %.4f N·m, imu %.3f x threshold)",
+        "--train ... (%d pushes; quiet peaks: current %.4f N·m, roll %.4f N·m, imu %.3f x "
+        "threshold)",
         cfg.file.c_str(), cfg.trials, cfg.quiet_trials, static_cast<unsigned long long>(cfg.seed),
-        rep.samples, rep.quiet_peak_current_Nm, rep.quiet_peak_imu_ratio);
+        rep.samples, rep.quiet_peak_current_Nm, rep.quiet_peak_current_roll_Nm,
+        rep.quiet_peak_imu_ratio);
     est::save_trained_params(cfg.train_out, rep.params, comment);
     std::cout << "trained on " << rep.samples << " pushes -> " << cfg.train_out << "\n";
     out["training"] = {{"file", cfg.train_out},
                        {"samples", rep.samples},
                        {"onset_Nm", rep.params.onset_Nm},
+                       {"onset_roll_Nm", rep.params.onset_roll_Nm},
                        {"imu_gyro_radps", rep.params.imu_gyro_radps},
                        {"imu_accel_mps2", rep.params.imu_accel_mps2}};
   }

@@ -30,6 +30,8 @@ TrainingReport train_from_trials(const est::EstimatorConfig& cfg,
   std::array<std::vector<std::array<double, est::kMagnitudeInputs + 1>>, 10> rows;
   for (const TrialResult& r : results) {
     rep.quiet_peak_current_Nm = std::max(rep.quiet_peak_current_Nm, r.quiet_peak_current_Nm);
+    rep.quiet_peak_current_roll_Nm =
+        std::max(rep.quiet_peak_current_roll_Nm, r.quiet_peak_current_roll_Nm);
     rep.quiet_peak_imu_ratio = std::max(rep.quiet_peak_imu_ratio, r.quiet_peak_imu);
     if (r.spec.quiet || !r.classified || r.features.empty() || r.sim_fault) continue;
     // The classifier gets one class per region and push direction (a push from the back
@@ -69,6 +71,9 @@ TrainingReport train_from_trials(const est::EstimatorConfig& cfg,
       rep.params.magnitude[k][static_cast<std::size_t>(c)] = x(c);
   }
   rep.params.onset_Nm = margin * rep.quiet_peak_current_Nm;
+  // The ramp fit's roll channels have their own statistic and the same margin over it.
+  if (cfg.onset_detector == est::OnsetDetector::kRampFit)
+    rep.params.onset_roll_Nm = margin * rep.quiet_peak_current_roll_Nm;
   // The IMU statistic is in units of the thresholds it ran with: scale both alike.
   rep.params.imu_gyro_radps = margin * rep.quiet_peak_imu_ratio * cfg.imu_gyro_radps;
   rep.params.imu_accel_mps2 = margin * rep.quiet_peak_imu_ratio * cfg.imu_accel_mps2;

@@ -19,6 +19,7 @@ struct TrainingReport {
   est::TrainedParams params;
   int samples = 0;
   double quiet_peak_current_Nm = 0, quiet_peak_imu_ratio = 0;
+  double quiet_peak_current_roll_Nm = 0;  // kRampFit's roll statistic
 };
 
 // Not RT. margin: thresholds = margin × quiet peak. Throws std::invalid_argument when the trials

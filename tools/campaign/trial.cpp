@@ -151,6 +151,8 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec) {
           imu_detector.ratio() > res.quiet_peak_imu ? imu_detector.ratio() : res.quiet_peak_imu;
       if (estimator.detection_Nm() > res.quiet_peak_current_Nm)
         res.quiet_peak_current_Nm = estimator.detection_Nm();
+      res.quiet_peak_current_roll_Nm =
+          std::max(res.quiet_peak_current_roll_Nm, estimator.detection_roll_Nm());
     }
 
     if (spec.record) {
@@ -167,6 +169,9 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec) {
         p.t_s = t_s;
         p.counts_over.resize(nch);
         for (int c = 0; c < nch; ++c) p.counts_over[c] = frame.current.counts[c] - base_counts[c];
+        p.supply_counts.resize(nch);
+        for (int c = 0; c < nch; ++c)
+          p.supply_counts[c] = robot.joint_supply_A(ctx.est.channel_joint[c]) / amps_per_count;
         p.sagittal_counts = e_cur.sagittal_counts;
         p.coronal_counts = e_cur.coronal_counts;
         p.sagittal_dif = e_cur.sagittal_counts - sag_prev;

@@ -35,7 +35,8 @@ struct TrialSpec {
 // One cycle of the recorded series (thesis Figs 13.2–13.9): counts over the standing baseline.
 struct SeriesPoint {
   double t_s = 0;
-  std::vector<double> counts_over;  // per channel
+  std::vector<double> counts_over;    // per channel
+  std::vector<double> supply_counts;  // per channel: the true supply current (sim), in counts
   double sagittal_counts = 0, coronal_counts = 0, sagittal_dif = 0, coronal_dif = 0;
   double sagittal_Nm = 0, coronal_Nm = 0;
   double pitch_rate = 0, roll_rate = 0;
@@ -76,6 +77,7 @@ struct TrialResult {
   std::array<double, est::kMagnitudeInputs> magnitude_inputs{};  // PushFeatures::magnitude_inputs
   double quiet_peak_imu = 0;         // the IMU statistic's quiet peak, in units of its threshold
   double quiet_peak_current_Nm = 0;  // the current statistic's quiet peak
+  double quiet_peak_current_roll_Nm = 0;  // kRampFit's roll statistic's quiet peak
   std::vector<SeriesPoint> series;
   double wall_s = 0;
   // For --sweep impulse (impulse_sweep.hpp): the base's tilt from the simulator's truth, against

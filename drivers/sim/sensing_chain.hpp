@@ -13,6 +13,8 @@
 
 #include <cstdint>
 
+#include "drivers/sim/sim_rng.hpp"
+
 namespace poise::sim {
 
 struct SensingChainParams {
@@ -27,6 +29,12 @@ struct SensingChainParams {
   double full_duty_A = 3.1;     // current at which the pulse train becomes DC
   double min_duty = 0.02;
   double amp_vmax_V = 5.0;  // amplifier output swing
+  // Conversions per frame. 1: the thesis's Arduino, one conversion when asked. K > 1: an
+  // oversampling board (docs/estimation.md, "A faster board") converts K times, evenly spread
+  // over each frame, and sends their sum (10-bit conversions → a K·1023 full scale). Averaging
+  // over whole PWM periods takes the ripple out, which a fast RC alone lets through, and the
+  // K conversions' independent noise averages down by √K.
+  int adc_oversample = 1;
 
   double filter_tau_s() const { return filter_R_ohm * filter_C_F; }
   int adc_max_counts() const { return (1 << adc_bits) - 1; }
@@ -34,8 +42,9 @@ struct SensingChainParams {
 
 // Per-channel state.
 struct SensingChainState {
-  double v_filter_V = 0.0;   // voltage on the filter capacitor (the ADC input)
-  double pwm_phase_s = 0.0;  // time since the start of the current PWM period
+  double v_filter_V = 0.0;    // voltage on the filter capacitor (the ADC input)
+  double pwm_phase_s = 0.0;   // time since the start of the current PWM period
+  uint32_t frame_counts = 0;  // adc_oversample > 1: the last frame's sum of conversions
 };
 
 // RT-safe. Advances the filter by dt_s with a constant mean supply current i_A.
@@ -51,5 +60,11 @@ inline double sensing_chain_dc_V(const SensingChainParams& p, double i_A) {
 // RT-safe. The Arduino's conversion of voltage v_V plus noise_V: floor(v / vref * 2^bits),
 // clamped to [0, 2^bits - 1].
 uint16_t adc_counts(const SensingChainParams& p, double v_V, double noise_V);
+
+// RT-safe. An oversampling board's frame: advances the filter by frame_s in adc_oversample
+// equal steps with a constant mean supply current i_A, converts after each step (noise from
+// rng) and returns the sum of the conversions.
+uint32_t sensing_chain_frame(const SensingChainParams& p, SensingChainState& s, double i_A,
+                             double frame_s, SimRng& rng);
 
 }  // namespace poise::sim

@@ -149,6 +149,7 @@ SimConfig load_sim_config(const std::string& path) {
   sc.opt("full_duty_A", ch.full_duty_A);
   sc.opt("min_duty", ch.min_duty);
   sc.opt("amp_vmax_V", ch.amp_vmax_V);
+  if (sc.has("adc_oversample")) ch.adc_oversample = sc.integer("adc_oversample", 1, 64);
   require_positive(sc, "filter_R_ohm", ch.filter_R_ohm);
   require_positive(sc, "filter_C_F", ch.filter_C_F);
   require_positive(sc, "pwm_hz", ch.pwm_hz);

@@ -279,8 +279,12 @@ void SimRobot::step_physics() {
     if (fault_.active) return;
   }
   for (Channel& c : channels_) {
-    sensing_chain_advance(cfg_.chain, c.chain, joints_[c.joint].i_accum_A / n_sub,
-                          cfg_.physics.timestep_s);
+    const double i_A = joints_[c.joint].i_accum_A / n_sub;
+    if (cfg_.chain.adc_oversample > 1)  // a streaming board: one frame per physics step
+      c.chain.frame_counts =
+          sensing_chain_frame(cfg_.chain, c.chain, i_A, cfg_.physics.timestep_s, rng_);
+    else
+      sensing_chain_advance(cfg_.chain, c.chain, i_A, cfg_.physics.timestep_s);
   }
   const mjtNum* g = d_->sensordata + gyro_adr_;
   const mjtNum* a = d_->sensordata + accel_adr_;
@@ -376,8 +380,11 @@ void SimRobot::read(int64_t t_ns, SensorFrame& out) {
   c.seq = seq_++;
   c.n_channels = static_cast<uint16_t>(channels_.size());
   for (size_t k = 0; k < channels_.size(); ++k) {
-    c.counts[k] = adc_counts(cfg_.chain, channels_[k].chain.v_filter_V,
-                             cfg_.chain.adc_noise_V * rng_.gaussian());
+    c.counts[k] =
+        cfg_.chain.adc_oversample > 1
+            ? static_cast<uint16_t>(std::min<uint32_t>(channels_[k].chain.frame_counts, UINT16_MAX))
+            : adc_counts(cfg_.chain, channels_[k].chain.v_filter_V,
+                         cfg_.chain.adc_noise_V * rng_.gaussian());
   }
   c.flags = flags;
 

@@ -142,6 +142,47 @@ TEST(SensingChain, output_is_pwm_shaped_so_the_filter_ripples) {
   EXPECT_NEAR(0.5 * (hi + lo), 1.6, 0.05);
 }
 
+// A fast board (RC 1 ms) lets the 2 kHz PWM through: one conversion a millisecond lands at a
+// fixed phase of the ripple and reads tens of counts off, by how much depending on the phase.
+// Oversampling 16 conversions over the 1 ms frame (two whole PWM periods) and summing them
+// reads the mean whatever the phase, with the noise averaged down by √16.
+TEST(SensingChain, an_oversampling_board_cancels_the_pwm_ripple_a_fast_rc_lets_through) {
+  SensingChainParams p;
+  p.filter_C_F = 1e-6;      // 1 kΩ · 1 µF
+  const double i_A = 0.27;  // a standing ankle servo: thin pulses, duty 0.087
+  const double dc_counts = 1.6 * i_A / 5.0 * 1024.0;
+  double worst_single = 0;
+  for (double phase : {0.0, 0.1, 0.2, 0.3, 0.4}) {
+    SensingChainState s;
+    s.pwm_phase_s = phase / p.pwm_hz;
+    for (int k = 0; k < 50; ++k) sensing_chain_advance(p, s, i_A, 1e-3);  // 50 tau
+    worst_single = std::max(worst_single, std::abs(adc_counts(p, s.v_filter_V, 0.0) - dc_counts));
+    SensingChainParams q = p;
+    q.adc_oversample = 16;
+    q.adc_noise_V = 0.0;
+    SimRng rng(3);
+    const double mean = sensing_chain_frame(q, s, i_A, 1e-3, rng) / 16.0;
+    EXPECT_NEAR(mean, dc_counts - 0.5, 1.0) << phase;  // floor: half a count low on average
+  }
+  EXPECT_GT(worst_single, 10.0);
+  // Noise: 0.5 count per conversion, 1/4 of it per frame mean.
+  SensingChainParams q = p;
+  q.adc_oversample = 16;
+  SensingChainState s;
+  for (int k = 0; k < 50; ++k) sensing_chain_advance(q, s, i_A, 1e-3);
+  SimRng rng(5);
+  double sum = 0, sum2 = 0;
+  constexpr int kFrames = 4000;
+  for (int k = 0; k < kFrames; ++k) {
+    const double m = sensing_chain_frame(q, s, i_A, 1e-3, rng) / 16.0;
+    sum += m;
+    sum2 += m * m;
+  }
+  const double sd = std::sqrt(sum2 / kFrames - (sum / kFrames) * (sum / kFrames));
+  EXPECT_GT(sd, 0.08);
+  EXPECT_LT(sd, 0.2);
+}
+
 TEST(SensingChain, adc_quantises_and_saturates_at_1023) {
   const SensingChainParams p;
   EXPECT_EQ(adc_counts(p, 0.0, 0.0), 0);

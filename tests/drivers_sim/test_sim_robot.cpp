@@ -159,6 +159,38 @@ TEST(SimRobot, read_and_write_allocate_nothing_even_while_pushed) {
   EXPECT_TRUE(robot.push_log()[1].applied);
 }
 
+// config/sim/tigerbot_fastboard_sim.yaml: RC 1 ms and 16 conversions summed per 1 ms frame.
+// Standing, its frames are 16 × the thesis board's counts (the same currents), allocation-free.
+TEST(SimRobot, the_fast_board_streams_sums_of_16_conversions_of_the_same_currents) {
+  const SimConfig fast_cfg =
+      load_sim_config(std::string(POISE_SOURCE_DIR) + "/config/sim/tigerbot_fastboard_sim.yaml");
+  ASSERT_EQ(fast_cfg.chain.adc_oversample, 16);
+  ASSERT_NEAR(fast_cfg.chain.filter_tau_s(), 0.001, 1e-12);
+  SimRobot fast(fast_cfg), thesis(shipped_config());
+  const JointCommand cmd = standing_command(thesis);
+  SensorFrame ff, ft;
+  std::vector<double> mean_fast(ff.current.counts.size(), 0.0),
+      mean_thesis(ff.current.counts.size(), 0.0);
+  rt::AllocScope scope;
+  for (int k = 0; k < 1000; ++k) {
+    fast.read(int64_t{k} * 1'000'000, ff);
+    thesis.read(int64_t{k} * 1'000'000, ft);
+    fast.write(int64_t{k} * 1'000'000, cmd);
+    thesis.write(int64_t{k} * 1'000'000, cmd);
+    if (k >= 500)
+      for (std::size_t c = 0; c < mean_fast.size(); ++c) {
+        mean_fast[c] += ff.current.counts[c] / 500.0;
+        mean_thesis[c] += ft.current.counts[c] / 500.0;
+      }
+  }
+  EXPECT_EQ(scope.allocations(), 0u);
+  for (int c = 0; c < ff.current.n_channels; ++c) {
+    EXPECT_GT(mean_fast[c], 16.0 * mean_thesis[c] - 40.0) << c;  // 2.5 counts of 10 bits
+    EXPECT_LT(mean_fast[c], 16.0 * mean_thesis[c] + 40.0) << c;
+  }
+  EXPECT_GT(mean_fast[2], 16.0 * 300.0);  // a knee: well above 1023, the sum's scale
+}
+
 TEST(SimRobot, push_log_has_time_region_direction_and_magnitude) {
   SimRobot robot(shipped_config());
   robot.schedule_push(parse_push_spec("R1:medium@0.5"));

@@ -84,6 +84,20 @@ TEST(EstimatorConfig, a_board_block_overrides_every_channel_then_calibration_one
   expect_config_error(variant("calibration: \\[\\]", "board: {adc_bit: 14}"), "current.board");
 }
 
+TEST(EstimatorConfig, loads_the_fast_board_config_with_its_chain_and_ramp_window) {
+  const EstimatorConfig cfg = load_estimator_config(
+      std::string(POISE_SOURCE_DIR) + "/config/estimators/tigerbot_fastboard_estimator.yaml");
+  for (int c = 0; c < cfg.current.n_channels; ++c) {
+    EXPECT_EQ(cfg.current.cal[c].adc_bits, 14);
+    EXPECT_DOUBLE_EQ(cfg.current.cal[c].filter_tau_s, 0.001);
+    EXPECT_DOUBLE_EQ(cfg.current.cal[c].offset_counts, -7.5);
+  }
+  EXPECT_EQ(cfg.current.cal[0].max_counts() - cfg.current.saturation_margin_counts, 16 * 1023);
+  EXPECT_EQ(cfg.onset_detector, OnsetDetector::kRampFit);
+  EXPECT_EQ(cfg.ramp_window_samples, 3);
+  EXPECT_FALSE(cfg.current.undo_filter_lag);
+}
+
 TEST(EstimatorConfig, names_file_and_field_of_a_bad_value) {
   expect_config_error(variant("lag_smoothing_s: 0.008", "lag_smoothing_s: -1"),
                       "current.lag_smoothing_s");

@@ -1,0 +1,87 @@
+# The push estimator and the IMU-only baseline detector for TigerBot with the fast current-sense
+# board (docs/estimation.md, "A faster board"); only current: and trained_file differ from
+# tigerbot_estimator.yaml.
+# The current-sense chain's nominal values (ADC bits, reference, INA196 gain, shunt, RC constant,
+# K, idle current) and the channel → joint map come from the robot YAML; per-channel
+# calibration below overrides them where a board differs.
+
+robot: ../robots/tigerbot/tigerbot.yaml   # relative to this file
+
+current:
+  # The fast board (config/sim/tigerbot_fastboard_sim.yaml): frames carry the sum of 16 10-bit
+  # conversions, i.e. 14-bit counts of 5 V / 16384; each conversion floors, so the sum reads
+  # 16 × 0.5 counts low: offset 0.5 − 8 = −7.5 (with the estimator's mid-step +0.5). RC 1 ms.
+  board: {adc_bits: 14, offset_counts: -7.5, filter_tau_s: 0.001}
+  undo_filter_lag: false     # nothing to undo at 1 ms (the ramp fit uses the RC's constant)
+  lag_smoothing_s: 0.0005
+  saturation_margin_counts: 15  # full scale of the sum: 16 x 1023 = 16368 = 16383 - 15
+  max_age_s: 0.05            # older current samples are stale
+  calibration: []            # e.g. - {channel: 3, offset_counts: 1.5, shunt_ohm: 0.081}
+
+baseline:
+  learn_s: 0.5               # standing currents learned over the first half second
+  track_tau_s: 20.0          # then followed slowly while nothing happens
+
+# SPEC §5: the planes' joint sets (the knees left out of the sagittal sum, thesis §13.2).
+planes:
+  sagittal: [LAL, RAL, LH, RH]
+  coronal: [LAR, RAR, LLR, RLR]
+
+imu:                         # base-frame rates from the IMU's axes (x forward, y left, z up)
+  pitch_axis: 1
+  pitch_sign: 1
+  roll_axis: 0
+  roll_sign: 1
+  max_age_s: 0.05
+  tilt_tau_s: 1.0
+
+detector:
+  kind: ramp_fit             # lead_lag | ramp_fit (docs/estimation.md, "Onset detection")
+  ramp:                      # ramp_fit: the RC's step response fitted per channel ...
+    window_samples: 3        # ... to the last 3 samples (τ 1 ms: a step, not a ramp) ...
+    reference_samples: 10    # ... against the mean of the 10 before them
+    sample_period_s: 0.001   # the board's sample period
+    onset_roll_Nm: 0.1       # the roll channels' threshold (trained: tuned.onset_roll_Nm)
+  onset_Nm: 0.12             # lead_lag: leg channels' external torque sum over its floor ...
+                             # ramp_fit: the pitch channels' fitted torque change (trained)
+  onset_rate_Nmps: 2.0       # lead_lag: ... rising at least this fast ...
+  onset_samples: 1           # ... for this many samples in a row
+  end_Nm: 0.06
+  end_s: 0.15
+  classify_s: 0.2            # region, class and N·m decided this long after the onset
+  rate_smoothing_s: 0.01
+
+magnitude:                   # classes on the estimated peak torque about the feet
+  soft_max_Nm: 2.75
+  medium_max_Nm: 5.5
+
+not_a_push:
+  fall_tilt_rad: 0.5
+  fall_rate_radps: 2.5
+  slip_roll_Nm: 0.4
+  slip_gyro_radps: 0.15
+  off_centre_share: 0.65
+
+imu_only:                    # the baseline detector, tuned to the same false-alarm rate
+  gyro_radps: 0.1
+  accel_mps2: 0.6
+  samples: 3
+
+classifier:
+  kind: logistic             # rules | lda | logistic (the rules and the trained one always run;
+                             # this one is reported). lda / logistic: how --train fits the linear
+                             # classifier (the loop scores it alike)
+  trained_file: tigerbot_fastboard_trained.yaml   # written by poise-campaign --train
+  training:                  # poise-campaign --train's settings
+    lda_shrinkage: 0.05      # kind lda: pooled covariance shrunk this far to its diagonal
+    logistic_l2: 0.001       # kind logistic: L2 penalty on the standardised weights ...
+    logistic_iterations: 3000  # ... full-batch gradient steps from zero ...
+    logistic_step: 0.5       # ... of this size (deterministic)
+  rules:                     # SPEC §7's trends; ratios tuned on the training seeds (docs)
+    coronal_ratio: 0.5
+    one_leg_ratio: 1.2
+    thigh_hip_ratio: 0.6
+    pelvis_hip_ratio: 0.1
+    side_ratio: 1.2
+    yaw_side_ratio: 0.05
+    knee_roll_ratio: 0.6

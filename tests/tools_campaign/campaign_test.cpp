@@ -141,5 +141,30 @@ TEST(CampaignCli, a_small_campaign_writes_rows_summary_and_plots) {
   std::filesystem::remove_all(dir);
 }
 
+// --train pools every listed controller's trials (the classifier trained across controllers);
+// --series keeps every trial's time series, with the sim's true supply currents.
+TEST(CampaignCli, train_pools_every_listed_controller_and_series_keeps_every_trial) {
+  const std::string dir = testing::TempDir() + "/campaign_train_test";
+  std::filesystem::create_directories(dir);
+  ASSERT_EQ(run_cli("--config " + kCampaignYaml + " --json " + dir + "/out.json --trials 2 " +
+                    "--quiet-trials 0 --regions R1,R5 --magnitudes soft --controllers hold,poise " +
+                    "--train " + dir + "/trained.yaml --series --no-progress --seed 4"),
+            0);
+  std::ifstream in(dir + "/out.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  ASSERT_EQ(j["trials"].size(), 4u);
+  EXPECT_EQ(j["training"]["samples"].get<int>(), 4);
+  for (const nlohmann::json& t : j["trials"]) {
+    ASSERT_TRUE(t.contains("series"));
+    EXPECT_EQ(t["series"]["supply_counts"].size(), t["series"]["t_s"].size());
+    EXPECT_EQ(t["series"]["supply_counts"][0].size(), 11u);
+  }
+  std::ifstream tf(dir + "/trained.yaml");
+  std::string first_line;
+  std::getline(tf, first_line);
+  EXPECT_NE(first_line.find("--controllers hold,poise"), std::string::npos) << first_line;
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace poise::campaign

@@ -58,7 +58,8 @@ std::string usage() {
          "  Runs seeded simulated pushes (trials spread round-robin over regions x magnitudes)\n"
          "  and quiet-standing trials; writes per-trial rows and summary tables to --json, SVG\n"
          "  plots of one trial per region to --plots, and with --train the classifier and\n"
-         "  magnitude parameters learned from these trials (docs/estimation.md). Each push lands\n"
+         "  magnitude parameters learned from these trials, every --controllers entry's pooled\n"
+         "  (docs/estimation.md). Each push lands\n"
          "  at a random point within its region's area (push_areas), or with --fixed-points at\n"
          "  the sim's one point per region. --series keeps every trial's time series in --json.\n";
 }

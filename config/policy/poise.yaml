@@ -52,6 +52,13 @@ feedback:
   deadband_radps: 0.05       # gyro rates within this count as still
   push_ankle_kd_pitch: 0.4   # extra ankle damping for boost_s after the currents show a push
   boost_s: 0.2
+  # A push low on the body (legs, pelvis: the torso turns against its shove, push_height.hpp)
+  # is damped with these pitch gains instead, judged over the first low_push_window_s after its
+  # detection and kept until the robot stands again; no boost. Ankle damping on a low push
+  # tipped the robot: it damps the torso's turn, which is not the body's fall there.
+  low_push_window_s: 0.01
+  low_ankle_kd_pitch: 0.0
+  low_hip_kd_pitch: 0.1
 
 # IMU PD baselines: offset = clamp(kp*(tilt - standing tilt) + kd*rate, +-max_rad), URDF joint
 # senses (pitch about +y, roll about +x): positive gains are stabilising.

@@ -76,6 +76,11 @@ struct Estimate {
   // From the accelerometer + gyro: pitch positive forwards (about +y), roll positive towards
   // the robot's left (about −x, the sense of coronal_dir).
   double tilt_pitch_rad = 0, tilt_roll_rad = 0;
+  // The specific force's change from the standing one, base frame: positive forwards and
+  // towards the robot's left. With the rates it tells a push that tips the whole body (the
+  // torso turns the way it is shoved) from one low on the legs (they are driven out from under
+  // the torso, which turns against its shove). Unit: [m/s^2]
+  double accel_fwd_mps2 = 0, accel_left_mps2 = 0;
   double load_share_left = 0.5;  // the model's share of the weight on the left foot (0..1)
 
   // Classification of the push in progress (kNone when quiet).

@@ -89,6 +89,8 @@ void ImuOnlyDetector::step(const SensorFrame& in, const JointCommand& /*last_cmd
   out.roll_rate_radps = roll;
   out.tilt_pitch_rad = tilt_pitch_;
   out.tilt_roll_rad = tilt_roll_;
+  out.accel_fwd_mps2 = cfg_.pitch_sign * dax;  // the same senses as the tilt's
+  out.accel_left_mps2 = cfg_.roll_sign * day;
 
   if (!active_) {
     quiet_peak_ = std::max(quiet_peak_, ratio_);

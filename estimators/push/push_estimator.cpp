@@ -124,9 +124,10 @@ void PushEstimator::update_imu(const SensorFrame& in, double dt_s, Estimate& out
   // Tilt from a specific force (x forward, z up): pitching forward tips gravity towards −x.
   // tilt_roll_ is positive towards the robot's left, a turn about −x (the sense of coronal_dir
   // and of the gyro term below): tipping left tips gravity towards −y.
+  const int fwd_axis = cfg_.roll_axis == 0 ? 0 : 1, left_axis = 1 - fwd_axis;
   const auto tilt_of = [&](const std::array<double, 3>& f, double& pitch_rad, double& roll_rad) {
-    const double fx = cfg_.pitch_sign * f[cfg_.roll_axis == 0 ? 0 : 1];
-    const double fy = cfg_.roll_sign * f[cfg_.roll_axis == 0 ? 1 : 0];
+    const double fx = cfg_.pitch_sign * f[fwd_axis];
+    const double fy = cfg_.roll_sign * f[left_axis];
     pitch_rad = std::atan2(-fx, f[yaw_axis]);
     roll_rad = std::atan2(-fy, f[yaw_axis]);
   };
@@ -152,6 +153,8 @@ void PushEstimator::update_imu(const SensorFrame& in, double dt_s, Estimate& out
   out.roll_rate_radps = roll_rate_;
   out.tilt_pitch_rad = tilt_pitch_;
   out.tilt_roll_rad = tilt_roll_;
+  out.accel_fwd_mps2 = cfg_.pitch_sign * (a[fwd_axis] - accel_ref_[fwd_axis]);
+  out.accel_left_mps2 = cfg_.roll_sign * (a[left_axis] - accel_ref_[left_axis]);
 }
 
 void PushEstimator::update_gravity(const SensorFrame& in, const JointCommand& last_cmd,

@@ -14,6 +14,7 @@ add_library(poise_policy STATIC
   policy_config.cpp
   policy_joints.cpp
   pose_controller.cpp
+  push_height.cpp
   pose_table.cpp
   response_law.cpp)
 add_library(poise::policy ALIAS poise_policy)

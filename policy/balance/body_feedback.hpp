@@ -9,6 +9,7 @@
 #include "policy/balance/imu_axes.hpp"
 #include "policy/balance/policy_config.hpp"
 #include "policy/balance/policy_joints.hpp"
+#include "policy/balance/push_height.hpp"
 
 namespace poise::policy {
 
@@ -20,9 +21,11 @@ class BodyFeedback final {
   void track_standing(const Estimate& est, double dt_s) {
     ref_.track(est, dt_s, s_.tilt_ref_tau_s);
   }
-  // Adds the feedback offsets to q_d (both legs alike); boost: the push's extra ankle damping
-  // is on (FeedbackSettings::push_ankle_kd_pitch).
-  void add(const PolicyJoints& pj, const Estimate& est, bool boost, JointVec& q_d) const;
+  // Adds the feedback offsets to q_d (both legs alike). boost: within boost_s of a push's
+  // detection; the extra ankle damping (push_ankle_kd_pitch) is on only once the push is known
+  // to be high, and a low one keeps low_push_ankle_gain of the ankle damping.
+  void add(const PolicyJoints& pj, const Estimate& est, bool boost, PushHeight height,
+           JointVec& q_d) const;
 
  private:
   FeedbackSettings s_;

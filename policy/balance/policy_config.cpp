@@ -101,6 +101,9 @@ PolicyConfig load_policy_config(const std::string& path) {
       .num("deadband_radps", f.deadband_radps, 0, 5)
       .num("push_ankle_kd_pitch", f.push_ankle_kd_pitch, -5, 5)
       .num("boost_s", f.boost_s, 0, 5)
+      .num("low_push_window_s", f.low_push_window_s, 0.001, 0.2)
+      .num("low_ankle_kd_pitch", f.low_ankle_kd_pitch, -2, 2)
+      .num("low_hip_kd_pitch", f.low_hip_kd_pitch, -2, 2)
       .done();
   read_pd(root.at("ankle"), c.ankle);
   read_pd(root.at("hip"), c.hip);

@@ -67,6 +67,11 @@ struct FeedbackSettings {
   // would make the loop oscillate (servo and gyro lag).
   double push_ankle_kd_pitch = 0.4;
   double boost_s = 0.2;
+  // A push low on the body (push_height.hpp), judged over low_push_window_s from its detection,
+  // is damped with the low_* pitch gains instead, with no boost: the torso's rate is not the
+  // body's fall there, and damping it at the ankles tipped the robot (docs/policy.md).
+  double low_push_window_s = 0.01;
+  double low_ankle_kd_pitch = 0.0, low_hip_kd_pitch = 0.1;
 };
 
 // The IMU-driven baselines: joint offset = kp*(tilt - tilt_standing) + kd*rate per axis (pitch

@@ -9,7 +9,12 @@ namespace poise::policy {
 
 PoseController::PoseController(const PolicyJoints& pj, const PoseTable& table,
                                const PolicyConfig& cfg, bool thesis_law)
-    : pj_(pj), table_(table), cfg_(cfg), feedback_(cfg.feedback), use_feedback_(!thesis_law) {
+    : pj_(pj),
+      table_(table),
+      cfg_(cfg),
+      feedback_(cfg.feedback),
+      push_height_(cfg.feedback.low_push_window_s),
+      use_feedback_(!thesis_law) {
   if (thesis_law)
     law_ = std::make_unique<MultLaw>(cfg_.thesis, table_);
   else
@@ -60,6 +65,7 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
     last_t_ns_ = t_ns;
     sm_.reset(t_ns);
     feedback_.reset();
+    push_height_.clear();
     // Start from where the servos are, when the hardware says so.
     if (in.joints.flags == 0 && in.joints.n_joints == pj_.nq) {
       JointVec q{};
@@ -121,12 +127,21 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
     // On in every state but the last approach to the stance (so that approach starts from the
     // exact approach point and the stance is reached the same way every time).
     if (out.transition && (out.reason == TransitionReason::kPushDetected ||
-                           out.reason == TransitionReason::kPushAgain))
+                           out.reason == TransitionReason::kPushAgain)) {
       push_t_ns_ = t_ns, pushed_ = true;
+      // The verdict holds until the robot stands again: a "new" push while holding or
+      // returning is mostly the body's own rebound, whose torso motion says nothing of height.
+      if (out.reason == TransitionReason::kPushDetected) push_height_.start(t_ns);
+    }
+    if (state == BalanceState::kStanding)
+      push_height_.clear();
+    else
+      push_height_.observe(est, t_ns, dt_s);
     const bool boost = pushed_ &&
                        (state == BalanceState::kCountering || state == BalanceState::kHolding) &&
                        static_cast<double>(t_ns - push_t_ns_) * 1e-9 < cfg_.feedback.boost_s;
-    if (!(state == BalanceState::kReturning && settling_)) feedback_.add(pj_, est, boost, q_d);
+    if (!(state == BalanceState::kReturning && settling_))
+      feedback_.add(pj_, est, boost, push_height_.verdict(), q_d);
   }
   limiter_.step(q_d, dt_s, speed);
 

@@ -18,6 +18,7 @@
 #include "policy/balance/policy_joints.hpp"
 #include "policy/balance/policy_stage.hpp"
 #include "policy/balance/pose_table.hpp"
+#include "policy/balance/push_height.hpp"
 #include "policy/balance/response_law.hpp"
 
 namespace poise::policy {
@@ -43,6 +44,7 @@ class PoseController final : public PolicyStage {
   BalanceStateMachine sm_;
   JointLimiter limiter_;
   BodyFeedback feedback_;
+  PushHeightTest push_height_;  // high or low: the feedback's ankle damping depends on it
   bool use_feedback_ = false;
   JointVec approach_{};  // standing + side * approach_rad: where the last approach starts
   bool started_ = false;

@@ -277,6 +277,17 @@ TEST_F(Fixture, roll_tilt_from_gyro_and_accelerometer_agree_positive_left) {
   EXPECT_NEAR(e.tilt_roll_rad, kLean_rad, 0.01);
 }
 
+TEST_F(Fixture, reports_the_specific_force_change_from_standing_positive_forwards_and_left) {
+  run(1000);
+  EXPECT_NEAR(e.accel_fwd_mps2, 0.0, 1e-9);
+  EXPECT_NEAR(e.accel_left_mps2, 0.0, 1e-9);
+  const auto standing = robot->accel_;
+  robot->accel_ = {standing[0] + 2.0, standing[1] - 0.5, standing[2]};  // shoved forwards, right
+  run(1);
+  EXPECT_NEAR(e.accel_fwd_mps2, 2.0, 1e-9);
+  EXPECT_NEAR(e.accel_left_mps2, -0.5, 1e-9);
+}
+
 TEST_F(Fixture, an_off_centre_pose_moves_the_expected_currents_not_the_push_detector) {
   run(1000);
   // The commanded pose leans on the left leg: hip rolls shift the pelvis over the left foot. The

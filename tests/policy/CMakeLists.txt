@@ -4,6 +4,7 @@ add_executable(test_policy
   test_limits_property.cpp
   test_policy_config.cpp
   test_pose_table.cpp
+  test_push_height.cpp
   test_state_machine.cpp)
 target_link_libraries(test_policy PRIVATE poise::policy poise::alloc_counter GTest::gtest_main
                       poise::warnings)

@@ -165,47 +165,87 @@ TEST(PoiseController, feedback_damps_the_sway_with_stabilising_sign_and_is_silen
   }
 }
 
-TEST(PoiseController, a_detected_push_raises_the_ankle_damping_for_boost_s) {
+namespace {
+// A push from the front seen by the currents, the torso turning backwards at 0.1 rad/s and its
+// specific force changed by accel_fwd_mps2 (negative: shoved backwards, so a high push; positive:
+// the legs are driven out backwards from under it, a low one). Returns, per cycle while
+// countering or holding, the time since the detection and the feedback's offsets at the left
+// ankle pitch and hip pitch (the command minus standing minus the pose's own offset).
+struct FeedbackSample {
+  double t_s, ankle_rad, hip_rad;
+};
+std::vector<FeedbackSample> feedback_during_push(double accel_fwd_mps2) {
   const auto& s = setup();
   const auto& pj = s.joints;
-  const FeedbackSettings& f = s.cfg.feedback;
-  ASSERT_GT(f.push_ankle_kd_pitch, 0.0);
-  ASSERT_GT(f.boost_s, 0.02);
   PoseController ctl(pj, s.table, s.cfg, false);
   SensorFrame in{};
   PolicyOutput o{};
-  const int ap = pj.leg[kLegLeft][kAnklePitch];
-  const double w = 0.1 - f.deadband_radps;
-  // Rotating backwards without a push in the currents: the standing gain only. The rate is
-  // small, so the servo-speed limit never holds the command back.
+  const int ap = pj.leg[kLegLeft][kAnklePitch], hp = pj.leg[kLegLeft][kHipPitch];
   Estimate e = test::quiet();
   e.pitch_rate_radps = -0.1;
   int i = 0;
   for (; i < 20; ++i) ctl.step(e, in, i * kDt_ns, o);
-  ASSERT_EQ(o.state, BalanceState::kStanding);
-  EXPECT_NEAR(o.q_target_rad[ap], pj.standing_rad[ap] - f.ankle_kd_pitch * w, 1e-12);
-  // The currents show a push from the front: the boosted gain, for boost_s.
+  EXPECT_EQ(o.state, BalanceState::kStanding);
+  EXPECT_NEAR(
+      o.q_target_rad[ap],
+      pj.standing_rad[ap] - s.cfg.feedback.ankle_kd_pitch * (0.1 - s.cfg.feedback.deadband_radps),
+      1e-12);  // standing: the standing gain only (the rate is small: no speed limit)
   e = test::sagittal(3.0 * s.cfg.damped.onset_Nm, 50.0, -1, -0.1);
+  e.accel_fwd_mps2 = accel_fwd_mps2;
   ctl.step(e, in, i++ * kDt_ns, o);
-  ASSERT_EQ(o.reason, TransitionReason::kPushDetected);
+  EXPECT_EQ(o.reason, TransitionReason::kPushDetected);
   const int64_t t_push = (i - 1) * kDt_ns;
-  bool saw_boost = false, saw_end = false;
+  std::vector<FeedbackSample> out;
   for (; i < 200; ++i) {
     ctl.step(e, in, i * kDt_ns, o);
     if (o.state != BalanceState::kCountering && o.state != BalanceState::kHolding) break;
-    // The pose's own ankle offset: standing + progress * table entry.
     const auto& p = ctl.law().plane(kSagittal);
-    const double pose =
-        p.progress * s.table.sagittal(SagittalGroup::kChest, SagittalDir::kFront, p.bin)[ap];
-    const double fb = o.q_target_rad[ap] - pj.standing_rad[ap] - pose;
-    const bool boosted = static_cast<double>(i * kDt_ns - t_push) * 1e-9 < f.boost_s;
-    EXPECT_NEAR(fb, -(f.ankle_kd_pitch + (boosted ? f.push_ankle_kd_pitch : 0.0)) * w, 1e-9)
-        << "t " << static_cast<double>(i * kDt_ns - t_push) * 1e-9;
-    saw_boost = saw_boost || boosted;
-    saw_end = saw_end || !boosted;
+    const auto& entry = s.table.sagittal(SagittalGroup::kChest, SagittalDir::kFront, p.bin);
+    out.push_back({static_cast<double>(i * kDt_ns - t_push) * 1e-9,
+                   o.q_target_rad[ap] - pj.standing_rad[ap] - p.progress * entry[ap],
+                   o.q_target_rad[hp] - pj.standing_rad[hp] - p.progress * entry[hp]});
   }
+  return out;
+}
+}  // namespace
+
+TEST(PoiseController, a_high_push_raises_the_ankle_damping_once_judged_high_until_boost_s) {
+  const FeedbackSettings& f = setup().cfg.feedback;
+  ASSERT_GT(f.push_ankle_kd_pitch, 0.0);
+  ASSERT_GT(f.boost_s, f.low_push_window_s + 0.02);
+  const double w = 0.1 - f.deadband_radps;
+  bool saw_wait = false, saw_boost = false, saw_end = false;
+  for (const FeedbackSample& x : feedback_during_push(-2.0)) {
+    // Before the verdict (the first low_push_window_s) the standing gain; then the boost.
+    const bool judged = x.t_s >= f.low_push_window_s - 1e-9;
+    const bool boosted = judged && x.t_s < f.boost_s;
+    EXPECT_NEAR(x.ankle_rad, -(f.ankle_kd_pitch + (boosted ? f.push_ankle_kd_pitch : 0.0)) * w,
+                1e-9)
+        << "t " << x.t_s;
+    EXPECT_NEAR(x.hip_rad, -f.hip_kd_pitch * w, 1e-9) << "t " << x.t_s;
+    saw_wait = saw_wait || !judged;
+    saw_boost = saw_boost || boosted;
+    saw_end = saw_end || (judged && !boosted);
+  }
+  EXPECT_TRUE(saw_wait);
   EXPECT_TRUE(saw_boost);
   EXPECT_TRUE(saw_end);
+}
+
+TEST(PoiseController, a_low_push_is_damped_with_the_low_gains_and_never_boosted) {
+  const FeedbackSettings& f = setup().cfg.feedback;
+  ASSERT_NE(f.low_ankle_kd_pitch, f.ankle_kd_pitch + f.push_ankle_kd_pitch);
+  const double w = 0.1 - f.deadband_radps;
+  int judged_cycles = 0;
+  for (const FeedbackSample& x : feedback_during_push(+2.0)) {
+    const bool judged = x.t_s >= f.low_push_window_s - 1e-9;
+    EXPECT_NEAR(x.ankle_rad, -(judged ? f.low_ankle_kd_pitch : f.ankle_kd_pitch) * w, 1e-9)
+        << "t " << x.t_s;
+    EXPECT_NEAR(x.hip_rad, -(judged ? f.low_hip_kd_pitch : f.hip_kd_pitch) * w, 1e-9)
+        << "t " << x.t_s;
+    judged_cycles += judged;
+  }
+  EXPECT_GT(judged_cycles, 20);
 }
 
 TEST(PoiseController, comes_back_to_the_identical_stance_after_different_pushes) {

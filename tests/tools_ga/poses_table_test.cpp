@@ -109,5 +109,62 @@ TEST(PosesConfig, a_cell_whose_push_is_not_its_entry_is_a_config_error) {
   EXPECT_THROW(check({"chest", "front", "soft"}, "R1:10N@0.2"), ConfigError);  // no N·m to bin
 }
 
+// A copy of the shipped poses.yaml with mirror_legs on and only the listed joints.
+std::string mirrored_config(const std::vector<std::string>& joints, const std::string& dir) {
+  YAML::Node root = YAML::LoadFile(kConfig);
+  root["sim"] = kSource + "/config/sim/tigerbot_sim.yaml";
+  root["base_table"] = kSource + "/config/policy/pose_table.yaml";
+  root["mirror_legs"] = true;
+  YAML::Node all = root["joints"];
+  YAML::Node some;
+  for (const std::string& j : joints) some[j] = all[j];
+  root["joints"] = some;
+  const std::string path = dir + "/poses_mirrored.yaml";
+  std::ofstream(path) << YAML::Dump(root) << '\n';
+  return path;
+}
+
+TEST(PosesConfig, mirror_legs_moves_the_right_leg_as_the_left_mirrored_in_the_sim_and_the_table) {
+  const std::string dir = ::testing::TempDir() + "/poses_mirror";
+  std::filesystem::create_directories(dir);
+  const PosesConfig cfg =
+      load_poses_config(mirrored_config({"l_hip_roll", "l_hip_pitch", "l_knee"}, dir));
+  ASSERT_EQ(cfg.joints.size(), 3u);
+  const auto& robot = cfg.sim.robot;
+  const std::vector<double>& q0 = robot.standing_q_rad;
+  const std::vector<double> x = {
+      0.1, q0[static_cast<std::size_t>(robot.joint_index("l_hip_pitch"))] - 0.2,
+      q0[static_cast<std::size_t>(robot.joint_index("l_knee"))] + 0.3};
+  std::vector<double> q(q0.size());
+  pose_target(cfg.joints, x, q0, q);
+  const auto at = [&](const char* name) {
+    const auto i = static_cast<std::size_t>(robot.joint_index(name));
+    return q[i] - q0[i];
+  };
+  EXPECT_NEAR(at("l_hip_roll"), 0.1, 1e-12);
+  EXPECT_NEAR(at("r_hip_roll"), -0.1, 1e-12);  // roll mirrors with the opposite sign
+  EXPECT_NEAR(at("l_hip_pitch"), -0.2, 1e-12);
+  EXPECT_NEAR(at("r_hip_pitch"), -0.2, 1e-12);
+  EXPECT_NEAR(at("r_knee"), 0.3, 1e-12);
+  EXPECT_NEAR(at("r_ankle_pitch"), 0.0, 1e-12);  // not optimised: standing
+  // The table gets the same pose for both legs.
+  policy::PoseTable table = cfg.base_table;
+  set_table_entry(table, cfg.policy_joints, {"chest", "front", "hard"}, cfg.joints, x);
+  const policy::JointVec& dq = table_entry(table, {"chest", "front", "hard"});
+  const auto pi = [&](const char* name) {
+    return static_cast<std::size_t>(cfg.policy_joints.index(name));
+  };
+  EXPECT_NEAR(dq[pi("r_hip_roll")], -0.1, 1e-12);
+  EXPECT_NEAR(dq[pi("r_hip_pitch")], -0.2, 1e-12);
+  EXPECT_NEAR(dq[pi("r_knee")], 0.3, 1e-12);
+}
+
+TEST(PosesConfig, mirror_legs_takes_left_leg_joints_only) {
+  const std::string dir = ::testing::TempDir() + "/poses_mirror_bad";
+  std::filesystem::create_directories(dir);
+  EXPECT_THROW(load_poses_config(mirrored_config({"l_knee", "r_knee"}, dir)), ConfigError);
+  EXPECT_THROW(load_poses_config(mirrored_config({"r_hip_pitch"}, dir)), ConfigError);
+}
+
 }  // namespace
 }  // namespace poise::ga

@@ -158,6 +158,10 @@ void set_table_entry(policy::PoseTable& t, const policy::PolicyJoints& pj, const
     const int i = pj.index(joints[k].name);
     if (i < 0) throw std::invalid_argument("the policy has no joint " + joints[k].name);
     dq[static_cast<std::size_t>(i)] = q_rad[k] - pj.standing_rad[static_cast<std::size_t>(i)];
+    if (joints[k].mirror_index >= 0) {  // mirror_legs: the twin follows, as in the sim
+      const auto m = static_cast<std::size_t>(pj.mirror[static_cast<std::size_t>(i)]);
+      dq[m] = pj.mirror_sign[m] * dq[static_cast<std::size_t>(i)];
+    }
   }
   const auto bin = static_cast<MagnitudeBin>(r.bin);
   if (r.group->coronal) {

@@ -19,6 +19,10 @@ score:                 # tools/ga/pose_score.hpp
   current_ref_A: 10.0
   current_weight: 0.1
 
+# true: list only left-leg joints (l_*); the right leg follows them mirrored through the
+# sagittal plane (pitch equal, roll negated), in the sim and in the table: symmetric poses.
+mirror_legs: false
+
 # The ten leg joints (SPEC §11; hip yaws and waist stay at standing), absolute bounds in rad,
 # inside the URDF's limits.
 joints:

@@ -71,6 +71,27 @@ PosesConfig load_poses_config(const std::string& path) {
   // The policy reads the same robot YAML as the sim; its loader is the one poised uses.
   c.base_table_path = root.file_path("base_table");
   c.policy_joints = policy::load_policy_joints(c.sim.robot.file);
+  // mirror_legs: optimise the left leg only; the right leg follows it mirrored (symmetric
+  // poses, both soles moving alike: what the table's sagittal entries are).
+  bool mirror_legs = false;
+  root.opt("mirror_legs", mirror_legs);
+  if (mirror_legs) {
+    std::set<std::string> listed;
+    for (const PoseJoint& j : c.joints) listed.insert(j.name);
+    for (PoseJoint& j : c.joints) {
+      if (j.name.rfind("l_", 0) != 0) {
+        joints.fail(j.name, "with mirror_legs only left-leg joints (l_*) are optimised");
+      }
+      const int pi = c.policy_joints.index(j.name);
+      if (pi < 0) joints.fail(j.name, "is not a joint of the policy");
+      const std::string& twin = c.policy_joints.names[static_cast<std::size_t>(
+          c.policy_joints.mirror[static_cast<std::size_t>(pi)])];
+      if (listed.count(twin) != 0) joints.fail(twin, "follows " + j.name + " (mirror_legs)");
+      j.mirror_index = c.sim.robot.joint_index(twin);
+      if (j.mirror_index < 0) joints.fail(j.name, "its twin " + twin + " is not a sim joint");
+      j.mirror_sign = c.policy_joints.mirror_sign[static_cast<std::size_t>(pi)];
+    }
+  }
   {
     const model::RobotModel robot = model::load_robot_model(c.sim.robot.file);
     c.base_table = policy::load_pose_table(c.base_table_path, c.policy_joints, &robot);

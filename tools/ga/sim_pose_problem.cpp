@@ -32,6 +32,19 @@ SimPoseProblem::SimPoseProblem(sim::SimConfig config, sim::PushSpec push,
   }
 }
 
+void pose_target(std::span<const PoseJoint> joints, std::span<const double> x,
+                 std::span<const double> q_stand, std::span<double> q_target) {
+  std::copy(q_stand.begin(), q_stand.end(), q_target.begin());
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    const auto j = static_cast<std::size_t>(joints[i].index);
+    q_target[j] = std::clamp(x[i], joints[i].lower_rad, joints[i].upper_rad);
+    if (joints[i].mirror_index >= 0) {
+      const auto m = static_cast<std::size_t>(joints[i].mirror_index);
+      q_target[m] = q_stand[m] + joints[i].mirror_sign * (q_target[j] - q_stand[j]);
+    }
+  }
+}
+
 std::vector<double> SimPoseProblem::standing() const {
   std::vector<double> q;
   for (const PoseJoint& j : joints_) {
@@ -54,11 +67,8 @@ PoseOutcome SimPoseProblem::simulate(std::span<const double> x) const {
 
   const int n_joints = robot.n_joints();
   const std::vector<double>& q_stand = robot.standing_q_rad();
-  std::vector<double> q_target(q_stand);
-  for (std::size_t i = 0; i < joints_.size(); ++i) {
-    q_target[static_cast<std::size_t>(joints_[i].index)] =
-        std::clamp(x[i], joints_[i].lower_rad, joints_[i].upper_rad);
-  }
+  std::vector<double> q_target(q_stand.size());
+  pose_target(joints_, x, q_stand, q_target);
   const std::vector<int>& sensed = config_.robot.channel_joint;
 
   SensorFrame frame;

@@ -24,7 +24,17 @@ struct PoseJoint {
   int index = 0;  // in the robot description's joint order
   double lower_rad = 0.0;
   double upper_rad = 0.0;
+  // mirror_legs: the other leg's twin (r_* for l_*), which follows this joint mirrored through
+  // the sagittal plane: twin = its standing + mirror_sign * (this - this joint's standing), with
+  // mirror_sign -1 for roll and yaw joints. -1: no twin.
+  int mirror_index = -1;
+  double mirror_sign = 1.0;
 };
+
+// The whole robot's target for parameters x (absolute angles of joints, clamped into their
+// bounds; twins mirrored; every other joint at q_stand). Allocates nothing: q_target has n joints.
+void pose_target(std::span<const PoseJoint> joints, std::span<const double> x,
+                 std::span<const double> q_stand, std::span<double> q_target);
 
 struct PoseTimeline {
   double react_s = 0.03;  // from the push's start to the first move (detection). Unit: [s]

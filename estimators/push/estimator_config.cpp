@@ -91,7 +91,8 @@ uint32_t plane_mask(const Fields& planes, const char* key, const EstimatorConfig
 
 }  // namespace
 
-EstimatorConfig load_estimator_config(const std::string& path, bool require_trained) {
+EstimatorConfig load_estimator_config(const std::string& path, bool require_trained,
+                                      const std::string& trained_file) {
   EstimatorConfig cfg;
   cfg.file = path;
   const Fields root = Fields::load(path);
@@ -221,8 +222,8 @@ EstimatorConfig load_estimator_config(const std::string& path, bool require_trai
     p.yaw_side_ratio = r.number("yaw_side_ratio", 0, kBig, p.yaw_side_ratio);
     p.knee_roll_ratio = r.number("knee_roll_ratio", 0, kBig, p.knee_roll_ratio);
   }
-  if (cl.has("trained_file")) {
-    cfg.trained_file = cl.file_path("trained_file");
+  if (cl.has("trained_file") || !trained_file.empty()) {
+    cfg.trained_file = trained_file.empty() ? cl.file_path("trained_file") : trained_file;
     if (fs::exists(cfg.trained_file)) {
       cfg.trained = load_trained_params(cfg.trained_file);
       if (trained_kind && cfg.trained.method != kind) {

@@ -151,7 +151,9 @@ struct EstimatorConfig {
 // Reads path and the robot YAML it names. Throws ConfigError(file, field, reason). A trained
 // classifier kind needs its trained_file, trained by the same method, unless require_trained is
 // false (poise-campaign --train, which writes it): then a missing or other file is ignored.
-EstimatorConfig load_estimator_config(const std::string& path, bool require_trained = true);
+// trained_file, when given, replaces the YAML's classifier.trained_file (poise-campaign --trained).
+EstimatorConfig load_estimator_config(const std::string& path, bool require_trained = true,
+                                      const std::string& trained_file = "");
 
 // Reads an LDA parameter file (what --train writes). Throws ConfigError.
 TrainedParams load_trained_params(const std::string& path);

@@ -183,6 +183,7 @@ TEST_F(Fixture, ramp_fit_reads_a_current_step_through_the_rc_filter_within_its_w
   ASSERT_EQ(cfg.onset_detector, OnsetDetector::kRampFit);
   cfg.onset_Nm = cfg.onset_roll_Nm = 10.0;  // no onset: watch the statistic alone
   est.init(cfg);
+  robot = std::make_unique<SyntheticRobot>(cfg, est.robot_model(), 11);  // the new model
   run(1000);
   EXPECT_LT(est.detection_Nm(), 0.03);
   EXPECT_LT(est.detection_roll_Nm(), 0.03);
@@ -197,6 +198,7 @@ TEST_F(Fixture, ramp_fit_judges_the_roll_channels_against_their_own_threshold) {
   cfg.onset_Nm = 10.0;
   cfg.onset_roll_Nm = 0.1;
   est.init(cfg);
+  robot = std::make_unique<SyntheticRobot>(cfg, est.robot_model(), 11);  // the new model
   run(1000);
   robot->extra_Nm_[ch("LAR")] = 0.3;
   const int onset = run(100);
@@ -209,6 +211,7 @@ TEST_F(Fixture, lead_lag_detector_still_finds_the_chest_push) {
   cfg.onset_detector = OnsetDetector::kLeadLag;
   cfg.onset_samples = 3;
   est.init(cfg);
+  robot = std::make_unique<SyntheticRobot>(cfg, est.robot_model(), 11);  // the new model
   run(1000);
   const int onset = [&] {
     for (int k = 0; k < 100; ++k, t += kMs) {

@@ -54,22 +54,25 @@ std::string usage() {
          "                      [--controllers hold,...] [--threads N] [--plots DIR]\n"
          "                      [--train OUT.yaml] [--no-progress] [--fixed-points]\n"
          "                      [--sweep impulse [--sweep-iterations N] [--sweep-max-Nm X]]\n"
-         "                      [--policy FILE] [--series]\n"
+         "                      [--policy FILE] [--series] [--settle-s S] [--trained FILE]\n"
          "  Runs seeded simulated pushes (trials spread round-robin over regions x magnitudes)\n"
          "  and quiet-standing trials; writes per-trial rows and summary tables to --json, SVG\n"
          "  plots of one trial per region to --plots, and with --train the classifier and\n"
          "  magnitude parameters learned from these trials, every --controllers entry's pooled\n"
          "  (docs/estimation.md). Each push lands\n"
          "  at a random point within its region's area (push_areas), or with --fixed-points at\n"
-         "  the sim's one point per region. --series keeps every trial's time series in --json.\n";
+         "  the sim's one point per region. --series keeps every trial's time series in --json;\n"
+         "  --settle-s overrides the sim's standing time before t = 0; --trained evaluates that\n"
+         "  trained file instead of the estimator YAML's.\n";
 }
 
 CampaignConfig load_campaign_config(int argc, char** argv) {
-  const CliArgs args(argc, argv,
-                     {"--config", "--json", "--trials", "--quiet-trials", "--seed", "--regions",
-                      "--magnitudes", "--controllers", "--threads", "--plots", "--train", "--sweep",
-                      "--sweep-iterations", "--sweep-max-Nm", "--policy"},
-                     {"--no-progress", "--fixed-points", "--series"});
+  const CliArgs args(
+      argc, argv,
+      {"--config", "--json", "--trials", "--quiet-trials", "--seed", "--regions", "--magnitudes",
+       "--controllers", "--threads", "--plots", "--train", "--sweep", "--sweep-iterations",
+       "--sweep-max-Nm", "--policy", "--settle-s", "--trained"},
+      {"--no-progress", "--fixed-points", "--series"});
   CampaignConfig c;
   c.file = args.required("--config");
   const std::string& f = c.file;
@@ -129,6 +132,8 @@ CampaignConfig load_campaign_config(int argc, char** argv) {
   c.progress = !args.has("--no-progress");
   c.fixed_points = args.has("--fixed-points");
   c.all_series = args.has("--series");
+  c.settle_s = args.real("--settle-s", 0.0, 0.0, 600.0);
+  c.trained_file = args.str("--trained", "");
   c.json_out = args.str("--json", "");
   c.plots_dir = args.str("--plots", "");
   c.train_out = args.str("--train", "");

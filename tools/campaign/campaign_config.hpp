@@ -33,6 +33,8 @@ struct CampaignConfig {
   // [region − 1][axis] = {lo, hi}. Unit: [m]
   std::array<std::array<std::array<double, 2>, 3>, 10> area_m{};
   bool fixed_points = false;  // --fixed-points: every push at the sim's point (no offset)
+  double settle_s = 0;        // --settle-s: the sim's standing time before t = 0 (0: the sim's)
+  std::string trained_file;   // --trained: instead of the estimator YAML's trained_file
   bool all_series = false;    // --series: every trial's time series into --json (analysis)
 
   // From the command line.

@@ -33,7 +33,8 @@ int run(int argc, char** argv) {
   campaign::CampaignConfig cfg = campaign::load_campaign_config(argc, argv);
   campaign::TrialContext ctx;
   ctx.sim = sim::load_sim_config(cfg.sim_yaml);
-  ctx.est = est::load_estimator_config(cfg.estimator_yaml, cfg.train_out.empty());
+  if (cfg.settle_s > 0) ctx.sim.settle_s = cfg.settle_s;
+  ctx.est = est::load_estimator_config(cfg.estimator_yaml, cfg.train_out.empty(), cfg.trained_file);
   ctx.model =
       std::make_shared<const model::RobotModel>(model::load_robot_model(ctx.est.robot_yaml));
   ctx.campaign = cfg;

@@ -159,6 +159,32 @@ TEST(PosesConfig, mirror_legs_moves_the_right_leg_as_the_left_mirrored_in_the_si
   EXPECT_NEAR(dq[pi("r_knee")], 0.3, 1e-12);
 }
 
+TEST(PosesConfig, an_unknown_key_is_a_config_error_naming_it) {
+  const std::string dir = ::testing::TempDir() + "/poses_unknown";
+  std::filesystem::create_directories(dir);
+  for (const char* key : {"mirror_leg", "timeline.react", "score.window"}) {
+    YAML::Node root = YAML::LoadFile(kConfig);
+    root["sim"] = kSource + "/config/sim/tigerbot_sim.yaml";
+    root["base_table"] = kSource + "/config/policy/pose_table.yaml";
+    const std::string k = key;
+    const auto dot = k.find('.');
+    if (dot == std::string::npos)
+      root[k] = true;
+    else
+      root[k.substr(0, dot)][k.substr(dot + 1)] = 0.1;
+    const std::string path = dir + "/poses.yaml";
+    std::ofstream(path) << YAML::Dump(root) << '\n';
+    try {
+      load_poses_config(path);
+      ADD_FAILURE() << key << " was accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(k.substr(dot == std::string::npos ? 0 : dot + 1)),
+                std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 TEST(PosesConfig, mirror_legs_takes_left_leg_joints_only) {
   const std::string dir = ::testing::TempDir() + "/poses_mirror_bad";
   std::filesystem::create_directories(dir);

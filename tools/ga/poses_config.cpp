@@ -12,6 +12,11 @@ PosesConfig load_poses_config(const std::string& path) {
   PosesConfig c;
   c.file = path;
   const yaml::Fields root = yaml::Fields::load(path);
+  // A misspelt key must not silently leave its default (an unknown mirror_legs once ran the
+  // asymmetric problem without a word).
+  root.known({"sim", "settle_s", "algo", "evals", "seed", "cmaes_sigma0", "cmaes_population",
+              "cmaes_initial_sample", "base_table", "timeline", "score", "mirror_legs", "joints",
+              "cells"});
   c.sim = sim::load_sim_config(root.file_path("sim"));
   root.opt("settle_s", c.sim.settle_s);
   if (!(c.sim.settle_s >= 0.0)) root.fail("settle_s", "must be >= 0");
@@ -31,10 +36,12 @@ PosesConfig load_poses_config(const std::string& path) {
       root.integer<std::size_t>("cmaes_initial_sample", 0, 100000, c.cmaes_initial_sample);
 
   const yaml::Fields t = root.at("timeline");
+  t.known({"react_s", "ramp_s", "hold_s"});
   t.opt("react_s", c.timeline.react_s);
   t.opt("ramp_s", c.timeline.ramp_s);
   t.opt("hold_s", c.timeline.hold_s);
   const yaml::Fields s = root.at("score");
+  s.known({"window_s", "gyro_limit_radps", "current_ref_A", "current_weight"});
   s.opt("window_s", c.score.window_s);
   s.opt("gyro_limit_radps", c.score.gyro_limit_radps);
   s.opt("current_ref_A", c.score.current_ref_A);
@@ -111,6 +118,7 @@ PosesConfig load_poses_config(const std::string& path) {
   std::set<std::string> names;
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const yaml::Fields f = cells[i];
+    f.known({"group", "direction", "magnitude", "push"});
     PoseCell cell;
     cell.entry.group = f.get<std::string>("group");
     cell.entry.direction = f.get<std::string>("direction");

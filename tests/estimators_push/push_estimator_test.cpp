@@ -89,6 +89,11 @@ struct Fixture : ::testing::Test {
     cfg.onset_Nm = 0.12;
     cfg.onset_roll_Nm = 0.12;
     cfg.end_Nm = 0.06;
+    reinit();
+  }
+  // After a change to cfg: a fresh estimator, and a robot built on its model (the old one holds
+  // a reference to the model the previous init made).
+  void reinit() {
     est.init(cfg);
     robot = std::make_unique<SyntheticRobot>(cfg, est.robot_model(), 11);
   }
@@ -182,7 +187,7 @@ TEST_F(Fixture, chest_push_is_detected_quickly_and_classified_r1_with_direction)
 TEST_F(Fixture, ramp_fit_reads_a_current_step_through_the_rc_filter_within_its_window) {
   ASSERT_EQ(cfg.onset_detector, OnsetDetector::kRampFit);
   cfg.onset_Nm = cfg.onset_roll_Nm = 10.0;  // no onset: watch the statistic alone
-  est.init(cfg);
+  reinit();
   run(1000);
   EXPECT_LT(est.detection_Nm(), 0.03);
   EXPECT_LT(est.detection_roll_Nm(), 0.03);
@@ -196,7 +201,7 @@ TEST_F(Fixture, ramp_fit_reads_a_current_step_through_the_rc_filter_within_its_w
 TEST_F(Fixture, ramp_fit_judges_the_roll_channels_against_their_own_threshold) {
   cfg.onset_Nm = 10.0;
   cfg.onset_roll_Nm = 0.1;
-  est.init(cfg);
+  reinit();
   run(1000);
   robot->extra_Nm_[ch("LAR")] = 0.3;
   const int onset = run(100);
@@ -208,7 +213,7 @@ TEST_F(Fixture, ramp_fit_judges_the_roll_channels_against_their_own_threshold) {
 TEST_F(Fixture, lead_lag_detector_still_finds_the_chest_push) {
   cfg.onset_detector = OnsetDetector::kLeadLag;
   cfg.onset_samples = 3;
-  est.init(cfg);
+  reinit();
   run(1000);
   const int onset = [&] {
     for (int k = 0; k < 100; ++k, t += kMs) {
@@ -262,7 +267,7 @@ TEST_F(Fixture, features_keep_the_time_course_of_each_channel_over_the_window) {
 TEST_F(Fixture, rules_tell_shin_thigh_shoulder_and_coronal_pushes_apart) {
   // The rules with their documented default ratios (the shipped YAML tunes them on the sim).
   cfg.rules = RuleParams{};
-  est.init(cfg);
+  reinit();
   // init() loads a new model; the synthetic robot must not keep the freed one.
   robot = std::make_unique<SyntheticRobot>(cfg, est.robot_model(), 11);
   run(1000);

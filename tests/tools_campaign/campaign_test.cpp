@@ -124,6 +124,9 @@ TEST(CampaignCli, bad_input_exits_2) {
   EXPECT_EQ(run_cli("--config " + kCampaignYaml + " --json /dev/null --trained /nonexistent.yaml"),
             2);
   EXPECT_EQ(run_cli("--config " + kCampaignYaml + " --json /dev/null --settle-s -1"), 2);
+  EXPECT_EQ(run_cli("--config " + kCampaignYaml +
+                    " --json /dev/null --controllers hold --magnitude-controllers poise"),
+            2);
   EXPECT_EQ(run_cli("--config " + kCampaignYaml), 2);  // nothing to write
   EXPECT_EQ(run_cli("--help"), 0);
 }

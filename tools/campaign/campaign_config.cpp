@@ -1,5 +1,6 @@
 #include "tools/campaign/campaign_config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -55,6 +56,7 @@ std::string usage() {
          "                      [--train OUT.yaml] [--no-progress] [--fixed-points]\n"
          "                      [--sweep impulse [--sweep-iterations N] [--sweep-max-Nm X]]\n"
          "                      [--policy FILE] [--series] [--settle-s S] [--trained FILE]\n"
+         "                      [--magnitude-controllers hold,...]\n"
          "  Runs seeded simulated pushes (trials spread round-robin over regions x magnitudes)\n"
          "  and quiet-standing trials; writes per-trial rows and summary tables to --json, SVG\n"
          "  plots of one trial per region to --plots, and with --train the classifier and\n"
@@ -63,7 +65,9 @@ std::string usage() {
          "  at a random point within its region's area (push_areas), or with --fixed-points at\n"
          "  the sim's one point per region. --series keeps every trial's time series in --json;\n"
          "  --settle-s overrides the sim's standing time before t = 0; --trained evaluates that\n"
-         "  trained file instead of the estimator YAML's.\n";
+         "  trained file instead of the estimator YAML's; --magnitude-controllers: whose trials "
+         "fit\n"
+         "  the magnitude regression (default: every controller's).\n";
 }
 
 CampaignConfig load_campaign_config(int argc, char** argv) {
@@ -71,7 +75,7 @@ CampaignConfig load_campaign_config(int argc, char** argv) {
       argc, argv,
       {"--config", "--json", "--trials", "--quiet-trials", "--seed", "--regions", "--magnitudes",
        "--controllers", "--threads", "--plots", "--train", "--sweep", "--sweep-iterations",
-       "--sweep-max-Nm", "--policy", "--settle-s", "--trained"},
+       "--sweep-max-Nm", "--policy", "--settle-s", "--trained", "--magnitude-controllers"},
       {"--no-progress", "--fixed-points", "--series"});
   CampaignConfig c;
   c.file = args.required("--config");
@@ -156,6 +160,11 @@ CampaignConfig load_campaign_config(int argc, char** argv) {
   if (c.classes.empty()) c.classes = {1, 2, 3};
   const std::vector<std::string> ctl = split(args.all("--controllers"));
   if (!ctl.empty()) c.controllers = ctl;
+  c.magnitude_controllers = split(args.all("--magnitude-controllers"));
+  for (const std::string& mc : c.magnitude_controllers)
+    if (std::find(c.controllers.begin(), c.controllers.end(), mc) == c.controllers.end())
+      throw ConfigError("command line", "--magnitude-controllers",
+                        "'" + mc + "' is not one of --controllers");
   if (c.json_out.empty() && c.train_out.empty() && c.plots_dir.empty())
     throw ConfigError("command line", "--json",
                       "nothing to write: give --json, --plots or --train");

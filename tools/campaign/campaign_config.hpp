@@ -35,7 +35,9 @@ struct CampaignConfig {
   bool fixed_points = false;  // --fixed-points: every push at the sim's point (no offset)
   double settle_s = 0;        // --settle-s: the sim's standing time before t = 0 (0: the sim's)
   std::string trained_file;   // --trained: instead of the estimator YAML's trained_file
-  bool all_series = false;    // --series: every trial's time series into --json (analysis)
+  // --magnitude-controllers: whose trials fit the magnitude regression (empty: every one).
+  std::vector<std::string> magnitude_controllers;
+  bool all_series = false;  // --series: every trial's time series into --json (analysis)
 
   // From the command line.
   int trials = 0;        // pushed trials, spread round-robin over regions × classes

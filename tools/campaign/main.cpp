@@ -116,19 +116,22 @@ int run(int argc, char** argv) {
     // Every listed controller's trials, pooled: the classifier then sees the pushes as each
     // controller's response shapes them (a balancing controller moves the joints during the
     // window), and the thresholds cover every controller's quiet standing.
-    const campaign::TrainingReport rep =
-        campaign::train_from_trials(ctx.est, results, cfg.saturation_Nm, kThresholdMargin);
+    const campaign::TrainingReport rep = campaign::train_from_trials(
+        ctx.est, results, cfg.saturation_Nm, kThresholdMargin, cfg.magnitude_controllers);
+    std::string mag_list;
+    for (const std::string& c : cfg.magnitude_controllers)
+      mag_list += (mag_list.empty() ? " --magnitude-controllers " : ",") + c;
     std::string ctl_list;
     for (const std::string& c : cfg.controllers) ctl_list += (ctl_list.empty() ? "" : ",") + c;
     char comment[512];
     std::snprintf(
         comment, sizeof comment,
         "Trained by: poise-campaign --config %s --trials %d --quiet-trials %d --seed %llu "
-        "--controllers %s --train ... (%d pushes; quiet peaks: current %.4f N·m, roll %.4f N·m, "
-        "imu %.3f x threshold)",
+        "--controllers %s%s --train ... (%d pushes; quiet peaks: current %.4f N·m, roll %.4f "
+        "N·m, imu %.3f x threshold)",
         cfg.file.c_str(), cfg.trials, cfg.quiet_trials, static_cast<unsigned long long>(cfg.seed),
-        ctl_list.c_str(), rep.samples, rep.quiet_peak_current_Nm, rep.quiet_peak_current_roll_Nm,
-        rep.quiet_peak_imu_ratio);
+        ctl_list.c_str(), mag_list.c_str(), rep.samples, rep.quiet_peak_current_Nm,
+        rep.quiet_peak_current_roll_Nm, rep.quiet_peak_imu_ratio);
     est::save_trained_params(cfg.train_out, rep.params, comment);
     std::cout << "trained on " << rep.samples << " pushes -> " << cfg.train_out << "\n";
     out["training"] = {{"file", cfg.train_out},

@@ -21,7 +21,8 @@ int direction_index(const TrialSpec& s) {
 
 TrainingReport train_from_trials(const est::EstimatorConfig& cfg,
                                  const std::vector<TrialResult>& results, double /*saturation_Nm*/,
-                                 double margin) {
+                                 double margin,
+                                 const std::vector<std::string>& magnitude_controllers) {
   TrainingReport rep;
   std::vector<est::LdaSample> samples;
   // Per region: rows of the magnitude inputs (PushFeatures::magnitude_inputs) and the target,
@@ -37,7 +38,10 @@ TrainingReport train_from_trials(const est::EstimatorConfig& cfg,
     // The classifier gets one class per region and push direction (a push from the back
     // loads other joints than one from the front), reported as the region.
     samples.push_back({r.features, r.spec.region + 100 * direction_index(r.spec)});
-    if (r.true_Nm > 0 && !r.saturated) {
+    const bool for_magnitude = magnitude_controllers.empty() ||
+                               std::find(magnitude_controllers.begin(), magnitude_controllers.end(),
+                                         r.spec.controller) != magnitude_controllers.end();
+    if (for_magnitude && r.true_Nm > 0 && !r.saturated) {
       std::array<double, est::kMagnitudeInputs + 1> row{};
       for (std::size_t k = 0; k < est::kMagnitudeInputs; ++k) row[k] = r.magnitude_inputs[k];
       row[est::kMagnitudeInputs] = r.true_Nm;

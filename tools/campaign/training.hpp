@@ -22,10 +22,12 @@ struct TrainingReport {
   double quiet_peak_current_roll_Nm = 0;  // kRampFit's roll statistic
 };
 
-// Not RT. margin: thresholds = margin × quiet peak. Throws std::invalid_argument when the trials
-// hold fewer than two regions.
+// Not RT. margin: thresholds = margin × quiet peak. The classifier and the thresholds learn from
+// every trial; the magnitude regression only from the trials of magnitude_controllers (empty:
+// every trial). Throws std::invalid_argument when the trials hold fewer than two regions.
 TrainingReport train_from_trials(const est::EstimatorConfig& cfg,
                                  const std::vector<TrialResult>& results, double saturation_Nm,
-                                 double margin);
+                                 double margin,
+                                 const std::vector<std::string>& magnitude_controllers = {});
 
 }  // namespace poise::campaign

@@ -6,7 +6,13 @@
 robot: ../robots/tigerbot/tigerbot.yaml   # relative to this file
 mode: lockstep          # lockstep | realtime
 seed: 1
-settle_s: 3.0           # standing still before time 0
+# Standing still before time 0. 12 s, not 3: the robot starts exactly centred in the hip and
+# ankle roll servos' gear play, an unstable balance (the body is a lateral inverted pendulum held
+# only by gear friction there), and the roll angles grow until the teeth meet at about 8.3 s,
+# when the roll servos take the load with a jolt that every current detector read as a push.
+# A real robot rests against one side of its play; after 12 s the simulated one does too
+# (docs/estimation.md, "What sets the false-alarm threshold").
+settle_s: 12.0
 
 physics:
   timestep_s: 0.001     # 1 kHz; read() advances in whole steps

@@ -25,7 +25,7 @@ struct CurrentCounts {
   int64_t t_rx_ns = 0;   // reception time, loop clock (CLOCK_MONOTONIC or virtual)
   uint32_t seq = 0;      // board sequence number (framed protocol) or reception count
   uint16_t n_channels = 0;
-  std::array<uint16_t, kMaxCurrentChannels> counts{};  // raw ADC counts, 0..2^bits-1 of the board (10 bit: 1023)
+  std::array<uint16_t, kMaxCurrentChannels> counts{};  // raw ADC counts, 0..2^bits - 1
   uint32_t flags = kSampleMissing;                     // SampleFlags
 };
 

@@ -5,12 +5,13 @@ hw: hw/tigerbot_hw.yaml                   # serial boards and IMU (--driver hw, 
 estimator: estimators/tigerbot_estimator.yaml
 estimator_kind: current                   # current | imu (the IMU-only baseline)
 policy: policy/poise.yaml                 # pose table and response laws
-# poise | thesis | passive | ankle | hip. The default holds the stance. poise's damped law
-# survives larger chest (R1) pushes than passive from the front and from behind and returns
-# without a second swing, but in the campaign's 150 pushes over all regions (seed 2) it fell
-# on 5 hard thigh/shin pushes (R4-R7, 6-7 N·m) that passive survived, with or without its
-# poses (docs/policy.md). Until it is at least as safe everywhere, passive is the default;
-# choose another with --controller.
+# poise | thesis | passive | ankle | hip. The default holds the stance. poise survives larger
+# chest and shoulder pushes (R1-R3) than passive from the front and from behind, returns
+# without a second swing, and falls no more often on hard low pushes (docs/policy.md). But its
+# own motion during the estimator's 200 ms classification window throws the push's magnitude
+# estimate off (about 80 % RMS against 8 % under passive, docs/estimation.md), so the reports
+# and telemetry would carry wrong N·m and classes. Until the estimator accounts for the
+# controller's commanded motion, passive is the default; choose poise with --controller.
 controller: passive
 telemetry: dds/telemetry.yaml             # DDS topics, QoS, decimation
 

@@ -16,6 +16,13 @@ add_test(NAME poise_ga_cli_bad_flags_exit_2
   "-DCASES=|frobnicate|bench --dim 3|bench --function f4 --dim 3 --evals 100 --algo thesis|bench --function f1 --dim 3 --evals 100 --algo nope|bench --function f1 --dim x3 --evals 100 --algo thesis|bench --function f1 --dim 3 --evals 10 --algo thesis|bench --function f1 --dim 3 --evals 100 --algo thesis --mutation 2|bench --function f1 --dim 3 --evals 100 --algo thesis --bogus 1|bench --function f1 --dim 3 --evals 100 --algo thesis --seed"
   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_2.cmake)
 
+# `poise-ga bench --help` prints the usage and exits 0 (it used to read --help as a flag whose
+# value was missing and exit 2).
+add_test(NAME poise_ga_cli_subcommand_help_prints_usage COMMAND poise-ga bench --help)
+set_tests_properties(poise_ga_cli_subcommand_help_prints_usage PROPERTIES
+                     PASS_REGULAR_EXPRESSION "usage: poise-ga bench"
+                     FAIL_REGULAR_EXPRESSION "poise-ga: ")
+
 add_test(NAME poise_ga_cli_threads_equal_one_thread
   COMMAND ${CMAKE_COMMAND}
   "-DRUN_A=$<TARGET_FILE:poise-ga>;${bench_args};--threads;1;--json;${out}/threads1.json"

@@ -39,6 +39,13 @@ int main(int argc, char** argv) {
     }
     const std::string command = argv[1];
     const std::vector<std::string> args(argv + 2, argv + argc);
+    // `poise-ga SUBCOMMAND --help` is a request for the usage, not a flag missing its value.
+    for (const std::string& a : args) {
+      if (a == "--help" || a == "-h") {
+        if (root) std::cout << usage();
+        return poise::kExitOk;
+      }
+    }
     if (command == "bench") {
       return poise::ga::run_bench(poise::ga::parse_bench_options(args), mpi);
     }

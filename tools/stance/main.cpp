@@ -28,8 +28,14 @@ nlohmann::json to_json(const poise::stance::StanceEval& e) {
   return j;
 }
 
-int usage() {
-  std::cerr << "usage: poise-stance --config FILE --json OUT [--quick]\n";
+constexpr const char* kUsage =
+    "usage: poise-stance --config FILE --json OUT [--quick]\n"
+    "  Searches the simulated robot for the stable stance drawing the least current and\n"
+    "  reports the saving against the default stance (docs/policy.md, \"Standing cheaply\").\n"
+    "  Exit 0: a stable stance found; 1: none; 2: bad input.\n";
+
+int bad_input(const std::string& why) {
+  std::cerr << "poise-stance: command line: " << why << "\n" << kUsage;
   return poise::kExitBadInput;
 }
 
@@ -46,10 +52,14 @@ int main(int argc, char** argv) {
       json_out = argv[++i];
     else if (a == "--quick")
       quick = true;
-    else
-      return usage();
+    else if (a == "--help" || a == "-h") {
+      std::cout << kUsage;
+      return poise::kExitOk;
+    } else
+      return bad_input(a == "--config" || a == "--json" ? a + ": needs a value"
+                                                        : "unknown argument '" + a + "'");
   }
-  if (config.empty() || json_out.empty()) return usage();
+  if (config.empty() || json_out.empty()) return bad_input("--config and --json are required");
   try {
     poise::stance::StanceSearchConfig cfg = poise::stance::load_stance_search_config(config);
     if (quick) cfg.grid = {3, 2, 2, 1}, cfg.refine_rounds = 1, cfg.finalists = 2;

@@ -49,10 +49,9 @@ class PoseController final : public PolicyStage {
   JointVec approach_{};  // standing + side * approach_rad: where the last approach starts
   bool started_ = false;
   bool settling_ = false;  // returning: past the approach point, closing in on the stance
-  double approach_w_ = 0;
+  double approach_w_ = 0;  // returning: how much of the approach offset is in (ramps 0 -> 1)
   bool pushed_ = false;    // a push was detected (push_t_ns_ is valid)
-  int64_t push_t_ns_ = 0;  // when: the feedback's push boost runs from here  // returning: how much
-                           // of the approach offset is in (ramps 0 -> 1)
+  int64_t push_t_ns_ = 0;  // when: the feedback's push boost runs from here
   int64_t last_t_ns_ = 0;
   int valid_cycles_ = 0;
 };

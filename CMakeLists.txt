@@ -71,6 +71,8 @@ add_subdirectory(rt)
 add_subdirectory(drivers)
 add_subdirectory(estimators)
 add_subdirectory(policy)
+# The pipeline composes the parts (driver, estimator, policy), so it sits above them.
+add_subdirectory(rt/pipeline)
 add_subdirectory(ipc)
 add_subdirectory(tools)
 add_subdirectory(deploy)

@@ -4,12 +4,6 @@ add_library(poise::rt ALIAS poise_rt)
 target_include_directories(poise_rt PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(poise_rt PUBLIC Threads::Threads PRIVATE poise::warnings)
 
-# The pipeline: the order of one cycle, the safe stance and the output limits.
-add_library(poise_pipeline STATIC pipeline.cpp output_limiter.cpp safety_supervisor.cpp
-  recorder.cpp)
-add_library(poise::pipeline ALIAS poise_pipeline)
-target_link_libraries(poise_pipeline PUBLIC poise::rt PRIVATE poise::warnings)
-
 # Start-up, reporting and supervision helpers shared by the programs (never on the RT path).
 find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -26,8 +20,13 @@ add_library(poise::alloc_counter ALIAS poise_alloc_counter)
 target_include_directories(poise_alloc_counter PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(poise_alloc_counter PRIVATE poise::warnings)
 
+# The error every loader throws on bad input (file, field, reason): shared vocabulary.
+add_library(poise_config_error INTERFACE)
+add_library(poise::config_error ALIAS poise_config_error)
+target_include_directories(poise_config_error INTERFACE ${PROJECT_SOURCE_DIR})
+
 # Reading configuration YAML: typed, range-checked fields with the file and the dotted field
 # path in every ConfigError. Every loader reads through it (start-up only).
 add_library(poise_yaml_fields STATIC yaml_fields.cpp)
 add_library(poise::yaml_fields ALIAS poise_yaml_fields)
-target_link_libraries(poise_yaml_fields PUBLIC poise::rt yaml-cpp PRIVATE poise::warnings)
+target_link_libraries(poise_yaml_fields PUBLIC poise::config_error yaml-cpp PRIVATE poise::warnings)

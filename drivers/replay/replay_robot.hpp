@@ -8,7 +8,7 @@
 #include <string>
 
 #include "drivers/io/robot_io.hpp"
-#include "rt/recording_format.hpp"
+#include "rt/pipeline/recording_format.hpp"
 
 namespace poise {
 

@@ -21,3 +21,10 @@ if(TARGET poise::model)
       POISE_ESTIMATOR_YAML="${PROJECT_SOURCE_DIR}/config/estimators/tigerbot_estimator.yaml")
   endif()
 endif()
+
+# The estimator's output (Estimate) and the stage interface the pipeline calls: shared
+# vocabulary, so the pipeline and the policy depend on these headers, not on the estimator.
+add_library(poise_estimate INTERFACE)
+add_library(poise::estimate ALIAS poise_estimate)
+target_include_directories(poise_estimate INTERFACE ${PROJECT_SOURCE_DIR})
+target_link_libraries(poise_estimate INTERFACE poise::driver_io)

@@ -29,3 +29,10 @@ if(POISE_WITH_BENCH)
   target_compile_definitions(poise-bench PRIVATE
                              POISE_POLICY_CONFIG="${PROJECT_SOURCE_DIR}/config/policy/poise.yaml")
 endif()
+
+# The policy's output (PolicyOutput) and the stage interface the pipeline calls: shared
+# vocabulary, so the pipeline depends on these headers, not on the policy.
+add_library(poise_policy_output INTERFACE)
+add_library(poise::policy_output ALIAS poise_policy_output)
+target_include_directories(poise_policy_output INTERFACE ${PROJECT_SOURCE_DIR})
+target_link_libraries(poise_policy_output INTERFACE poise::estimate poise::driver_io)

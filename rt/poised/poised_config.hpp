@@ -6,7 +6,7 @@
 #include <string>
 
 #include "rt/rt_setup.hpp"
-#include "rt/safety_supervisor.hpp"
+#include "rt/pipeline/safety_supervisor.hpp"
 
 namespace poise {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "rt/pipeline.hpp"
+#include "rt/pipeline/pipeline.hpp"
 
 namespace poise {
 

@@ -5,7 +5,7 @@
 
 #include "ipc/telemetry/telemetry_event.hpp"
 #include "ipc/telemetry/telemetry_record.hpp"
-#include "rt/cycle_record.hpp"
+#include "rt/pipeline/cycle_record.hpp"
 #include "rt/fixed_rate_loop.hpp"
 
 namespace poise {

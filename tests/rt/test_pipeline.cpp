@@ -1,4 +1,4 @@
-#include "rt/pipeline.hpp"
+#include "rt/pipeline/pipeline.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "rt/pipeline.hpp"
+#include "rt/pipeline/pipeline.hpp"
 
 #include "rt/config_error.hpp"
 

@@ -1,4 +1,4 @@
-#include "rt/safety_supervisor.hpp"
+#include "rt/pipeline/safety_supervisor.hpp"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "rt/output_limiter.hpp"
+#include "rt/pipeline/output_limiter.hpp"
 
 #include <algorithm>
 #include <cmath>

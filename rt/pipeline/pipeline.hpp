@@ -15,10 +15,10 @@
 #include "drivers/io/robot_io.hpp"
 #include "estimators/push/estimator_stage.hpp"
 #include "policy/balance/policy_stage.hpp"
-#include "rt/cycle_record.hpp"
+#include "rt/pipeline/cycle_record.hpp"
 #include "rt/fixed_rate_loop.hpp"
-#include "rt/output_limiter.hpp"
-#include "rt/safety_supervisor.hpp"
+#include "rt/pipeline/output_limiter.hpp"
+#include "rt/pipeline/safety_supervisor.hpp"
 
 namespace poise::rt {
 

@@ -1,4 +1,4 @@
-#include "rt/recorder.hpp"
+#include "rt/pipeline/recorder.hpp"
 
 #include <cerrno>
 #include <cstring>

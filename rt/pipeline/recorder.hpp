@@ -10,7 +10,7 @@
 #include <string>
 #include <thread>
 
-#include "rt/recording_format.hpp"
+#include "rt/pipeline/recording_format.hpp"
 #include "rt/spsc_ring.hpp"
 
 namespace poise::rt {

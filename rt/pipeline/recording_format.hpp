@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "rt/cycle_record.hpp"
+#include "rt/pipeline/cycle_record.hpp"
 
 namespace poise::rt {
 

@@ -1,4 +1,4 @@
-# poised: TigerBot (SPEC §1). Paths are relative to this file; each part validates its own.
+# poised: TigerBot (docs/method.md §1). Paths relative to this file; each part validates its own.
 robot: robots/tigerbot/tigerbot.yaml      # URDF + servo channels, current-sense map, poses
 sim: sim/tigerbot_sim.yaml                # the simulated robot (--driver sim)
 hw: hw/tigerbot_hw.yaml                   # serial boards and IMU (--driver hw, docs/hardware.md)

@@ -22,7 +22,7 @@ baseline:
   learn_s: 0.5               # standing currents learned over the first half second
   track_tau_s: 20.0          # then followed slowly while nothing happens
 
-# SPEC §5: the planes' joint sets (the knees left out of the sagittal sum, thesis §13.2).
+# The planes' joint sets (docs/method.md §5.2): the knees left out, as in thesis §13.2.
 planes:
   sagittal: [LAL, RAL, LH, RH]
   coronal: [LAR, RAR, LLR, RLR]
@@ -77,7 +77,7 @@ classifier:
     logistic_l2: 0.001       # kind logistic: L2 penalty on the standardised weights ...
     logistic_iterations: 3000  # ... full-batch gradient steps from zero ...
     logistic_step: 0.5       # ... of this size (deterministic)
-  rules:                     # SPEC §7's trends; ratios tuned on the training seeds (docs)
+  rules:                     # docs/method.md §7.3's trends, ratios tuned on training seeds
     coronal_ratio: 0.5
     one_leg_ratio: 1.2
     thigh_hip_ratio: 0.6

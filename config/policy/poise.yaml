@@ -9,7 +9,7 @@ limits:
   max_dt_s: 0.02             # a late cycle moves no further than one of 20 ms
   margin_rad: 0.0            # inside the URDF limits
 
-# The thesis's Mult law (SPEC §8), in summed counts over the standing baseline.
+# The thesis's Mult law (docs/method.md §8.2), in summed counts over the standing baseline.
 thesis:
   forward_counts: 350        # falling forwards (pushed from behind), TigerBot
   backward_counts: 1000      # falling backwards (pushed from the front): heavy feet

@@ -1,4 +1,4 @@
-# Balancing poses (SPEC §8): offsets from the standing pose, rad, in the URDF convention
+# Balancing poses (docs/method.md §8.1): offsets from the standing pose, rad, URDF convention
 # (pitch about +y: a positive knee bends it; roll about +x; yaw about +z; the same on both legs).
 # Hand-designed starting values; `poise-ga poses` optimises them. Format: docs/policy.md.
 #   group: chest | shoulder | thigh | shin (sagittal; one-sided groups written for the LEFT side:

@@ -1,5 +1,5 @@
-# poise-stance: the search for the stable stance that draws the least current (SPEC §9,
-# docs/policy.md). Stance parameters (rad), both feet flat, legs mirrored:
+# poise-stance: the search for the stable stance that draws the least current
+# (docs/method.md §9, docs/policy.md). Stance parameters (rad), both feet flat, legs mirrored:
 #   knee_rad   knee bend; ankle_rad / hip_rad: ankle and hip pitch beyond -knee/2;
 #   width_rad  hip roll outwards (ankle roll back to flat).
 sim: ../sim/tigerbot_sim.yaml

@@ -1,5 +1,5 @@
 #pragma once
-// The Arduino Mega current-sense board on a serial line (SPEC §3), both protocols: legacy
+// The Arduino Mega current-sense board on a serial line (docs/method.md §3), both protocols: legacy
 // (poll with '?', one ASCII line back) and framed (the board streams CRC-checked frames at
 // its own fixed rate, and the serial IMU's frames with them).
 //

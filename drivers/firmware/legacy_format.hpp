@@ -1,5 +1,5 @@
 #pragma once
-// The current-sense board's legacy reply (thesis §12.3, SPEC §3), shared by firmware and
+// The current-sense board's legacy reply (thesis §12.3, docs/method.md §3), shared by firmware and
 // host. On '?', the board answers every channel's count plus 1000 as exactly four ASCII
 // digits (1000..2023), in channel order, no separators, then "\r\n" — the terminator the
 // thesis left unspecified, chosen so that a line-oriented reader (and a terminal) can frame

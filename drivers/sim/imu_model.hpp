@@ -1,9 +1,9 @@
 #pragma once
-// The neck IMU as its chips report it (SPEC §1): ITG-3200 gyro and ADXL345 accelerometer. The
-// physics gives the true angular rate and specific force at the IMU site, in the IMU frame
-// (the imu link's frame: x forward, y left, z up). Each chip adds, in this order: a fixed bias
-// and scale-factor error drawn once per run from the seed, a first-order low-pass (the chip's
-// digital filter), white noise, clipping at its range, and quantisation to its LSB.
+// The neck IMU as its chips report it (docs/method.md §1): ITG-3200 gyro and ADXL345 accelerometer.
+// The physics gives the true angular rate and specific force at the IMU site, in the IMU frame (the
+// imu link's frame: x forward, y left, z up). Each chip adds, in this order: a fixed bias and
+// scale-factor error drawn once per run from the seed, a first-order low-pass (the chip's digital
+// filter), white noise, clipping at its range, and quantisation to its LSB.
 
 #include <array>
 

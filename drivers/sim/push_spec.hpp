@@ -1,9 +1,9 @@
 #pragma once
-// A push on the simulated robot, as the command line writes it (DESIGN: --push SPEC):
+// A push on the simulated robot, as the command line writes it (poised and poise-emu: --push SPEC):
 //
 //   REGION:MAGNITUDE@TIME[,from=DIR][,dur=SECONDS][,shape=halfsine|rect][,off=DX/DY/DZ]
 //
-//   REGION     R1 .. R10 (SPEC §7; R8 is this project's pelvis push, docs/sim.md)
+//   REGION     R1 .. R10 (docs/method.md §7; R8 is this project's pelvis push, docs/sim.md)
 //   MAGNITUDE  soft | medium (presets in the sim YAML), or <x>Nm (peak torque about the feet:
 //              horizontal force times the height of the point above the floor), or <x>N (peak
 //              force)

@@ -1,6 +1,6 @@
 #pragma once
-// The Roboard RS-1270 hobby servo as the simulator drives it (SPEC §1): a position servo whose
-// input is the commanded pulse width. Inside: a proportional controller on the output-shaft
+// The Roboard RS-1270 hobby servo as the simulator drives it (docs/method.md §1): a position servo
+// whose input is the commanded pulse width. Inside: a proportional controller on the output-shaft
 // potentiometer with a deadband, a DC motor whose torque falls linearly with speed (stall
 // torque 3.43 N·m at 0 rad/s, none at the no-load speed 9.5 rad/s, which is the speed limit),
 // and gear backlash (the thesis's "leeway") between the motor and the output shaft.

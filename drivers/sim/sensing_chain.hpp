@@ -1,6 +1,6 @@
 #pragma once
-// One current-sense channel from shunt to ADC count (SPEC §3, thesis §12): shunt R_s, INA196
-// (gain G) whose output is a PWM-shaped pulse train that tracks the servo's drive, an RC
+// One current-sense channel from shunt to ADC count (docs/method.md §3, thesis §12): shunt R_s,
+// INA196 (gain G) whose output is a PWM-shaped pulse train that tracks the servo's drive, an RC
 // low-pass before the Arduino, and a 10-bit ADC at a 5 V reference with noise, quantisation
 // and saturation at full scale.
 //

@@ -1,7 +1,7 @@
 #pragma once
-// The simulated TigerBot: the robot behind poise::RobotIo, as its hardware behaves (SPEC §1-§3,
-// §7). MuJoCo runs the URDF's rigid bodies on a floor; each joint is driven by an RS-1270 servo
-// model from the pulse width the SSC-32 would send; each sensed servo's supply current goes
+// The simulated TigerBot: the robot behind poise::RobotIo, as its hardware behaves (docs/method.md
+// §1-§3, §7). MuJoCo runs the URDF's rigid bodies on a floor; each joint is driven by an RS-1270
+// servo model from the pulse width the SSC-32 would send; each sensed servo's supply current goes
 // through the INA196/RC/ADC chain to the 10-bit counts the Arduino reports; the neck IMU reads
 // through its chips' models. Pushes are scheduled forces at named points (R1-R10).
 //

@@ -1,6 +1,6 @@
 #pragma once
-// A servo's supply current from its motor's effort (SPEC §2): I = I_idle + |tau|/K, plus the
-// no-load current the motor draws whenever it turns (gear and brush friction). The sign of the
+// A servo's supply current from its motor's effort (docs/method.md §2): I = I_idle + |tau|/K, plus
+// the no-load current the motor draws whenever it turns (gear and brush friction). The sign of the
 // torque is lost, as on the robot: the sensor sits on the supply line.
 
 #include <algorithm>

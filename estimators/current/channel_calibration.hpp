@@ -1,6 +1,6 @@
 #pragma once
-// One current-sense channel's calibration (SPEC §3): ADC count → volts → amps. The chain is
-// shunt R_s → INA196 (gain G) → RC low-pass (time constant tau) → Arduino ADC (bits, V_ref).
+// One current-sense channel's calibration (docs/method.md §3): ADC count → volts → amps. The chain
+// is shunt R_s → INA196 (gain G) → RC low-pass (time constant tau) → Arduino ADC (bits, V_ref).
 // Every number is a per-channel calibration value, never a hidden constant: two boards, two
 // shunts or a re-soldered capacitor differ, and the thesis changed its shunt mid-project.
 
@@ -16,7 +16,7 @@ struct ChannelCalibration {
   int adc_bits = 10;
   double filter_tau_s = 0.047;             // RC low-pass before the ADC: 1 kΩ · 47 µF
   double idle_A = 0.005;                   // the servo's idle draw (no torque). Unit: [A]
-  double torque_constant_Nm_per_A = 0.69;  // K (SPEC §2): |τ| = K · (I − I_idle)
+  double torque_constant_Nm_per_A = 0.69;  // K (docs/method.md §2): |τ| = K · (I − I_idle)
 
   int max_counts() const { return (1 << adc_bits) - 1; }
   double volts_per_count() const { return vref_V / static_cast<double>(1 << adc_bits); }

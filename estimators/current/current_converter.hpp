@@ -1,6 +1,6 @@
 #pragma once
-// Counts → amps for every current-sense channel, once a cycle (SPEC §3), with the RC low-pass's
-// lag undone where asked and saturation flagged per channel.
+// Counts → amps for every current-sense channel, once a cycle (docs/method.md §3), with the RC
+// low-pass's lag undone where asked and saturation flagged per channel.
 //
 // Lag: the ADC sees v with tau·dv/dt = G·R_s·I − v, so I = (v + tau·dv/dt)/(G·R_s). Taking the
 // derivative of a 10-bit signal raw would amplify its noise without bound; the inverse is

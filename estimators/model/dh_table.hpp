@@ -1,6 +1,7 @@
 #pragma once
-// The Denavit–Hartenberg description of one 6-joint leg (thesis §5, SPEC §10), derived from the
-// URDF chain rather than typed in, so that it can never disagree with the robot description.
+// The Denavit–Hartenberg description of one 6-joint leg (thesis §5, docs/method.md §10), derived
+// from the URDF chain rather than typed in, so that it can never disagree with the robot
+// description.
 //
 // Classic (distal) convention: frame i-1's z axis is joint i's axis and
 //   X_{i-1,i}(q_i) = Rz(theta_offset_i + q_i) * Tz(d_i) * Tx(a_i) * Rx(alpha_i).

@@ -1,6 +1,6 @@
 #pragma once
-// Centre of mass and gravity torque per joint (SPEC §4), the chain rooted at the stance feet.
-// All functions are RT-safe: no allocation, no exceptions.
+// Centre of mass and gravity torque per joint (docs/method.md §4), the chain rooted at the stance
+// feet. All functions are RT-safe: no allocation, no exceptions.
 //
 // Sign: tau_Nm[j] is the torque the servo of joint j must apply, about the URDF joint axis and
 // on the URDF child link, to hold the robot still (what a rigid-body engine's inverse dynamics
@@ -9,7 +9,8 @@
 // (the swing leg, the waist), and for a joint of a leg that stands on the ground the child
 // subtree also takes that foot's ground reaction (force f_k at the sole centre s_k, moment n_k):
 //   tau_j = -a_j · [ sum_{i in child subtree} (c_i - p_j) × m_i g + (s_k - p_j) × f_k + n_k ].
-// In single support on foot k (f_k = -M g, n_k = -(c - s_k) × M g) this is exactly SPEC §4's
+// In single support on foot k (f_k = -M g, n_k = -(c - s_k) × M g) this is exactly docs/method.md
+// §4's
 //   tau_j = a_j · sum_{i above j} (c_i - p_j) × m_i g, the chain rooted at the stance foot.
 //
 // Double support is statically indeterminate; the split law (docs/robot.md): foot k carries the

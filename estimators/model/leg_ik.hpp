@@ -1,10 +1,10 @@
 #pragma once
-// Closed-form inverse kinematics of one 6-DOF leg by the method of Ali et al. (2010) (SPEC §10):
-// solved from the foot back to the hip. The knee from the hip–ankle distance, the ankle pitch
-// and roll from the hip centre seen in the foot frame, then hip yaw, roll and pitch from the
-// rotation that remains (R_hip = Rz(q1) Rx(q2) Ry(q3)). RT-safe: no allocation, no exceptions;
-// an unreachable target or one that only solutions outside the joint limits reach is reported
-// in the status, and the angles are never clipped to make it fit.
+// Closed-form inverse kinematics of one 6-DOF leg by the method of Ali et al. (2010)
+// (docs/method.md §10): solved from the foot back to the hip. The knee from the hip–ankle distance,
+// the ankle pitch and roll from the hip centre seen in the foot frame, then hip yaw, roll and pitch
+// from the rotation that remains (R_hip = Rz(q1) Rx(q2) Ry(q3)). RT-safe: no allocation, no
+// exceptions; an unreachable target or one that only solutions outside the joint limits reach is
+// reported in the status, and the angles are never clipped to make it fit.
 //
 // Branches: the knee bends forward (q4 >= 0) or backward; the ankle solution has the hip above
 // the ankle in the foot frame or below it (roll + pi); the hip has cos(q2) >= 0 or < 0. So a

@@ -45,7 +45,7 @@ struct Link {
 
 struct Joint {
   std::string name;        // URDF name
-  std::string short_name;  // thesis/SPEC name: LLR, LAR, LH, LK, LAL, ...
+  std::string short_name;  // thesis name: LLR, LAR, LH, LK, LAL, ...
   int link = -1;           // the URDF child link it moves
   double lower_rad = 0.0, upper_rad = 0.0;
   double effort_Nm = 0.0, velocity_rad_s = 0.0;

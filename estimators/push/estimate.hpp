@@ -25,7 +25,8 @@ enum EstimateFlags : uint32_t {
   kEstFootSlip = 1u << 8,          // a foot slipped: the current spike is not a push
   kEstImuCorrupt = 1u << 9,        // NaN / infinite IMU values
   kEstOffCentre = 1u << 10,        // one foot carries most of the weight (load_share_left): the
-                                   // location patterns of SPEC §7 hold only from a centred stance
+                                   // location patterns hold only from a centred stance
+                                   // (docs/method.md §7.4)
   kEstimateUnsafe = kEstCurrentMissing | kEstCurrentStale | kEstCurrentCorrupt | kEstImuMissing |
                     kEstImuStale | kEstImuCorrupt | kEstFallen,
 };
@@ -61,14 +62,14 @@ struct Estimate {
   std::array<double, kMaxJoints> tau_gravity_Nm{};  // model gravity torque, signed
   std::array<double, kMaxJoints> tau_ext_Nm{};  // |current torque| − |gravity|, ≥ 0 lower bound
 
-  // The thesis's three numbers a cycle, per plane (SPEC §5), in N·m and in summed counts
-  // over the standing baseline (the thesis's own unit, for its 350/1000 thresholds).
+  // The thesis's three numbers a cycle, per plane (docs/method.md §5.2), in N·m and in summed
+  // counts over the standing baseline (the thesis's own unit, for its 350/1000 thresholds).
   double sagittal_Nm = 0, coronal_Nm = 0;                // external torque magnitude
   double sagittal_rate_Nmps = 0, coronal_rate_Nmps = 0;  // its rate. Unit: [N·m/s]
   double sagittal_counts = 0, sagittal_counts_prev = 0, sagittal_counts_dif = 0;
   double coronal_counts = 0, coronal_counts_prev = 0, coronal_counts_dif = 0;
 
-  // Direction of the fall from the gyro (SPEC §6): +1 forwards / −1 backwards (pitch),
+  // Direction of the fall from the gyro (docs/method.md §6): +1 forwards / −1 backwards (pitch),
   // +1 towards the robot's left / −1 right (roll), 0 none.
   int8_t sagittal_dir = 0;
   int8_t coronal_dir = 0;

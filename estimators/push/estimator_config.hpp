@@ -39,8 +39,8 @@ struct TrainingParams {
   double logistic_step = 0.5;  // gradient step on the mean log-loss
 };
 
-// The thesis's rule trends (SPEC §7), as ratios of external-torque increments. Defaults are the
-// values docs/estimation.md reports; the YAML may override each.
+// The thesis's rule trends (docs/method.md §7.3), as ratios of external-torque increments. Defaults
+// are the values docs/estimation.md reports; the YAML may override each.
 struct RuleParams {
   double coronal_ratio = 1.0;      // coronal sum / sagittal sum above this: a coronal push
   double one_leg_ratio = 2.5;      // one leg's sagittal sum / the other's above this: a leg push
@@ -95,8 +95,8 @@ struct EstimatorConfig {
   double max_imu_age_s = 0.05;
   StandingBaselineConfig baseline{};
 
-  // Planes (SPEC §5): which channels enter each plane's sum. Knees out of the sagittal sum by
-  // default, as the thesis did (§13.2).
+  // Planes (docs/method.md §5.2): which channels enter each plane's sum. Knees out of the sagittal
+  // sum by default, as the thesis did (§13.2).
   uint32_t sagittal_mask = 0, coronal_mask = 0;
   // Channels of each role, -1 when absent: [leg][joint] with joint 0 ankle pitch, 1 ankle roll,
   // 2 knee, 3 hip pitch, 4 hip roll; and the waist.
@@ -128,7 +128,7 @@ struct EstimatorConfig {
   // (TrainedParams::magnitude); class by thresholds on push_Nm.
   double soft_max_Nm = 2.75, medium_max_Nm = 5.5;
 
-  // Not a push (SPEC §7, §13.5.8).
+  // Not a push (docs/method.md §7.4, thesis §13.5.8).
   double fall_tilt_rad = 0.5;      // tilt beyond this: fallen
   double fall_rate_radps = 2.5;    // or rotating faster than this
   double slip_roll_Nm = 0.4;       // one leg's roll channels jump by this ...

@@ -344,7 +344,7 @@ void PushEstimator::detect(int64_t t_ns, double dt_s, Estimate& out) {
     }
     if (c != cfg_.waist_channel) total += ext_Nm_[c];
   }
-  // The thesis's three numbers a cycle, per plane (SPEC §5).
+  // The thesis's three numbers a cycle, per plane (docs/method.md §5.2).
   out.sagittal_counts_prev = out.sagittal_counts;
   out.coronal_counts_prev = out.coronal_counts;
   out.sagittal_counts = sag_counts;
@@ -478,7 +478,7 @@ void PushEstimator::classify(Estimate& out) {
   lda_region_ = classify_by_lda(cfg_.trained, feat_);
   PushRegion r = cfg_.classifier == ClassifierKind::kRules ? rule_region_ : lda_region_;
   // A foot that slipped sideways: one leg's roll channels spike, the other leg and the sagittal
-  // joints stay quiet, and the body does not turn (SPEC §7, thesis §13.5.8).
+  // joints stay quiet, and the body does not turn (docs/method.md §7.4, thesis §13.5.8).
   double roll_leg[2] = {0, 0}, sag_all = 0;
   for (int leg = 0; leg < 2; ++leg) {
     for (int role : {1, 4}) {

@@ -1,7 +1,7 @@
 #pragma once
-// The current-based push estimator (SPEC §2–§7): counts → amps → torque per channel, external
-// torque per joint over the model's gravity torque, the thesis's plane sums, direction from the
-// gyro, onset detection, location and magnitude, fall and foot-slip recognition.
+// The current-based push estimator (docs/method.md §2–§7): counts → amps → torque per channel,
+// external torque per joint over the model's gravity torque, the thesis's plane sums, direction
+// from the gyro, onset detection, location and magnitude, fall and foot-slip recognition.
 //
 // Per fresh current sample, for channel c on joint j:
 //   tau_c   = K_c · (I_c − I_idle,c)                      what the servo's current carries

@@ -7,10 +7,10 @@
 // The feature vector (to_vector): each channel's signed peak over the sum of all the leg
 // channels' peak magnitudes, then the log of that sum, then the gyro's integrated pitch, roll and
 // yaw over the window, each over the sum of their magnitudes (the direction of the fall, and the
-// twist that tells a shoulder from the chest when the waist hides it, SPEC §7 R2/R3), then the
-// log of the gyro's peak rate; then the time course: the window cut into kFeatureSegments equal
-// segments, each channel's mean signed external torque in each (over the same peak sum), and the
-// gyro's pitch, roll and yaw integrals in each (over the same gyro sum). Peaks alone lose the
+// twist that tells a shoulder from the chest when the waist hides it, docs/method.md §7.1 R2/R3),
+// then the log of the gyro's peak rate; then the time course: the window cut into kFeatureSegments
+// equal segments, each channel's mean signed external torque in each (over the same peak sum), and
+// the gyro's pitch, roll and yaw integrals in each (over the same gyro sum). Peaks alone lose the
 // order in which the joints load: a push low on the leg loads that leg's ankle first and the
 // body's sway reaches the other joints later, a push high up tips the whole body at once.
 

@@ -1,6 +1,6 @@
 #pragma once
-// The thesis's location rules (SPEC §7, corrected by §13.5), as ratios of the peak external
-// torque increments per joint. RT-safe, allocation-free.
+// The thesis's location rules (docs/method.md §7.3, corrected by §13.5), as ratios of the peak
+// external torque increments per joint. RT-safe, allocation-free.
 //
 //   coronal sum > coronal_ratio · sagittal sum          → coronal: R10 if leg rolls are close to
 //                                                          the ankle rolls (knee), else R9

@@ -1,7 +1,7 @@
 #pragma once
-// standing -> countering -> holding -> returning -> standing, and safe from anywhere (SPEC §8,
-// DESIGN "Safety"). The response laws decide what the signals mean; this class only orders
-// the states and records why each transition happened. RT-safe.
+// standing -> countering -> holding -> returning -> standing, and safe from anywhere
+// (docs/method.md §8.3, docs/architecture.md "Safety"). The response laws decide what the signals
+// mean; this class only orders the states and records why each transition happened. RT-safe.
 
 #include <cstdint>
 

@@ -1,5 +1,5 @@
 #pragma once
-// The thesis's law (SPEC §8, eq. 13.9 restated): on the summed counts over the standing
+// The thesis's law (docs/method.md §8.2, eq. 13.9 restated): on the summed counts over the standing
 // baseline of each plane, Mult = a*sqrt(rise of the sum) + b*(present sum); while the sum
 // rises the pose advances by in_scale*Mult a cycle, while it falls it goes back by
 // out_scale*Mult (slower). Falling forwards is called at forward_counts (350 on TigerBot),

@@ -1,7 +1,7 @@
 #pragma once
 // Poses that move the pelvis over feet that stay where they stood, flat on the floor: the leg
-// joint offsets come from the robot model's closed-form leg IK (Ali et al., SPEC §10), solved
-// once when the pose table is loaded. A pose-table entry says `pelvis: {...}` and optionally
+// joint offsets come from the robot model's closed-form leg IK (Ali et al., docs/method.md §10),
+// solved once when the pose table is loaded. A pose-table entry says `pelvis: {...}` and optionally
 // `lift_m: {left|right: m}` (docs/policy.md); its joint-space blend from standing then keeps the
 // soles parallel to each other throughout (the offsets are linear in the blend and both legs'
 // pitch and roll sums move together).

@@ -15,7 +15,7 @@ struct LimitSettings {
   double margin_rad = 0.0;         // keep this far inside the URDF limits
 };
 
-// The thesis's Mult law (SPEC §8): per cycle, rising sum: progress += in_scale *
+// The thesis's Mult law (docs/method.md §8.2): per cycle, rising sum: progress += in_scale *
 // (a*sqrt(rise) + b*present); falling: progress -= out_scale * (a*sqrt(fall) + b*present).
 struct ThesisLawSettings {
   double forward_counts = 350;    // summed sagittal counts to call it falling forwards

@@ -1,6 +1,6 @@
 #pragma once
-// The look-up table from (where, which way, how hard) to a balancing pose (SPEC §8). Each
-// entry is an offset from the standing pose in the description's joint order, so that a
+// The look-up table from (where, which way, how hard) to a balancing pose (docs/method.md §8.1).
+// Each entry is an offset from the standing pose in the description's joint order, so that a
 // sagittal and a coronal push compose by adding their offsets. Loaded once from YAML
 // (config/policy/pose_table.yaml, format in docs/policy.md); the entries for the right side
 // are generated from the left ones by mirroring through the sagittal plane (l_* <-> r_*, roll

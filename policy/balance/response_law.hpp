@@ -1,8 +1,8 @@
 #pragma once
-// How far into the balancing pose to go, cycle by cycle (SPEC §8). A law reads the estimate,
-// tells the state machine what it sees (observe), then moves each plane's progress for the
-// state the machine chose (advance). Two laws: the thesis's Mult law (mult_law.hpp) and
-// poise's damped law (damped_law.hpp). Both RT-safe.
+// How far into the balancing pose to go, cycle by cycle (docs/method.md §8.2). A law reads the
+// estimate, tells the state machine what it sees (observe), then moves each plane's progress for
+// the state the machine chose (advance). Two laws: the thesis's Mult law (mult_law.hpp) and poise's
+// damped law (damped_law.hpp). Both RT-safe.
 
 #include <array>
 #include <cstdint>

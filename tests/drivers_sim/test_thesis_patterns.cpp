@@ -1,5 +1,5 @@
-// The thesis's qualitative results (§13.2, §13.5; SPEC §7), each as it shows in the simulated
-// robot's ADC counts while the robot holds its standing pose under the servo model.
+// The thesis's qualitative results (§13.2, §13.5; docs/method.md §7), each as it shows in the
+// simulated robot's ADC counts while the robot holds its standing pose under the servo model.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -86,7 +86,7 @@ TEST(ThesisPatterns, r8_pelvis_push_has_the_chest_pattern_ankle_lift_then_knee_t
   }
 }
 
-// The RC filter bounds how fast a push can be seen (SPEC §3): with a ten times smaller
+// The RC filter bounds how fast a push can be seen (docs/method.md §3): with a ten times smaller
 // capacitor the ankle-lift counts reach half their rise much sooner.
 TEST(ThesisPatterns, rc_filter_constant_sets_how_fast_a_push_shows_in_the_counts) {
   auto half_rise_ms = [](const SimConfig& cfg) {

@@ -32,7 +32,7 @@ TEST(CurrentConverter, converts_counts_to_amps_with_the_spec_chain) {
   CurrentReading r;
   conv.step(counts_frame(2, 328, 1'000'000, 1), r);
   ASSERT_TRUE(r.fresh);
-  // 5 V / 1024 per count over 20 V/V · 0.08 Ω = 3.05 mA a count (SPEC §3).
+  // 5 V / 1024 per count over 20 V/V · 0.08 Ω = 3.05 mA a count (docs/method.md §3).
   EXPECT_NEAR(r.raw_A[0], 328.5 * 5.0 / 1024.0 / 1.6, 1e-12);
   EXPECT_NEAR(r.raw_A[0], 1.0, 0.003);
   EXPECT_EQ(r.raw_A[0], r.i_A[0]);

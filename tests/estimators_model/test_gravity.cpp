@@ -1,6 +1,6 @@
 // Centre of mass, the split law and gravity torques, checked against independent sums written
-// out here (SPEC §4's formula over "links above j" by brute force), against static equilibrium,
-// and for allocation. The cross-check against MuJoCo is in test_model_vs_mujoco.cpp.
+// out here (docs/method.md §4's formula over "links above j" by brute force), against static
+// equilibrium, and for allocation. The cross-check against MuJoCo is in test_model_vs_mujoco.cpp.
 #include <gtest/gtest.h>
 
 #include <random>

@@ -1,5 +1,5 @@
-// Loading TigerBot's description: the facts SPEC §1 fixes, the names others rely on, and every
-// kind of bad input reported as a ConfigError naming the file, the element and the reason.
+// Loading TigerBot's description: the facts docs/method.md §1 fixes, the names others rely on, and
+// every kind of bad input reported as a ConfigError naming the file, the element and the reason.
 #include <gtest/gtest.h>
 
 #include <filesystem>

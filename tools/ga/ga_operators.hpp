@@ -1,6 +1,6 @@
 #pragma once
-// The thesis GA's operators (§10, SPEC §11), each a free function so that each can be tested
-// alone. A population is a BitMatrix, one chromosome a row; a chromosome is its parameters'
+// The thesis GA's operators (§10, docs/method.md §11), each a free function so that each can be
+// tested alone. A population is a BitMatrix, one chromosome a row; a chromosome is its parameters'
 // codes side by side, `bits` bits each, most significant bit first.
 
 #include <Eigen/Core>

@@ -23,8 +23,8 @@ score:                 # tools/ga/pose_score.hpp
 # sagittal plane (pitch equal, roll negated), in the sim and in the table: symmetric poses.
 mirror_legs: false
 
-# The ten leg joints (SPEC §11; hip yaws and waist stay at standing), absolute bounds in rad,
-# inside the URDF's limits.
+# The ten leg joints (docs/method.md §11; hip yaws and waist stay at standing), absolute
+# bounds in rad, inside the URDF's limits.
 joints:
   l_hip_roll:    [-0.35, 0.35]
   l_hip_pitch:   [-1.0, 0.4]

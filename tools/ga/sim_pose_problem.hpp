@@ -3,7 +3,7 @@
 // pushed, and from `react_s` after the push's start moves linearly, over `ramp_s`, from its
 // standing pose into the candidate pose, which it holds until `hold_s` after the push; the
 // PoseScore of that run is the objective. The parameters are absolute angles of the chosen leg
-// joints (SPEC §11: the ten leg joints; the hip yaws and the waist stay at standing).
+// joints (docs/method.md §11: the ten leg joints; the hip yaws and the waist stay at standing).
 //
 // The objective is deterministic: every candidate meets the same robot (the sim config's seed)
 // and the same push, so eval_id is not used. Each evaluation builds its own SimRobot (it has

@@ -1,5 +1,5 @@
 #pragma once
-// The thesis's binary-coded GA (§10, SPEC §11), generation by generation:
+// The thesis's binary-coded GA (§10, docs/method.md §11), generation by generation:
 //   1. selection fitness s = 1 - normalised objective (ga_operators.hpp) over the population,
 //      cumulative probabilities, and n parents by roulette with masks;
 //   2. parents paired in order (1st with 2nd, ...), each pair gives two children by two-point

@@ -1,4 +1,4 @@
-# poise-stance: standing cheaply (SPEC §9), searched in the simulator.
+# poise-stance: standing cheaply (docs/method.md §9), searched in the simulator.
 if(POISE_WITH_SIM)
   find_package(nlohmann_json 3 REQUIRED)
   add_library(poise_stance STATIC stance_search.cpp)

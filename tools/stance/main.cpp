@@ -1,5 +1,5 @@
-// poise-stance: standing cheaply (SPEC §9). Searches the simulator for the stable stance that
-// draws the least total sensed current and reports the saving against the default stance.
+// poise-stance: standing cheaply (docs/method.md §9). Searches the simulator for the stable stance
+// that draws the least total sensed current and reports the saving against the default stance.
 //   poise-stance --config config/policy/stance.yaml --json OUT [--quick]
 #include <cstdio>
 #include <fstream>

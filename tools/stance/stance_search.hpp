@@ -1,6 +1,6 @@
 #pragma once
-// Standing cheaply (SPEC §9): in the simulator, the stable stance that draws the least total
-// current. A stance is four numbers with both feet flat and the legs mirror images:
+// Standing cheaply (docs/method.md §9): in the simulator, the stable stance that draws the least
+// total current. A stance is four numbers with both feet flat and the legs mirror images:
 //   knee_rad        knee bend (both knees)
 //   ankle_rad       ankle pitch beyond the flat-foot value -knee/2 (tilts the whole body)
 //   hip_rad         hip pitch beyond -knee/2 (the trunk's lean over the legs)

@@ -57,8 +57,8 @@ held_servos:
   - {name: neck_yaw,         servo_channel: 14, pulse_us: 1500}
   - {name: neck_pitch,       servo_channel: 15, pulse_us: 1500}
 
-# Current sensing (SPEC §1, §3): 11 INA196 channels read by the Arduino Mega's analog inputs,
-# in this order in every frame. Amplifier output V = gain * shunt * I, then an RC low-pass.
+# Current sensing (docs/method.md §1, §3): 11 INA196 channels read by the Arduino Mega's
+# analog inputs, in this order in every frame. Amplifier output V = gain * shunt * I, then an RC low-pass.
 current_sense:
   adc_bits: 10
   vref_V: 5.0

@@ -6,6 +6,9 @@
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <stdexcept>
+
+#include <stdlib.h>
 
 #include "rt/config_error.hpp"
 
@@ -15,7 +18,30 @@ namespace {
 const std::string kYaml =
     std::string(POISE_SOURCE_DIR) + "/config/estimators/tigerbot_estimator.yaml";
 
-// A copy of the shipped config with one line replaced, next to it (so "robot:" still resolves).
+// The shipped config's folder: its relative paths (robot:, trained_file:) resolve from here.
+const std::string kYamlDir = std::string(POISE_SOURCE_DIR) + "/config/estimators/";
+
+// A folder of this process's own under the system's temp dir, for the variants below; removed
+// with everything in it when the tests end.
+struct VariantDir {
+  std::filesystem::path path;
+  VariantDir() {
+    std::string tmpl = (std::filesystem::temp_directory_path() / "poise_est_config_XXXXXX");
+    if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+    path = tmpl;
+  }
+  ~VariantDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+const std::filesystem::path& variant_dir() {
+  static const VariantDir dir;
+  return dir.path;
+}
+
+// A copy of the shipped config with one line replaced, in a temp folder; the paths it names
+// relative to its own folder are made absolute so they still resolve to the shipped files.
 std::string variant(const std::string& from, const std::string& to, const std::string& from2 = "",
                     const std::string& to2 = "") {
   std::ifstream in(kYaml);
@@ -23,10 +49,13 @@ std::string variant(const std::string& from, const std::string& to, const std::s
   ss << in.rdbuf();
   std::string text = std::regex_replace(ss.str(), std::regex(from), to);
   if (!from2.empty()) text = std::regex_replace(text, std::regex(from2), to2);
-  const std::string path = std::string(POISE_SOURCE_DIR) + "/config/estimators/.test_variant_" +
-                           std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
-                           ::testing::UnitTest::GetInstance()->current_test_info()->name() +
-                           ".yaml";
+  text = std::regex_replace(text, std::regex("robot: \\.\\./"), "robot: " + kYamlDir + "../");
+  text = std::regex_replace(text, std::regex("trained_file: tigerbot_trained\\.yaml"),
+                            "trained_file: " + kYamlDir + "tigerbot_trained.yaml");
+  const std::string path =
+      (variant_dir() / (std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
+                        ".yaml"))
+          .string();
   std::ofstream(path) << text;
   return path;
 }

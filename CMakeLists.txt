@@ -62,7 +62,7 @@ endfunction()
 # target_sources(poise-bench PRIVATE ...) from its own CMakeLists.txt.
 if(POISE_WITH_BENCH)
   add_executable(poise-bench tools/bench/bench_main.cpp)
-  target_link_libraries(poise-bench PRIVATE benchmark::benchmark poise::warnings)
+  target_link_libraries(poise-bench PRIVATE benchmark::benchmark poise::rt_tools poise::warnings)
 endif()
 
 # Order matters only where a part links a library defined by another: rt, then drivers'

@@ -1,5 +1,6 @@
 #include "rt/cli_args.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -18,19 +19,31 @@ std::string fmt(double x) {
 }
 }
 
-CliArgs::CliArgs(int argc, char** argv, const std::set<std::string>& valued,
-                 const std::set<std::string>& switches) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
+CliArgs::CliArgs(int argc, const char* const* argv, const CliSpec& spec)
+    : CliArgs(std::vector<std::string>(argv + (argc > 0 ? 1 : 0), argv + (argc > 0 ? argc : 0)),
+              spec) {}
+
+CliArgs::CliArgs(const std::vector<std::string>& args, const CliSpec& spec) {
+  const std::size_t n = args.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string& a = args[i];
     if (a == "--help" || a == "-h") {
       switches_seen_.insert("--help");
-    } else if (switches.count(a)) {
+    } else if (spec.switches.count(a)) {
       switches_seen_.insert(a);
-    } else if (valued.count(a)) {
-      if (i + 1 >= argc) throw ConfigError(kSource, a, "needs a value");
-      values_.emplace(a, argv[++i]);
-    } else {
+    } else if (spec.valued.count(a)) {
+      if (i + 1 >= n) throw ConfigError(kSource, a, "needs a value");
+      values_.emplace(a, args[++i]);
+    } else if (spec.lists.count(a)) {
+      const std::size_t first = i + 1;
+      while (i + 1 < n && args[i + 1].rfind("--", 0) != 0) values_.emplace(a, args[++i]);
+      if (i < first) throw ConfigError(kSource, a, "needs at least one value");
+    } else if (a.size() > 1 && a[0] == '-') {
       throw ConfigError(kSource, a, "unknown flag (see --help)");
+    } else if (spec.positionals) {
+      positionals_.push_back(a);
+    } else {
+      throw ConfigError(kSource, a, "unexpected argument (see --help)");
     }
   }
 }
@@ -54,6 +67,19 @@ std::vector<std::string> CliArgs::all(const std::string& flag) const {
   std::vector<std::string> out;
   auto [lo, hi] = values_.equal_range(flag);
   for (auto it = lo; it != hi; ++it) out.push_back(it->second);
+  return out;
+}
+
+std::vector<std::string> CliArgs::list(const std::string& flag) const {
+  std::vector<std::string> out;
+  for (const std::string& v : all(flag)) {
+    std::size_t start = 0;
+    while (start <= v.size()) {
+      const std::size_t comma = std::min(v.find(',', start), v.size());
+      if (comma > start) out.push_back(v.substr(start, comma - start));
+      start = comma + 1;
+    }
+  }
   return out;
 }
 

@@ -56,6 +56,14 @@ const char* to_string(BalanceState s) {
   return "?";
 }
 
+std::vector<std::string> balance_state_names() {
+  std::vector<std::string> names;
+  for (int s = 0; s <= static_cast<int>(BalanceState::kSafe); ++s) {
+    names.emplace_back(to_string(static_cast<BalanceState>(s)));
+  }
+  return names;
+}
+
 const char* to_string(TransitionReason r) {
   switch (r) {
     case TransitionReason::kNone:

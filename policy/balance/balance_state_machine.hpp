@@ -4,6 +4,8 @@
 // mean; this class only orders the states and records why each transition happened. RT-safe.
 
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "policy/balance/policy_output.hpp"
 
@@ -34,6 +36,9 @@ class BalanceStateMachine final {
 };
 
 const char* to_string(BalanceState s);
+// Every state's name, indexed by BalanceState's value (what telemetry's State.policy_state
+// refers to). Not RT-safe.
+std::vector<std::string> balance_state_names();
 const char* to_string(TransitionReason r);
 
 }  // namespace poise::policy

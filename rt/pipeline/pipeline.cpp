@@ -48,36 +48,6 @@ void Pipeline::step(const CycleInfo& cycle, bool overran, CycleRecord& out) {
   out.cmd.t_ns = t;
   io_->write(t, out.cmd);
   last_cmd_ = out.cmd;
-
-  // A push is logged at its onset; region, class and size follow once the estimator has
-  // decided them (a window after the onset), and a push it withdraws as a foot slip stays
-  // in the log, marked.
-  if (out.est.push_onset) {
-    open_event_ = -1;
-    if (n_events_ < kMaxEvents) {
-      open_event_ = n_events_++;
-      DetectedPush& e = events_[open_event_];
-      e = DetectedPush{};
-      e.t_ns = out.est.push_onset_ns ? out.est.push_onset_ns : t;
-    } else {
-      ++events_dropped_;
-    }
-  }
-  if (open_event_ >= 0) {
-    DetectedPush& e = events_[open_event_];
-    if (out.est.flags & kEstFootSlip) e.foot_slip = true;
-    // Only while the push is active: on the cycle it ends, the estimate still carries the held
-    // region but its direction is the instantaneous one again (about zero by then).
-    if (out.est.push_active && out.est.region != PushRegion::kNone) {
-      e.classified = true;
-      e.region = out.est.region;
-      e.magnitude = out.est.magnitude;
-      e.sagittal_dir = out.est.sagittal_dir;
-      e.coronal_dir = out.est.coronal_dir;
-      e.push_Nm = out.est.push_Nm;
-    }
-    if (!out.est.push_active && !out.est.push_onset) open_event_ = -1;
-  }
 }
 
 }  // namespace poise::rt

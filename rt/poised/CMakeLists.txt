@@ -1,8 +1,14 @@
 # poised, the controller process. Added from the top level after every part, because it links
 # them all; parts a build leaves out (the simulator, the hardware drivers) are left out here.
+
+# The report's log of detected pushes, fed on the RT thread (a library of its own for its test).
+add_library(poise_push_event_log STATIC push_event_log.cpp)
+target_include_directories(poise_push_event_log PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(poise_push_event_log PUBLIC poise::estimate PRIVATE poise::warnings)
+
 add_executable(poised poised_main.cpp poised_config.cpp poised_report.cpp telemetry_fill.cpp)
 target_link_libraries(poised PRIVATE poise::pipeline poise::rt_tools poise::replay
-  poise::alloc_counter poise::yaml_fields poise::warnings)
+  poise::alloc_counter poise::yaml_fields poise_push_event_log poise::warnings)
 target_link_libraries(poised PRIVATE poise_model poise_est_push poise_policy poise_telemetry)
 if(TARGET poise_sim)
   target_link_libraries(poised PRIVATE poise_sim)

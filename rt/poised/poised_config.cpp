@@ -37,12 +37,14 @@ PoisedConfig load_poised_config(const std::string& path) {
   c.controller = root.get<std::string>("controller", "poise");
   c.rate_hz = root.number("rate_hz", 50, 2000, 1000.0);
   const yaml::Fields r = root.at("rt");
+  r.known({"priority", "cpu", "lock_memory", "prefault_stack_kib"});
   r.opt("priority", c.rt.priority);
   r.opt("cpu", c.rt.cpu);
   r.opt("lock_memory", c.rt.lock_memory);
   r.opt("prefault_stack_kib", c.rt.prefault_stack_kib);
   rt::validate_rt_config(c.rt, path);
   const yaml::Fields s = root.at("safety");
+  s.known({"max_consecutive_overruns", "recover_hold_s"});
   constexpr int kIntMax = std::numeric_limits<int>::max();
   c.safety.max_consecutive_overruns =
       s.integer("max_consecutive_overruns", 1, kIntMax, c.safety.max_consecutive_overruns);

@@ -15,21 +15,23 @@
 #include "estimators/model/robot_model.hpp"
 #include "estimators/push/imu_only_detector.hpp"
 #include "estimators/push/push_estimator.hpp"
+#include "ipc/telemetry/telemetry_config.hpp"
+#include "ipc/telemetry/telemetry_publisher.hpp"
+#include "policy/balance/balance_state_machine.hpp"
 #include "policy/balance/make_controller.hpp"
 #include "rt/alloc_counter.hpp"
 #include "rt/cli_args.hpp"
 #include "rt/config_error.hpp"
 #include "rt/fixed_rate_loop.hpp"
 #include "rt/pipeline/pipeline.hpp"
+#include "rt/pipeline/recorder.hpp"
 #include "rt/poised/poised_config.hpp"
 #include "rt/poised/poised_report.hpp"
+#include "rt/poised/push_event_log.hpp"
 #include "rt/poised/telemetry_fill.hpp"
-#include "rt/pipeline/recorder.hpp"
 #include "rt/rt_setup.hpp"
 #include "rt/timing_report.hpp"
 #include "rt/watchdog.hpp"
-#include "ipc/telemetry/telemetry_config.hpp"
-#include "ipc/telemetry/telemetry_publisher.hpp"
 #ifdef POISE_HAVE_SIM
 #include "drivers/sim/sim_robot.hpp"
 #endif
@@ -37,6 +39,8 @@
 #include "drivers/hw/hw_robot.hpp"
 #include "drivers/hw/hw_robot_config.hpp"
 #endif
+
+using namespace poise;
 
 namespace {
 
@@ -62,325 +66,420 @@ and moves the legs into balancing poses, at a fixed rate on a real-time thread.
   --no-telemetry       do not publish over DDS
 
 Without real-time privileges (CAP_SYS_NICE, CAP_IPC_LOCK) the loop runs on the normal
-scheduler and says so once. Exit codes: 0 ok, 1 runtime failure (e.g. the simulation became
-unstable, a replay did not reproduce its outputs), 2 bad command line or configuration.
+scheduler and says so once. Exit codes: 0 ok, 1 runtime failure (the simulation became unstable,
+a device was lost for good, a replay did not reproduce its outputs, a write failed), 2 bad
+command line or configuration.
 )";
 
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop.store(true, std::memory_order_relaxed); }
 
+// What the command line asks of this run, on top of the configuration file.
+struct RunOptions {
+  std::string driver = "sim";  // sim | hw | replay
+  bool deterministic = false;
+  uint64_t cycles = 0;  // 0: until SIGINT/SIGTERM
+  std::vector<std::string> pushes;
+  bool telemetry = true;
+  std::string record_path, report_path, input_path;  // "" when not given
+};
+
+// Step 1: the command line, checked, with what it overrides in the configuration.
+RunOptions read_run_options(const CliArgs& args, PoisedConfig& cfg) {
+  RunOptions o;
+  o.driver = args.str("--driver", "sim");
+  if (o.driver != "sim" && o.driver != "hw" && o.driver != "replay") {
+    throw ConfigError("command line", "--driver", "'" + o.driver + "': use sim, hw or replay");
+  }
+  cfg.rate_hz = args.real("--rate", cfg.rate_hz, rt::kMinRateHz, rt::kMaxRateHz);
+  cfg.controller = args.str("--controller", cfg.controller);
+  cfg.estimator_kind = args.str("--estimator", cfg.estimator_kind);
+  if (cfg.estimator_kind != "current" && cfg.estimator_kind != "imu") {
+    throw ConfigError("command line", "--estimator", "'" + cfg.estimator_kind +
+                                                         "': use current or imu");
+  }
+  o.deterministic = args.has("--deterministic");
+  if (args.has("--duration") && args.has("--cycles")) {
+    throw ConfigError("command line", "--duration", "give --duration or --cycles, not both");
+  }
+  o.input_path = args.str("--input", "");
+  if (o.driver == "replay") {
+    o.input_path = args.required("--input");
+    o.deterministic = true;  // a replay runs on the recorded clock
+  } else if (args.has("--input")) {
+    throw ConfigError("command line", "--input", "only with --driver replay");
+  }
+  if (args.has("--duration")) {
+    const double d = args.real("--duration", 0, 1e-3, 1e7);
+    o.cycles = static_cast<uint64_t>(d * cfg.rate_hz + 0.5);
+  }
+  o.cycles = static_cast<uint64_t>(
+      args.integer("--cycles", static_cast<int64_t>(o.cycles), 1, INT64_MAX));
+  o.pushes = args.all("--push");
+  if (!o.pushes.empty() && o.driver != "sim") {
+    throw ConfigError("command line", "--push", "pushes are injected in the simulator only");
+  }
+  o.telemetry = !args.has("--no-telemetry") && !cfg.telemetry.empty();
+  o.record_path = args.str("--record", "");
+  o.report_path = args.str("--report", "");
+  return o;
+}
+
+// The robot this run drives: the simulator, the hardware or a recording.
+struct Robot {
+  std::unique_ptr<RobotIo> owner;
+  std::unique_ptr<ReplayRobot> replay;
+  RobotIo* io = nullptr;
+#ifdef POISE_HAVE_SIM
+  sim::SimRobot* sim = nullptr;
+#endif
+  uint64_t seed = 0;  // the simulator's noise seed (0 elsewhere)
+};
+
+// Step 2: open the robot. A replay sets the rate and the length of the run.
+Robot open_robot(PoisedConfig& cfg, RunOptions& o, const CliArgs& args) {
+  Robot r;
+  if (o.driver == "replay") {
+    r.replay = std::make_unique<ReplayRobot>(o.input_path);
+    cfg.rate_hz = r.replay->header().rate_hz;  // a replay runs at the recorded rate
+    if (o.cycles == 0 || o.cycles > r.replay->cycles()) o.cycles = r.replay->cycles();
+    r.io = r.replay.get();
+  } else if (o.driver == "sim") {
+#ifdef POISE_HAVE_SIM
+    if (cfg.sim.empty()) throw ConfigError(cfg.file, "sim", "is needed for --driver sim");
+    sim::SimConfig sc = sim::load_sim_config(cfg.sim);
+    sc.mode = o.deterministic ? sim::SimMode::kLockstep : sim::SimMode::kRealTime;
+    sc.seed = static_cast<uint64_t>(
+        args.integer("--seed", static_cast<int64_t>(sc.seed), 0, INT64_MAX));
+    r.seed = sc.seed;
+    auto s = std::make_unique<sim::SimRobot>(sc);
+    const double duration_s = static_cast<double>(o.cycles) / cfg.rate_hz;
+    for (const auto& text : o.pushes) {
+      const sim::PushSpec p = sim::parse_push_spec(text);
+      if (o.cycles > 0) sim::check_push_in_run(p, duration_s);
+      s->schedule_push(p);
+    }
+    r.sim = s.get();
+    r.owner = std::move(s);
+#else
+    (void)args;
+    throw ConfigError("command line", "--driver", "sim: this build has no simulator "
+                                                  "(configured with POISE_WITH_SIM=OFF)");
+#endif
+  } else {
+#ifdef POISE_HAVE_HW
+    if (cfg.hw.empty()) throw ConfigError(cfg.file, "hw", "is needed for --driver hw");
+    r.owner = std::make_unique<hw::HwRobot>(hw::load_hw_robot_config(cfg.hw));
+#else
+    throw ConfigError("command line", "--driver", "hw: this build has no hardware drivers");
+#endif
+  }
+  if (r.io == nullptr) r.io = r.owner.get();
+  return r;
+}
+
+// The estimator and the policy the pipeline runs.
+struct Stages {
+  std::unique_ptr<EstimatorStage> estimator;
+  std::unique_ptr<PolicyStage> controller;
+};
+
+// Step 3: the estimator and the controller, each from its own configuration.
+Stages make_stages(const PoisedConfig& cfg, const std::shared_ptr<const model::RobotModel>& model) {
+  Stages st;
+  if (cfg.estimator.empty()) throw ConfigError(cfg.file, "estimator", "is missing");
+  const est::EstimatorConfig ecfg = est::load_estimator_config(cfg.estimator);
+  if (cfg.estimator_kind == "current") {
+    auto e = std::make_unique<est::PushEstimator>();
+    e->init(ecfg, model);
+    st.estimator = std::move(e);
+  } else {
+    auto e = std::make_unique<est::ImuOnlyDetector>();
+    e->init(ecfg);
+    st.estimator = std::move(e);
+  }
+  if (cfg.policy.empty()) throw ConfigError(cfg.file, "policy", "is missing");
+  const policy::PolicySetup ps = policy::load_policy_setup(cfg.policy);
+  st.controller = policy::make_controller(cfg.controller, ps.joints, ps.table, ps.cfg);
+  return st;
+}
+
+// Step 4: the pipeline's limits and safe stance, from the robot description.
+rt::PipelineConfig pipeline_config(const PoisedConfig& cfg, const model::RobotModel& model) {
+  rt::PipelineConfig pc;
+  pc.rate_hz = cfg.rate_hz;
+  pc.safety = cfg.safety;
+  pc.limits.n_joints = static_cast<uint16_t>(model.nq());
+  const auto& standing = model.standing();
+  for (int j = 0; j < model.nq(); ++j) {
+    pc.limits.q_min_rad[j] = model.joints[j].lower_rad;
+    pc.limits.q_max_rad[j] = model.joints[j].upper_rad;
+    pc.limits.v_max_radps[j] = model.joints[j].velocity_rad_s;
+    pc.safe_stance_rad[j] = standing[j];
+  }
+  return pc;
+}
+
+// Where the RT thread's records go, each over a ring to its own thread.
+struct Outputs {
+  rt::SpscRing<TelemetryRecord> tel_records;
+  rt::SpscRing<TelemetryEvent> tel_events{256};
+  std::unique_ptr<TelemetryPublisher> publisher;
+  std::unique_ptr<rt::Recorder> recorder;
+  explicit Outputs(std::size_t telemetry_ring) : tel_records(telemetry_ring) {}
+};
+
+// Step 5: telemetry and the recorder, as asked.
+std::unique_ptr<Outputs> open_outputs(const PoisedConfig& cfg, const RunOptions& o,
+                                      const model::RobotModel& model, uint64_t seed) {
+  auto out = std::make_unique<Outputs>(static_cast<std::size_t>(cfg.telemetry_ring));
+  if (o.telemetry) {
+    out->publisher = std::make_unique<TelemetryPublisher>(load_telemetry_config(cfg.telemetry),
+                                                          out->tel_records, out->tel_events);
+  }
+  if (!o.record_path.empty()) {
+    rt::RecordingHeader h;
+    h.rate_hz = cfg.rate_hz;
+    h.seed = seed;
+    h.n_joints = static_cast<uint32_t>(model.nq());
+    h.n_channels = static_cast<uint32_t>(model.current_channels.size());
+    std::snprintf(h.driver, sizeof h.driver, "%s", o.driver.c_str());
+    std::snprintf(h.config, sizeof h.config, "%s", cfg.file.c_str());
+    out->recorder = std::make_unique<rt::Recorder>(o.record_path, h,
+                                                   static_cast<std::size_t>(cfg.record_ring));
+  }
+  return out;
+}
+
+// What telemetry says once about the run: how the loop runs, the names of what it publishes.
+TelemetryStatus telemetry_status(const rt::RtStatus& status, double rate_hz,
+                                 const model::RobotModel& model) {
+  TelemetryStatus ts;
+  ts.realtime = status.policy == "SCHED_FIFO" && !status.degraded;
+  ts.sched_policy = status.policy;
+  ts.priority = status.priority;
+  ts.cpu = status.cpu;
+  ts.mlocked = status.mlocked;
+  ts.rate_hz = rate_hz;
+  ts.message = status.degraded ? status.message : "real-time privileges granted";
+  for (const auto& j : model.joints) ts.joint_names.push_back(j.short_name);
+  for (const auto& c : model.current_channels) {
+    ts.channel_names.push_back(model.joints[c.joint].short_name);
+  }
+  ts.policy_state_names = policy::balance_state_names();
+  return ts;
+}
+
+// A driver fault after which the run cannot go on: the loop ends on it.
+constexpr uint32_t kRunEndingFaults =
+    kDriverFaultSimUnstable | kDriverFaultDeviceLost | kDriverFaultEndOfInput;
+
+// What the loop leaves for the report.
+struct RunResult {
+  rt::RtStatus status;
+  uint64_t allocations = 0;
+  uint64_t replay_mismatches = 0;
+  int64_t first_mismatch = -1;
+  uint64_t telemetry_dropped_events = 0;
+  double wall_s = 0;
+};
+
+// Step 6: the fixed-rate loop on the RT thread until the run ends: the cycles asked for, a
+// run-ending driver fault, or SIGINT/SIGTERM. Nothing in the loop allocates (counted).
+RunResult run_loop(const PoisedConfig& cfg, const RunOptions& o, const model::RobotModel& model,
+                   Robot& robot, rt::Pipeline& pipeline, Outputs& out, PushEventLog& events,
+                   rt::FixedRateLoop& loop) {
+  RunResult res;
+  rt::Watchdog watchdog([&] { return loop.completed_cycles(); });
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  robot.io->activate();
+  if (out.publisher) out.publisher->start();
+  if (out.recorder) out.recorder->start();
+  watchdog.start();
+
+  std::atomic<bool> rt_started{false};  // res.status is set: tell the log and telemetry
+  const auto wall_start = std::chrono::steady_clock::now();
+  std::thread rt_thread([&] {
+    res.status = rt::apply_rt_config(cfg.rt);
+    rt_started.store(true, std::memory_order_release);
+    rt::CycleRecord rec;
+    TelemetryRecord tr;
+    TelemetryFill fill;
+    uint64_t overruns_seen = 0;
+    ReplayRobot* const replay = robot.replay.get();
+    rt::AllocScope scope;  // after start-up, nothing may allocate
+    loop.run(o.cycles, [&](const rt::CycleInfo& c) {
+      // Padding too: recordings are compared byte for byte.
+      std::memset(static_cast<void*>(&rec), 0, sizeof rec);
+      const bool overran = loop.stats().overruns != overruns_seen;
+      overruns_seen = loop.stats().overruns;
+      pipeline.step(c, overran, rec);
+      events.record(rec.est, rec.t_ns);
+      if (replay) {
+        const rt::CycleRecord& want = replay->current();
+        if (std::memcmp(reinterpret_cast<const char*>(&rec) + rt::kCycleRecordOutputOffset,
+                        reinterpret_cast<const char*>(&want) + rt::kCycleRecordOutputOffset,
+                        sizeof rec - rt::kCycleRecordOutputOffset) != 0) {
+          if (res.first_mismatch < 0) res.first_mismatch = static_cast<int64_t>(c.index);
+          ++res.replay_mismatches;
+        }
+      }
+      if (out.recorder) {
+        if (o.deterministic) {
+          out.recorder->push_or_wait(rec);
+        } else {
+          (void)out.recorder->push(rec);  // a full ring is counted as dropped
+        }
+      }
+      if (out.publisher) {
+        fill.record(rec, c, loop.stats(), pipeline.safety().reasons(), tr);
+        (void)out.tel_records.try_push(tr);  // the ring counts drops
+        TelemetryEvent ev;
+        if (fill.event(rec, ev) && !out.tel_events.try_push(ev)) ++res.telemetry_dropped_events;
+      }
+      // The cycle that saw the fault has written the safe stance; the run ends on it.
+      if (rec.in.fault & kRunEndingFaults) return false;
+      return !g_stop.load(std::memory_order_relaxed);
+    });
+    res.allocations = scope.allocations();
+  });
+  // Off the RT thread: say once how the loop runs, in the log and in telemetry.
+  while (!rt_started.load(std::memory_order_acquire)) std::this_thread::yield();
+  if (res.status.degraded) std::fprintf(stderr, "poised: %s\n", res.status.message.c_str());
+  if (out.publisher) out.publisher->set_status(telemetry_status(res.status, cfg.rate_hz, model));
+  rt_thread.join();
+  res.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  watchdog.stop();
+  return res;
+}
+
+// Step 7: the report, and the exit code: 1 for every runtime failure, each said on stderr.
+int report_run(const PoisedConfig& cfg, const RunOptions& o, Robot& robot,
+               const rt::Pipeline& pipeline, const PushEventLog& events, Outputs& out,
+               const rt::FixedRateLoop& loop, const RunResult& res, bool record_ok) {
+  nlohmann::json report;
+  report["driver"] = o.driver;
+  report["config"] = cfg.file;
+  report["controller"] = cfg.controller;
+  report["estimator"] = cfg.estimator_kind;
+  report["deterministic"] = o.deterministic;
+  report["seed"] = robot.seed;
+  rt::add_loop_report(report, loop.stats(), res.status, cfg.rate_hz);
+  report["heap_allocations_in_loop"] = res.allocations;
+  report["safe_mode_entries"] = pipeline.safety().entries();
+  report["safe_mode_reasons"] = safe_reason_names(pipeline.safety().reasons_ever());
+  report["driver_faults"] = driver_fault_names(pipeline.driver_faults());
+  report["limiter"] = {{"position_clamps", pipeline.limiter().stats().position_clamps},
+                       {"rate_clamps", pipeline.limiter().stats().rate_clamps},
+                       {"non_finite", pipeline.limiter().stats().non_finite}};
+  report["wall_s"] = res.wall_s;
+  std::vector<TruePush> truth;
+  int exit_code = kExitOk;
+#ifdef POISE_HAVE_SIM
+  if (robot.sim) {
+    add_sim_report(report, *robot.sim, truth);
+    if (robot.sim->fault().active) {
+      std::fprintf(stderr, "poised: the simulation became unstable at t = %.4f s: %s\n",
+                   robot.sim->fault().t_s, robot.sim->fault().where.data());
+      exit_code = kExitRuntime;
+    }
+  }
+#endif
+  if (pipeline.driver_faults() & kDriverFaultDeviceLost) {
+    std::fprintf(stderr,
+                 "poised: a device was lost for good at t = %.3f s (see the hardware "
+                 "configuration's device_lost_after_ms); the run ended in the safe stance\n",
+                 static_cast<double>(pipeline.first_fault_ns()) * 1e-9);
+    exit_code = kExitRuntime;
+  }
+  add_events_report(report, events, truth);
+  if (robot.replay) {
+    report["replay"] = {{"input", o.input_path},
+                        {"cycles", loop.stats().cycles},
+                        {"output_mismatches", res.replay_mismatches},
+                        {"first_mismatch_cycle", res.first_mismatch},
+                        {"time_mismatches", robot.replay->time_mismatches()}};
+    if (res.replay_mismatches > 0 || robot.replay->time_mismatches() > 0) {
+      std::fprintf(stderr,
+                   "poised: replay did not reproduce the recording: %llu of %llu cycles "
+                   "differ (first: cycle %lld)\n",
+                   static_cast<unsigned long long>(res.replay_mismatches),
+                   static_cast<unsigned long long>(loop.stats().cycles),
+                   static_cast<long long>(res.first_mismatch));
+      exit_code = kExitRuntime;
+    }
+  }
+  if (out.recorder) {
+    report["record"] = {{"file", o.record_path},
+                        {"written", out.recorder->written()},
+                        {"dropped", out.recorder->dropped()}};
+    if (!record_ok) {
+      std::fprintf(stderr, "poised: writing the recording failed\n");
+      exit_code = kExitRuntime;
+    }
+  }
+  if (out.publisher) {
+    const auto st = out.publisher->stats();
+    report["telemetry"] = {{"records_dropped", out.tel_records.dropped()},
+                           {"events_dropped", res.telemetry_dropped_events},
+                           {"samples_published", st.samples_published},
+                           {"write_errors", st.write_errors}};
+  }
+  if (!o.report_path.empty()) {
+    std::ofstream f(o.report_path);
+    f << report.dump(2) << "\n";
+    if (!f) {
+      std::fprintf(stderr, "poised: cannot write the report to %s\n", o.report_path.c_str());
+      return kExitRuntime;
+    }
+  }
+  return exit_code;
+}
+
 }  // namespace
 
+// Start-up (everything that allocates), the loop, then the report.
 int main(int argc, char** argv) {
-  using namespace poise;
   try {
-    CliArgs args(argc, argv,
-                 {"--config", "--driver", "--rate", "--duration", "--cycles", "--seed", "--push",
-                  "--controller", "--estimator", "--report", "--record", "--input"},
-                 {"--deterministic", "--no-telemetry"});
+    const CliArgs args(argc, argv,
+                       {.valued = {"--config", "--driver", "--rate", "--duration", "--cycles",
+                                   "--seed", "--push", "--controller", "--estimator", "--report",
+                                   "--record", "--input"},
+                        .switches = {"--deterministic", "--no-telemetry"}});
     if (args.help()) {
       std::fputs(kHelp, stdout);
       return kExitOk;
     }
     PoisedConfig cfg = load_poised_config(args.required("--config"));
-    const std::string driver = args.str("--driver", "sim");
-    if (driver != "sim" && driver != "hw" && driver != "replay") {
-      throw ConfigError("command line", "--driver", "'" + driver + "': use sim, hw or replay");
-    }
-    cfg.rate_hz = args.real("--rate", cfg.rate_hz, rt::kMinRateHz, rt::kMaxRateHz);
-    cfg.controller = args.str("--controller", cfg.controller);
-    cfg.estimator_kind = args.str("--estimator", cfg.estimator_kind);
-    if (cfg.estimator_kind != "current" && cfg.estimator_kind != "imu") {
-      throw ConfigError("command line", "--estimator", "'" + cfg.estimator_kind +
-                                                           "': use current or imu");
-    }
-    bool deterministic = args.has("--deterministic");
-    if (args.has("--duration") && args.has("--cycles")) {
-      throw ConfigError("command line", "--duration", "give --duration or --cycles, not both");
-    }
-    std::unique_ptr<ReplayRobot> replay;
-    if (driver == "replay") {
-      replay = std::make_unique<ReplayRobot>(args.required("--input"));
-      cfg.rate_hz = replay->header().rate_hz;  // a replay runs at the recorded rate
-      deterministic = true;
-    } else if (args.has("--input")) {
-      throw ConfigError("command line", "--input", "only with --driver replay");
-    }
-    uint64_t cycles = 0;
-    if (args.has("--duration")) {
-      const double d = args.real("--duration", 0, 1e-3, 1e7);
-      cycles = static_cast<uint64_t>(d * cfg.rate_hz + 0.5);
-    }
-    cycles = static_cast<uint64_t>(args.integer("--cycles", static_cast<int64_t>(cycles), 1,
-                                                INT64_MAX));
-    if (replay && (cycles == 0 || cycles > replay->cycles())) cycles = replay->cycles();
-    const double duration_s = static_cast<double>(cycles) / cfg.rate_hz;
-    const auto pushes = args.all("--push");
-    if (!pushes.empty() && driver != "sim") {
-      throw ConfigError("command line", "--push", "pushes are injected in the simulator only");
-    }
-
-    // The robot, its model and the stages. Everything allocates here, never later.
-    auto model = std::make_shared<const model::RobotModel>(model::load_robot_model(cfg.robot));
-    std::unique_ptr<RobotIo> io_owner;
-    RobotIo* io = nullptr;
-#ifdef POISE_HAVE_SIM
-    sim::SimRobot* simbot = nullptr;
-#endif
-    uint64_t seed = 0;
-    if (driver == "sim") {
-#ifdef POISE_HAVE_SIM
-      if (cfg.sim.empty()) throw ConfigError(cfg.file, "sim", "is needed for --driver sim");
-      sim::SimConfig sc = sim::load_sim_config(cfg.sim);
-      sc.mode = deterministic ? sim::SimMode::kLockstep : sim::SimMode::kRealTime;
-      sc.seed = static_cast<uint64_t>(
-          args.integer("--seed", static_cast<int64_t>(sc.seed), 0, INT64_MAX));
-      seed = sc.seed;
-      auto s = std::make_unique<sim::SimRobot>(sc);
-      for (const auto& text : pushes) {
-        const sim::PushSpec p = sim::parse_push_spec(text);
-        if (cycles > 0) sim::check_push_in_run(p, duration_s);
-        s->schedule_push(p);
-      }
-      simbot = s.get();
-      io_owner = std::move(s);
-#else
-      throw ConfigError("command line", "--driver", "sim: this build has no simulator "
-                                                    "(configured with POISE_WITH_SIM=OFF)");
-#endif
-    } else if (driver == "hw") {
-#ifdef POISE_HAVE_HW
-      if (cfg.hw.empty()) throw ConfigError(cfg.file, "hw", "is needed for --driver hw");
-      io_owner = std::make_unique<hw::HwRobot>(hw::load_hw_robot_config(cfg.hw));
-#else
-      throw ConfigError("command line", "--driver", "hw: this build has no hardware drivers");
-#endif
-    } else {
-      io = replay.get();
-    }
-    if (!io) io = io_owner.get();
-
-    std::unique_ptr<EstimatorStage> estimator;
-    if (cfg.estimator.empty()) throw ConfigError(cfg.file, "estimator", "is missing");
-    const est::EstimatorConfig ecfg = est::load_estimator_config(cfg.estimator);
-    if (cfg.estimator_kind == "current") {
-      auto e = std::make_unique<est::PushEstimator>();
-      e->init(ecfg, model);
-      estimator = std::move(e);
-    } else {
-      auto e = std::make_unique<est::ImuOnlyDetector>();
-      e->init(ecfg);
-      estimator = std::move(e);
-    }
-    if (cfg.policy.empty()) throw ConfigError(cfg.file, "policy", "is missing");
-    const policy::PolicySetup ps = policy::load_policy_setup(cfg.policy);
-    std::unique_ptr<PolicyStage> controller =
-        policy::make_controller(cfg.controller, ps.joints, ps.table, ps.cfg);
-
-    rt::PipelineConfig pc;
-    pc.rate_hz = cfg.rate_hz;
-    pc.safety = cfg.safety;
-    pc.limits.n_joints = static_cast<uint16_t>(model->nq());
-    const auto& standing = model->standing();
-    for (int j = 0; j < model->nq(); ++j) {
-      pc.limits.q_min_rad[j] = model->joints[j].lower_rad;
-      pc.limits.q_max_rad[j] = model->joints[j].upper_rad;
-      pc.limits.v_max_radps[j] = model->joints[j].velocity_rad_s;
-      pc.safe_stance_rad[j] = standing[j];
-    }
+    RunOptions opts = read_run_options(args, cfg);
+    Robot robot = open_robot(cfg, opts, args);
+    const auto model =
+        std::make_shared<const model::RobotModel>(model::load_robot_model(cfg.robot));
+    Stages stages = make_stages(cfg, model);
     rt::Pipeline pipeline;
-    pipeline.init(pc, *io, *estimator, *controller, cfg.file);
+    pipeline.init(pipeline_config(cfg, *model), *robot.io, *stages.estimator, *stages.controller,
+                  cfg.file);
 
     // Keep every non-RT thread (telemetry, recorder, watchdog, and Cyclone's own threads, which
     // inherit the affinity of the thread that creates them) off the RT thread's CPU.
     if (cfg.rt.cpu >= 0) rt::keep_off_cpu(cfg.rt.cpu);
-
-    // Rings to the non-RT threads.
-    rt::SpscRing<TelemetryRecord> tel_records(static_cast<std::size_t>(cfg.telemetry_ring));
-    rt::SpscRing<TelemetryEvent> tel_events(256);
-    std::unique_ptr<TelemetryPublisher> publisher;
-    const bool telemetry = !args.has("--no-telemetry") && !cfg.telemetry.empty();
-    if (telemetry) {
-      publisher = std::make_unique<TelemetryPublisher>(load_telemetry_config(cfg.telemetry),
-                                                       tel_records, tel_events);
-    }
-    std::unique_ptr<rt::Recorder> recorder;
-    if (args.has("--record")) {
-      rt::RecordingHeader h;
-      h.rate_hz = cfg.rate_hz;
-      h.seed = seed;
-      h.n_joints = static_cast<uint32_t>(model->nq());
-      h.n_channels = static_cast<uint32_t>(model->current_channels.size());
-      std::snprintf(h.driver, sizeof h.driver, "%s", driver.c_str());
-      std::snprintf(h.config, sizeof h.config, "%s", cfg.file.c_str());
-      recorder = std::make_unique<rt::Recorder>(args.str("--record", ""), h,
-                                                static_cast<std::size_t>(cfg.record_ring));
-    }
+    const std::unique_ptr<Outputs> outputs = open_outputs(cfg, opts, *model, robot.seed);
+    const auto events = std::make_unique<PushEventLog>();
 
     rt::MonotonicClock mono;
-    rt::VirtualClock virt(replay ? replay->clock_start_ns() : 0);
-    rt::LoopClock& clock = deterministic ? static_cast<rt::LoopClock&>(virt) : mono;
-    const auto period_ns = static_cast<int64_t>(1e9 / cfg.rate_hz + 0.5);
-    rt::FixedRateLoop loop(clock, period_ns);
-    rt::Watchdog watchdog([&] { return loop.completed_cycles(); });
+    rt::VirtualClock virt(robot.replay ? robot.replay->clock_start_ns() : 0);
+    rt::LoopClock& clock = opts.deterministic ? static_cast<rt::LoopClock&>(virt) : mono;
+    rt::FixedRateLoop loop(clock, static_cast<int64_t>(1e9 / cfg.rate_hz + 0.5));
 
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
-
-    io->activate();
-    if (publisher) publisher->start();
-    if (recorder) recorder->start();
-    watchdog.start();
-
-    rt::RtStatus status;
-    std::atomic<bool> rt_started{false};  // status is set: tell the log and telemetry
-    uint64_t allocations = 0;
-    uint64_t replay_mismatches = 0;
-    int64_t first_mismatch = -1;
-    uint64_t telemetry_dropped_events = 0;
-    const auto wall_start = std::chrono::steady_clock::now();
-
-    std::thread rt_thread([&] {
-      status = rt::apply_rt_config(cfg.rt);
-      rt_started.store(true, std::memory_order_release);
-      rt::CycleRecord rec;
-      TelemetryRecord tr;
-      TelemetryFill fill;
-      uint64_t overruns_seen = 0;
-      rt::AllocScope scope;  // after start-up, nothing may allocate
-      loop.run(cycles, [&](const rt::CycleInfo& c) {
-        // Padding too: recordings are compared byte for byte.
-        std::memset(static_cast<void*>(&rec), 0, sizeof rec);
-        const bool overran = loop.stats().overruns != overruns_seen;
-        overruns_seen = loop.stats().overruns;
-        pipeline.step(c, overran, rec);
-        if (replay) {
-          const rt::CycleRecord& want = replay->current();
-          if (std::memcmp(reinterpret_cast<const char*>(&rec) + rt::kCycleRecordOutputOffset,
-                          reinterpret_cast<const char*>(&want) + rt::kCycleRecordOutputOffset,
-                          sizeof rec - rt::kCycleRecordOutputOffset) != 0) {
-            if (first_mismatch < 0) first_mismatch = static_cast<int64_t>(c.index);
-            ++replay_mismatches;
-          }
-        }
-        if (recorder) {
-          if (deterministic) {
-            recorder->push_or_wait(rec);
-          } else {
-            (void)recorder->push(rec);  // a full ring is counted as dropped
-          }
-        }
-        if (publisher) {
-          fill.record(rec, c, loop.stats(), pipeline.safety().reasons(), tr);
-          (void)tel_records.try_push(tr);  // the ring counts drops
-          TelemetryEvent ev;
-          if (fill.event(rec, ev) && !tel_events.try_push(ev)) ++telemetry_dropped_events;
-        }
-        if (rec.in.fault & (kDriverFaultSimUnstable | kDriverFaultEndOfInput)) return false;
-        return !g_stop.load(std::memory_order_relaxed);
-      });
-      allocations = scope.allocations();
-    });
-    // Off the RT thread: say once how the loop runs, in the log and in telemetry.
-    while (!rt_started.load(std::memory_order_acquire)) std::this_thread::yield();
-    if (status.degraded) std::fprintf(stderr, "poised: %s\n", status.message.c_str());
-    if (publisher) {
-      TelemetryStatus ts;
-      ts.realtime = status.policy == "SCHED_FIFO" && !status.degraded;
-      ts.sched_policy = status.policy;
-      ts.priority = status.priority;
-      ts.cpu = status.cpu;
-      ts.mlocked = status.mlocked;
-      ts.rate_hz = cfg.rate_hz;
-      ts.message = status.degraded ? status.message : "real-time privileges granted";
-      for (const auto& j : model->joints) ts.joint_names.push_back(j.short_name);
-      for (const auto& c : model->current_channels) {
-        ts.channel_names.push_back(model->joints[c.joint].short_name);
-      }
-      ts.policy_state_names = {"standing", "countering", "holding", "returning", "safe"};
-      publisher->set_status(ts);
-    }
-    rt_thread.join();
-    const double wall_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-
-    watchdog.stop();
-    if (publisher) publisher->stop();
-    bool record_ok = true;
-    if (recorder) record_ok = recorder->stop();
-    io->deactivate();
-
-    // The report.
-    nlohmann::json report;
-    report["driver"] = driver;
-    report["config"] = cfg.file;
-    report["controller"] = cfg.controller;
-    report["estimator"] = cfg.estimator_kind;
-    report["deterministic"] = deterministic;
-    report["seed"] = seed;
-    rt::add_loop_report(report, loop.stats(), status, cfg.rate_hz);
-    report["heap_allocations_in_loop"] = allocations;
-    report["safe_mode_entries"] = pipeline.safety().entries();
-    report["safe_mode_reasons"] = safe_reason_names(pipeline.safety().reasons_ever());
-    report["limiter"] = {{"position_clamps", pipeline.limiter().stats().position_clamps},
-                         {"rate_clamps", pipeline.limiter().stats().rate_clamps},
-                         {"non_finite", pipeline.limiter().stats().non_finite}};
-    report["wall_s"] = wall_s;
-    std::vector<TruePush> truth;
-    int exit_code = kExitOk;
-#ifdef POISE_HAVE_SIM
-    if (simbot) {
-      add_sim_report(report, *simbot, truth);
-      if (simbot->fault().active) {
-        std::fprintf(stderr, "poised: the simulation became unstable at t = %.4f s: %s\n",
-                     simbot->fault().t_s, simbot->fault().where.data());
-        exit_code = kExitRuntime;
-      }
-    }
-#endif
-    add_events_report(report, pipeline, truth);
-    if (replay) {
-      report["replay"] = {{"input", args.str("--input", "")},
-                          {"cycles", loop.stats().cycles},
-                          {"output_mismatches", replay_mismatches},
-                          {"first_mismatch_cycle", first_mismatch},
-                          {"time_mismatches", replay->time_mismatches()}};
-      if (replay_mismatches > 0 || replay->time_mismatches() > 0) {
-        std::fprintf(stderr,
-                     "poised: replay did not reproduce the recording: %llu of %llu cycles "
-                     "differ (first: cycle %lld)\n",
-                     static_cast<unsigned long long>(replay_mismatches),
-                     static_cast<unsigned long long>(loop.stats().cycles),
-                     static_cast<long long>(first_mismatch));
-        exit_code = kExitRuntime;
-      }
-    }
-    if (recorder) {
-      report["record"] = {{"file", args.str("--record", "")},
-                          {"written", recorder->written()},
-                          {"dropped", recorder->dropped()}};
-      if (!record_ok) {
-        std::fprintf(stderr, "poised: writing the recording failed\n");
-        exit_code = kExitRuntime;
-      }
-    }
-    if (publisher) {
-      const auto st = publisher->stats();
-      report["telemetry"] = {{"records_dropped", tel_records.dropped()},
-                             {"events_dropped", telemetry_dropped_events},
-                             {"samples_published", st.samples_published},
-                             {"write_errors", st.write_errors}};
-    }
-    if (args.has("--report")) {
-      const std::string path = args.str("--report", "");
-      std::ofstream out(path);
-      out << report.dump(2) << "\n";
-      if (!out) {
-        std::fprintf(stderr, "poised: cannot write the report to %s\n", path.c_str());
-        return kExitRuntime;
-      }
-    }
-    return exit_code;
+    const RunResult result =
+        run_loop(cfg, opts, *model, robot, pipeline, *outputs, *events, loop);
+    if (outputs->publisher) outputs->publisher->stop();
+    const bool record_ok = outputs->recorder ? outputs->recorder->stop() : true;
+    robot.io->deactivate();
+    return report_run(cfg, opts, robot, pipeline, *events, *outputs, loop, result, record_ok);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "poised: %s\n", e.what());
     return kExitBadInput;

@@ -1,5 +1,8 @@
 #include "rt/poised/poised_report.hpp"
 
+#include "drivers/io/sensor_frame.hpp"
+#include "rt/pipeline/safety_supervisor.hpp"
+
 namespace poise {
 
 const char* region_name(PushRegion r) {
@@ -28,6 +31,14 @@ std::vector<std::string> safe_reason_names(uint32_t r) {
   return out;
 }
 
+std::vector<std::string> driver_fault_names(uint32_t faults) {
+  std::vector<std::string> out;
+  if (faults & kDriverFaultSimUnstable) out.emplace_back("sim_unstable");
+  if (faults & kDriverFaultDeviceLost) out.emplace_back("device_lost");
+  if (faults & kDriverFaultEndOfInput) out.emplace_back("end_of_input");
+  return out;
+}
+
 namespace {
 std::string direction_name(int8_t sagittal, int8_t coronal) {
   std::string s;
@@ -41,11 +52,11 @@ std::string direction_name(int8_t sagittal, int8_t coronal) {
 }
 }  // namespace
 
-void add_events_report(nlohmann::json& report, const rt::Pipeline& pipeline,
+void add_events_report(nlohmann::json& report, const PushEventLog& log,
                        const std::vector<TruePush>& truth) {
   nlohmann::json events = nlohmann::json::array();
-  for (int i = 0; i < pipeline.event_count(); ++i) {
-    const rt::DetectedPush& e = pipeline.event(i);
+  for (int i = 0; i < log.count(); ++i) {
+    const DetectedPush& e = log.event(i);
     const double t_s = static_cast<double>(e.t_ns) * 1e-9;
     nlohmann::json j = {{"t_s", t_s},
                         {"region", region_name(e.region)},
@@ -67,7 +78,7 @@ void add_events_report(nlohmann::json& report, const rt::Pipeline& pipeline,
     events.push_back(j);
   }
   report["events"] = events;
-  report["events_dropped"] = pipeline.events_dropped();
+  report["events_dropped"] = log.dropped();
 }
 
 #ifdef POISE_HAVE_SIM

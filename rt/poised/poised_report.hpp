@@ -7,7 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "rt/pipeline/pipeline.hpp"
+#include "estimators/push/estimate.hpp"
+#include "rt/poised/push_event_log.hpp"
 
 namespace poise {
 
@@ -22,10 +23,11 @@ struct TruePush {
 const char* region_name(PushRegion r);
 const char* magnitude_name(MagnitudeClass m);
 std::vector<std::string> safe_reason_names(uint32_t reasons);
+std::vector<std::string> driver_fault_names(uint32_t faults);  // DriverFault bits
 
 // events: every detection, with the true push it belongs to (the latest one that started at
 // most 1 s before it) and the latency from that push's start.
-void add_events_report(nlohmann::json& report, const rt::Pipeline& pipeline,
+void add_events_report(nlohmann::json& report, const PushEventLog& events,
                        const std::vector<TruePush>& truth);
 
 }  // namespace poise

@@ -2,10 +2,19 @@
 if(TARGET poised)
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   foreach(name IN ITEMS sim_stands_and_reports replay_reproduces_recording bad_input_exits_2
-                        push_is_reported report_has_timing_fields)
+                        push_is_reported report_has_timing_fields
+                        lost_device_ends_the_run_with_exit_1)
     add_test(NAME poised.${name}
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_poised.py ${name}
               $<TARGET_FILE:poised> ${PROJECT_SOURCE_DIR}/config/tigerbot.yaml)
     set_tests_properties(poised.${name} PROPERTIES TIMEOUT 300)
   endforeach()
+endif()
+
+# The report's push log, fed on the RT thread.
+if(TARGET poise_push_event_log)
+  add_executable(test_push_event_log test_push_event_log.cpp)
+  target_link_libraries(test_push_event_log PRIVATE poise_push_event_log poise::alloc_counter
+                        GTest::gtest_main poise::warnings)
+  gtest_discover_tests(test_push_event_log)
 endif()

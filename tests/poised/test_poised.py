@@ -112,6 +112,44 @@ def bad_input_exits_2(poised, config, tmp):
         f.write(f"robot: {robot}\nrate: 100\n")
     p = run(poised, "--config", bad_yaml, expect=2)
     check("rate" in p.stderr and "unknown field" in p.stderr, p.stderr)
+    # A typo inside the rt: and safety: sections is named too, with its dotted path.
+    for section, key in (("rt", "priorty: 80"), ("safety", "recover_hold: 0.5")):
+        with open(bad_yaml, "w") as f:
+            f.write(f"robot: {robot}\n{section}:\n  {key}\n")
+        p = run(poised, "--config", bad_yaml, expect=2)
+        field = section + "." + key.split(":")[0]
+        check("bad.yaml" in p.stderr and field in p.stderr and "unknown field" in p.stderr,
+              f"{section}: {p.stderr}")
+
+
+def lost_device_ends_the_run_with_exit_1(poised, config, tmp):
+    # The emulator's hardware description, its serial devices pointing nowhere: the links never
+    # open, and once they have been down for device_lost_after_ms the run must end (exit 1),
+    # not go on for the 5 s asked for.
+    cfg_dir = os.path.dirname(os.path.abspath(config))
+    with open(os.path.join(cfg_dir, "hw/tigerbot_emu_hw.yaml")) as f:
+        hw = f.read()
+    hw = hw.replace("robot: ../robots/", f"robot: {cfg_dir}/robots/")
+    hw = hw.replace("device_lost_after_ms: 1000", "device_lost_after_ms: 200")
+    hw = hw.replace("/tmp/poise-emu/", os.path.join(tmp, "absent") + "/")
+    hw_yaml = os.path.join(tmp, "hw.yaml")
+    with open(hw_yaml, "w") as f:
+        f.write(hw)
+    poised_yaml = os.path.join(tmp, "poised.yaml")
+    with open(poised_yaml, "w") as f:
+        f.write(f"robot: {cfg_dir}/robots/tigerbot/tigerbot.yaml\nhw: {hw_yaml}\n"
+                f"estimator: {cfg_dir}/estimators/tigerbot_estimator.yaml\n"
+                f"policy: {cfg_dir}/policy/poise.yaml\ncontroller: passive\n"
+                f"rt: {{priority: 0, cpu: -1}}\n")
+    path = os.path.join(tmp, "r.json")
+    p = run(poised, "--config", poised_yaml, "--driver", "hw", "--duration", "5",
+            "--no-telemetry", "--report", path, expect=1)
+    check("device" in p.stderr and "lost" in p.stderr, p.stderr)
+    with open(path) as f:
+        r = json.load(f)
+    check("device_lost" in r["driver_faults"], f"driver_faults {r.get('driver_faults')}")
+    check(r["cycles"] < 2500, f"the run went on for {r['cycles']} cycles")
+    check(r["safe_mode_entries"] >= 1, "no safe stance before the end")
 
 
 def main():

@@ -17,13 +17,6 @@ if(POISE_WITH_SIM)
   target_link_libraries(test_stance PRIVATE poise_stance GTest::gtest_main poise::warnings)
   target_compile_definitions(test_stance PRIVATE POISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_stance)
-  add_test(NAME poise_stance_help_prints_usage COMMAND poise-stance --help)
-  set_tests_properties(poise_stance_help_prints_usage PROPERTIES
-                       PASS_REGULAR_EXPRESSION "usage: poise-stance"
-                       FAIL_REGULAR_EXPRESSION "poise-stance: ")
-  add_test(NAME poise_stance_unknown_argument_is_named COMMAND poise-stance --bogus)
-  set_tests_properties(poise_stance_unknown_argument_is_named PROPERTIES
-                       PASS_REGULAR_EXPRESSION "unknown argument '--bogus'")
 endif()
 
 # poise-campaign --sweep impulse with the policy's controllers (tools/campaign/impulse_sweep).

@@ -140,37 +140,6 @@ TEST(Pipeline, driver_fault_is_recorded_with_its_time_and_holds_the_stance) {
   EXPECT_EQ(r.p.first_fault_ns(), 4'000'000);
 }
 
-TEST(Pipeline, push_onsets_are_logged_without_allocating) {
-  Rig r;
-  r.cycles(10);
-  AllocScope scope;
-  r.est.onset = true;
-  r.est.active = true;
-  r.cycles(Pipeline::kMaxEvents + 5);
-  EXPECT_EQ(scope.allocations(), 0u);
-  EXPECT_EQ(r.p.event_count(), Pipeline::kMaxEvents);
-  EXPECT_EQ(r.p.events_dropped(), 5u);
-  EXPECT_EQ(r.p.event(0).region, PushRegion::kR1);
-}
-
-// The event keeps what the estimate said while the push was active: on the cycle the push
-// ends the estimate still holds the region, but its direction is the instantaneous one again.
-TEST(Pipeline, event_keeps_the_active_pushs_direction_after_it_ends) {
-  Rig r;
-  r.est.onset = true;
-  r.est.active = true;
-  r.est.sagittal_dir = 1;
-  r.cycles(1);
-  r.est.onset = false;
-  r.cycles(5);
-  r.est.active = false;
-  r.est.sagittal_dir = 0;
-  r.cycles(3);
-  ASSERT_EQ(r.p.event_count(), 1);
-  EXPECT_TRUE(r.p.event(0).classified);
-  EXPECT_EQ(r.p.event(0).sagittal_dir, 1);
-}
-
 // Whatever the policy asks (random, huge, NaN, infinite), every command is inside the joint
 // range and within one rate step of the previous one.
 TEST(OutputLimiter, never_leaves_joint_or_rate_limits_over_random_targets) {

@@ -73,11 +73,15 @@ std::string usage() {
 CampaignConfig load_campaign_config(int argc, char** argv) {
   const CliArgs args(
       argc, argv,
-      {"--config", "--json", "--trials", "--quiet-trials", "--seed", "--regions", "--magnitudes",
+      {.valued = {"--config", "--json", "--trials", "--quiet-trials", "--seed", "--regions", "--magnitudes",
        "--controllers", "--threads", "--plots", "--train", "--sweep", "--sweep-iterations",
        "--sweep-max-Nm", "--policy", "--settle-s", "--trained", "--magnitude-controllers"},
-      {"--no-progress", "--fixed-points", "--series"});
+       .switches = {"--no-progress", "--fixed-points", "--series"}});
   CampaignConfig c;
+  if (args.help()) {
+    c.help = true;
+    return c;
+  }
   c.file = args.required("--config");
   const std::string& f = c.file;
   const yaml::Fields y = yaml::Fields::load(f);

@@ -14,6 +14,7 @@ inline constexpr int kClasses = 3;            // soft, medium, hard
 const char* class_name(int magnitude_class);  // 1 soft, 2 medium, 3 hard
 
 struct CampaignConfig {
+  bool help = false;  // --help: print the usage, nothing else
   std::string file;
   std::string sim_yaml, estimator_yaml;  // resolved paths
 

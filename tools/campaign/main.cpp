@@ -25,12 +25,11 @@ constexpr double kThresholdMargin = 1.3;  // both detectors: threshold = 1.3 × 
 
 int run(int argc, char** argv) {
   using namespace poise;
-  for (int i = 1; i < argc; ++i)
-    if (std::string(argv[i]) == "--help") {
-      std::cout << campaign::usage();
-      return kExitOk;
-    }
   campaign::CampaignConfig cfg = campaign::load_campaign_config(argc, argv);
+  if (cfg.help) {
+    std::cout << campaign::usage();
+    return kExitOk;
+  }
   campaign::TrialContext ctx;
   ctx.sim = sim::load_sim_config(cfg.sim_yaml);
   if (cfg.settle_s > 0) ctx.sim.settle_s = cfg.settle_s;

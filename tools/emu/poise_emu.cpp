@@ -41,7 +41,7 @@ std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop.store(true); }
 
 const char* kHelp =
-    "poise-emu --config FILE [--link-dir DIR] [--duration S] [--push SPEC]... [--seed N]\n"
+    "usage: poise-emu --config FILE [--link-dir DIR] [--duration S] [--push SPEC]... [--seed N]\n"
     "          [--frame-period-ms N]\n"
     "Serves the simulated robot over pseudo-terminals: current-sense board (legacy and framed,\n"
     "with serial IMU frames) and SSC-32. Prints '<device> <path>' lines, then 'ready'.\n"
@@ -83,8 +83,8 @@ int64_t now_ns() {
 
 int run(int argc, char** argv) {
   poise::CliArgs args(
-      argc, argv, {"--config", "--link-dir", "--duration", "--push", "--seed", "--frame-period-ms"},
-      {});
+      argc, argv,
+      {.valued = {"--config", "--link-dir", "--duration", "--push", "--seed", "--frame-period-ms"}});
   if (args.help()) {
     std::fputs(kHelp, stdout);
     return poise::kExitOk;

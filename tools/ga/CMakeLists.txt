@@ -19,10 +19,12 @@ add_library(poise_ga STATIC
   thesis_ga.cpp
   thread_evaluator.cpp)
 add_library(poise::ga ALIAS poise_ga)
-target_include_directories(poise_ga PUBLIC ${PROJECT_SOURCE_DIR})
+target_sources(poise_ga PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}
+  FILES batch_evaluator.hpp cli_number.hpp problem.hpp rng.hpp)
 target_link_libraries(poise_ga
   PUBLIC Eigen3::Eigen poise::rt
-  PRIVATE Pagmo::pagmo TBB::tbb MPI::MPI_CXX nlohmann_json::nlohmann_json poise::warnings)
+  PRIVATE Pagmo::pagmo TBB::tbb MPI::MPI_CXX nlohmann_json::nlohmann_json poise::rt_tools
+          poise::warnings)
 
 # The pose table from the simulator: only where the simulated robot is built.
 if(TARGET poise_sim)
@@ -36,7 +38,7 @@ if(TARGET poise_sim)
   target_link_libraries(poise_ga_poses
     PUBLIC poise_ga poise::sim poise::policy poise::model
     PRIVATE OpenGL::EGL OpenGL::OpenGL PNG::PNG mujoco::mujoco TBB::tbb
-            nlohmann_json::nlohmann_json poise::yaml_fields poise::warnings)
+            nlohmann_json::nlohmann_json poise::yaml_fields poise::rt_tools poise::warnings)
 endif()
 
 add_executable(poise-ga main.cpp)

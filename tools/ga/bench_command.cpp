@@ -8,6 +8,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "rt/cli_args.hpp"
 #include "rt/config_error.hpp"
 #include "tools/ga/cli_number.hpp"
 
@@ -55,73 +56,64 @@ std::string bench_usage() {
 }
 
 BenchOptions parse_bench_options(const std::vector<std::string>& args) {
+  const CliArgs a(args, {.valued = {"--function", "--dim", "--evals", "--algo", "--seed",
+                                    "--repeat", "--threads", "--bits", "--mutation", "--cost-us",
+                                    "--series-points", "--json"}});
   BenchOptions o;
-  bool have_function = false, have_dim = false, have_evals = false, have_algo = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& flag = args[i];
-    if (flag.rfind("--", 0) != 0) throw ConfigError(kWhere, flag, "unexpected argument");
-    if (i + 1 >= args.size()) throw ConfigError(kWhere, flag, "needs a value");
-    const std::string& v = args[++i];
-    if (flag == "--function") {
-      const auto id = parse_test_function(v);
-      if (!id) throw ConfigError(kWhere, flag, "unknown function '" + v + "'");
-      o.function = *id;
-      have_function = true;
-    } else if (flag == "--dim") {
-      o.dim = parse_number<std::size_t>(flag, v);
-      if (o.dim < 1 || o.dim > 10000) throw ConfigError(kWhere, flag, "must be in 1..10000");
-      have_dim = true;
-    } else if (flag == "--evals") {
-      o.evals = parse_number<std::uint64_t>(flag, v);
-      have_evals = true;
-    } else if (flag == "--algo") {
-      o.algo = v;
-      if (v != "thesis") {
-        o.pagmo = parse_pagmo_algorithm(v);
-        if (!o.pagmo) {
-          throw ConfigError(kWhere, flag,
-                            "unknown algorithm '" + v + "' (thesis cmaes sga de pso)");
-        }
-      }
-      have_algo = true;
-    } else if (flag == "--seed") {
-      o.seed = parse_number<std::uint64_t>(flag, v);
-    } else if (flag == "--repeat") {
-      o.repeat = parse_number<std::size_t>(flag, v);
-      if (o.repeat < 1 || o.repeat > 10000) throw ConfigError(kWhere, flag, "must be in 1..10000");
-    } else if (flag == "--threads") {
-      o.threads = parse_number<std::size_t>(flag, v);
-      if (o.threads > 1024) throw ConfigError(kWhere, flag, "must be in 0..1024");
-    } else if (flag == "--bits") {
-      o.ga.bits_per_parameter = parse_number<std::size_t>(flag, v);
-      if (o.ga.bits_per_parameter < 1 || o.ga.bits_per_parameter > 52) {
-        throw ConfigError(kWhere, flag, "must be in 1..52");
-      }
-    } else if (flag == "--mutation") {
-      o.ga.mutation_rate = parse_number<double>(flag, v);
-      if (!(o.ga.mutation_rate >= 0.0 && o.ga.mutation_rate <= 1.0)) {
-        throw ConfigError(kWhere, flag, "must be in [0, 1]");
-      }
-    } else if (flag == "--cost-us") {
-      o.cost_us = parse_number<double>(flag, v);
-      if (!(o.cost_us >= 0.0 && o.cost_us <= 1e7)) {
-        throw ConfigError(kWhere, flag, "must be in [0, 1e7]");
-      }
-    } else if (flag == "--series-points") {
-      o.series_points = parse_number<std::size_t>(flag, v);
-      if (o.series_points < 1 || o.series_points > 100000) {
-        throw ConfigError(kWhere, flag, "must be in 1..100000");
-      }
-    } else if (flag == "--json") {
-      o.json_path = v;
-    } else {
-      throw ConfigError(kWhere, flag, "unknown flag");
+  if (a.help()) {
+    o.help = true;
+    return o;
+  }
+  // Each value checked in the order of the usage, so the first bad one is the one named.
+  std::string v = a.required("--function");
+  const auto id = parse_test_function(v);
+  if (!id) throw ConfigError(kWhere, "--function", "unknown function '" + v + "'");
+  o.function = *id;
+  o.dim = parse_number<std::size_t>("--dim", a.required("--dim"));
+  if (o.dim < 1 || o.dim > 10000) throw ConfigError(kWhere, "--dim", "must be in 1..10000");
+  o.evals = parse_number<std::uint64_t>("--evals", a.required("--evals"));
+  v = a.required("--algo");
+  o.algo = v;
+  if (v != "thesis") {
+    o.pagmo = parse_pagmo_algorithm(v);
+    if (!o.pagmo) {
+      throw ConfigError(kWhere, "--algo", "unknown algorithm '" + v + "' (thesis cmaes sga de pso)");
     }
   }
-  if (!have_function) throw ConfigError(kWhere, "--function", "is required");
-  if (!have_dim) throw ConfigError(kWhere, "--dim", "is required");
-  if (!have_evals) throw ConfigError(kWhere, "--evals", "is required");
-  if (!have_algo) throw ConfigError(kWhere, "--algo", "is required");
+  if (a.has("--seed")) o.seed = parse_number<std::uint64_t>("--seed", a.str("--seed", ""));
+  if (a.has("--repeat")) {
+    o.repeat = parse_number<std::size_t>("--repeat", a.str("--repeat", ""));
+    if (o.repeat < 1 || o.repeat > 10000) throw ConfigError(kWhere, "--repeat", "must be in 1..10000");
+  }
+  if (a.has("--threads")) {
+    o.threads = parse_number<std::size_t>("--threads", a.str("--threads", ""));
+    if (o.threads > 1024) throw ConfigError(kWhere, "--threads", "must be in 0..1024");
+  }
+  if (a.has("--bits")) {
+    o.ga.bits_per_parameter = parse_number<std::size_t>("--bits", a.str("--bits", ""));
+    if (o.ga.bits_per_parameter < 1 || o.ga.bits_per_parameter > 52) {
+      throw ConfigError(kWhere, "--bits", "must be in 1..52");
+    }
+  }
+  if (a.has("--mutation")) {
+    o.ga.mutation_rate = parse_number<double>("--mutation", a.str("--mutation", ""));
+    if (!(o.ga.mutation_rate >= 0.0 && o.ga.mutation_rate <= 1.0)) {
+      throw ConfigError(kWhere, "--mutation", "must be in [0, 1]");
+    }
+  }
+  if (a.has("--cost-us")) {
+    o.cost_us = parse_number<double>("--cost-us", a.str("--cost-us", ""));
+    if (!(o.cost_us >= 0.0 && o.cost_us <= 1e7)) {
+      throw ConfigError(kWhere, "--cost-us", "must be in [0, 1e7]");
+    }
+  }
+  if (a.has("--series-points")) {
+    o.series_points = parse_number<std::size_t>("--series-points", a.str("--series-points", ""));
+    if (o.series_points < 1 || o.series_points > 100000) {
+      throw ConfigError(kWhere, "--series-points", "must be in 1..100000");
+    }
+  }
+  o.json_path = a.str("--json", o.json_path);
   if (o.evals < o.ga.population || o.evals > 1000000000ULL) {
     throw ConfigError(kWhere, "--evals",
                       "must be in " + std::to_string(o.ga.population) +

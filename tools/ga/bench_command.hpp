@@ -15,6 +15,7 @@
 namespace poise::ga {
 
 struct BenchOptions {
+  bool help = false;  // --help: print the usage, nothing else
   TestFunctionId function = TestFunctionId::kSphere;
   std::size_t dim = 0;
   std::uint64_t evals = 0;

@@ -39,26 +39,35 @@ int main(int argc, char** argv) {
     }
     const std::string command = argv[1];
     const std::vector<std::string> args(argv + 2, argv + argc);
-    // `poise-ga SUBCOMMAND --help` is a request for the usage, not a flag missing its value.
-    for (const std::string& a : args) {
-      if (a == "--help" || a == "-h") {
-        if (root) std::cout << usage();
-        return poise::kExitOk;
-      }
+    if (command == "--help" || command == "-h") {
+      if (root) std::cout << usage();
+      return poise::kExitOk;
     }
+    // Each subcommand's flags are read by the one command-line reader (rt/cli_args);
+    // `poise-ga SUBCOMMAND --help` prints the usage.
+    const auto help = [&] {
+      if (root) std::cout << usage();
+      return poise::kExitOk;
+    };
     if (command == "bench") {
-      return poise::ga::run_bench(poise::ga::parse_bench_options(args), mpi);
+      const auto o = poise::ga::parse_bench_options(args);
+      return o.help ? help() : poise::ga::run_bench(o, mpi);
     }
     if (command == "plot") {
-      return root ? poise::ga::run_plot(poise::ga::parse_plot_options(args)) : poise::kExitOk;
+      const auto o = poise::ga::parse_plot_options(args);
+      if (o.help) return help();
+      return root ? poise::ga::run_plot(o) : poise::kExitOk;
     }
 #if POISE_GA_WITH_POSES
     if (command == "poses") {
-      return poise::ga::run_poses(poise::ga::parse_poses_options(args), mpi);
+      const auto o = poise::ga::parse_poses_options(args);
+      return o.help ? help() : poise::ga::run_poses(o, mpi);
     }
     if (command == "render") {
+      const auto o = poise::ga::parse_render_options(args);
+      if (o.help) return help();
       if (!root) return poise::kExitOk;  // one picture set, not one a rank
-      return poise::ga::run_render(poise::ga::parse_render_options(args));
+      return poise::ga::run_render(o);
     }
 #else
     if (command == "poses" || command == "render") {
@@ -66,10 +75,6 @@ int main(int argc, char** argv) {
                                "not in this build: it needs the simulator (POISE_WITH_SIM)");
     }
 #endif
-    if (command == "--help" || command == "-h") {
-      if (root) std::cout << usage();
-      return poise::kExitOk;
-    }
     throw poise::ConfigError("command line", "subcommand",
                              "unknown '" + command + "' (bench, poses, render, plot)");
   } catch (const poise::ConfigError& e) {

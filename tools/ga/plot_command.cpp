@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "rt/cli_args.hpp"
 #include "rt/config_error.hpp"
 #include "tools/ga/fitness_plot.hpp"
 
@@ -14,23 +15,21 @@ std::string plot_usage() {
 }
 
 PlotOptions parse_plot_options(const std::vector<std::string>& args) {
+  const CliArgs a(args, {.valued = {"--out", "--title"}, .positionals = true});
   PlotOptions o;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "--out" || a == "--title") {
-      if (i + 1 >= args.size()) throw ConfigError("command line", a, "needs a value");
-      (a == "--out" ? o.out_path : o.title) = args[++i];
-    } else if (a.rfind("--", 0) == 0) {
-      throw ConfigError("command line", a, "unknown flag");
-    } else {
-      const std::size_t eq = a.find('=');
-      const std::string path = eq == std::string::npos ? a : a.substr(eq + 1);
-      const std::string label =
-          eq == std::string::npos ? std::filesystem::path(a).stem().string() : a.substr(0, eq);
-      o.inputs.emplace_back(label, path);
-    }
+  if (a.help()) {
+    o.help = true;
+    return o;
   }
-  if (o.out_path.empty()) throw ConfigError("command line", "--out", "is required");
+  o.out_path = a.required("--out");
+  o.title = a.str("--title", o.title);
+  for (const std::string& arg : a.positionals()) {
+    const std::size_t eq = arg.find('=');
+    const std::string path = eq == std::string::npos ? arg : arg.substr(eq + 1);
+    const std::string label =
+        eq == std::string::npos ? std::filesystem::path(arg).stem().string() : arg.substr(0, eq);
+    o.inputs.emplace_back(label, path);
+  }
   if (o.inputs.empty()) throw ConfigError("command line", "TRACES.json", "give at least one");
   return o;
 }

@@ -8,6 +8,7 @@
 namespace poise::ga {
 
 struct PlotOptions {
+  bool help = false;  // --help: print the usage, nothing else
   std::string out_path;
   std::string title = "best objective against simulator evaluations";
   std::vector<std::pair<std::string, std::string>> inputs;  // label, path

@@ -17,6 +17,7 @@
 
 #include "estimators/model/robot_model.hpp"
 #include "policy/balance/pose_table.hpp"
+#include "rt/cli_args.hpp"
 #include "rt/config_error.hpp"
 #include "tools/ga/cli_number.hpp"
 #include "tools/ga/convergence_trace.hpp"
@@ -215,69 +216,60 @@ std::string poses_usage() {
 }
 
 PosesOptions parse_poses_options(const std::vector<std::string>& args) {
+  const CliArgs a(args, {.valued = {"--config", "--out", "--json", "--algo", "--evals", "--seed",
+                                    "--settle-s", "--cmaes-sigma0", "--cmaes-population",
+                                    "--cmaes-initial-sample", "--threads", "--cells"},
+                         .switches = {"--resume", "--no-progress"}});
   PosesOptions o;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& flag = args[i];
-    if (flag == "--resume") {
-      o.resume = true;
-      continue;
+  if (a.help()) {
+    o.help = true;
+    return o;
+  }
+  o.config_path = a.required("--config");
+  o.out_path = a.required("--out");
+  o.json_path = a.str("--json", "");
+  o.resume = a.has("--resume");
+  o.progress = !a.has("--no-progress");
+  if (a.has("--algo")) {
+    const std::string v = a.str("--algo", "");
+    if (v != "thesis" && !parse_pagmo_algorithm(v)) {
+      throw ConfigError(kWhere, "--algo", "unknown algorithm '" + v + "' (thesis cmaes sga de pso)");
     }
-    if (flag == "--no-progress") {
-      o.progress = false;
-      continue;
-    }
-    if (flag.rfind("--", 0) != 0) throw ConfigError(kWhere, flag, "unexpected argument");
-    if (i + 1 >= args.size()) throw ConfigError(kWhere, flag, "needs a value");
-    const std::string& v = args[++i];
-    if (flag == "--config") {
-      o.config_path = v;
-    } else if (flag == "--out") {
-      o.out_path = v;
-    } else if (flag == "--json") {
-      o.json_path = v;
-    } else if (flag == "--algo") {
-      if (v != "thesis" && !parse_pagmo_algorithm(v)) {
-        throw ConfigError(kWhere, flag, "unknown algorithm '" + v + "' (thesis cmaes sga de pso)");
-      }
-      o.algo = v;
-    } else if (flag == "--evals") {
-      o.evals = parse_number<std::uint64_t>(flag, v);
-    } else if (flag == "--seed") {
-      o.seed = parse_number<std::uint64_t>(flag, v);
-    } else if (flag == "--settle-s") {
-      o.settle_s = parse_number<double>(flag, v);
-      if (!(*o.settle_s >= 0.0 && *o.settle_s <= 60.0)) {
-        throw ConfigError(kWhere, flag, "must be in [0, 60]");
-      }
-    } else if (flag == "--cmaes-sigma0") {
-      o.cmaes_sigma0 = parse_number<double>(flag, v);
-      if (!(*o.cmaes_sigma0 > 0.0 && *o.cmaes_sigma0 <= 1.0)) {
-        throw ConfigError(kWhere, flag, "must be in (0, 1]");
-      }
-    } else if (flag == "--cmaes-population") {
-      o.cmaes_population = parse_number<std::size_t>(flag, v);
-      if (*o.cmaes_population < 5 || *o.cmaes_population > 1000) {
-        throw ConfigError(kWhere, flag, "must be in 5..1000");
-      }
-    } else if (flag == "--cmaes-initial-sample") {
-      o.cmaes_initial_sample = parse_number<std::size_t>(flag, v);
-      if (*o.cmaes_initial_sample > 100000) throw ConfigError(kWhere, flag, "must be <= 1e5");
-    } else if (flag == "--threads") {
-      o.threads = parse_number<std::size_t>(flag, v);
-      if (o.threads > 1024) throw ConfigError(kWhere, flag, "must be in 0..1024");
-    } else if (flag == "--cells") {
-      std::size_t start = 0;
-      while (start <= v.size()) {
-        const std::size_t comma = std::min(v.find(',', start), v.size());
-        if (comma > start) o.cells.push_back(v.substr(start, comma - start));
-        start = comma + 1;
-      }
-    } else {
-      throw ConfigError(kWhere, flag, "unknown flag");
+    o.algo = v;
+  }
+  if (a.has("--evals")) o.evals = parse_number<std::uint64_t>("--evals", a.str("--evals", ""));
+  if (a.has("--seed")) o.seed = parse_number<std::uint64_t>("--seed", a.str("--seed", ""));
+  if (a.has("--settle-s")) {
+    o.settle_s = parse_number<double>("--settle-s", a.str("--settle-s", ""));
+    if (!(*o.settle_s >= 0.0 && *o.settle_s <= 60.0)) {
+      throw ConfigError(kWhere, "--settle-s", "must be in [0, 60]");
     }
   }
-  if (o.config_path.empty()) throw ConfigError(kWhere, "--config", "is required");
-  if (o.out_path.empty()) throw ConfigError(kWhere, "--out", "is required");
+  if (a.has("--cmaes-sigma0")) {
+    o.cmaes_sigma0 = parse_number<double>("--cmaes-sigma0", a.str("--cmaes-sigma0", ""));
+    if (!(*o.cmaes_sigma0 > 0.0 && *o.cmaes_sigma0 <= 1.0)) {
+      throw ConfigError(kWhere, "--cmaes-sigma0", "must be in (0, 1]");
+    }
+  }
+  if (a.has("--cmaes-population")) {
+    o.cmaes_population =
+        parse_number<std::size_t>("--cmaes-population", a.str("--cmaes-population", ""));
+    if (*o.cmaes_population < 5 || *o.cmaes_population > 1000) {
+      throw ConfigError(kWhere, "--cmaes-population", "must be in 5..1000");
+    }
+  }
+  if (a.has("--cmaes-initial-sample")) {
+    o.cmaes_initial_sample =
+        parse_number<std::size_t>("--cmaes-initial-sample", a.str("--cmaes-initial-sample", ""));
+    if (*o.cmaes_initial_sample > 100000) {
+      throw ConfigError(kWhere, "--cmaes-initial-sample", "must be <= 1e5");
+    }
+  }
+  if (a.has("--threads")) {
+    o.threads = parse_number<std::size_t>("--threads", a.str("--threads", ""));
+    if (o.threads > 1024) throw ConfigError(kWhere, "--threads", "must be in 0..1024");
+  }
+  o.cells = a.list("--cells");
   return o;
 }
 

@@ -20,6 +20,7 @@
 namespace poise::ga {
 
 struct PosesOptions {
+  bool help = false;  // --help: print the usage, nothing else
   std::string config_path;
   std::string out_path;
   std::string json_path;               // per-cell convergence traces; empty: none

@@ -7,6 +7,7 @@
 
 #include "estimators/model/robot_model.hpp"
 #include "policy/balance/pose_table.hpp"
+#include "rt/cli_args.hpp"
 #include "rt/config_error.hpp"
 #include "tools/ga/png_file.hpp"
 #include "tools/ga/policy_table_entry.hpp"
@@ -37,36 +38,19 @@ std::string render_usage() {
 }
 
 RenderOptions parse_render_options(const std::vector<std::string>& args) {
+  const CliArgs a(args, {.valued = {"--config", "--poses", "--out", "--width", "--height",
+                                    "--entries"}});
   RenderOptions o;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& flag = args[i];
-    if (flag.rfind("--", 0) != 0) throw ConfigError(kWhere, flag, "unexpected argument");
-    if (i + 1 >= args.size()) throw ConfigError(kWhere, flag, "needs a value");
-    const std::string& v = args[++i];
-    if (flag == "--config") {
-      o.config_path = v;
-    } else if (flag == "--poses") {
-      o.poses_path = v;
-    } else if (flag == "--out") {
-      o.out_dir = v;
-    } else if (flag == "--width") {
-      o.view_width = parse_size(flag, v);
-    } else if (flag == "--height") {
-      o.view_height = parse_size(flag, v);
-    } else if (flag == "--entries") {
-      std::size_t start = 0;
-      while (start <= v.size()) {
-        const std::size_t comma = std::min(v.find(',', start), v.size());
-        if (comma > start) o.entries.push_back(v.substr(start, comma - start));
-        start = comma + 1;
-      }
-    } else {
-      throw ConfigError(kWhere, flag, "unknown flag");
-    }
+  if (a.help()) {
+    o.help = true;
+    return o;
   }
-  if (o.config_path.empty()) throw ConfigError(kWhere, "--config", "is required");
-  if (o.poses_path.empty()) throw ConfigError(kWhere, "--poses", "is required");
-  if (o.out_dir.empty()) throw ConfigError(kWhere, "--out", "is required");
+  o.config_path = a.required("--config");
+  o.poses_path = a.required("--poses");
+  o.out_dir = a.required("--out");
+  if (a.has("--width")) o.view_width = parse_size("--width", a.str("--width", ""));
+  if (a.has("--height")) o.view_height = parse_size("--height", a.str("--height", ""));
+  o.entries = a.list("--entries");
   return o;
 }
 

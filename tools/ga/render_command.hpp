@@ -12,6 +12,7 @@
 namespace poise::ga {
 
 struct RenderOptions {
+  bool help = false;  // --help: print the usage, nothing else
   std::string config_path;
   std::string poses_path;
   std::string out_dir;

@@ -52,7 +52,8 @@ int main(int argc, char** argv) {
   using namespace poise;
   using namespace poise::model;
   try {
-    CliArgs args(argc, argv, {"--config", "--json", "--ik-poses", "--mujoco-poses", "--seed"}, {});
+    CliArgs args(argc, argv,
+                 {.valued = {"--config", "--json", "--ik-poses", "--mujoco-poses", "--seed"}});
     if (args.help()) {
       std::fputs(kHelp, stdout);
       return kExitOk;

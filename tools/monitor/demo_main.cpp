@@ -24,8 +24,8 @@
 #include "ipc/telemetry/dds_error.hpp"
 #include "ipc/telemetry/telemetry_config.hpp"
 #include "ipc/telemetry/telemetry_publisher.hpp"
+#include "rt/cli_args.hpp"
 #include "rt/config_error.hpp"
-#include "tools/monitor/cli_number.hpp"
 #include "tools/monitor/demo_record.hpp"
 
 namespace {
@@ -51,62 +51,39 @@ const char* kUsage =
     "                            [--events-every N] [--wait-subscriber S]\n"
     "                            [--wait-topics T,T...] [--linger S] [--no-telemetry]\n";
 
-Options parse(int argc, char** argv) {
-  using poise::cli::parse_double;
-  using poise::cli::parse_uint;
-  Options o;
-  double duration_s = -1.0;
-  bool cycles_set = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw poise::ConfigError("command line", a, "needs a value");
-      return argv[++i];
-    };
-    if (a == "--rate") {
-      o.rate_hz = parse_double(a, value(), 1.0, 100000.0);
-    } else if (a == "--duration") {
-      duration_s = parse_double(a, value(), 0.001, 86400.0);
-    } else if (a == "--cycles") {
-      o.cycles = parse_uint(a, value(), 1, uint64_t{100000000});
-      cycles_set = true;
-    } else if (a == "--config") {
-      o.config_file = value();
-    } else if (a == "--domain") {
-      o.domain_id = static_cast<uint32_t>(parse_uint(a, value(), 0, 232));
-      o.domain_set = true;
-    } else if (a == "--dds-config") {
-      o.dds_config = value();
-    } else if (a == "--ring") {
-      o.ring = parse_uint(a, value(), 2, uint64_t{1} << 24);
-    } else if (a == "--events-every") {
-      o.events_every = parse_uint(a, value(), 0, uint64_t{1} << 40);
-    } else if (a == "--wait-subscriber") {
-      o.wait_subscriber_s = parse_double(a, value(), 0.0, 3600.0);
-    } else if (a == "--wait-topics") {
-      const std::string list = value();
-      std::size_t start = 0;
-      while (start <= list.size()) {
-        const std::size_t comma = std::min(list.find(',', start), list.size());
-        const std::string name = list.substr(start, comma - start);
-        start = comma + 1;
-        if (name.empty()) continue;
-        const auto id = poise::topic_from_short_name(name);
-        if (!id) throw poise::ConfigError("command line", a, "unknown topic '" + name + "'");
-        o.wait_topics.push_back(*id);
-      }
-    } else if (a == "--no-telemetry") {
-      o.no_telemetry = true;
-    } else if (a == "--linger") {
-      o.linger_s = parse_double(a, value(), 0.0, 3600.0);
-    } else if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      std::exit(poise::kExitOk);
-    } else {
-      throw poise::ConfigError("command line", a, "unknown flag");
-    }
+// Options; nullopt for --help (the usage is printed).
+std::optional<Options> parse(int argc, char** argv) {
+  const poise::CliArgs a(argc, argv,
+                         {.valued = {"--rate", "--duration", "--cycles", "--config", "--domain",
+                                     "--dds-config", "--ring", "--events-every",
+                                     "--wait-subscriber", "--wait-topics", "--linger"},
+                          .switches = {"--no-telemetry"}});
+  if (a.help()) {
+    std::cout << kUsage;
+    return std::nullopt;
   }
-  if (duration_s > 0 && cycles_set) {
+  Options o;
+  o.rate_hz = a.real("--rate", o.rate_hz, 1.0, 100000.0);
+  const double duration_s = a.real("--duration", -1.0, 0.001, 86400.0);
+  o.cycles = static_cast<uint64_t>(
+      a.integer("--cycles", static_cast<int64_t>(o.cycles), 1, int64_t{100000000}));
+  o.config_file = a.str("--config", "");
+  o.domain_set = a.has("--domain");
+  o.domain_id = static_cast<uint32_t>(a.integer("--domain", 0, 0, 232));
+  o.dds_config = a.str("--dds-config", "");
+  o.ring = static_cast<uint64_t>(a.integer("--ring", static_cast<int64_t>(o.ring), 2,
+                                           int64_t{1} << 24));
+  o.events_every = static_cast<uint64_t>(
+      a.integer("--events-every", static_cast<int64_t>(o.events_every), 0, int64_t{1} << 40));
+  o.wait_subscriber_s = a.real("--wait-subscriber", 0.0, 0.0, 3600.0);
+  for (const std::string& name : a.list("--wait-topics")) {
+    const auto id = poise::topic_from_short_name(name);
+    if (!id) throw poise::ConfigError("command line", "--wait-topics", "unknown topic '" + name + "'");
+    o.wait_topics.push_back(*id);
+  }
+  o.no_telemetry = a.has("--no-telemetry");
+  o.linger_s = a.real("--linger", 0.0, 0.0, 3600.0);
+  if (duration_s > 0 && a.has("--cycles")) {
     throw poise::ConfigError("command line", "--duration", "give --duration or --cycles, not both");
   }
   if (duration_s > 0) o.cycles = static_cast<uint64_t>(duration_s * o.rate_hz + 0.5);
@@ -222,7 +199,8 @@ int run(const Options& o) {
 
 int main(int argc, char** argv) {
   try {
-    return run(parse(argc, argv));
+    const std::optional<Options> o = parse(argc, argv);
+    return o ? run(*o) : poise::kExitOk;
   } catch (const poise::ConfigError& e) {
     std::cerr << "poise-telemetry-demo: " << e.what() << "\n" << kUsage;
     return poise::kExitBadInput;

@@ -6,5 +6,6 @@ if(POISE_WITH_SIM)
   target_link_libraries(poise_stance PUBLIC poise::sim poise::policy
                         PRIVATE poise::yaml_fields poise::warnings)
   add_executable(poise-stance main.cpp)
-  target_link_libraries(poise-stance PRIVATE poise_stance nlohmann_json::nlohmann_json poise::warnings)
+  target_link_libraries(poise-stance PRIVATE poise_stance poise::rt_tools nlohmann_json::nlohmann_json
+                        poise::warnings)
 endif()

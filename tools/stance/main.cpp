@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "rt/cli_args.hpp"
 #include "rt/config_error.hpp"
 #include "tools/stance/stance_search.hpp"
 
@@ -34,32 +35,25 @@ constexpr const char* kUsage =
     "  reports the saving against the default stance (docs/policy.md, \"Standing cheaply\").\n"
     "  Exit 0: a stable stance found; 1: none; 2: bad input.\n";
 
-int bad_input(const std::string& why) {
-  std::cerr << "poise-stance: command line: " << why << "\n" << kUsage;
-  return poise::kExitBadInput;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string config, json_out;
   bool quick = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--config" && i + 1 < argc)
-      config = argv[++i];
-    else if (a == "--json" && i + 1 < argc)
-      json_out = argv[++i];
-    else if (a == "--quick")
-      quick = true;
-    else if (a == "--help" || a == "-h") {
+  try {
+    const poise::CliArgs args(argc, argv,
+                              {.valued = {"--config", "--json"}, .switches = {"--quick"}});
+    if (args.help()) {
       std::cout << kUsage;
       return poise::kExitOk;
-    } else
-      return bad_input(a == "--config" || a == "--json" ? a + ": needs a value"
-                                                        : "unknown argument '" + a + "'");
+    }
+    config = args.required("--config");
+    json_out = args.required("--json");
+    quick = args.has("--quick");
+  } catch (const poise::ConfigError& e) {
+    std::cerr << "poise-stance: " << e.what() << "\n" << kUsage;
+    return poise::kExitBadInput;
   }
-  if (config.empty() || json_out.empty()) return bad_input("--config and --json are required");
   try {
     poise::stance::StanceSearchConfig cfg = poise::stance::load_stance_search_config(config);
     if (quick) cfg.grid = {3, 2, 2, 1}, cfg.refine_rounds = 1, cfg.finalists = 2;

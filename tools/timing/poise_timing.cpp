@@ -39,8 +39,9 @@ Exit codes: 0 ok, 1 runtime failure, 2 bad command line.
 int main(int argc, char** argv) {
   using namespace poise;
   try {
-    CliArgs args(argc, argv, {"--rate", "--duration", "--json", "--priority", "--cpu", "--workload"},
-                 {"--no-mlock", "--virtual"});
+    CliArgs args(argc, argv,
+                 {.valued = {"--rate", "--duration", "--json", "--priority", "--cpu", "--workload"},
+                  .switches = {"--no-mlock", "--virtual"}});
     if (args.help()) {
       std::fputs(kHelp, stdout);
       return kExitOk;

@@ -1,8 +1,10 @@
 # The loop machinery: rings, mailbox, histograms, clocks, the fixed-rate loop, RT start-up.
 add_library(poise_rt STATIC rt_setup.cpp)
 add_library(poise::rt ALIAS poise_rt)
-target_include_directories(poise_rt PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(poise_rt PUBLIC Threads::Threads PRIVATE poise::warnings)
+target_sources(poise_rt PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR} FILES
+  fixed_rate_loop.hpp latency_histogram.hpp loop_clock.hpp mailbox.hpp rt_setup.hpp
+  spsc_ring.hpp)
+target_link_libraries(poise_rt PUBLIC poise::config_error Threads::Threads PRIVATE poise::warnings)
 
 # Start-up, reporting and supervision helpers shared by the programs (never on the RT path).
 find_package(nlohmann_json REQUIRED)
@@ -23,7 +25,8 @@ target_link_libraries(poise_alloc_counter PRIVATE poise::warnings)
 # The error every loader throws on bad input (file, field, reason): shared vocabulary.
 add_library(poise_config_error INTERFACE)
 add_library(poise::config_error ALIAS poise_config_error)
-target_include_directories(poise_config_error INTERFACE ${PROJECT_SOURCE_DIR})
+target_sources(poise_config_error INTERFACE FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}
+  FILES config_error.hpp)
 
 # Reading configuration YAML: typed, range-checked fields with the file and the dotted field
 # path in every ConfigError. Every loader reads through it (start-up only).

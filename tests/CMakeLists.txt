@@ -1,1 +1,2 @@
 poise_add_subdirs()
+include(${CMAKE_CURRENT_SOURCE_DIR}/layers.cmake)

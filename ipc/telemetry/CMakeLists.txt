@@ -18,7 +18,13 @@ add_library(poise_telemetry_types STATIC
 target_link_libraries(poise_telemetry_types
   PRIVATE poise_telemetry_idl poise::warnings
   PUBLIC CycloneDDS::ddsc poise::rt poise::driver_io poise::yaml_fields)
-target_include_directories(poise_telemetry_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+# The generated IDL headers are declared here, with the types, as this is the library that
+# passes their folder on (linking poise_telemetry_idl itself would compile its sources again).
+target_sources(poise_telemetry_types
+  PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}
+    FILES dds_error.hpp received_status.hpp telemetry_record.hpp telemetry_status.hpp
+  PUBLIC FILE_SET idl_headers TYPE HEADERS BASE_DIRS ${CMAKE_CURRENT_BINARY_DIR}
+    FILES ${CMAKE_CURRENT_BINARY_DIR}/poise_telemetry.h ${CMAKE_CURRENT_BINARY_DIR}/ros2_msgs.h)
 add_dependencies(poise_telemetry_types poise_telemetry_idl_generate)
 
 add_library(poise_telemetry STATIC telemetry_publisher.cpp)

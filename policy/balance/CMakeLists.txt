@@ -18,9 +18,10 @@ add_library(poise_policy STATIC
   pose_table.cpp
   response_law.cpp)
 add_library(poise::policy ALIAS poise_policy)
-target_include_directories(poise_policy PUBLIC ${PROJECT_SOURCE_DIR})
+target_sources(poise_policy PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}
+  FILES imu_axes.hpp)
 target_link_libraries(poise_policy
-  PUBLIC poise::rt poise::model
+  PUBLIC poise::rt poise::model poise::driver_io poise::estimate poise::policy_output
   PRIVATE poise::yaml_fields PkgConfig::POLICY_URDFDOM poise::warnings)
 
 if(POISE_WITH_BENCH)
@@ -34,5 +35,6 @@ endif()
 # vocabulary, so the pipeline depends on these headers, not on the policy.
 add_library(poise_policy_output INTERFACE)
 add_library(poise::policy_output ALIAS poise_policy_output)
-target_include_directories(poise_policy_output INTERFACE ${PROJECT_SOURCE_DIR})
+target_sources(poise_policy_output INTERFACE FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}
+  FILES policy_output.hpp policy_stage.hpp)
 target_link_libraries(poise_policy_output INTERFACE poise::estimate poise::driver_io)

@@ -2,10 +2,9 @@
 set(_model_test_defs POISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 foreach(t test_robot_model_load test_leg_kinematics test_gravity)
-  add_executable(${t} ${t}.cpp $<TARGET_OBJECTS:poise_alloc_counter>)
-  target_link_libraries(${t} PRIVATE poise::model poise_model_checks GTest::gtest_main
-                        poise::warnings)
-  target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR})
+  add_executable(${t} ${t}.cpp)
+  target_link_libraries(${t} PRIVATE poise::model poise_model_checks poise::alloc_counter
+                        GTest::gtest_main poise::warnings)
   target_compile_definitions(${t} PRIVATE ${_model_test_defs})
   gtest_discover_tests(${t})
 endforeach()

@@ -4,7 +4,8 @@ add_library(poise_monitor_lib STATIC
   cycle_csv_writer.cpp
   monitor_options.cpp
   monitor_view.cpp)
-target_include_directories(poise_monitor_lib PUBLIC ${PROJECT_SOURCE_DIR})
+target_sources(poise_monitor_lib PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}
+  FILES monitor_state.hpp)
 target_link_libraries(poise_monitor_lib PUBLIC poise::telemetry_sub PRIVATE poise::warnings)
 
 add_executable(poise-monitor monitor_main.cpp)

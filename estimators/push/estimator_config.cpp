@@ -21,9 +21,9 @@ using yaml::Fields;
 constexpr double kBig = 1e9;
 
 // Leg role of a joint's short name: 0 ankle pitch, 1 ankle roll, 2 knee, 3 hip pitch, 4 hip roll.
-bool leg_role(const std::string& short_name, int& leg, int& role) {
-  static const std::map<std::string, int> roles{
-      {"AL", 0}, {"AR", 1}, {"K", 2}, {"H", 3}, {"LR", 4}};
+bool leg_role(const std::string& short_name, int& leg, LegRole& role) {
+  static const std::map<std::string, LegRole> roles{
+      {"AL", kAnklePitch}, {"AR", kAnkleRoll}, {"K", kKnee}, {"H", kHipPitch}, {"LR", kHipRoll}};
   if (short_name.size() < 2 || (short_name[0] != 'L' && short_name[0] != 'R')) return false;
   const auto it = roles.find(short_name.substr(1));
   if (it == roles.end()) return false;
@@ -65,7 +65,8 @@ void load_robot_part(const std::string& robot_path, EstimatorConfig& cfg) {
     cfg.channel_joint[i] = it->second.first;
     cfg.channel_short[i] = it->second.second;
     cfg.current.cal[i] = nominal;
-    int leg = 0, role = 0;
+    int leg = 0;
+    LegRole role = kAnklePitch;
     if (leg_role(it->second.second, leg, role)) {
       cfg.leg_channel[leg][role] = c;
     } else if (joint.find("waist") != std::string::npos) {

@@ -31,6 +31,14 @@ enum class ClassifierKind : uint8_t { kRules, kLda, kLogistic };
 enum class OnsetDetector : uint8_t { kLeadLag, kRampFit };
 inline constexpr int kMaxRampSamples = 128;  // window + reference, samples
 
+// What a leg's sensed joint does (EstimatorConfig::leg_channel's second index), from the joint's
+// short name (LAL ankle pitch, LAR ankle roll, LK knee, LH hip pitch, LLR hip roll; R… alike).
+enum LegRole : uint8_t { kAnklePitch = 0, kAnkleRoll, kKnee, kHipPitch, kHipRoll, kLegRoles };
+// The roll channels (coronal: judged against their own onset threshold, the foot-slip test) and
+// the pitch channels (sagittal).
+inline constexpr std::array<LegRole, 2> kRollRoles{kAnkleRoll, kHipRoll};
+inline constexpr std::array<LegRole, 3> kPitchRoles{kAnklePitch, kKnee, kHipPitch};
+
 // How `poise-campaign --train` fits the linear classifier (estimator YAML classifier.training).
 struct TrainingParams {
   double lda_shrinkage = 0.05;  // pooled covariance shrunk this far towards its diagonal
@@ -98,9 +106,8 @@ struct EstimatorConfig {
   // Planes (SPEC §5): which channels enter each plane's sum. Knees out of the sagittal sum by
   // default, as the thesis did (§13.2).
   uint32_t sagittal_mask = 0, coronal_mask = 0;
-  // Channels of each role, -1 when absent: [leg][joint] with joint 0 ankle pitch, 1 ankle roll,
-  // 2 knee, 3 hip pitch, 4 hip roll; and the waist.
-  std::array<std::array<int, 5>, 2> leg_channel{};
+  // The current channel of each leg joint, -1 when absent: [leg][LegRole]; and the waist's.
+  std::array<std::array<int, kLegRoles>, 2> leg_channel{};
   int waist_channel = -1;
 
   // IMU: base-frame pitch and roll rates from the IMU's axes (rate = sign · gyro[axis]).

@@ -54,80 +54,117 @@ class PushEstimator final : public EstimatorStage {
   // What the last classification saw and what both classifiers said (for campaigns, which
   // compare the classifiers on the same push). classified() is true in the one cycle where the
   // decision was made.
-  bool classified() const { return classified_; }
-  const PushFeatures& features() const { return feat_; }
-  PushRegion rule_region() const { return rule_region_; }
-  PushRegion lda_region() const { return lda_region_; }
+  bool classified() const { return st_.push.classified; }
+  const PushFeatures& features() const { return st_.push.feat; }
+  PushRegion rule_region() const { return st_.push.rule_region; }
+  PushRegion lda_region() const { return st_.push.lda_region; }
   // The largest pitch/roll rate within the classification window. Unit: [rad/s]
-  double window_gyro_peak_radps() const { return window_gyro_peak_; }
+  double window_gyro_peak_radps() const { return st_.push.feat.gyro_peak_radps; }
   double ankle_sum_peak_Nm() const {
-    return std::hypot(feat_.ankle_sagittal_Nm, feat_.ankle_coronal_Nm);
+    return std::hypot(st_.push.feat.ankle_sagittal_Nm, st_.push.feat.ankle_coronal_Nm);
   }
   // The detection statistic: kLeadLag, the leg channels' external torque over its quiet floor;
   // kRampFit, the pitch channels' fitted torque change (detection_roll_Nm: the roll channels').
   // Unit: [N·m]
   double detection_Nm() const {
-    return cfg_.onset_detector == OnsetDetector::kRampFit ? ramp_pitch_Nm_ : total_Nm_;
+    return cfg_.onset_detector == OnsetDetector::kRampFit ? st_.ramp.pitch_Nm : st_.sums.total_Nm;
   }
-  double detection_roll_Nm() const { return ramp_roll_Nm_; }
+  double detection_roll_Nm() const { return st_.ramp.roll_Nm; }
   const EstimatorConfig& config() const { return cfg_; }
   const model::RobotModel& robot_model() const { return *model_; }
 
  private:
   enum class Phase : uint8_t { kIdle, kWindow, kActive };
 
+  // The ramp fit's weights: per channel, the RC's step response sampled at the board's period,
+  // and which channels are roll channels. Constant after init (they follow from the config).
+  struct RampShape {
+    std::array<std::array<double, kMaxRampSamples>, kMaxCurrentChannels> w{};
+    std::array<double, kMaxCurrentChannels> w_sum{}, w2{};
+    uint32_t roll_mask = 0;
+  };
+
+  // Everything that changes cycle by cycle, in one place: init() resets it as a whole.
+  struct ImuState {  // update_imu
+    std::array<double, 3> gyro_sum{}, accel_sum{};  // sums over the learning window
+    std::array<double, 3> gyro_bias{}, accel_ref{};  // the standing gyro bias and specific force
+    int64_t samples = 0;
+    bool ref_learned = false, tilt_primed = false;
+    double pitch_rate = 0, roll_rate = 0, yaw_rate = 0;  // base frame, bias removed. [rad/s]
+    double tilt_pitch = 0, tilt_roll = 0;                // complementary filter. [rad]
+  };
+  struct TorqueState {  // update_gravity, update_currents
+    std::array<double, kMaxJoints> q_rad{};     // the pose gravity is computed for
+    std::array<double, kMaxJoints> tau_g_Nm{};  // the model's gravity torque, signed
+    // Per channel: what the current carries beyond the model (r), and |r − r̄| (ext). [N·m]
+    std::array<double, kMaxCurrentChannels> r_Nm{}, ext_Nm{};
+  };
+  struct RampState {  // update_ramp_fit: the last window + reference raw samples per channel
+    std::array<std::array<double, kMaxRampSamples>, kMaxCurrentChannels> ring_A{};
+    int head = 0, n = 0;
+    double pitch_Nm = 0, roll_Nm = 0;  // the fitted torque change's norm per channel group
+  };
+  struct SumState {  // update_sums: the plane sums and the lead-lag detector's statistic
+    bool have_prev = false, floor_primed = false;
+    double sag_prev_Nm = 0, cor_prev_Nm = 0, total_prev_Nm = 0;
+    double sag_rate = 0, cor_rate = 0, total_rate = 0;  // smoothed. [N·m/s]
+    double floor_Nm = 0;  // the statistic's quiet floor
+    int64_t floor_n = 0;
+    double total_Nm = 0, total_smooth_Nm = 0;  // over the floor; smoothed for the end test
+  };
+  struct PushState {  // the push in progress: detect's steps and classify
+    Phase phase = Phase::kIdle;
+    int above = 0;  // fresh samples in a row over the onset threshold
+    int64_t onset_ns = 0;
+    double active_s = 0, quiet_s = 0;
+    bool slip = false;  // classified as a foot slip: retracted
+    PushFeatures feat{};
+    PushRegion rule_region = PushRegion::kNone, lda_region = PushRegion::kNone;
+    bool classified = false;  // in this cycle
+    Estimate held{};          // what persists between cycles: region, class, N·m, direction
+  };
+  struct FallState {  // update_fall
+    bool fallen = false;
+    double upright_s = 0;
+  };
+  struct State {
+    bool started = false;
+    int64_t last_t_ns = 0;
+    CurrentReading reading{};
+    ImuState imu;
+    TorqueState torque;
+    RampState ramp;
+    SumState sums;
+    PushState push;
+    FallState fall;
+  };
+
+  // One cycle's steps, in the order step() runs them.
   void check_inputs(const SensorFrame& in, int64_t t_ns, Estimate& out);
   void update_imu(const SensorFrame& in, double dt_s, Estimate& out);
   void update_gravity(const SensorFrame& in, const JointCommand& last_cmd, Estimate& out);
   void update_currents(Estimate& out);
+  void update_fall(double dt_s, Estimate& out);
   void detect(int64_t t_ns, double dt_s, Estimate& out);
+  void update_baselines(int64_t t_ns, const Estimate& out);
+  void write_outputs(Estimate& out) const;
+  // detect()'s steps.
+  void update_sums(double dt_s, Estimate& out);
   void update_ramp_fit();
-  void classify(Estimate& out);
+  bool onset_seen(const Estimate& out) const;
+  void start_push(int64_t t_ns, Estimate& out);
+  void accumulate_window(int64_t t_ns, double dt_s);
+  void classify();
+  bool foot_slipped() const;
+  void track_end(double dt_s);
 
   EstimatorConfig cfg_{};
   std::shared_ptr<const model::RobotModel> model_;
   model::RobotData data_;
   CurrentConverter conv_;
-  CurrentReading reading_{};
   StandingBaseline base_i_, base_raw_, base_r_;
-  std::array<double, kMaxJoints> q_rad_{}, tau_g_Nm_{};
-  std::array<double, kMaxCurrentChannels> r_Nm_{}, ext_Nm_{};
-
-  // IMU state.
-  std::array<double, 3> gyro_sum_{}, accel_sum_{}, gyro_bias_{}, accel_ref_{};
-  int64_t imu_samples_ = 0;
-  bool imu_ref_ = false, tilt_primed_ = false;
-  double pitch_rate_ = 0, roll_rate_ = 0, yaw_rate_ = 0;
-  double tilt_pitch_ = 0, tilt_roll_ = 0;
-
-  // kRampFit: the last window + reference raw samples per channel (a ring), the step
-  // response's weights per channel (they depend on its RC constant) and their squares' sum.
-  std::array<std::array<double, kMaxRampSamples>, kMaxCurrentChannels> ramp_ring_A_{};
-  std::array<std::array<double, kMaxRampSamples>, kMaxCurrentChannels> ramp_w_{};
-  std::array<double, kMaxCurrentChannels> ramp_w_sum_{}, ramp_w2_{};
-  uint32_t ramp_roll_mask_ = 0;
-  int ramp_head_ = 0, ramp_n_ = 0;
-  double ramp_pitch_Nm_ = 0, ramp_roll_Nm_ = 0;
-
-  // Sums and detection.
-  bool have_sums_ = false, floor_primed_ = false;
-  double floor_Nm_ = 0, total_smooth_Nm_ = 0;
-  int64_t floor_n_ = 0;
-  double total_Nm_ = 0, total_rate_ = 0;
-  double sag_prev_Nm_ = 0, cor_prev_Nm_ = 0, total_prev_Nm_ = 0;
-  double sag_rate_ = 0, cor_rate_ = 0;
-  Phase phase_ = Phase::kIdle;
-  int above_ = 0;
-  int64_t onset_ns_ = 0, last_t_ns_ = 0;
-  double quiet_s_ = 0, active_s_ = 0;
-  double window_gyro_peak_ = 0;
-  bool fallen_ = false, slip_ = false;
-  double upright_s_ = 0;
-  PushFeatures feat_{};
-  PushRegion rule_region_ = PushRegion::kNone, lda_region_ = PushRegion::kNone;
-  bool classified_ = false;
-  bool started_ = false;
-  Estimate held_{};  // the outputs that persist between cycles (region, class, direction)
+  RampShape ramp_shape_{};
+  State st_{};
 };
 
 }  // namespace poise::est

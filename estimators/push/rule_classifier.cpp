@@ -5,9 +5,7 @@
 namespace poise::est {
 namespace {
 
-enum Role { kAnklePitch = 0, kAnkleRoll = 1, kKnee = 2, kHipPitch = 3, kHipRoll = 4 };
-
-double peak(const EstimatorConfig& cfg, const PushFeatures& f, int leg, Role role) {
+double peak(const EstimatorConfig& cfg, const PushFeatures& f, int leg, LegRole role) {
   const int c = cfg.leg_channel[leg][role];
   return c >= 0 ? f.peak_Nm[c] : 0.0;
 }

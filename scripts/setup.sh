@@ -20,6 +20,7 @@ packages=(
   rt-tests                         # cyclictest, the timing reference
   clang libclang-rt-14-dev         # libFuzzer targets
   gcc-avr avr-libc binutils-avr    # the current-sense board's firmware (drivers/firmware)
+  simavr libsimavr-dev libsimavrparts1  # that firmware image run in an ATmega2560 (tools/avr_board)
 )
 
 if [ "$(id -u)" -ne 0 ]; then

@@ -6,7 +6,8 @@
 // - UART0 (the USB serial port): 115200 baud 8N1 (U2X, UBRR 16: 117647 baud, +2.1 %, what
 //   the Arduino core uses too), interrupt-driven receive and transmit rings.
 // - Timer1: 1 kHz tick; frames every 10 ticks (100 Hz) once the host sent 'F'.
-// - TWI at 400 kHz: the ITG-3200 + ADXL345 (if fitted) read every frame, sent as IMU frames.
+// - TWI at 400 kHz: the ITG-3200 + ADXL345 (if fitted) read at 200 Hz while streaming, sent as
+//   IMU frames; an IMU that does not answer is looked for again once a second.
 // - Watchdog 250 ms: a hung bus or loop resets the board, and the host sees silence.
 //
 // Protocol logic lives in fw::BoardProtocol (shared with the host and tested there); this
@@ -29,6 +30,7 @@ const uint8_t kChannels = 11;
 const uint8_t kPins[kChannels] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
 const uint8_t kOversample = 4;
 const uint16_t kFramePeriodTicks = 10;  // 1 kHz ticks: 100 Hz frames
+const uint16_t kImuRetryTicks = 1000;   // an absent IMU is looked for once a second
 
 AdcScheduler g_adc(kPins, kChannels, kOversample);
 volatile bool g_sweep_ready = false;
@@ -193,6 +195,7 @@ int main() {
   int16_t imu_raw[kImuValues] = {};
   bool imu_ok = imu_init();
   uint16_t last_imu = 0;
+  uint16_t last_imu_try = 0;
   uint8_t out[kBoardTxBytes];
   for (;;) {
     wdt_reset();
@@ -207,10 +210,20 @@ int main() {
     }
     uint16_t now;
     ATOMIC_BLOCK(ATOMIC_RESTORESTATE) { now = g_ticks; }
-    // The IMU at 200 Hz (its output rate), not every loop pass.
-    if (proto.streaming() && imu_ok && static_cast<uint16_t>(now - last_imu) >= 5) {
-      last_imu = now;
-      if (!imu_read(imu_raw)) imu_ok = imu_init();
+    // The IMU at 200 Hz (its output rate), not every loop pass. A chip that stops answering
+    // is initialised again at once, then once a second (a loose cable, a sensor board
+    // plugged in late): no IMU frames meanwhile.
+    if (imu_ok) {
+      if (proto.streaming() && static_cast<uint16_t>(now - last_imu) >= 5) {
+        last_imu = now;
+        if (!imu_read(imu_raw)) {
+          imu_ok = imu_init();
+          last_imu_try = now;
+        }
+      }
+    } else if (static_cast<uint16_t>(now - last_imu_try) >= kImuRetryTicks) {
+      last_imu_try = now;
+      imu_ok = imu_init();
     }
     uart_write(out, proto.on_tick(now, counts, imu_ok ? imu_raw : 0, out));
   }

@@ -113,6 +113,9 @@ class SimRobot final : public RobotIo {
   double joint_torque_Nm(int j) const { return joints_[j].tau_joint_Nm; }
   double joint_supply_A(int j) const { return joints_[j].i_supply_A; }
   double joint_pulse_us(int j) const { return joints_[j].pulse_us; }
+  // The voltage on a current channel's RC filter, i.e. at the board's ADC input (no ADC
+  // noise): what poise-emu --firmware feeds the simulated board's converter. Unit: [V]
+  double adc_input_V(int channel) const { return channels_[channel].chain.v_filter_V; }
   const mjModel_* model() const { return m_; }
   const mjData_* data() const { return d_; }
 

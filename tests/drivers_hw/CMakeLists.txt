@@ -23,5 +23,9 @@ if(POISE_WITH_SIM AND TARGET poise-emu)
   target_compile_definitions(poise_drivers_hw_emu_tests PRIVATE
     POISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" POISE_EMU_BIN="$<TARGET_FILE:poise-emu>")
   add_dependencies(poise_drivers_hw_emu_tests poise-emu)
+  if(TARGET poise::avr_board)  # poise-emu --firmware: the board's image in simavr
+    target_compile_definitions(poise_drivers_hw_emu_tests PRIVATE
+                               POISE_FIRMWARE_ELF="${POISE_FIRMWARE_ELF}")
+  endif()
   gtest_discover_tests(poise_drivers_hw_emu_tests DISCOVERY_TIMEOUT 30)
 endif()

@@ -14,6 +14,7 @@
 #include <map>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "drivers/hw/hw_robot.hpp"
 #include "drivers/hw/hw_robot_config.hpp"
@@ -28,7 +29,9 @@ namespace {
 // poise-emu as a child process; its stdout lines "<device> <path>" up to "ready".
 class EmuProcess {
  public:
-  EmuProcess() {
+  // firmware: the board's image for --firmware (the board in simavr); empty: the protocol
+  // code's emulator.
+  explicit EmuProcess(const std::string& firmware = "") {
     int fds[2];
     if (pipe(fds) != 0) throw std::runtime_error("pipe");
     posix_spawn_file_actions_t fa;
@@ -36,10 +39,15 @@ class EmuProcess {
     posix_spawn_file_actions_adddup2(&fa, fds[1], STDOUT_FILENO);
     posix_spawn_file_actions_addclose(&fa, fds[0]);
     const std::string config = std::string(POISE_SOURCE_DIR) + "/config/tigerbot.yaml";
-    char* argv[] = {const_cast<char*>(POISE_EMU_BIN),  const_cast<char*>("--config"),
-                    const_cast<char*>(config.c_str()), const_cast<char*>("--duration"),
-                    const_cast<char*>("60"),           nullptr};
-    if (posix_spawn(&pid_, POISE_EMU_BIN, &fa, nullptr, argv, environ) != 0) pid_ = -1;
+    std::vector<char*> argv = {const_cast<char*>(POISE_EMU_BIN),  const_cast<char*>("--config"),
+                               const_cast<char*>(config.c_str()), const_cast<char*>("--duration"),
+                               const_cast<char*>("60")};
+    if (!firmware.empty()) {
+      argv.push_back(const_cast<char*>("--firmware"));
+      argv.push_back(const_cast<char*>(firmware.c_str()));
+    }
+    argv.push_back(nullptr);
+    if (posix_spawn(&pid_, POISE_EMU_BIN, &fa, nullptr, argv.data(), environ) != 0) pid_ = -1;
     posix_spawn_file_actions_destroy(&fa);
     ::close(fds[1]);
     out_ = fdopen(fds[0], "r");
@@ -144,6 +152,30 @@ TEST(EmuIntegration, FramedBoardSerialImuAndSsc32AgainstTheSimulatedRobot) {
   EXPECT_GT(robot.ssc32()->stats().replies_ok, 1u);  // QP read-back from the emulated SSC-32
   EXPECT_EQ(robot.ssc32()->stats().clamped, 0u);
 }
+
+#ifdef POISE_FIRMWARE_ELF
+// The same, with the board's real firmware image in simavr between the simulated robot's
+// sensing chain and the driver.
+TEST(EmuIntegration, FramedBoardThroughTheFirmwareImageAgainstTheSimulatedRobot) {
+  EmuProcess emu(POISE_FIRMWARE_ELF);
+  ASSERT_TRUE(emu.ready());
+  HwRobot robot(emu_config(emu, BoardProtocolKind::kFramed));
+  robot.activate();
+  const LoopResult r = run_loop(robot, 2.0);
+  robot.deactivate();
+  EXPECT_GT(r.fresh_current, r.cycles / 2);
+  EXPECT_GT(r.fresh_imu, r.cycles / 2);
+  EXPECT_GT(r.counts_sum, 0u);
+  EXPECT_NEAR(r.accel_norm, 9.8, 0.8);
+  EXPECT_GT(r.accel_z, 8.5);
+  EXPECT_EQ(r.device_lost, 0);
+  const CurrentBoardStats s = robot.current_board()->stats();
+  EXPECT_EQ(s.crc_errors + s.garbage_bytes + s.bad_header, 0u);
+  EXPECT_GT(s.samples, 100u);  // 100 Hz frames from the image
+  EXPECT_GT(s.imu_samples, 100u);
+  EXPECT_GT(robot.ssc32()->stats().moves_sent, 50u);
+}
+#endif
 
 TEST(EmuIntegration, LegacyBoardProtocolAgainstTheSimulatedRobot) {
   EmuProcess emu;

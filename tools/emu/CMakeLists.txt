@@ -11,4 +11,8 @@ if(POISE_WITH_SIM)
   add_executable(poise-emu poise_emu.cpp)
   target_link_libraries(poise-emu PRIVATE poise::emu_devices poise::sim poise::rt_tools
                         poise::imu yaml-cpp poise::warnings)
+  if(TARGET poise::avr_board)  # --firmware: the board's image in simavr
+    target_link_libraries(poise-emu PRIVATE poise::avr_board)
+    target_compile_definitions(poise-emu PRIVATE POISE_HAVE_AVR_BOARD)
+  endif()
 endif()

@@ -338,7 +338,7 @@ void PushEstimator::update_sums(double dt_s, Estimate& out) {
     }
     if (c != cfg_.waist_channel) total += ext[c];
   }
-  // The thesis's three numbers a cycle, per plane (SPEC §5).
+  // The thesis's three numbers a cycle, per plane (docs/method.md §5.2).
   out.sagittal_counts_prev = out.sagittal_counts;
   out.coronal_counts_prev = out.coronal_counts;
   out.sagittal_counts = sag_counts;
@@ -481,7 +481,7 @@ void PushEstimator::detect(int64_t t_ns, double dt_s, Estimate& out) {
 
 bool PushEstimator::foot_slipped() const {
   // A foot that slipped sideways: one leg's roll channels spike, the other leg and the sagittal
-  // joints stay quiet, and the body does not turn (SPEC §7, thesis §13.5.8).
+  // joints stay quiet, and the body does not turn (docs/method.md §7.4, thesis §13.5.8).
   const PushFeatures& f = st_.push.feat;
   double roll_leg[2] = {0, 0}, sag_all = 0;
   for (int leg = 0; leg < 2; ++leg) {

@@ -50,10 +50,8 @@ std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop.store(true); }
 
 const char* kHelp =
-    "usage: poise-emu --config FILE [--link-dir DIR] [--duration S] [--push SPEC]... [--seed N]
-"
-    "          [--frame-period-ms N] [--firmware ELF]
-"
+    "usage: poise-emu --config FILE [--link-dir DIR] [--duration S] [--push SPEC]... [--seed N]\n"
+    "          [--frame-period-ms N] [--firmware ELF]\n"
     "Serves the simulated robot over pseudo-terminals: current-sense board (legacy and framed,\n"
     "with serial IMU frames) and SSC-32. Prints '<device> <path>' lines, then 'ready'.\n"
     "FILE is poised's configuration (its 'sim:' entry is used) or a simulator YAML.\n"

@@ -6,7 +6,8 @@ add_library(poise_monitor_lib STATIC
   monitor_view.cpp)
 target_sources(poise_monitor_lib PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}
   FILES monitor_state.hpp)
-target_link_libraries(poise_monitor_lib PUBLIC poise::telemetry_sub PRIVATE poise::warnings)
+target_link_libraries(poise_monitor_lib PUBLIC poise::telemetry_sub
+  PRIVATE poise::rt_tools poise::warnings)
 
 add_executable(poise-monitor monitor_main.cpp)
 target_link_libraries(poise-monitor PRIVATE poise_monitor_lib poise::warnings)
@@ -18,4 +19,5 @@ target_link_libraries(poise_telemetry_demo_record PUBLIC poise_telemetry_types
 
 add_executable(poise-telemetry-demo demo_main.cpp)
 target_link_libraries(poise-telemetry-demo PRIVATE poise::telemetry poise_telemetry_demo_record
+  poise::rt_tools
   poise::warnings)

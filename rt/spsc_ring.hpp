@@ -11,9 +11,9 @@
 // read. So each side looks only at the slot it is about to use, a line it must touch anyway
 // to move the element: there is no shared index line bouncing between the cores on every
 // element, which is what an index-based ring (boost::lockfree::spsc_queue, or a ring with
-// cached indices) pays, and what dominates for small elements (docs/realtime.md has the
-// figures). The acquire load of the sequence makes the other side's last use of the slot
-// visible; the release store hands the slot over.
+// cached indices) pays, and what dominates for small elements (measured against boost:
+// figures in docs/results.md §1.2). The acquire load of the sequence makes the other side's last
+// use of the slot visible; the release store hands the slot over.
 //
 // Each side's position lives on a cache line of its own, as does the drop counter; the
 // counts each side publishes there are read only by size_approx(), off the hot path.

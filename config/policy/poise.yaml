@@ -62,10 +62,10 @@ feedback:
 
 # IMU PD baselines: offset = clamp(kp*(tilt - standing tilt) + kd*rate, +-max_rad), URDF joint
 # senses (pitch about +y, roll about +x): positive gains are stabilising.
-# ankle: a pure damper. With kp_pitch 1.0 (the old setting) the ankle offset turns the torso
-# it measures one for one, and with the servos' lag and play the settled robot fell over by
-# itself within 2 s (session 3); this is the stable setting that survived the most in the
-# R1 sweep (9.50 N·m front, 14.50 back, docs/policy.md).
+# ankle: a pure damper. A P term on the tilt (kp_pitch 1.0) turns the torso it measures one
+# for one, and with the servos' lag and play the settled robot falls over by itself within
+# 2 s; the damper is the stable setting that survives the most in the R1 sweep
+# (docs/results.md §5.1).
 ankle: {kp_pitch: 0.0, kd_pitch: 0.2, kp_roll: 0.0, kd_roll: 0.05, max_rad: 0.35}
 hip: {kp_pitch: 1.5, kd_pitch: 0.08, kp_roll: 1.0, kd_roll: 0.05, max_rad: 0.5}
 

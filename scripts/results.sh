@@ -1,0 +1,668 @@
+#!/usr/bin/env bash
+# Regenerates docs/results.md: runs every benchmark and campaign behind poise's measured figures
+# on this machine and writes their tables, each with the machine, the load and the commit.
+#
+# usage: scripts/results.sh [--size default|small] [--build DIR] [--out FILE] [--work DIR]
+#
+#   --size default  the sizes docs/results.md states (about 20 min on a 2-core machine)
+#   --size small    every step at a token size, to check the script itself (about 4 min);
+#                   the page then says so at the top
+#   --build DIR     a Release build directory (default build/); the needed targets are built
+#   --out FILE      the page to write (default docs/results.md)
+#   --work DIR      keep every raw output there (default: a temporary directory, removed)
+#
+# Needs root for SCHED_FIFO (cyclictest, poise-timing, the ring benchmark); without it those
+# steps run on the normal scheduler and the page says so. Exit 0 when every step ran, 1 when a
+# step failed (the page is still written, with the failure in place of the figure), 2 on a bad
+# argument.
+set -uo pipefail
+
+usage() { sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; }
+
+SIZE=default
+BUILD=build
+OUT=docs/results.md
+WORK=
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --size) SIZE="${2:-}"; shift 2 ;;
+    --build) BUILD="${2:-}"; shift 2 ;;
+    --out) OUT="${2:-}"; shift 2 ;;
+    --work) WORK="${2:-}"; shift 2 ;;
+    --help|-h) usage; exit 0 ;;
+    *) echo "results.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+  esac
+done
+case "$SIZE" in default|small) ;; *) echo "results.sh: --size: '$SIZE' is not default or small" >&2; exit 2 ;; esac
+
+ROOT="$(cd "$(dirname "$0")/.." && pwd)"
+cd "$ROOT"
+case "$BUILD" in /*) ;; *) BUILD="$ROOT/$BUILD" ;; esac
+case "$OUT" in /*) ;; *) OUT="$ROOT/$OUT" ;; esac
+if [ -z "$WORK" ]; then
+  WORK="$(mktemp -d /tmp/poise-results.XXXXXX)"
+  trap 'rm -rf "$WORK"' EXIT
+fi
+mkdir -p "$WORK"
+BIN="$BUILD/bin"
+
+# Sizes. default: what the page's figures are; small: a smoke test of this script.
+if [ "$SIZE" = default ]; then
+  TIMING_S=20; TIMING_ROUNDS=2; BENCH_MIN_TIME=0.2; RING_REPS=3
+  EST_TRIALS=150; EST_QUIET=6; FAST_TRIALS=150; BOUND_TRIALS=150
+  SWEEP_IT=6; LOW_TRIALS=100; GA_REPEAT=10; GA_POSE_SEEDS="1 2"; GA_POSE_THESIS=600
+  TEL_S=30; STANCE_ARGS=""; R1_EVALS=300; FUZZ_S=20
+else
+  TIMING_S=3; TIMING_ROUNDS=1; BENCH_MIN_TIME=0.01; RING_REPS=1
+  EST_TRIALS=20; EST_QUIET=1; FAST_TRIALS=20; BOUND_TRIALS=20
+  SWEEP_IT=2; LOW_TRIALS=10; GA_REPEAT=2; GA_POSE_SEEDS="1"; GA_POSE_THESIS=150
+  TEL_S=5; STANCE_ARGS="--quick"; R1_EVALS=60; FUZZ_S=3
+fi
+
+T0=$(date +%s)
+STEPS="$WORK/steps.jsonl"
+: > "$STEPS"
+FAILED=0
+
+# step NAME TITLE -- COMMAND...: runs COMMAND with stdout+stderr in $WORK/NAME.log, and records
+# its wall time, the load average before and after, and its exit status.
+step() {
+  local name="$1" title="$2"; shift 3
+  local l0 l1 s0 s1 rc
+  l0=$(cut -d' ' -f1-3 /proc/loadavg)
+  s0=$(date +%s.%N)
+  echo "results.sh: $title ..." >&2
+  "$@" > "$WORK/$name.log" 2>&1
+  rc=$?
+  s1=$(date +%s.%N)
+  l1=$(cut -d' ' -f1-3 /proc/loadavg)
+  [ $rc -eq 0 ] || { FAILED=1; echo "results.sh: $title: exit $rc (see $WORK/$name.log)" >&2; }
+  python3 -c 'import json,sys; print(json.dumps({"name":sys.argv[1],"title":sys.argv[2],
+    "cmd":sys.argv[3],"rc":int(sys.argv[4]),"wall_s":float(sys.argv[6])-float(sys.argv[5]),
+    "load_before":sys.argv[7],"load_after":sys.argv[8]}))' \
+    "$name" "$title" "$*" "$rc" "$s0" "$s1" "$l0" "$l1" >> "$STEPS"
+}
+
+# --- build -----------------------------------------------------------------------------------
+TARGETS="poised poise-bench poise-timing poise-model poise-campaign poise-stance poise-ga \
+poise-monitor poise-telemetry-demo"
+if [ ! -f "$BUILD/CMakeCache.txt" ]; then
+  cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release > "$WORK/configure.log" 2>&1 ||
+    { echo "results.sh: cmake configure failed (see $WORK/configure.log)" >&2; exit 1; }
+fi
+if ! grep -q '^CMAKE_BUILD_TYPE:STRING=Release' "$BUILD/CMakeCache.txt"; then
+  echo "results.sh: $BUILD is not a Release build" >&2; exit 2
+fi
+step build "Release build of the measured programs" -- cmake --build "$BUILD" -j2 --target $TARGETS
+[ -x "$BIN/poise-bench" ] || { echo "results.sh: the build failed (see $WORK/build.log)" >&2; exit 1; }
+T_BUILT=$(date +%s)
+
+# --- real time ---------------------------------------------------------------------------------
+if command -v cyclictest > /dev/null; then
+  step timing "poise-timing against cyclictest" -- python3 tools/timing/compare_cyclictest.py \
+    --seconds "$TIMING_S" --rounds "$TIMING_ROUNDS" --bin "$BIN" --json "$WORK/timing.json"
+fi
+RING_CMD=("$BIN/poise-bench" --benchmark_filter=throughput --benchmark_repetitions="$RING_REPS"
+  --benchmark_report_aggregates_only=true --benchmark_min_time="$BENCH_MIN_TIME"
+  --benchmark_format=json --benchmark_out="$WORK/rings.json")
+if chrt -f 50 true 2> /dev/null; then
+  step rings "rings against boost::lockfree, SCHED_FIFO 50" -- chrt -f 50 "${RING_CMD[@]}"
+else
+  step rings "rings against boost::lockfree (no SCHED_FIFO)" -- "${RING_CMD[@]}"
+fi
+
+# --- every hot path ----------------------------------------------------------------------------
+step bench "poise-bench, every benchmark" -- "$BIN/poise-bench" --benchmark_filter='-throughput' \
+  --benchmark_min_time="$BENCH_MIN_TIME" --benchmark_format=json --benchmark_out="$WORK/bench.json"
+
+# --- the robot model ---------------------------------------------------------------------------
+step model "poise-model checks" -- "$BIN/poise-model" \
+  --config config/robots/tigerbot/tigerbot.yaml --json "$WORK/model.json"
+
+# --- estimation --------------------------------------------------------------------------------
+step est "estimation campaign, thesis board, hold and poise" -- "$BIN/poise-campaign" \
+  --config config/estimators/tigerbot_campaign.yaml --trials "$EST_TRIALS" \
+  --quiet-trials "$EST_QUIET" --seed 2 --controllers hold,poise --no-progress \
+  --json "$WORK/est.json"
+step fast "estimation campaign, fast board, hold" -- "$BIN/poise-campaign" \
+  --config config/estimators/tigerbot_fastboard_campaign.yaml --trials "$FAST_TRIALS" \
+  --quiet-trials "$EST_QUIET" --seed 2 --no-progress --json "$WORK/fast.json"
+step series "estimation campaign with series, for the latency bound" -- "$BIN/poise-campaign" \
+  --config config/estimators/tigerbot_campaign.yaml --trials "$BOUND_TRIALS" --quiet-trials 0 \
+  --seed 2 --series --no-progress --json "$WORK/series.json"
+step bound47 "latency bound, the thesis's board and faster RCs" -- python3 \
+  tools/campaign/latency_bound.py "$WORK/series.json"
+step bound16 "latency bound, 16 conversions averaged" -- python3 \
+  tools/campaign/latency_bound.py "$WORK/series.json" --sigma 0.145 --taus 1,0
+
+# --- policy ------------------------------------------------------------------------------------
+step sweep "impulse sweep, R1, every controller" -- "$BIN/poise-campaign" \
+  --config config/estimators/tigerbot_campaign.yaml --controllers poise,thesis,passive,ankle,hip \
+  --regions R1 --sweep impulse --sweep-iterations "$SWEEP_IT" --no-progress \
+  --json "$WORK/sweep.json"
+step low "hard low pushes, poise and hold" -- "$BIN/poise-campaign" \
+  --config config/policy/hard_low_pushes_campaign.yaml --trials "$LOW_TRIALS" --quiet-trials 0 \
+  --seed 5 --regions R4,R5,R6,R7,R8 --magnitudes hard --controllers poise,hold --no-progress \
+  --json "$WORK/low.json"
+for c in passive poise; do
+  step "demo_$c" "poised, chest push, $c" -- "$BIN/poised" --config config/tigerbot.yaml \
+    --driver sim --deterministic --duration 5 --push R1:medium@1.0 --controller "$c" \
+    --no-telemetry --report "$WORK/demo_$c.json"
+done
+step stance "poise-stance" -- "$BIN/poise-stance" --config config/policy/stance.yaml \
+  --json "$WORK/stance.json" $STANCE_ARGS
+
+# --- what a pose answer can do: R1, symmetric poses, 20 ms delay ------------------------------
+# tools/ga/r1_bound.yaml at its pushes (about 1.5x passive's), and a copy at about 2x.
+r1_bound() {
+  local cfg="$1" out="$2"
+  "$BIN/poise-ga" poses --config "$cfg" --out "$out" --no-progress --evals "$R1_EVALS"
+}
+sed -e "s|\.\./\.\./|$ROOT/|g" -e 's/R1:11Nm@/R1:15Nm@/' -e 's/R1:16.5Nm@/R1:22Nm@/' \
+  tools/ga/r1_bound.yaml > "$WORK/r1_bound_2x.yaml"
+step r1 "pose bound, R1 about 1.5x passive" -- r1_bound tools/ga/r1_bound.yaml "$WORK/r1.yaml"
+step r1_2x "pose bound, R1 about 2x passive" -- r1_bound "$WORK/r1_bound_2x.yaml" "$WORK/r1_2x.yaml"
+
+# --- the pose optimiser ------------------------------------------------------------------------
+step ga_table "optimisers on the test functions" -- python3 tools/ga/measure_table.py "$BUILD" \
+  --evals 5000 --repeat "$GA_REPEAT" --out "$WORK/ga_table" \
+  --variant "thesis 1 %/bit:--mutation 0.01"
+# shellcheck disable=SC2086
+step ga_poses "thesis GA against CMA-ES on chest_front_hard" -- python3 tools/ga/measure_poses.py \
+  "$BUILD" --cell chest_front_hard --seeds $GA_POSE_SEEDS --thesis-evals "$GA_POSE_THESIS" \
+  --variant "cmaes l10 s50:--cmaes-population 10 --cmaes-initial-sample 50" \
+  --out-dir "$WORK/ga_poses"
+
+# --- telemetry ---------------------------------------------------------------------------------
+telemetry_loss() {
+  export POISE_DDS_CONFIG="$ROOT/config/dds/loopback.xml"
+  local dom=$((20 + $$ % 200))
+  "$BIN/poise-monitor" --domain "$dom" --plain --until-publisher-stops \
+    --duration $((TEL_S + 40)) > "$WORK/monitor.txt" 2>&1 &
+  local mon=$!
+  "$BIN/poise-telemetry-demo" --domain "$dom" --duration "$TEL_S" --wait-subscriber 10
+  local rc=$?
+  wait "$mon" || rc=1
+  tail -20 "$WORK/monitor.txt"
+  return $rc
+}
+step telemetry "telemetry over loopback" -- telemetry_loss
+
+# --- firmware ----------------------------------------------------------------------------------
+firmware_size() {
+  cmake --build "$BUILD" -j2 --target poise-firmware > /dev/null || return 1
+  local elf
+  elf=$(find "$BUILD" -name 'poise-current-board.elf' | head -1)
+  [ -n "$elf" ] || return 1
+  avr-size -C --mcu=atmega2560 "$elf"
+}
+if command -v avr-g++ > /dev/null && command -v avr-size > /dev/null; then
+  step firmware "current-board firmware size" -- firmware_size
+fi
+
+# --- fuzzing -----------------------------------------------------------------------------------
+if command -v clang++ > /dev/null; then
+  step fuzz "fuzzing the parsers (libFuzzer, ASan + UBSan)" -- env POISE_FUZZ_BUILD="$ROOT/build-fuzz" \
+    bash tests/fuzz/run.sh "$FUZZ_S"
+fi
+
+T1=$(date +%s)
+
+# --- the page ----------------------------------------------------------------------------------
+python3 - "$WORK" "$OUT" "$SIZE" "$T0" "$T_BUILT" "$T1" <<'PY'
+import glob, json, os, re, subprocess, sys
+
+work, out, size, t0, t_built, t1 = sys.argv[1], sys.argv[2], sys.argv[3], *map(int, sys.argv[4:7])
+steps = {}
+for line in open(os.path.join(work, "steps.jsonl")):
+    s = json.loads(line)
+    steps[s["name"]] = s
+
+
+def sh(cmd):
+    try:
+        return subprocess.run(cmd, shell=True, capture_output=True, text=True).stdout.strip()
+    except OSError:
+        return ""
+
+
+def load(name):
+    try:
+        with open(os.path.join(work, name)) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return None
+
+
+def log(name):
+    try:
+        return open(os.path.join(work, name + ".log")).read()
+    except OSError:
+        return ""
+
+
+cpu = sh("lscpu | sed -n 's/^Model name: *//p' | head -1") or "unknown CPU"
+cores = sh("nproc") or "?"
+kernel = sh("uname -r")
+preempt = "PREEMPT_RT" if "PREEMPT_RT" in sh("uname -v") else "not PREEMPT_RT"
+commit = sh("git rev-parse --short=12 HEAD")
+dirty = " (with local changes)" if sh("git status --porcelain --untracked-files=no") else ""
+machine = f"{cpu}, {cores} cores, Linux {kernel} ({preempt})"
+root = os.geteuid() == 0
+
+L = []
+w = L.append
+
+
+def stamp(*names):
+    """The machine, the load and the commit a figure was measured at, and its command."""
+    for n in names:
+        s = steps.get(n)
+        if not s:
+            continue
+        status = "" if s["rc"] == 0 else f" — **failed, exit {s['rc']}**"
+        w(f"*{s['title']}: {s['wall_s']:.0f} s wall, load average {s['load_before']} → "
+          f"{s['load_after']}; {machine}; commit {commit}{dirty}{status}.*")
+        w("")
+        w("```sh")
+        cmd = s["cmd"].replace(os.getcwd() + "/", "")
+        w(cmd)
+        w("```")
+        w("")
+
+
+def fmt(x, nd=1):
+    return "—" if x is None else f"{x:.{nd}f}"
+
+
+def pct(x):
+    return "—" if x is None else f"{100 * x:.1f} %"
+
+
+def g(d, *keys, default=None):
+    for k in keys:
+        if not isinstance(d, dict) or k not in d:
+            return default
+        d = d[k]
+    return d
+
+
+w("# Measured figures")
+w("")
+w("Generated by `scripts/results.sh` — do not edit by hand; run the script again. Every figure "
+  "below was measured by the command printed under it, on the machine, at the load and at the "
+  "commit stated there. The machine is shared: the load average says how much else ran.")
+w("")
+w(f"- machine: {machine}")
+w(f"- commit: {commit}{dirty}; run {sh('date -u -d @%d +%%Y-%%m-%%dT%%H:%%MZ' % t0)}")
+w(f"- run time: {(t1 - t_built) / 60:.1f} min of measuring (after {t_built - t0} s of build)")
+w(f"- size: `--size {size}`" + ("" if size == "default" else
+  " — **token sizes to check the script: these figures are not the project's**"))
+if not root:
+    w("- not run as root: SCHED_FIFO was refused, the real-time figures are on the normal scheduler")
+w("")
+
+# ---------------------------------------------------------------- real time
+w("## 1. Real time")
+w("")
+w("### 1.1 Wake-up latency against cyclictest (1 kHz, SCHED_FIFO 80, CPU 1)")
+w("")
+t = load("timing.json")
+if t:
+    w("| round | cyclictest p50 / p99 / max (µs) | poise-timing p50 / p99 / max (µs) | poise overruns | heap allocations in the loop |")
+    w("|---|---|---|---|---|")
+    for i, r in enumerate(t["rounds"], 1):
+        c, p = r["cyclictest"], r["poise"]
+        w(f"| {i} | {c['p50']:.0f} / {c['p99']:.0f} / {c['max']:.0f} | {p['p50']:.1f} / "
+          f"{p['p99']:.1f} / {p['max']:.0f} | {p['overruns']} | {p['heap_allocations_in_loop']} |")
+    w("")
+    w(f"p99 of poise-timing ÷ p99 of cyclictest, on the rounds' means: "
+      f"**{t['p99_ratio_of_means']:.2f}×** ({t['poise_p99_us_mean']:.1f} against "
+      f"{t['cyclictest_p99_us_mean']:.1f} µs); overruns {t['poise_overruns_total']} in "
+      f"{t['rounds'] and len(t['rounds']) * t['seconds_per_round']} s.")
+    w("")
+else:
+    w("Not measured (cyclictest missing or the step failed).")
+    w("")
+stamp("timing")
+
+w("### 1.2 Rings against boost::lockfree::spsc_queue")
+w("")
+w("Items per second through 1024 slots, producer on CPU 1, consumer on CPU 0, median of the "
+  "repetitions.")
+w("")
+rb = load("rings.json")
+if rb:
+    med = {}
+    for b in rb.get("benchmarks", []):
+        if b.get("aggregate_name", "median") != "median" and b.get("run_type") == "aggregate":
+            continue
+        name = b.get("run_name", b["name"]).split("/repeats")[0]
+        if "items_per_second" in b:
+            med[name] = b["items_per_second"]
+    rows = {}
+    for name, v in med.items():
+        m = re.match(r"BM_(poise|boost)\w*?/?(\d+)?", name)
+        kind = "poise" if "poise" in name else ("boost" if "boost" in name else None)
+        sz = re.search(r"(\d+)(?!.*\d)", name)
+        if kind and sz:
+            rows.setdefault(sz.group(1), {})[kind] = v
+    if rows:
+        w("| element (bytes) | poise items/s | boost items/s | poise ÷ boost |")
+        w("|---|---|---|---|")
+        for sz in sorted(rows, key=int):
+            p, b = rows[sz].get("poise"), rows[sz].get("boost")
+            ratio = f"{p / b:.2f}" if p and b else "—"
+            w(f"| {sz} | {p / 1e6:.1f} M | {b / 1e6:.1f} M | {ratio} |" if p and b else
+              f"| {sz} | {p} | {b} | — |")
+        w("")
+    else:
+        for name, v in sorted(med.items()):
+            w(f"- `{name}`: {v / 1e6:.1f} M items/s")
+        w("")
+stamp("rings")
+
+# ---------------------------------------------------------------- benchmarks
+w("## 2. Hot paths (poise-bench)")
+w("")
+w("Every Google Benchmark in poise-bench but the ring throughput (1.2). CPU time is the "
+  "thread's own; wall time includes what the machine's load took from it.")
+w("")
+bj = load("bench.json")
+if bj:
+    w("| benchmark | CPU | wall | counters |")
+    w("|---|---|---|---|")
+    for b in bj.get("benchmarks", []):
+        if b.get("run_type") == "aggregate":
+            continue
+        unit = b.get("time_unit", "ns")
+        extra = []
+        for k, v in b.items():
+            if k in ("name", "run_name", "run_type", "repetitions", "repetition_index", "threads",
+                     "iterations", "real_time", "cpu_time", "time_unit", "family_index",
+                     "per_family_instance_index", "aggregate_name", "label", "error_occurred",
+                     "error_message"):
+                continue
+            if isinstance(v, (int, float)):
+                extra.append(f"{k} {v:.3g}")
+        w(f"| `{b['name']}` | {b['cpu_time']:.3g} {unit} | {b['real_time']:.3g} {unit} | "
+          f"{', '.join(extra)} |")
+    w("")
+    ctx = bj.get("context", {})
+    w(f"Google Benchmark on {ctx.get('num_cpus', '?')} CPUs at "
+      f"{ctx.get('mhz_per_cpu', '?')} MHz; library built as {ctx.get('library_build_type', '?')}.")
+    w("")
+stamp("bench")
+
+# ---------------------------------------------------------------- model
+w("## 3. The robot model (poise-model)")
+w("")
+m = load("model.json")
+if m:
+    def walk(d, prefix=""):
+        for k, v in d.items():
+            key = f"{prefix}{k}"
+            if isinstance(v, dict):
+                yield from walk(v, key + ".")
+            elif isinstance(v, (int, float, bool)) and not isinstance(v, bool):
+                yield key, v
+            elif isinstance(v, bool):
+                yield key, v
+    w("| check | value |")
+    w("|---|---|")
+    for k, v in walk(m):
+        if isinstance(v, float):
+            v = f"{v:.3g}"
+        w(f"| `{k}` | {v} |")
+    w("")
+stamp("model")
+
+# ---------------------------------------------------------------- estimation
+w("## 4. Estimation (poise-campaign)")
+w("")
+w("Seeded simulated pushes at random points within each region's area; the estimator's "
+  "shipped trained file; every controller meets the same pushes. Latency is from the push's "
+  "start; the ratio is on the pushes both detectors detected.")
+w("")
+
+
+def est_rows(summary, label):
+    for ctl, s in summary.items():
+        det = s.get("detection", {})
+        fa = s.get("false_alarms", {})
+        yield (f"| {label}, `{ctl}` | {s.get('pushed_trials')} | {pct(g(s, 'region', 'lda', 'accuracy'))} "
+               f"(rules {pct(g(s, 'region', 'rules', 'accuracy'))}) | "
+               f"{pct(g(s, 'magnitude_class', 'accuracy'))} | "
+               f"{pct(g(s, 'magnitude_error', 'rms_relative'))} (n {g(s, 'magnitude_error', 'n')}) | "
+               f"{fmt(g(det, 'current', 'p50_ms'))} / {fmt(g(det, 'current', 'p95_ms'))} | "
+               f"{fmt(g(det, 'imu', 'p50_ms'))} / {fmt(g(det, 'imu', 'p95_ms'))} | "
+               f"{fmt(g(det, 'ratio_p50'), 2)} | "
+               f"{fmt(g(det, 'supply_one_count', 'p50_ms'))} | "
+               f"{pct(s.get('direction_accuracy'))} | "
+               f"{fa.get('current')} / {fa.get('imu')} in {fmt(fa.get('quiet_minutes'), 2)} min | "
+               f"{s.get('fallen')} |")
+
+
+e, f = load("est.json"), load("fast.json")
+if e or f:
+    w("| board, controller | pushes | region (trained) | class | magnitude RMS error | latency current p50 / p95 (ms) | IMU-only p50 / p95 (ms) | ratio p50 | bound: supply 1 count p50 (ms) | direction | false alarms current / IMU | fallen |")
+    w("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    if e:
+        for r in est_rows(e.get("summary", {}), "thesis board (RC 47 ms)"):
+            w(r)
+    if f:
+        for r in est_rows(f.get("summary", {}), "fast board (RC 1 ms, 16 conversions)"):
+            w(r)
+    w("")
+    w("Region is the reported (trained linear) classifier; rules are the thesis's trends "
+      "(docs/method.md §7.3). Class: soft ≤ 2.75 < medium ≤ 5.5 < hard N·m. The magnitude "
+      "error is over pushes below saturation (true ≤ 5 N·m, no channel at full scale).")
+    w("")
+stamp("est", "fast")
+
+w("### 4.1 The latency bound")
+w("")
+w("The earliest time any current-based detector could call a push on a given board "
+  "(docs/estimation.md, \"The bound\"), from the simulator's true supply currents of the "
+  "same pushes:")
+w("")
+for n in ("bound47", "bound16"):
+    txt = log(n).strip()
+    if txt:
+        w("```")
+        w(txt)
+        w("```")
+        w("")
+stamp("series", "bound47", "bound16")
+
+# ---------------------------------------------------------------- policy
+w("## 5. Balancing (policy)")
+w("")
+w("### 5.1 Survival against impulse, R1 front and behind")
+w("")
+sw = load("sweep.json")
+if sw and "sweep" in sw:
+    s = sw["sweep"]
+    w("| controller | region | direction | largest survived (N·m) | impulse (N·m·s) | survived trials | back to standing |")
+    w("|---|---|---|---|---|---|---|")
+    for c in s.get("cells", []):
+        w(f"| {c['controller']} | {c['region']} | {c['direction']} | "
+          f"{c['largest_survived_Nm']:.2f}{'+' if c.get('capped') else ''} | "
+          f"{c['largest_survived_impulse_Nms']:.3f} | {c['survived']} | "
+          f"{100 * c['returned_share']:.0f} % |")
+    w("")
+    rat = s.get("ratios", {})
+    if rat:
+        w("| region / direction | poise ÷ passive | poise ÷ best of ankle, hip, thesis |")
+        w("|---|---|---|")
+        for k, r in rat.items():
+            w(f"| {k} | {fmt(r.get('poise_over_passive'), 2)} | "
+              f"{fmt(r.get('poise_over_best_of_ankle_hip_thesis'), 2)} |")
+        w("")
+    w(f"Bisection over the half-sine push's peak torque about the feet "
+      f"({s.get('duration_s', 0.1)} s), seeded, every controller meeting the same seed at the "
+      "same step; survived = not fallen 3 s after the push; back to standing = controller "
+      "standing, tilt within 1° of the pre-push tilt, no second swing.")
+    w("")
+stamp("sweep")
+
+w("### 5.2 Hard pushes low on the body")
+w("")
+lo = load("low.json")
+if lo:
+    w("| controller | pushes | fallen |")
+    w("|---|---|---|")
+    for ctl, s in lo.get("summary", {}).items():
+        w(f"| `{ctl}` | {s.get('pushed_trials')} | {s.get('fallen')} |")
+    w("")
+    w("R4–R8, 8–14 N·m, random points (config/policy/hard_low_pushes_campaign.yaml).")
+    w("")
+if e:
+    w("On the estimation campaign's pushes over all regions (4, `est` above) the falls were: " +
+      ", ".join(f"`{c}` {s.get('fallen')}" for c, s in e.get("summary", {}).items()) + ".")
+    w("")
+stamp("low")
+
+w("### 5.3 One chest push, as the demo runs it")
+w("")
+rows = []
+for c in ("passive", "poise"):
+    r = load(f"demo_{c}.json")
+    if r:
+        ev = (r.get("events") or [{}])[0]
+        rows.append(f"| `{c}` | {fmt(r.get('max_tilt_deg'), 2)}° | {r.get('fallen')} | "
+                    f"{ev.get('region', '—')} {ev.get('class', '')} | "
+                    f"{fmt(ev.get('detect_latency_ms'))} ms | {r.get('safe_mode_entries')} |")
+if rows:
+    w("| controller | largest tilt | fallen | estimate | detection latency | safe-mode entries |")
+    w("|---|---|---|---|---|---|")
+    L.extend(rows)
+    w("")
+stamp("demo_passive", "demo_poise")
+
+w("### 5.4 Standing cheaply (poise-stance)")
+w("")
+st = load("stance.json")
+if st:
+    def stance_row(label, d):
+        if not isinstance(d, dict):
+            return None
+        p = d.get("params", d.get("stance", {}))
+        return (f"| {label} | {fmt(p.get('knee_rad'), 2)} | {fmt(p.get('ankle_rad'), 2)} | "
+                f"{fmt(p.get('hip_rad'), 2)} | {fmt(p.get('width_rad'), 2)} | "
+                f"{fmt(d.get('sensed_A'), 3)} A | {fmt(d.get('total_A'), 3)} A |")
+    rows = [stance_row("default (robot YAML `standing`)", st.get("default")),
+            stance_row("cheapest stable", st.get("best"))]
+    rows = [r for r in rows if r]
+    if rows:
+        w("| stance | knee | ankle | hip | width | sensed current (11 channels) | all servos |")
+        w("|---|---|---|---|---|---|---|")
+        L.extend(rows)
+        w("")
+    w(f"Saving: **{fmt(st.get('saving_sensed_pct'))} %** of the sensed current "
+      f"({fmt(st.get('saving_total_pct'))} % over all servos), goal {fmt(st.get('goal_pct'), 0)} %; "
+      f"{st.get('evaluations')} stances simulated.")
+    w("")
+stamp("stance")
+
+w("### 5.5 What a pose answer can do (R1, symmetric poses, 20 ms delay)")
+w("")
+w("CMA-ES in the simulator for the best pose held open loop from 20 ms after the push's start "
+  "(about poise's detection time for hard pushes), reached over 50 ms, both legs alike "
+  "(tools/ga/r1_bound.yaml). Objective: < 1.1 stands (the lower, the calmer), ≥ 2 falls.")
+w("")
+rows = []
+for n in ("r1", "r1_2x"):
+    rec = load(f"{n}.yaml.run.json")
+    for c in (rec or {}).get("cells", []):
+        sd = c.get("standing", {})
+        rows.append(f"| `{c.get('push')}` | {fmt(c.get('objective'), 3)} | "
+                    f"{'falls' if c.get('fallen') else 'stands'} | {fmt(sd.get('objective'), 3)} | "
+                    f"{c.get('evaluations')} |")
+if rows:
+    w("| push | best pose's objective | best pose | standing still's objective | evaluations |")
+    w("|---|---|---|---|---|")
+    L.extend(rows)
+    w("")
+stamp("r1", "r1_2x")
+
+# ---------------------------------------------------------------- GA
+w("## 6. The pose optimiser (poise-ga)")
+w("")
+w("### 6.1 Test functions, D = 30, 5000 evaluations")
+w("")
+txt = log("ga_table").strip()
+if txt:
+    L.extend([ln for ln in txt.splitlines() if ln.startswith("|") or ln.startswith("D =")])
+    w("")
+stamp("ga_table")
+w("### 6.2 Thesis GA against CMA-ES on `chest_front_hard`")
+w("")
+txt = log("ga_poses").strip()
+if txt:
+    L.extend(txt.splitlines())
+    w("")
+stamp("ga_poses")
+
+# ---------------------------------------------------------------- telemetry
+w("## 7. Telemetry over loopback (1 kHz)")
+w("")
+txt = log("telemetry").strip()
+if txt:
+    w("The monitor's closing summary (per topic: received, sequence gaps, received ÷ the "
+      "publisher's own count):")
+    w("")
+    w("```")
+    L.extend(txt.splitlines()[-20:])
+    w("```")
+    w("")
+stamp("telemetry")
+
+# ---------------------------------------------------------------- firmware
+if "firmware" in steps:
+    w("## 8. Current-board firmware size (ATmega2560)")
+    w("")
+    w("```")
+    L.extend(log("firmware").strip().splitlines())
+    w("```")
+    w("")
+    stamp("firmware")
+
+if "fuzz" in steps:
+    w("## 9. Fuzzing the parsers")
+    w("")
+    rows, cur = [], None
+    for ln in log("fuzz").splitlines():
+        m = re.match(r"^== (\S+)", ln)
+        if m:
+            cur = {"t": m.group(1)}
+            rows.append(cur)
+        m = re.match(r"^stat::(number_of_executed_units|average_exec_per_sec|peak_rss_mb):\s+(\d+)", ln)
+        if m and cur is not None:
+            cur[m.group(1)] = int(m.group(2))
+    if rows:
+        w("| target | runs | runs/s | peak RSS (MB) |")
+        w("|---|---|---|---|")
+        for r in rows:
+            w(f"| `{r['t']}` | {r.get('number_of_executed_units', '—')} | "
+              f"{r.get('average_exec_per_sec', '—')} | {r.get('peak_rss_mb', '—')} |")
+        w("")
+    w("No crash, sanitizer report or violated property." if steps["fuzz"]["rc"] == 0 else
+      "**A target failed: its reproducer is in build-fuzz/.**")
+    w("")
+    stamp("fuzz")
+
+failed = [s["title"] for s in steps.values() if s["rc"] != 0]
+if failed:
+    w("## Steps that failed")
+    w("")
+    for t in failed:
+        w(f"- {t}")
+    w("")
+
+with open(out, "w") as fh:
+    fh.write("\n".join(L).rstrip() + "\n")
+print(f"results.sh: wrote {out}", file=sys.stderr)
+PY
+echo "results.sh: $(( ($(date +%s) - T0) / 60 )) min in all" >&2
+exit $FAILED

@@ -4,8 +4,8 @@
 #
 # usage: scripts/results.sh [--size default|small] [--build DIR] [--out FILE] [--work DIR]
 #
-#   --size default  the sizes docs/results.md states (about 20 min on a 2-core machine)
-#   --size small    every step at a token size, to check the script itself (about 4 min);
+#   --size default  the sizes docs/results.md states (about 25 min on a loaded 2-core machine)
+#   --size small    every step at a token size, to check the script itself (about 10 min);
 #                   the page then says so at the top
 #   --build DIR     a Release build directory (default build/); the needed targets are built
 #   --out FILE      the page to write (default docs/results.md)
@@ -49,9 +49,9 @@ BIN="$BUILD/bin"
 # Sizes. default: what the page's figures are; small: a smoke test of this script.
 if [ "$SIZE" = default ]; then
   TIMING_S=20; TIMING_ROUNDS=2; BENCH_MIN_TIME=0.2; RING_REPS=3
-  EST_TRIALS=150; EST_QUIET=6; FAST_TRIALS=150; BOUND_TRIALS=150
-  SWEEP_IT=6; LOW_TRIALS=100; GA_REPEAT=10; GA_POSE_SEEDS="1 2"; GA_POSE_THESIS=600
-  TEL_S=30; STANCE_ARGS=""; R1_EVALS=300; FUZZ_S=20
+  EST_TRIALS=100; EST_QUIET=3; FAST_TRIALS=100; BOUND_TRIALS=60
+  SWEEP_IT=5; LOW_TRIALS=60; GA_REPEAT=5; GA_POSE_SEEDS="3"; GA_POSE_THESIS=600
+  TEL_S=30; STANCE_ARGS=""; R1_EVALS=300; FUZZ_S=10
 else
   TIMING_S=3; TIMING_ROUNDS=1; BENCH_MIN_TIME=0.01; RING_REPS=1
   EST_TRIALS=20; EST_QUIET=1; FAST_TRIALS=20; BOUND_TRIALS=20
@@ -60,6 +60,9 @@ else
 fi
 
 T0=$(date +%s)
+COMMIT=$(git rev-parse --short=12 HEAD)
+if [ -n "$(git status --porcelain --untracked-files=no)" ]; then COMMIT="$COMMIT (with local changes)"; fi
+export COMMIT
 STEPS="$WORK/steps.jsonl"
 : > "$STEPS"
 FAILED=0
@@ -80,7 +83,8 @@ step() {
   python3 -c 'import json,sys; print(json.dumps({"name":sys.argv[1],"title":sys.argv[2],
     "cmd":sys.argv[3],"rc":int(sys.argv[4]),"wall_s":float(sys.argv[6])-float(sys.argv[5]),
     "load_before":sys.argv[7],"load_after":sys.argv[8]}))' \
-    "$name" "$title" "$*" "$rc" "$s0" "$s1" "$l0" "$l1" >> "$STEPS"
+    "$name" "$title" "${STEP_CMD:-$*}" "$rc" "$s0" "$s1" "$l0" "$l1" >> "$STEPS"
+  STEP_CMD=
 }
 
 # --- build -----------------------------------------------------------------------------------
@@ -160,14 +164,18 @@ r1_bound() {
 }
 sed -e "s|\.\./\.\./|$ROOT/|g" -e 's/R1:11Nm@/R1:15Nm@/' -e 's/R1:16.5Nm@/R1:22Nm@/' \
   tools/ga/r1_bound.yaml > "$WORK/r1_bound_2x.yaml"
+STEP_CMD="$BIN/poise-ga poses --config tools/ga/r1_bound.yaml --out r1.yaml --no-progress --evals $R1_EVALS"
 step r1 "pose bound, R1 about 1.5x passive" -- r1_bound tools/ga/r1_bound.yaml "$WORK/r1.yaml"
+STEP_CMD="$BIN/poise-ga poses --config r1_bound_2x.yaml --out r1_2x.yaml --no-progress --evals $R1_EVALS   # r1_bound.yaml with the pushes at 15 and 22 N·m"
 step r1_2x "pose bound, R1 about 2x passive" -- r1_bound "$WORK/r1_bound_2x.yaml" "$WORK/r1_2x.yaml"
 
 # --- the pose optimiser ------------------------------------------------------------------------
+STEP_CMD="python3 tools/ga/measure_table.py build --evals 5000 --repeat $GA_REPEAT --variant \"thesis 1 %/bit:--mutation 0.01\""
 step ga_table "optimisers on the test functions" -- python3 tools/ga/measure_table.py "$BUILD" \
   --evals 5000 --repeat "$GA_REPEAT" --out "$WORK/ga_table" \
   --variant "thesis 1 %/bit:--mutation 0.01"
 # shellcheck disable=SC2086
+STEP_CMD="python3 tools/ga/measure_poses.py build --cell chest_front_hard --seeds $GA_POSE_SEEDS --thesis-evals $GA_POSE_THESIS --variant \"cmaes l10 s50:--cmaes-population 10 --cmaes-initial-sample 50\" --out-dir ga_poses"
 step ga_poses "thesis GA against CMA-ES on chest_front_hard" -- python3 tools/ga/measure_poses.py \
   "$BUILD" --cell chest_front_hard --seeds $GA_POSE_SEEDS --thesis-evals "$GA_POSE_THESIS" \
   --variant "cmaes l10 s50:--cmaes-population 10 --cmaes-initial-sample 50" \
@@ -186,6 +194,9 @@ telemetry_loss() {
   tail -20 "$WORK/monitor.txt"
   return $rc
 }
+STEP_CMD="export POISE_DDS_CONFIG=config/dds/loopback.xml
+$BIN/poise-monitor --domain D --plain --until-publisher-stops --duration $((TEL_S + 40)) > monitor.txt &
+$BIN/poise-telemetry-demo --domain D --duration $TEL_S --wait-subscriber 10"
 step telemetry "telemetry over loopback" -- telemetry_loss
 
 # --- firmware ----------------------------------------------------------------------------------
@@ -197,6 +208,7 @@ firmware_size() {
   avr-size -C --mcu=atmega2560 "$elf"
 }
 if command -v avr-g++ > /dev/null && command -v avr-size > /dev/null; then
+  STEP_CMD="cmake --build build --target poise-firmware && avr-size -C --mcu=atmega2560 build/firmware/poise-current-board.elf"
   step firmware "current-board firmware size" -- firmware_size
 fi
 
@@ -245,8 +257,8 @@ cpu = sh("lscpu | sed -n 's/^Model name: *//p' | head -1") or "unknown CPU"
 cores = sh("nproc") or "?"
 kernel = sh("uname -r")
 preempt = "PREEMPT_RT" if "PREEMPT_RT" in sh("uname -v") else "not PREEMPT_RT"
-commit = sh("git rev-parse --short=12 HEAD")
-dirty = " (with local changes)" if sh("git status --porcelain --untracked-files=no") else ""
+commit = os.environ.get("COMMIT") or sh("git rev-parse --short=12 HEAD")
+dirty = ""
 machine = f"{cpu}, {cores} cores, Linux {kernel} ({preempt})"
 root = os.geteuid() == 0
 
@@ -265,10 +277,21 @@ def stamp(*names):
           f"{s['load_after']}; {machine}; commit {commit}{dirty}{status}.*")
         w("")
         w("```sh")
-        cmd = s["cmd"].replace(os.getcwd() + "/", "")
+        cmd = s["cmd"].replace(os.getcwd() + "/", "").replace(work.rstrip("/") + "/", "")
         w(cmd)
         w("```")
         w("")
+
+
+def tables(lines):
+    """Markdown needs a blank line between a paragraph and a table."""
+    out = []
+    for ln in lines:
+        is_row = ln.startswith("|")
+        if out and out[-1] != "" and is_row != out[-1].startswith("|"):
+            out.append("")
+        out.append(ln)
+    return out
 
 
 def fmt(x, nd=1):
@@ -389,8 +412,7 @@ if bj:
           f"{', '.join(extra)} |")
     w("")
     ctx = bj.get("context", {})
-    w(f"Google Benchmark on {ctx.get('num_cpus', '?')} CPUs at "
-      f"{ctx.get('mhz_per_cpu', '?')} MHz; library built as {ctx.get('library_build_type', '?')}.")
+    w(f"Google Benchmark on {ctx.get('num_cpus', '?')} CPUs at {ctx.get('mhz_per_cpu', '?')} MHz.")
     w("")
 stamp("bench")
 
@@ -518,7 +540,7 @@ if lo:
     w("R4–R8, 8–14 N·m, random points (config/policy/hard_low_pushes_campaign.yaml).")
     w("")
 if e:
-    w("On the estimation campaign's pushes over all regions (4, `est` above) the falls were: " +
+    w("On the estimation campaign's pushes over all regions (§4) the falls were: " +
       ", ".join(f"`{c}` {s.get('fallen')}" for c, s in e.get("summary", {}).items()) + ".")
     w("")
 stamp("low")
@@ -593,14 +615,15 @@ w("### 6.1 Test functions, D = 30, 5000 evaluations")
 w("")
 txt = log("ga_table").strip()
 if txt:
-    L.extend([ln for ln in txt.splitlines() if ln.startswith("|") or ln.startswith("D =")])
+    lines = [ln for ln in txt.splitlines() if ln.startswith("|") or ln.startswith("D =")]
+    L.extend(tables(lines))
     w("")
 stamp("ga_table")
 w("### 6.2 Thesis GA against CMA-ES on `chest_front_hard`")
 w("")
 txt = log("ga_poses").strip()
 if txt:
-    L.extend(txt.splitlines())
+    L.extend(tables(txt.splitlines()))
     w("")
 stamp("ga_poses")
 

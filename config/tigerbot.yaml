@@ -24,5 +24,14 @@ rt:
 safety:
   max_consecutive_overruns: 5   # this many missed deadlines in a row: safe stance
   recover_hold_s: 0.5           # reasons gone this long before following the policy again
+health:                         # what a sensor can hide (rt/sensor_health.hpp, docs/faults.md)
+  current_frozen_frames: 8      # every current channel off the rails repeats exactly: frozen
+  imu_frozen_samples: 4         # the IMU's six values repeat exactly: frozen
+  limp_learn_s: 1.0             # each channel's standing draw, learned over the first second
+  limp_min_load_A: 0.06         # only channels standing this far over their idle draw are judged
+  limp_idle_margin_A: 0.012     # within this of the idle draw a channel is at idle (4 counts)
+  limp_partner_rise_A: 0.03     # ... while the other leg's same joint carries this much more
+  limp_hold_s: 0.2              # both, this long: the servo is limp
 telemetry_ring: 4096
 record_ring: 8192
+record_flush_ms: 100    # --record syncs to the disk this often: a power cut loses at most this

@@ -6,7 +6,7 @@ target_link_libraries(poise_rt PUBLIC Threads::Threads PRIVATE poise::warnings)
 
 # The pipeline: the order of one cycle, the safe stance and the output limits.
 add_library(poise_pipeline STATIC pipeline.cpp output_limiter.cpp safety_supervisor.cpp
-  recorder.cpp)
+  sensor_health.cpp recorder.cpp)
 add_library(poise::pipeline ALIAS poise_pipeline)
 target_link_libraries(poise_pipeline PUBLIC poise::rt PRIVATE poise::warnings)
 

@@ -20,7 +20,7 @@ struct CycleRecord {
   Estimate est;              // what the estimator made of it
   PolicyOutput pol;          // what the policy asked for
   uint32_t safe_reasons = 0; // SafeReason bits; non-zero: the safe stance was commanded
-  uint32_t reserved = 0;
+  uint32_t health = 0;       // SensorHealth bits (what the frame hid: frozen values, a limp servo)
   JointCommand cmd;          // what went to the servos (after the limiter)
 };
 

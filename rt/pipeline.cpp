@@ -22,6 +22,7 @@ void Pipeline::init(const PipelineConfig& config, RobotIo& io, EstimatorStage& e
   estimator_ = &estimator;
   policy_ = &policy;
   safety_.init(config.safety);
+  health_.init(config.health, config.channels);
   dt_s_ = 1.0 / config.rate_hz;
   // Until the first cycle, the servos are taken to hold the safe stance.
   last_cmd_.n_joints = config.limits.n_joints;
@@ -39,10 +40,12 @@ void Pipeline::step(const CycleInfo& cycle, bool overran, CycleRecord& out) {
     if (driver_faults_ == 0) first_fault_ns_ = t;
     driver_faults_ |= out.in.fault;
   }
-  estimator_->step(out.in, last_cmd_, t, out.est);
-  policy_->step(out.est, out.in, t, out.pol);
+  // The record keeps what the driver read; the estimator and the policy see it checked.
+  out.health = health_.step(out.in, t, checked_);
+  estimator_->step(checked_, last_cmd_, t, out.est);
+  policy_->step(out.est, checked_, t, out.pol);
 
-  out.safe_reasons = safety_.step(t, out.est, out.pol, overran, out.in.fault != 0);
+  out.safe_reasons = safety_.step(t, out.est, out.pol, overran, out.in.fault != 0, out.health);
   const auto& target = out.safe_reasons ? config_.safe_stance_rad : out.pol.q_target_rad;
   limiter_.apply(target, dt_s_, out.cmd);
   out.cmd.t_ns = t;

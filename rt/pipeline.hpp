@@ -1,7 +1,7 @@
 #pragma once
 // The fixed order of one control cycle, and nothing else:
 //
-//   read (driver) → estimate → policy → safety → limit → write (driver)
+//   read (driver) → sensor health → estimate → policy → safety → limit → write (driver)
 //
 // The stages are plain objects behind small interfaces (RobotIo, EstimatorStage, PolicyStage);
 // the pipeline owns the order, the safe stance, and the last word on limits. It knows nothing
@@ -19,6 +19,7 @@
 #include "rt/fixed_rate_loop.hpp"
 #include "rt/output_limiter.hpp"
 #include "rt/safety_supervisor.hpp"
+#include "rt/sensor_health.hpp"
 
 namespace poise::rt {
 
@@ -27,6 +28,8 @@ struct PipelineConfig {
   JointLimits limits;                                // from the robot description
   std::array<double, kMaxJoints> safe_stance_rad{};  // held in safe mode (the standing pose)
   SafetyConfig safety;
+  HealthConfig health;
+  HealthChannels channels;  // the current channels' idle draw, for SensorHealth
 };
 
 // Push detections for the report, kept in a fixed array (no allocation in the loop).
@@ -53,6 +56,7 @@ class Pipeline final {
   void step(const CycleInfo& cycle, bool overran, CycleRecord& out);
 
   const SafetySupervisor& safety() const { return safety_; }
+  const SensorHealth& health() const { return health_; }
   const OutputLimiter& limiter() const { return limiter_; }
   int event_count() const { return n_events_; }
   uint64_t events_dropped() const { return events_dropped_; }
@@ -66,6 +70,8 @@ class Pipeline final {
   EstimatorStage* estimator_ = nullptr;
   PolicyStage* policy_ = nullptr;
   SafetySupervisor safety_;
+  SensorHealth health_;
+  SensorFrame checked_;  // the frame as the estimator sees it (SensorHealth's flags added)
   OutputLimiter limiter_;
   JointCommand last_cmd_;
   double dt_s_ = 0.001;

@@ -5,13 +5,15 @@
 namespace poise::rt {
 
 uint32_t SafetySupervisor::step(int64_t t_ns, const Estimate& est, const PolicyOutput& pol,
-                                bool overran, bool driver_fault) {
+                                bool overran, bool driver_fault, uint32_t health) {
   consecutive_overruns_ = overran ? consecutive_overruns_ + 1 : 0;
   uint32_t now = 0;
   if (est.flags & (kEstimateUnsafe & ~kEstFallen)) now |= kSafeEstimateUnsafe;
   if (est.flags & kEstFallen) now |= kSafeFallen;
   if (consecutive_overruns_ >= config_.max_consecutive_overruns) now |= kSafeOverruns;
   if (driver_fault) now |= kSafeDriverFault;
+  if (health & (kHealthCurrentFrozen | kHealthImuFrozen)) now |= kSafeSensorFrozen;
+  if (health & kHealthServoLimp) now |= kSafeServoLimp;
   for (int j = 0; j < pol.n_joints; ++j) {
     if (!std::isfinite(pol.q_target_rad[j])) {
       now |= kSafePolicyNonFinite;

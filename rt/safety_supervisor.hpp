@@ -1,7 +1,8 @@
 #pragma once
 // Decides, every cycle, whether the pipeline may follow the policy or must hold its safe
 // stance, and says why. Inputs that went stale or missing, an estimate the estimator flagged
-// unsafe, a policy target that is not finite, or overruns in a row: each is a reason (bits).
+// unsafe, a policy target that is not finite, overruns in a row, a frozen sensor or a limp servo
+// (SensorHealth): each is a reason (bits).
 // Leaving safe mode needs the reasons gone for a configured hold time, so a flickering input
 // cannot toggle the robot between poses. RT-safe.
 
@@ -9,6 +10,7 @@
 
 #include "estimators/push/estimate.hpp"
 #include "policy/balance/policy_output.hpp"
+#include "rt/sensor_health.hpp"
 
 namespace poise::rt {
 
@@ -18,6 +20,8 @@ enum SafeReason : uint32_t {
   kSafeOverruns = 1u << 2,        // max_consecutive_overruns reached
   kSafeFallen = 1u << 3,
   kSafeDriverFault = 1u << 4,     // the driver reported a fault (e.g. the simulator diverged)
+  kSafeSensorFrozen = 1u << 5,    // current counts or IMU values repeat exactly (SensorHealth)
+  kSafeServoLimp = 1u << 6,       // a loaded servo's current fell to idle and stays (SensorHealth)
 };
 
 struct SafetyConfig {
@@ -29,9 +33,9 @@ class SafetySupervisor final {
  public:
   void init(const SafetyConfig& c) { config_ = c; }
 
-  // RT-safe. Returns the active reasons (0: follow the policy).
+  // RT-safe. Returns the active reasons (0: follow the policy). health: SensorHealth's bits.
   uint32_t step(int64_t t_ns, const Estimate& est, const PolicyOutput& pol, bool overran,
-                bool driver_fault);
+                bool driver_fault, uint32_t health = 0);
 
   bool in_safe_mode() const { return safe_; }
   uint32_t reasons() const { return reasons_; }

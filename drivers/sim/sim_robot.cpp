@@ -267,7 +267,9 @@ void SimRobot::step_physics() {
     for (Joint& j : joints_) {
       const double theta = j.sign * (d_->qpos[j.qpos_adr] - j.offset_rad);
       const double theta_dot = j.sign * d_->qvel[j.dof_adr];
-      const double tau = rs1270_step(cfg_.servo, j.servo, j.pulse_us, theta, theta_dot, dt_sub);
+      if (j.limp) j.servo = Rs1270State{};  // no drive, no torque, idle draw
+      const double tau =
+          j.limp ? 0.0 : rs1270_step(cfg_.servo, j.servo, j.pulse_us, theta, theta_dot, dt_sub);
       d_->qfrc_applied[j.dof_adr] = j.sign * tau;
       j.tau_joint_Nm = j.sign * j.servo.torque_Nm;
       j.i_supply_A =
@@ -401,6 +403,10 @@ void SimRobot::read(int64_t t_ns, SensorFrame& out) {
     jf.current_A[i] = joints_[i].tau_joint_Nm / cfg_.current.torque_constant_Nm_per_A;
   }
   jf.flags = flags;
+}
+
+void SimRobot::set_servo_limp(int joint, bool limp) {
+  if (joint >= 0 && joint < static_cast<int>(joints_.size())) joints_[joint].limp = limp;
 }
 
 void SimRobot::write(int64_t /*t_ns*/, const JointCommand& cmd) {

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "drivers/io/robot_io.hpp"
+#include "drivers/io/servo_faults.hpp"
 #include "drivers/sim/imu_model.hpp"
 #include "drivers/sim/push_spec.hpp"
 #include "drivers/sim/rs1270_servo.hpp"
@@ -70,7 +71,7 @@ struct PushRecord {
   std::array<double, 3> offset_B{};  // the point's offset from the region's point (link frame)
 };
 
-class SimRobot final : public RobotIo {
+class SimRobot final : public RobotIo, public LimpServos {
  public:
   // Not RT-safe. Builds the model, allocates everything, puts the robot on the floor in its
   // standing pose and lets it settle for cfg.settle_s. Throws ConfigError.
@@ -84,6 +85,10 @@ class SimRobot final : public RobotIo {
   // RT-safe, allocation-free. Angles to SSC-32 pulse widths (the robot YAML's calibration,
   // rounded to 1 us, clamped to the pulse range); the servos follow from the next step.
   void write(int64_t t_ns, const JointCommand& cmd) override;
+  // RT-safe. A limp servo's drive produces no torque from the next physics step on (the joint
+  // moves freely but for the body's own dynamics) and it draws only its idle current; reset()
+  // makes every servo work again.
+  void set_servo_limp(int joint, bool limp) override;
 
   // Not RT-safe. Back to the settled standing robot of construction, with a new seed: no
   // pushes, time origin at the next read. Identical to a freshly built SimRobot whose config
@@ -125,6 +130,7 @@ class SimRobot final : public RobotIo {
     double tau_joint_Nm = 0.0;
     double i_supply_A = 0.0;
     double i_accum_A = 0.0;  // summed over a step's substeps
+    bool limp = false;       // fault injection: the drive produces nothing
   };
   struct Channel {
     int joint = 0;

@@ -23,7 +23,8 @@ PoisedConfig load_poised_config(const std::string& path) {
   const yaml::Fields root = yaml::Fields::load(path);
   if (!root.node().IsMap()) root.fail("(file)", "is not a YAML mapping");
   root.known({"robot", "sim", "hw", "estimator", "estimator_kind", "policy", "controller",
-              "telemetry", "rate_hz", "rt", "safety", "telemetry_ring", "record_ring"});
+              "telemetry", "rate_hz", "rt", "safety", "health", "telemetry_ring", "record_ring",
+              "record_flush_ms"});
 
   PoisedConfig c;
   c.file = path;
@@ -48,8 +49,21 @@ PoisedConfig load_poised_config(const std::string& path) {
       s.integer("max_consecutive_overruns", 1, kIntMax, c.safety.max_consecutive_overruns);
   s.opt("recover_hold_s", c.safety.recover_hold_s);  // .inf: never recover by itself
   if (!(c.safety.recover_hold_s >= 0)) s.fail("recover_hold_s", "must not be negative");
+  const yaml::Fields h = root.at("health");
+  h.known({"current_frozen_frames", "imu_frozen_samples", "limp_learn_s", "limp_min_load_A",
+           "limp_idle_margin_A", "limp_partner_rise_A", "limp_hold_s"});
+  c.health.current_frozen_frames =
+      h.integer("current_frozen_frames", 2, 10000, c.health.current_frozen_frames);
+  c.health.imu_frozen_samples = h.integer("imu_frozen_samples", 2, 10000, c.health.imu_frozen_samples);
+  c.health.limp_learn_s = h.number("limp_learn_s", 0.01, 100, c.health.limp_learn_s);
+  c.health.limp_min_load_A = h.number("limp_min_load_A", 0, 100, c.health.limp_min_load_A);
+  c.health.limp_idle_margin_A = h.number("limp_idle_margin_A", 0, 100, c.health.limp_idle_margin_A);
+  c.health.limp_partner_rise_A =
+      h.number("limp_partner_rise_A", 0, 100, c.health.limp_partner_rise_A);
+  c.health.limp_hold_s = h.number("limp_hold_s", 0.001, 100, c.health.limp_hold_s);
   c.telemetry_ring = root.integer("telemetry_ring", 16, kIntMax, c.telemetry_ring);
   c.record_ring = root.integer("record_ring", 16, kIntMax, c.record_ring);
+  c.record_flush_ms = root.integer("record_flush_ms", 1, 60000, c.record_flush_ms);
   return c;
 }
 

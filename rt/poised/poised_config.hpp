@@ -7,6 +7,7 @@
 
 #include "rt/rt_setup.hpp"
 #include "rt/safety_supervisor.hpp"
+#include "rt/sensor_health.hpp"
 
 namespace poise {
 
@@ -23,8 +24,10 @@ struct PoisedConfig {
   double rate_hz = 1000;
   rt::RtConfig rt;
   rt::SafetyConfig safety;
+  rt::HealthConfig health;    // what SensorHealth calls frozen or limp
   int telemetry_ring = 4096;  // TelemetryRecords buffered between the RT and telemetry threads
   int record_ring = 8192;     // CycleRecords buffered for --record
+  int record_flush_ms = 100;  // --record syncs to the disk this often: a cut loses at most this
 };
 
 // Not RT-safe. Throws ConfigError(file, field, reason).

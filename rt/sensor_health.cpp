@@ -1,0 +1,127 @@
+#include "rt/sensor_health.hpp"
+
+#include <cmath>
+#include <cstring>
+
+namespace poise::rt {
+
+void SensorHealth::init(const HealthConfig& config, const HealthChannels& channels) {
+  *this = SensorHealth{};
+  cfg_ = config;
+  ch_ = channels;
+  idle_since_ns_.fill(-1);
+}
+
+uint32_t SensorHealth::step(const SensorFrame& in, int64_t t_ns, SensorFrame& checked) {
+  checked = in;
+  uint32_t bits = 0;
+  const int n = in.current.n_channels < ch_.n_channels ? in.current.n_channels : ch_.n_channels;
+
+  // Frozen current: count new frames whose counts on every channel off the rails (0 and full
+  // scale, where a saturated channel legitimately repeats) equal the previous frame's.
+  const CurrentCounts& c = in.current;
+  const bool usable_current = (c.flags & (kSampleMissing | kSampleCorrupt)) == 0;
+  if (usable_current) {
+    const bool fresh = !have_current_ || c.seq != last_seq_ || c.t_rx_ns != last_current_rx_ns_;
+    if (fresh) {
+      int judged = 0;
+      bool same = have_current_;
+      for (int k = 0; k < n; ++k) {
+        const uint16_t v = c.counts[static_cast<std::size_t>(k)];
+        if (v == 0 || v >= ch_.max_counts) continue;
+        ++judged;
+        if (v != last_counts_[static_cast<std::size_t>(k)]) same = false;
+      }
+      current_repeats_ = (same && judged > 0) ? current_repeats_ + 1 : 0;
+      have_current_ = true;
+      last_seq_ = c.seq;
+      last_current_rx_ns_ = c.t_rx_ns;
+      last_counts_ = c.counts;
+    }
+    if (current_repeats_ >= cfg_.current_frozen_frames) {
+      bits |= kHealthCurrentFrozen;
+      checked.current.flags |= kSampleStale;
+    }
+  }
+
+  // Frozen IMU: new samples (a new reception time) bit-identical to the previous one.
+  const ImuReading& m = in.imu;
+  if ((m.flags & (kSampleMissing | kSampleCorrupt)) == 0) {
+    if (!have_imu_ || m.t_rx_ns != last_imu_rx_ns_) {
+      std::array<double, 6> v{m.gyro_radps[0], m.gyro_radps[1], m.gyro_radps[2],
+                              m.accel_mps2[0], m.accel_mps2[1], m.accel_mps2[2]};
+      bool finite = true;  // a NaN is corrupt (the estimator's check), not frozen
+      for (double x : v) finite = finite && std::isfinite(x);
+      const bool same =
+          finite && have_imu_ && std::memcmp(v.data(), last_imu_.data(), sizeof v) == 0;
+      imu_repeats_ = same ? imu_repeats_ + 1 : 0;
+      have_imu_ = true;
+      last_imu_rx_ns_ = m.t_rx_ns;
+      last_imu_ = v;
+    }
+    if (imu_repeats_ >= cfg_.imu_frozen_samples) {
+      bits |= kHealthImuFrozen;
+      checked.imu.flags |= kSampleStale;
+    }
+  }
+
+  // Joint feedback: flagged by the driver, or not finite.
+  const JointFeedback& jf = in.joints;
+  if ((jf.flags & (kSampleStale | kSampleCorrupt | kSampleOutOfRange)) != 0) {
+    bits |= kHealthJointsUnusable;
+  } else if ((jf.flags & kSampleMissing) == 0) {
+    for (int j = 0; j < jf.n_joints; ++j) {
+      if (!std::isfinite(jf.q_rad[static_cast<std::size_t>(j)])) {
+        bits |= kHealthJointsNonFinite;
+        checked.joints.flags |= kSampleCorrupt;
+        break;
+      }
+    }
+  }
+
+  // Limp: learn each channel's standing draw, then watch the loaded ones for a fall to idle.
+  if (!started_) {
+    started_ = true;
+    t_start_ns_ = t_ns;
+  }
+  limp_channel_ = -1;
+  if (usable_current && (checked.current.flags & kSampleStale) == 0 && n > 0) {
+    if (!learned_) {
+      for (int k = 0; k < n; ++k) load_sum_[static_cast<std::size_t>(k)] += c.counts[static_cast<std::size_t>(k)];
+      ++learn_n_;
+      if (static_cast<double>(t_ns - t_start_ns_) * 1e-9 >= cfg_.limp_learn_s) {
+        learned_ = true;
+        for (int k = 0; k < n; ++k)
+          baseline_[static_cast<std::size_t>(k)] = load_sum_[static_cast<std::size_t>(k)] / learn_n_;
+      }
+    } else {
+      const auto hold_ns = static_cast<int64_t>(cfg_.limp_hold_s * 1e9);
+      for (int k = 0; k < n; ++k) {
+        const auto kk = static_cast<std::size_t>(k);
+        const int p = ch_.partner[kk];
+        const double per_A = ch_.counts_per_A[kk];
+        if (p < 0 || p >= n || per_A <= 0 ||
+            baseline_[kk] - ch_.idle_counts[kk] < cfg_.limp_min_load_A * per_A) {
+          continue;
+        }
+        const auto pp = static_cast<std::size_t>(p);
+        const bool at_idle = static_cast<double>(c.counts[kk]) - ch_.idle_counts[kk] <=
+                             cfg_.limp_idle_margin_A * per_A;
+        const bool partner_loaded = static_cast<double>(c.counts[pp]) - baseline_[pp] >=
+                                    cfg_.limp_partner_rise_A * ch_.counts_per_A[pp];
+        if (!(at_idle && partner_loaded)) {
+          idle_since_ns_[kk] = -1;
+        } else if (idle_since_ns_[kk] < 0) {
+          idle_since_ns_[kk] = t_ns;
+        }
+        if (idle_since_ns_[kk] >= 0 && t_ns - idle_since_ns_[kk] >= hold_ns && limp_channel_ < 0) {
+          limp_channel_ = k;
+        }
+      }
+      if (limp_channel_ >= 0) bits |= kHealthServoLimp;
+    }
+  }
+  return bits;
+}
+
+}  // namespace poise::rt

@@ -1,0 +1,91 @@
+#pragma once
+// What a failing sensor can hide from the age and range checks: values that keep arriving,
+// with fresh time stamps, but no longer change (an ADC or IMU frozen), and a servo gone limp
+// (its drive gives nothing, so its supply current sits at the servo's idle draw while the
+// joints around it carry the load it dropped). Runs on every frame between the driver's read
+// and the estimator: it hands the estimator a copy of the frame in which a frozen sample is
+// flagged kSampleStale (it carries no new information) and joint feedback that is not finite is
+// flagged kSampleCorrupt (the estimator and the policy then use the commanded angles, as with
+// servos that report nothing), and returns what it found as HealthBits, which the safety
+// supervisor turns into reasons. init may allocate; step is RT-safe and allocation-free.
+//
+// Why idle and a loaded partner mean limp: a joint that stops carrying its share passes it to
+// the same joint of the other leg (the model's symmetric stance), and a push that unloads one
+// leg's joint does so for a fraction of a second (docs/faults.md gives the longest such idle
+// run measured under pushes), a limp servo for good.
+//
+// Why repeats mean frozen: the ADC's noise (about half a count on every channel, the sim YAML's
+// adc_noise_V and the board's) never gives the same counts on every channel off the rails for
+// current_frozen_frames frames in a row, nor an IMU the same six values for imu_frozen_samples
+// samples; docs/faults.md gives the longest runs measured on healthy frames.
+
+#include <array>
+#include <cstdint>
+
+#include "drivers/io/sensor_frame.hpp"
+
+namespace poise::rt {
+
+enum HealthBits : uint32_t {
+  kHealthCurrentFrozen = 1u << 0,    // every current channel off the rails repeats exactly
+  kHealthImuFrozen = 1u << 1,        // the IMU's six values repeat exactly
+  kHealthServoLimp = 1u << 2,        // a loaded channel fell to its idle draw and stays there
+  kHealthJointsNonFinite = 1u << 3,  // joint feedback that is not a number
+  kHealthJointsUnusable = 1u << 4,   // joint feedback flagged stale or corrupt by the driver
+};
+
+struct HealthConfig {
+  int current_frozen_frames = 8;   // new frames in a row with identical counts: frozen
+  int imu_frozen_samples = 4;      // new IMU samples in a row with identical values: frozen
+  double limp_learn_s = 1.0;         // each channel's standing draw: its mean over this time
+  double limp_min_load_A = 0.06;      // only a channel standing this far over idle is judged
+  double limp_idle_margin_A = 0.012;  // within this of its idle draw a channel is "at idle"
+  double limp_partner_rise_A = 0.03;  // the other leg's same joint has taken on this much more
+  double limp_hold_s = 0.2;           // at idle (partner loaded) this long: limp
+};
+
+// The current channels as the pipeline sees them: each one's idle draw in counts (the servo's
+// idle current through the channel's calibration), its counts per ampere, the channel of the
+// same joint in the other leg (-1: none), and the ADC's full scale.
+struct HealthChannels {
+  int n_channels = 0;
+  std::array<double, kMaxCurrentChannels> idle_counts{};
+  std::array<double, kMaxCurrentChannels> counts_per_A{};
+  std::array<int, kMaxCurrentChannels> partner{};
+  int max_counts = 1023;
+};
+
+class SensorHealth final {
+ public:
+  void init(const HealthConfig& config, const HealthChannels& channels);
+
+  // RT-safe. checked: in, with what this found flagged. Returns HealthBits.
+  uint32_t step(const SensorFrame& in, int64_t t_ns, SensorFrame& checked);
+
+  int limp_channel() const { return limp_channel_; }  // the first limp channel, -1: none
+
+ private:
+  HealthConfig cfg_;
+  HealthChannels ch_;
+  // Frozen current.
+  bool have_current_ = false;
+  uint32_t last_seq_ = 0;
+  int64_t last_current_rx_ns_ = 0;
+  std::array<uint16_t, kMaxCurrentChannels> last_counts_{};
+  int current_repeats_ = 0;
+  // Frozen IMU.
+  bool have_imu_ = false;
+  int64_t last_imu_rx_ns_ = 0;
+  std::array<double, 6> last_imu_{};
+  int imu_repeats_ = 0;
+  // Limp.
+  bool started_ = false;
+  int64_t t_start_ns_ = 0;
+  bool learned_ = false;
+  int learn_n_ = 0;
+  std::array<double, kMaxCurrentChannels> load_sum_{}, baseline_{};
+  std::array<int64_t, kMaxCurrentChannels> idle_since_ns_{};  // -1: not at idle
+  int limp_channel_ = -1;
+};
+
+}  // namespace poise::rt

@@ -24,9 +24,14 @@ struct RecordingHeader {
 };
 
 // Not RT-safe. Reads a whole recording; ConfigError(path, field, reason) when it is not one.
+// A file cut short mid-record (power loss, kill -9, a full disk) is read up to its last whole
+// record, and warning says where it was cut; every tool that reads recordings (replay, export,
+// training) goes through this one reader and prints the warning.
 struct Recording {
   RecordingHeader header;
   std::vector<CycleRecord> cycles;
+  uint64_t partial_bytes = 0;  // bytes of a cut record after the last whole one (dropped)
+  std::string warning;         // "" for a whole file
 };
 Recording read_recording(const std::string& path);
 

@@ -22,8 +22,14 @@ class ReplayRobot final : public RobotIo {
 
   const rt::RecordingHeader& header() const { return rec_.header; }
   std::size_t cycles() const { return rec_.cycles.size(); }
+  // "" for a whole recording; else where it was cut short (read_recording).
+  const std::string& warning() const { return rec_.warning; }
   // The recorded cycle that the last read() replayed.
   const rt::CycleRecord& current() const { return rec_.cycles[index_ ? index_ - 1 : 0]; }
+  // Loop time of the cycle the next read() replays; -1 after the last.
+  int64_t next_t_ns() const {
+    return index_ < rec_.cycles.size() ? rec_.cycles[index_].t_ns : -1;
+  }
   // Loop time of the first recorded cycle, minus one period: where the loop clock must start
   // so that cycle k's deadline equals the recorded one.
   int64_t clock_start_ns() const;

@@ -11,6 +11,7 @@
 #include <optional>
 #include <thread>
 
+#include "drivers/faults/faulty_robot.hpp"
 #include "drivers/replay/replay_robot.hpp"
 #include "estimators/model/robot_model.hpp"
 #include "estimators/push/imu_only_detector.hpp"
@@ -60,6 +61,9 @@ and moves the legs into balancing poses, at a fixed rate on a real-time thread.
   --record FILE        write every cycle's inputs and outputs here
   --input FILE         the recording to replay (with --driver replay)
   --no-telemetry       do not publish over DDS
+  --fault SPEC         inject a fault in the simulator, WHAT:KIND@T[+DUR][,sigma=X], e.g.
+                       imu:nan@2+0.2, current_board:stuck@2+0.5, servo:r_knee:limp@2,
+                       loop:overrun@2+0.03 (repeatable; see docs/faults.md)
 
 Without real-time privileges (CAP_SYS_NICE, CAP_IPC_LOCK) the loop runs on the normal
 scheduler and says so once. Exit codes: 0 ok, 1 runtime failure (e.g. the simulation became
@@ -76,7 +80,7 @@ int main(int argc, char** argv) {
   try {
     CliArgs args(argc, argv,
                  {"--config", "--driver", "--rate", "--duration", "--cycles", "--seed", "--push",
-                  "--controller", "--estimator", "--report", "--record", "--input"},
+                  "--controller", "--estimator", "--report", "--record", "--input", "--fault"},
                  {"--deterministic", "--no-telemetry"});
     if (args.help()) {
       std::fputs(kHelp, stdout);
@@ -95,12 +99,17 @@ int main(int argc, char** argv) {
                                                            "': use current or imu");
     }
     bool deterministic = args.has("--deterministic");
+    const auto fault_texts = args.all("--fault");
+    if (!fault_texts.empty() && driver != "sim") {
+      throw ConfigError("command line", "--fault", "faults are injected in the simulator only");
+    }
     if (args.has("--duration") && args.has("--cycles")) {
       throw ConfigError("command line", "--duration", "give --duration or --cycles, not both");
     }
     std::unique_ptr<ReplayRobot> replay;
     if (driver == "replay") {
       replay = std::make_unique<ReplayRobot>(args.required("--input"));
+      if (!replay->warning().empty()) std::fprintf(stderr, "poised: %s\n", replay->warning().c_str());
       cfg.rate_hz = replay->header().rate_hz;  // a replay runs at the recorded rate
       deterministic = true;
     } else if (args.has("--input")) {
@@ -122,6 +131,15 @@ int main(int argc, char** argv) {
 
     // The robot, its model and the stages. Everything allocates here, never later.
     auto model = std::make_shared<const model::RobotModel>(model::load_robot_model(cfg.robot));
+    std::vector<faults::FaultSpec> fault_specs;
+    {
+      std::vector<std::string> joint_names;
+      for (const auto& j : model->joints) joint_names.push_back(j.short_name);
+      for (const auto& text : fault_texts) {
+        fault_specs.push_back(faults::parse_fault_spec(text, joint_names));
+        if (cycles > 0) faults::check_fault_in_run(fault_specs.back(), duration_s);
+      }
+    }
     std::unique_ptr<RobotIo> io_owner;
     RobotIo* io = nullptr;
 #ifdef POISE_HAVE_SIM
@@ -180,6 +198,26 @@ int main(int argc, char** argv) {
     rt::PipelineConfig pc;
     pc.rate_hz = cfg.rate_hz;
     pc.safety = cfg.safety;
+    pc.health = cfg.health;
+    pc.channels.n_channels = ecfg.current.n_channels;
+    for (int c = 0; c < ecfg.current.n_channels; ++c) {
+      // The count the ADC shows for the servo's idle draw (ChannelCalibration::amps inverted).
+      const est::ChannelCalibration& cal = ecfg.current.cal[static_cast<std::size_t>(c)];
+      pc.channels.idle_counts[static_cast<std::size_t>(c)] =
+          cal.idle_A * cal.gain_V_per_V * cal.shunt_ohm / cal.volts_per_count() +
+          cal.offset_counts - 0.5;
+      pc.channels.counts_per_A[static_cast<std::size_t>(c)] =
+          cal.gain_V_per_V * cal.shunt_ohm / cal.volts_per_count();
+      pc.channels.max_counts = cal.max_counts();
+    }
+    // Each channel's partner: the channel of its joint's mirror image (the other leg's).
+    pc.channels.partner.fill(-1);
+    const auto& chans = model->current_channels;
+    for (std::size_t a = 0; a < chans.size() && a < kMaxCurrentChannels; ++a) {
+      const int m = ps.joints.mirror[static_cast<std::size_t>(chans[a].joint)];
+      for (std::size_t b = 0; b < chans.size() && b < kMaxCurrentChannels; ++b)
+        if (b != a && chans[b].joint == m) pc.channels.partner[a] = static_cast<int>(b);
+    }
     pc.limits.n_joints = static_cast<uint16_t>(model->nq());
     const auto& standing = model->standing();
     for (int j = 0; j < model->nq(); ++j) {
@@ -187,6 +225,31 @@ int main(int argc, char** argv) {
       pc.limits.q_max_rad[j] = model->joints[j].upper_rad;
       pc.limits.v_max_radps[j] = model->joints[j].velocity_rad_s;
       pc.safe_stance_rad[j] = standing[j];
+    }
+    rt::MonotonicClock mono;
+    rt::VirtualClock virt(replay ? replay->clock_start_ns() : 0);
+    rt::LoopClock& clock = deterministic ? static_cast<rt::LoopClock&>(virt) : mono;
+    // Faults sit between the simulated robot and the pipeline, where a real board's would.
+    std::unique_ptr<faults::FaultyRobot> faulty;
+    if (!fault_specs.empty()) {
+      faults::FaultTiming ft;
+#ifdef POISE_HAVE_HW
+      if (!cfg.hw.empty()) {  // the limits of the hardware the faults stand in for
+        const hw::HwRobotConfig hc = hw::load_hw_robot_config(cfg.hw);
+        ft.current_max_age_ns = hc.current_max_age_ns;
+        ft.imu_max_age_ns = hc.imu_max_age_ns;
+        ft.joints_max_age_ns = hc.joints_max_age_ns;
+        ft.device_lost_after_ns = hc.device_lost_after_ns;
+      }
+#endif
+      ft.current_max_counts = pc.channels.max_counts;
+      LimpServos* limp = nullptr;
+#ifdef POISE_HAVE_SIM
+      limp = simbot;
+#endif
+      faulty = std::make_unique<faults::FaultyRobot>(*io, fault_specs, ft, seed,
+                                                     limp, &clock);
+      io = faulty.get();
     }
     rt::Pipeline pipeline;
     pipeline.init(pc, *io, *estimator, *controller, cfg.file);
@@ -214,12 +277,10 @@ int main(int argc, char** argv) {
       std::snprintf(h.driver, sizeof h.driver, "%s", driver.c_str());
       std::snprintf(h.config, sizeof h.config, "%s", cfg.file.c_str());
       recorder = std::make_unique<rt::Recorder>(args.str("--record", ""), h,
-                                                static_cast<std::size_t>(cfg.record_ring));
+                                                static_cast<std::size_t>(cfg.record_ring),
+                                                std::chrono::milliseconds(cfg.record_flush_ms));
     }
 
-    rt::MonotonicClock mono;
-    rt::VirtualClock virt(replay ? replay->clock_start_ns() : 0);
-    rt::LoopClock& clock = deterministic ? static_cast<rt::LoopClock&>(virt) : mono;
     const auto period_ns = static_cast<int64_t>(1e9 / cfg.rate_hz + 0.5);
     rt::FixedRateLoop loop(clock, period_ns);
     rt::Watchdog watchdog([&] { return loop.completed_cycles(); });
@@ -254,6 +315,7 @@ int main(int argc, char** argv) {
         const bool overran = loop.stats().overruns != overruns_seen;
         overruns_seen = loop.stats().overruns;
         pipeline.step(c, overran, rec);
+        if (faulty) faulty->observe(rec.t_ns, rec.safe_reasons, rec.health, overran);
         if (replay) {
           const rt::CycleRecord& want = replay->current();
           if (std::memcmp(reinterpret_cast<const char*>(&rec) + rt::kCycleRecordOutputOffset,
@@ -262,6 +324,10 @@ int main(int argc, char** argv) {
             if (first_mismatch < 0) first_mismatch = static_cast<int64_t>(c.index);
             ++replay_mismatches;
           }
+          // The recorded run missed deadlines here (an overrun): take this cycle as long, so
+          // that the loop skips the same deadlines and counts the same overrun.
+          const int64_t next = replay->next_t_ns();
+          if (next > c.deadline_ns + period_ns) virt.advance(next - period_ns + 1 - virt.now_ns());
         }
         if (recorder) {
           if (deterministic) {
@@ -339,12 +405,21 @@ int main(int argc, char** argv) {
     }
 #endif
     add_events_report(report, pipeline, truth);
+    if (faulty) {
+      double fallen_t_s = -1;
+#ifdef POISE_HAVE_SIM
+      if (simbot && simbot->ground_truth().fallen) fallen_t_s = simbot->ground_truth().fallen_t_s;
+#endif
+      add_faults_report(report, *faulty, fallen_t_s);
+    }
     if (replay) {
       report["replay"] = {{"input", args.str("--input", "")},
                           {"cycles", loop.stats().cycles},
                           {"output_mismatches", replay_mismatches},
                           {"first_mismatch_cycle", first_mismatch},
-                          {"time_mismatches", replay->time_mismatches()}};
+                          {"time_mismatches", replay->time_mismatches()},
+                          {"cut_short", !replay->warning().empty()},
+                          {"warning", replay->warning()}};
       if (replay_mismatches > 0 || replay->time_mismatches() > 0) {
         std::fprintf(stderr,
                      "poised: replay did not reproduce the recording: %llu of %llu cycles "
@@ -356,11 +431,22 @@ int main(int argc, char** argv) {
       }
     }
     if (recorder) {
+      const rt::RecorderStats rs = recorder->stats();
       report["record"] = {{"file", args.str("--record", "")},
-                          {"written", recorder->written()},
-                          {"dropped", recorder->dropped()}};
+                          {"written", rs.written},
+                          {"dropped", recorder->dropped()},
+                          {"write_errors", rs.write_errors},
+                          {"records_lost", rs.records_lost},
+                          {"error", rs.first_errno ? std::strerror(rs.first_errno) : ""},
+                          {"flush_period_ms", cfg.record_flush_ms}};
       if (!record_ok) {
-        std::fprintf(stderr, "poised: writing the recording failed\n");
+        std::fprintf(stderr,
+                     "poised: writing the recording failed (%s): %llu write errors, %llu "
+                     "records not stored; the file holds the %llu before and between\n",
+                     std::strerror(rs.first_errno),
+                     static_cast<unsigned long long>(rs.write_errors),
+                     static_cast<unsigned long long>(rs.records_lost),
+                     static_cast<unsigned long long>(rs.written));
         exit_code = kExitRuntime;
       }
     }

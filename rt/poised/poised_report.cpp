@@ -1,5 +1,7 @@
 #include "rt/poised/poised_report.hpp"
 
+#include "drivers/faults/faulty_robot.hpp"
+
 namespace poise {
 
 const char* region_name(PushRegion r) {
@@ -25,7 +27,57 @@ std::vector<std::string> safe_reason_names(uint32_t r) {
   if (r & rt::kSafeOverruns) out.emplace_back("overruns");
   if (r & rt::kSafeFallen) out.emplace_back("fallen");
   if (r & rt::kSafeDriverFault) out.emplace_back("driver_fault");
+  if (r & rt::kSafeSensorFrozen) out.emplace_back("sensor_frozen");
+  if (r & rt::kSafeServoLimp) out.emplace_back("servo_limp");
   return out;
+}
+
+std::vector<std::string> health_names(uint32_t h) {
+  std::vector<std::string> out;
+  if (h & rt::kHealthCurrentFrozen) out.emplace_back("current_frozen");
+  if (h & rt::kHealthImuFrozen) out.emplace_back("imu_frozen");
+  if (h & rt::kHealthServoLimp) out.emplace_back("servo_limp");
+  if (h & rt::kHealthJointsNonFinite) out.emplace_back("joints_non_finite");
+  if (h & rt::kHealthJointsUnusable) out.emplace_back("joints_unusable");
+  return out;
+}
+
+void add_faults_report(nlohmann::json& report, const faults::FaultyRobot& faulty,
+                       double fallen_t_s) {
+  nlohmann::json list = nlohmann::json::array();
+  const auto rel_s = [&](int64_t ns) -> nlohmann::json {
+    if (ns < 0) return nullptr;
+    return static_cast<double>(ns - faulty.t0_ns()) * 1e-9;
+  };
+  for (int i = 0; i < faulty.count(); ++i) {
+    const faults::FaultSpec& f = faulty.spec(i);
+    const faults::FaultOutcome& o = faulty.outcome(i);
+    nlohmann::json j;
+    j["spec"] = f.text;
+    j["device"] = f.device;
+    j["kind"] = faults::fault_kind_name(f.kind);
+    j["sensor_fault"] = faults::is_sensor_fault(f);
+    j["started"] = o.started;
+    j["t_s"] = f.t_s;
+    j["dur_s"] = f.dur_s > 0 ? nlohmann::json(f.dur_s) : nlohmann::json(nullptr);
+    j["ended_s"] = rel_s(o.end_ns);
+    j["detected"] = o.detected_ns >= 0;
+    j["detected_after_ms"] = o.detected_ns >= 0 && o.start_ns >= 0
+                                 ? nlohmann::json(static_cast<double>(o.detected_ns - o.start_ns) * 1e-6)
+                                 : nlohmann::json(nullptr);
+    j["safe_mode_reasons"] = safe_reason_names(o.reasons_caused);
+    j["health"] = health_names(o.health_caused);
+    j["overran"] = o.overran;
+    j["device_lost"] = o.device_lost;
+    j["safe_mode_left"] = o.ended && o.safe_mode_left;
+    j["safe_mode_left_s"] = rel_s(o.safe_mode_left_ns);
+    j["recovery_ms"] = o.safe_mode_left_ns >= 0 && o.end_ns >= 0
+                           ? nlohmann::json(static_cast<double>(o.safe_mode_left_ns - o.end_ns) * 1e-6)
+                           : nlohmann::json(nullptr);
+    j["fell"] = o.started && fallen_t_s >= 0 && fallen_t_s >= f.t_s;
+    list.push_back(j);
+  }
+  report["faults"] = list;
 }
 
 namespace {

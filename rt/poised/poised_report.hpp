@@ -19,9 +19,21 @@ struct TruePush {
   double magnitude_Nm = 0;
 };
 
+namespace faults {
+class FaultyRobot;
+}
+
 const char* region_name(PushRegion r);
 const char* magnitude_name(MagnitudeClass m);
 std::vector<std::string> safe_reason_names(uint32_t reasons);
+std::vector<std::string> health_names(uint32_t health);  // rt::HealthBits
+
+// faults: for each injected fault, when it started and ended (s from the run's start),
+// detected_after_ms, the safe-mode reasons and health bits it caused, whether and when safe
+// mode was left after it ended, whether it lost a device, and whether the robot fell after it
+// started (fallen_t_s: the simulator's first fall, -1 none).
+void add_faults_report(nlohmann::json& report, const faults::FaultyRobot& faulty,
+                       double fallen_t_s);
 
 // events: every detection, with the true push it belongs to (the latest one that started at
 // most 1 s before it) and the latency from that push's start.

@@ -2,7 +2,8 @@
 if(TARGET poised)
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   foreach(name IN ITEMS sim_stands_and_reports replay_reproduces_recording bad_input_exits_2
-                        push_is_reported report_has_timing_fields)
+                        push_is_reported report_has_timing_fields killed_recording_replays
+                        full_disk_is_counted faults_are_detected_and_survived)
     add_test(NAME poised.${name}
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_poised.py ${name}
               $<TARGET_FILE:poised> ${PROJECT_SOURCE_DIR}/config/tigerbot.yaml)

@@ -2,9 +2,12 @@
 """End-to-end tests of poised: test_poised.py NAME POISED CONFIG. Exit 0 = pass."""
 import json
 import os
+import signal
+import struct
 import subprocess
 import sys
 import tempfile
+import time
 
 
 def run(poised, *args, expect=0):
@@ -79,13 +82,144 @@ def replay_reproduces_recording(poised, config, tmp):
         "--duration", "2", "--push", "R9:medium@0.5", "--record", rec2)
     with open(rec, "rb") as f1, open(rec2, "rb") as f2:
         check(f1.read() == f2.read(), "two deterministic runs recorded different bytes")
-    # A corrupted recording is refused with exit 2.
-    bad = os.path.join(tmp, "bad.rec")
-    with open(rec, "rb") as f, open(bad, "wb") as g:
+    # A recording cut mid-record replays up to its last whole record, with a warning.
+    cut = os.path.join(tmp, "cut.rec")
+    with open(rec, "rb") as f, open(cut, "wb") as g:
         g.write(f.read()[:-7])
-    p = run(poised, "--config", config, "--driver", "replay", "--input", bad, "--no-telemetry",
-            expect=2)
-    check("partial record" in p.stderr, p.stderr)
+    out3 = os.path.join(tmp, "c.json")
+    p = run(poised, "--config", config, "--driver", "replay", "--input", cut, "--no-telemetry",
+            "--report", out3)
+    check("cut short" in p.stderr and "cut.rec" in p.stderr, p.stderr)
+    with open(out3) as f:
+        c = json.load(f)
+    check(c["replay"]["cycles"] == 1999 and c["replay"]["output_mismatches"] == 0
+          and c["replay"]["cut_short"], f"cut replay {c['replay']}")
+    # One cut inside the header, or inside the first record, is refused with exit 2.
+    for keep, needle in ((100, "header"), (HEADER_BYTES + 500, "no whole cycle")):
+        bad = os.path.join(tmp, "bad.rec")
+        with open(rec, "rb") as f, open(bad, "wb") as g:
+            g.write(f.read()[:keep])
+        p = run(poised, "--config", config, "--driver", "replay", "--input", bad,
+                "--no-telemetry", expect=2)
+        check(needle in p.stderr, p.stderr)
+
+
+HEADER_BYTES = 248  # rt/recording_format.hpp: RecordingHeader
+
+
+def last_record_t_ns(path):
+    """Loop time of the last whole record, and how many whole records the file holds."""
+    with open(path, "rb") as f:
+        data = f.read()
+    size = struct.unpack_from("<I", data, 12)[0]
+    n = (len(data) - HEADER_BYTES) // size
+    if n <= 0:
+        return None, 0
+    return struct.unpack_from("<q", data, HEADER_BYTES + (n - 1) * size + 8)[0], n
+
+
+def killed_recording_replays(poised, config, tmp):
+    """kill -9 a real-time poised --record: the file replays up to within a flush period."""
+    rec = os.path.join(tmp, "killed.rec")
+    proc = subprocess.Popen([poised, "--config", config, "--driver", "sim", "--no-telemetry",
+                             "--record", rec], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    try:
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline:  # the simulator settles first, then the loop runs
+            if os.path.exists(rec) and os.path.getsize(rec) > HEADER_BYTES + 1832 * 500:
+                break
+            if proc.poll() is not None:
+                raise AssertionError(f"poised ended early: {proc.stderr.read()}")
+            time.sleep(0.05)
+        time.sleep(1.5)
+        t_kill_ns = time.clock_gettime_ns(time.CLOCK_MONOTONIC)
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.wait(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    last_t, n = last_record_t_ns(rec)
+    check(n > 1500, f"only {n} records before the kill")
+    lost_ms = (t_kill_ns - last_t) * 1e-6
+    # The recorder syncs every record_flush_ms (100 in tigerbot.yaml); allow 50 ms of scheduling.
+    check(lost_ms <= 150, f"the kill lost {lost_ms:.1f} ms of records")
+    out = os.path.join(tmp, "k.json")
+    p = run(poised, "--config", config, "--driver", "replay", "--input", rec, "--no-telemetry",
+            "--report", out)
+    with open(out) as f:
+        r = json.load(f)
+    check(r["replay"]["cycles"] == n, f"replayed {r['replay']['cycles']} of {n}")
+    check(r["replay"]["output_mismatches"] == 0, f"mismatches {r['replay']}")
+    print(f"kill -9: {n} whole records, the last {lost_ms:.1f} ms before the kill; "
+          f"cut short: {r['replay']['cut_short']}")
+
+
+def full_disk_is_counted(poised, config, tmp):
+    """A recording onto a full file system: counted and reported, the loop runs on; what was
+    written replays."""
+    mnt = os.path.join(tmp, "small")
+    os.mkdir(mnt)
+    mounted = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=1m", "tmpfs", mnt],
+                             capture_output=True).returncode == 0
+    targets = [os.path.join(mnt, "full.rec")] if mounted else []
+    targets.append("/dev/full")  # every write: ENOSPC
+    try:
+        for rec in targets:
+            out = os.path.join(tmp, "full.json")
+            p = run(poised, "--config", config, "--driver", "sim", "--deterministic",
+                    "--no-telemetry", "--duration", "2", "--record", rec, "--report", out,
+                    expect=1)
+            check("No space left on device" in p.stderr, p.stderr)
+            with open(out) as f:
+                r = json.load(f)
+            check(r["cycles"] == 2000, f"the loop stopped at {r['cycles']}")
+            check(r["record"]["write_errors"] >= 1 and r["record"]["records_lost"] > 0,
+                  f"record {r['record']}")
+            check(r["record"]["written"] + r["record"]["records_lost"] == 2000,
+                  f"record {r['record']}")
+            if rec != "/dev/full":
+                _, n = last_record_t_ns(rec)
+                check(n == r["record"]["written"] and n > 0, f"{n} on disk, {r['record']}")
+                check(os.path.getsize(rec) == HEADER_BYTES + n * 1832, "not cut to whole records")
+                out2 = os.path.join(tmp, "fr.json")
+                run(poised, "--config", config, "--driver", "replay", "--input", rec,
+                    "--no-telemetry", "--report", out2)
+                with open(out2) as f:
+                    b = json.load(f)
+                check(b["replay"]["cycles"] == n and b["replay"]["output_mismatches"] == 0,
+                      f"replay {b['replay']}")
+    finally:
+        if mounted:
+            subprocess.run(["umount", mnt])
+
+
+def faults_are_detected_and_survived(poised, config, tmp):
+    """Sensor faults while standing: each detected within its max_age plus two cycles, safe
+    mode left after it ends, no fall, exit 0."""
+    specs = ["imu:stale@1.5+0.3", "imu:nan@2.5+0.3", "imu:stuck@3.5+0.3",
+             "current_board:stale@4.5+0.3", "current_board:nan@5.5+0.3",
+             "current_board:stuck@6.5+0.3", "current_board:dead@7.5+0.3"]
+    args = ["--duration", "9"]
+    for s in specs:
+        args += ["--fault", s]
+    r = report(poised, config, tmp, *args)
+    check(len(r["faults"]) == len(specs), f"faults {r['faults']}")
+    check(r["fallen"] is False, "the robot fell")
+    check(r["limiter"]["non_finite"] == 0, f"limiter {r['limiter']}")
+    for f in r["faults"]:
+        check(f["detected"] and f["detected_after_ms"] <= 50 + 2, f"late: {f}")
+        check(f["safe_mode_left"] and f["recovery_ms"] is not None, f"not recovered: {f}")
+        check(f["safe_mode_reasons"], f"no safe-mode reason: {f}")
+        check(not f["fell"], f"fell: {f}")
+    # A limp hip servo: its current falls to idle while the other hip's rises.
+    r = report(poised, config, tmp, "--duration", "3.5", "--fault", "servo:LH:limp@2")
+    f = r["faults"][0]
+    check(f["detected"] and "servo_limp" in f["safe_mode_reasons"], f"limp: {f}")
+    # An overrun of 30 ms is counted by the loop.
+    r = report(poised, config, tmp, "--duration", "3", "--fault", "loop:overrun@2+0.03")
+    f = r["faults"][0]
+    check(f["overran"] and r["overruns"] >= 1, f"overrun: {f} {r['overruns']}")
 
 
 def bad_input_exits_2(poised, config, tmp):
@@ -98,6 +232,15 @@ def bad_input_exits_2(poised, config, tmp):
         (["--config", config, "--driver", "sim", "--push", "R1:medium"], "--push"),
         (["--config", os.path.join(tmp, "missing.yaml")], "missing.yaml"),
         (["--config", config, "--controller", "nonesuch", "--cycles", "1"], "controller"),
+        (["--config", config, "--fault", "gps:nan@1"], "gps"),
+        (["--config", config, "--fault", "imu:limp@1"], "imu cannot be 'limp'"),
+        (["--config", config, "--fault", "servo:XX:limp@1"], "unknown joint 'XX'"),
+        (["--config", config, "--fault", "imu:noise@1+0.1"], "sigma"),
+        (["--config", config, "--fault", "loop:overrun@1"], "+DUR"),
+        (["--config", config, "--fault", "imu:nan@-1"], "negative"),
+        (["--config", config, "--duration", "1", "--fault", "imu:nan@2"], "--fault"),
+        (["--config", config, "--driver", "replay", "--input", config, "--fault", "imu:nan@1"],
+         "--fault"),
     ]
     for args, needle in cases:
         p = run(poised, *args, "--no-telemetry", expect=2)

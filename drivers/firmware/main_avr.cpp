@@ -9,12 +9,16 @@
 // - TWI at 400 kHz: the ITG-3200 + ADXL345 (if fitted) read at 200 Hz while streaming, sent as
 //   IMU frames; an IMU that does not answer is looked for again once a second.
 // - Watchdog 250 ms: a hung bus or loop resets the board, and the host sees silence.
+// - Between passes, when no interrupt brought work during the pass, the CPU idles
+//   (SLEEP_MODE_IDLE) until the next one; timers, ADC and UART run on. In a simulator the
+//   idle cycles are skipped, which makes the image several times cheaper to run.
 //
 // Protocol logic lives in fw::BoardProtocol (shared with the host and tested there); this
 // file is only the glue to the registers.
 
 #include <avr/interrupt.h>
 #include <avr/io.h>
+#include <avr/sleep.h>
 #include <avr/wdt.h>
 #include <util/atomic.h>
 
@@ -190,6 +194,7 @@ int main() {
   sei();
   ADCSRA |= (1 << ADSC);
 
+  set_sleep_mode(SLEEP_MODE_IDLE);
   BoardProtocol proto(kChannels, kFramePeriodTicks);
   uint16_t counts[kMaxChannels] = {};
   int16_t imu_raw[kImuValues] = {};
@@ -226,5 +231,16 @@ int main() {
       imu_ok = imu_init();
     }
     uart_write(out, proto.on_tick(now, counts, imu_ok ? imu_raw : 0, out));
+    // Idle until the next interrupt, unless one came during this pass (a tick, a byte, a
+    // sweep): checked with interrupts off, and `sei` lets one more instruction (the sleep)
+    // run before any interrupt, so none can slip in between the check and the sleep.
+    cli();
+    if (g_ticks == now && g_rx_head == g_rx_tail && !g_sweep_ready) {
+      sleep_enable();
+      sei();
+      sleep_cpu();
+      sleep_disable();
+    }
+    sei();
   }
 }

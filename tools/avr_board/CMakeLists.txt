@@ -11,6 +11,10 @@ if(POISE_SIMAVR_INCLUDE AND POISE_SIMAVR_LIB AND TARGET poise-firmware)
   target_link_libraries(poise_avr_board PUBLIC Threads::Threads
                         PRIVATE ${POISE_SIMAVR_LIB} poise::firmware_logic poise::warnings)
   add_dependencies(poise_avr_board poise-firmware)
+  # Frame rate and jitter of the image at real time, as the host sees it (JSON).
+  add_executable(poise-avr-timing frame_timing.cpp)
+  target_link_libraries(poise-avr-timing PRIVATE poise::avr_board poise::current_board
+                        poise::emu_devices poise::rt_tools poise::warnings)
   set(POISE_FIRMWARE_ELF ${CMAKE_BINARY_DIR}/firmware/poise-current-board.elf
       CACHE INTERNAL "the board's firmware image")
 else()

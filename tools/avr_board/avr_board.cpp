@@ -59,6 +59,10 @@ int64_t mono_ns() {
   return int64_t{ts.tv_sec} * 1'000'000'000 + ts.tv_nsec;
 }
 
+// simavr's own sleep handler waits out the idle time on the wall clock; the harness keeps
+// time itself (run_for as fast as possible, start() paced), so an idle CPU only skips ahead.
+void no_wall_sleep(avr_t*, avr_cycle_count_t) {}
+
 void quiet_logger(avr_t*, const int level, const char* format, va_list ap) {
   if (level > LOG_ERROR) return;  // simavr's warnings and traces are not the board's output
   std::vfprintf(stderr, format, ap);
@@ -351,6 +355,7 @@ AvrBoard::AvrBoard(const AvrBoardConfig& cfg) : impl_(std::make_unique<Impl>()) 
   if (!m.avr) throw std::runtime_error("simavr has no atmega2560 core");
   avr_init(m.avr);
   m.avr->log = LOG_ERROR;
+  m.avr->sleep = &no_wall_sleep;
   avr_load_firmware(m.avr, &fw);
   m.avr->frequency = kCpuHz;
   m.avr->vcc = m.avr->avcc = m.avr->aref = cfg.avcc_mV;

@@ -6,6 +6,11 @@ pseudo-terminals, and matches poised's first push event after the push's start (
 CLOCK_MONOTONIC: poise-emu prints the start, poised's events carry loop time). Prints JSON.
 
     python3 tools/avr_board/push_latency.py --build build [--trials 3] [--push R1:medium@4]
+        [--emu-fifo PRIO]
+
+--emu-fifo runs poise-emu under SCHED_FIFO (chrt), below poised's own priority: the emulator
+stands for hardware, which does not wait for a busy host's scheduler, so its lag behind the
+wall clock (reported per run as board_lag_ms for the image) stays out of the latency.
 """
 import argparse
 import json
@@ -40,7 +45,7 @@ def write_configs(tmp, link_dir):
     return cfg
 
 
-def trial(build, spec, push_t, firmware, seed):
+def trial(build, spec, push_t, firmware, seed, fifo):
     with tempfile.TemporaryDirectory(prefix="poise_push_") as tmp:
         link_dir = os.path.join(tmp, "links")
         cfg = write_configs(tmp, link_dir)
@@ -49,6 +54,8 @@ def trial(build, spec, push_t, firmware, seed):
                    "--duration", str(push_t + 4), "--push", spec, "--seed", str(seed)]
         if firmware:
             emu_cmd += ["--firmware", os.path.join(build, "firmware/poise-current-board.elf")]
+        if fifo:
+            emu_cmd = ["chrt", "-f", str(fifo)] + emu_cmd
         emu = subprocess.Popen(emu_cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         for line in emu.stdout:
             if line.strip() == "ready":
@@ -83,11 +90,13 @@ def main():
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--trials", type=int, default=3)
     ap.add_argument("--push", default="R1:medium@4")
+    ap.add_argument("--emu-fifo", type=int, default=0, help="SCHED_FIFO priority for poise-emu")
     a = ap.parse_args()
     push_t = float(a.push.split("@")[1])
-    out = {"push": a.push, "trials": a.trials}
+    out = {"push": a.push, "trials": a.trials, "emu_fifo": a.emu_fifo}
     for name, firmware in (("emu", False), ("firmware", True)):
-        runs = [trial(a.build, a.push, push_t, firmware, seed) for seed in range(1, a.trials + 1)]
+        runs = [trial(a.build, a.push, push_t, firmware, seed, a.emu_fifo)
+                for seed in range(1, a.trials + 1)]
         lat = [t["latency_ms"] for t in runs if t["detected"]]
         out[name] = {"runs": runs, "detected": len(lat),
                      "latency_p50_ms": statistics.median(lat) if lat else None}

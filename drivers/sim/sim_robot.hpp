@@ -1,7 +1,7 @@
 #pragma once
-// The simulated TigerBot: the robot behind poise::RobotIo, as its hardware behaves (SPEC §1-§3,
-// §7). MuJoCo runs the URDF's rigid bodies on a floor; each joint is driven by an RS-1270 servo
-// model from the pulse width the SSC-32 would send; each sensed servo's supply current goes
+// The simulated TigerBot: the robot behind poise::RobotIo, as its hardware behaves (docs/method.md
+// §1-§3, §7). MuJoCo runs the URDF's rigid bodies on a floor; each joint is driven by an RS-1270
+// servo model from the pulse width the SSC-32 would send; each sensed servo's supply current goes
 // through the INA196/RC/ADC chain to the 10-bit counts the Arduino reports; the neck IMU reads
 // through its chips' models. Pushes are scheduled forces at named points (R1-R10).
 //
@@ -118,6 +118,9 @@ class SimRobot final : public RobotIo, public LimpServos {
   double joint_torque_Nm(int j) const { return joints_[j].tau_joint_Nm; }
   double joint_supply_A(int j) const { return joints_[j].i_supply_A; }
   double joint_pulse_us(int j) const { return joints_[j].pulse_us; }
+  // The voltage on a current channel's RC filter, i.e. at the board's ADC input (no ADC
+  // noise): what poise-emu --firmware feeds the simulated board's converter. Unit: [V]
+  double adc_input_V(int channel) const { return channels_[channel].chain.v_filter_V; }
   const mjModel_* model() const { return m_; }
   const mjData_* data() const { return d_; }
 

@@ -6,8 +6,8 @@
 #include <string>
 
 #include "rt/rt_setup.hpp"
-#include "rt/safety_supervisor.hpp"
-#include "rt/sensor_health.hpp"
+#include "rt/pipeline/safety_supervisor.hpp"
+#include "rt/pipeline/sensor_health.hpp"
 
 namespace poise {
 

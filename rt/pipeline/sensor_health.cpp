@@ -1,4 +1,4 @@
-#include "rt/sensor_health.hpp"
+#include "rt/pipeline/sensor_health.hpp"
 
 #include <cmath>
 #include <cstring>

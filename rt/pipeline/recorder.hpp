@@ -18,7 +18,7 @@
 #include <thread>
 #include <vector>
 
-#include "rt/recording_format.hpp"
+#include "rt/pipeline/recording_format.hpp"
 #include "rt/spsc_ring.hpp"
 
 namespace poise::rt {

@@ -10,7 +10,7 @@
 
 #include "estimators/push/estimate.hpp"
 #include "policy/balance/policy_output.hpp"
-#include "rt/sensor_health.hpp"
+#include "rt/pipeline/sensor_health.hpp"
 
 namespace poise::rt {
 

@@ -1,8 +1,18 @@
 # poised, the controller process. Added from the top level after every part, because it links
 # them all; parts a build leaves out (the simulator, the hardware drivers) are left out here.
-add_executable(poised poised_main.cpp poised_config.cpp poised_report.cpp telemetry_fill.cpp)
-target_link_libraries(poised PRIVATE poise::pipeline poise::rt_tools poise::replay poise::faults
-  poise::alloc_counter poise::yaml_fields poise::warnings)
+# poised's configuration and the pipeline's setup from it, shared with poise-campaign's fault
+# trials (which run the same pipeline).
+add_library(poise_poised_setup STATIC poised_config.cpp pipeline_setup.cpp)
+target_link_libraries(poise_poised_setup PUBLIC poise::pipeline poise::faults poise_model
+  poise_est_push_config poise_policy poise::yaml_fields PRIVATE poise::warnings)
+if(TARGET poise_hw_robot)
+  target_link_libraries(poise_poised_setup PRIVATE poise_hw_robot)
+  target_compile_definitions(poise_poised_setup PRIVATE POISE_HAVE_HW)
+endif()
+
+add_executable(poised poised_main.cpp poised_report.cpp telemetry_fill.cpp)
+target_link_libraries(poised PRIVATE poise_poised_setup poise::pipeline poise::rt_tools
+  poise::replay poise::faults poise::alloc_counter poise::yaml_fields poise::warnings)
 target_link_libraries(poised PRIVATE poise_model poise_est_push poise_policy poise_telemetry)
 if(TARGET poise_sim)
   target_link_libraries(poised PRIVATE poise_sim)

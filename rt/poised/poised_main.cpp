@@ -22,6 +22,7 @@
 #include "rt/config_error.hpp"
 #include "rt/fixed_rate_loop.hpp"
 #include "rt/pipeline/pipeline.hpp"
+#include "rt/poised/pipeline_setup.hpp"
 #include "rt/poised/poised_config.hpp"
 #include "rt/poised/poised_report.hpp"
 #include "rt/poised/telemetry_fill.hpp"
@@ -195,54 +196,14 @@ int main(int argc, char** argv) {
     std::unique_ptr<PolicyStage> controller =
         policy::make_controller(cfg.controller, ps.joints, ps.table, ps.cfg);
 
-    rt::PipelineConfig pc;
-    pc.rate_hz = cfg.rate_hz;
-    pc.safety = cfg.safety;
-    pc.health = cfg.health;
-    pc.channels.n_channels = ecfg.current.n_channels;
-    for (int c = 0; c < ecfg.current.n_channels; ++c) {
-      // The count the ADC shows for the servo's idle draw (ChannelCalibration::amps inverted).
-      const est::ChannelCalibration& cal = ecfg.current.cal[static_cast<std::size_t>(c)];
-      pc.channels.idle_counts[static_cast<std::size_t>(c)] =
-          cal.idle_A * cal.gain_V_per_V * cal.shunt_ohm / cal.volts_per_count() +
-          cal.offset_counts - 0.5;
-      pc.channels.counts_per_A[static_cast<std::size_t>(c)] =
-          cal.gain_V_per_V * cal.shunt_ohm / cal.volts_per_count();
-      pc.channels.max_counts = cal.max_counts();
-    }
-    // Each channel's partner: the channel of its joint's mirror image (the other leg's).
-    pc.channels.partner.fill(-1);
-    const auto& chans = model->current_channels;
-    for (std::size_t a = 0; a < chans.size() && a < kMaxCurrentChannels; ++a) {
-      const int m = ps.joints.mirror[static_cast<std::size_t>(chans[a].joint)];
-      for (std::size_t b = 0; b < chans.size() && b < kMaxCurrentChannels; ++b)
-        if (b != a && chans[b].joint == m) pc.channels.partner[a] = static_cast<int>(b);
-    }
-    pc.limits.n_joints = static_cast<uint16_t>(model->nq());
-    const auto& standing = model->standing();
-    for (int j = 0; j < model->nq(); ++j) {
-      pc.limits.q_min_rad[j] = model->joints[j].lower_rad;
-      pc.limits.q_max_rad[j] = model->joints[j].upper_rad;
-      pc.limits.v_max_radps[j] = model->joints[j].velocity_rad_s;
-      pc.safe_stance_rad[j] = standing[j];
-    }
+    const rt::PipelineConfig pc = make_pipeline_config(cfg, *model, ecfg, ps.joints);
     rt::MonotonicClock mono;
     rt::VirtualClock virt(replay ? replay->clock_start_ns() : 0);
     rt::LoopClock& clock = deterministic ? static_cast<rt::LoopClock&>(virt) : mono;
     // Faults sit between the simulated robot and the pipeline, where a real board's would.
     std::unique_ptr<faults::FaultyRobot> faulty;
     if (!fault_specs.empty()) {
-      faults::FaultTiming ft;
-#ifdef POISE_HAVE_HW
-      if (!cfg.hw.empty()) {  // the limits of the hardware the faults stand in for
-        const hw::HwRobotConfig hc = hw::load_hw_robot_config(cfg.hw);
-        ft.current_max_age_ns = hc.current_max_age_ns;
-        ft.imu_max_age_ns = hc.imu_max_age_ns;
-        ft.joints_max_age_ns = hc.joints_max_age_ns;
-        ft.device_lost_after_ns = hc.device_lost_after_ns;
-      }
-#endif
-      ft.current_max_counts = pc.channels.max_counts;
+      const faults::FaultTiming ft = fault_timing(cfg, pc.channels.max_counts);
       LimpServos* limp = nullptr;
 #ifdef POISE_HAVE_SIM
       limp = simbot;

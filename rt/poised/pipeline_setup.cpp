@@ -1,0 +1,62 @@
+#include "rt/poised/pipeline_setup.hpp"
+
+#ifdef POISE_HAVE_HW
+#include "drivers/hw/hw_robot_config.hpp"
+#endif
+
+namespace poise {
+
+rt::PipelineConfig make_pipeline_config(const PoisedConfig& cfg, const model::RobotModel& model,
+                                        const est::EstimatorConfig& ecfg,
+                                        const policy::PolicyJoints& joints) {
+  rt::PipelineConfig pc;
+  pc.rate_hz = cfg.rate_hz;
+  pc.safety = cfg.safety;
+  pc.health = cfg.health;
+  pc.limits.n_joints = static_cast<uint16_t>(model.nq());
+  const auto& standing = model.standing();
+  for (int j = 0; j < model.nq(); ++j) {
+    pc.limits.q_min_rad[j] = model.joints[j].lower_rad;
+    pc.limits.q_max_rad[j] = model.joints[j].upper_rad;
+    pc.limits.v_max_radps[j] = model.joints[j].velocity_rad_s;
+    pc.safe_stance_rad[j] = standing[j];
+  }
+  pc.channels.n_channels = ecfg.current.n_channels;
+  for (int c = 0; c < ecfg.current.n_channels; ++c) {
+    // The count the ADC shows for the servo's idle draw (ChannelCalibration::amps inverted).
+    const est::ChannelCalibration& cal = ecfg.current.cal[static_cast<std::size_t>(c)];
+    const double per_A = cal.gain_V_per_V * cal.shunt_ohm / cal.volts_per_count();
+    pc.channels.idle_counts[static_cast<std::size_t>(c)] =
+        cal.idle_A * per_A + cal.offset_counts - 0.5;
+    pc.channels.counts_per_A[static_cast<std::size_t>(c)] = per_A;
+    pc.channels.max_counts = cal.max_counts();
+  }
+  // Each channel's partner: the channel of its joint's mirror image (the other leg's).
+  pc.channels.partner.fill(-1);
+  const auto& chans = model.current_channels;
+  for (std::size_t a = 0; a < chans.size() && a < kMaxCurrentChannels; ++a) {
+    const int m = joints.mirror[static_cast<std::size_t>(chans[a].joint)];
+    for (std::size_t b = 0; b < chans.size() && b < kMaxCurrentChannels; ++b)
+      if (b != a && chans[b].joint == m) pc.channels.partner[a] = static_cast<int>(b);
+  }
+  return pc;
+}
+
+faults::FaultTiming fault_timing(const PoisedConfig& cfg, int current_max_counts) {
+  faults::FaultTiming ft;
+#ifdef POISE_HAVE_HW
+  if (!cfg.hw.empty()) {
+    const hw::HwRobotConfig hc = hw::load_hw_robot_config(cfg.hw);
+    ft.current_max_age_ns = hc.current_max_age_ns;
+    ft.imu_max_age_ns = hc.imu_max_age_ns;
+    ft.joints_max_age_ns = hc.joints_max_age_ns;
+    ft.device_lost_after_ns = hc.device_lost_after_ns;
+  }
+#else
+  (void)cfg;
+#endif
+  ft.current_max_counts = current_max_counts;
+  return ft;
+}
+
+}  // namespace poise

@@ -1,0 +1,26 @@
+#pragma once
+// The pipeline's configuration from poised's configuration and the parts' own: the joints'
+// limits and the safe stance from the robot model, the safety and health settings, and the
+// current channels as SensorHealth sees them (each one's idle draw through its calibration, its
+// counts per ampere, the channel of its joint's mirror image). And the limits of the hardware a
+// simulated fault stands in for (the hw YAML's max ages and device_lost_after_ms). One home for
+// both, used by poised and by poise-campaign's fault trials. Not RT.
+
+#include "drivers/faults/faulty_robot.hpp"
+#include "estimators/model/robot_model.hpp"
+#include "estimators/push/estimator_config.hpp"
+#include "policy/balance/policy_joints.hpp"
+#include "rt/pipeline/pipeline.hpp"
+#include "rt/poised/poised_config.hpp"
+
+namespace poise {
+
+rt::PipelineConfig make_pipeline_config(const PoisedConfig& cfg, const model::RobotModel& model,
+                                        const est::EstimatorConfig& ecfg,
+                                        const policy::PolicyJoints& joints);
+
+// The hw YAML's limits when the configuration names one (and this build has the hardware
+// drivers), else HwRobotConfig's defaults. current_max_counts: the ADC's full scale.
+faults::FaultTiming fault_timing(const PoisedConfig& cfg, int current_max_counts);
+
+}  // namespace poise

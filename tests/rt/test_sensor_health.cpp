@@ -1,0 +1,218 @@
+// SensorHealth: frozen values that still arrive, a limp servo, non-finite joint feedback; no
+// false verdict on noisy healthy frames or on a short unloading; no allocation in step().
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "drivers/sim/sim_rng.hpp"
+#include "rt/alloc_counter.hpp"
+#include "rt/pipeline/sensor_health.hpp"
+
+namespace {
+
+using poise::SensorFrame;
+using poise::rt::HealthChannels;
+using poise::rt::HealthConfig;
+using poise::rt::SensorHealth;
+
+constexpr int kCh = 4;
+constexpr int64_t kMs = 1'000'000;
+
+HealthChannels channels() {
+  HealthChannels c;
+  c.n_channels = kCh;
+  for (int k = 0; k < kCh; ++k) {
+    c.idle_counts[k] = 2.0;
+    c.counts_per_A[k] = 327.7;  // 10-bit ADC, 0.08 ohm, gain 20
+  }
+  c.partner = {1, 0, 3, 2};  // channels 0/1 and 2/3: the same joint in each leg
+  return c;
+}
+
+// A healthy frame at cycle k: counts around a standing load with half a count of noise, an
+// IMU with noise, fresh time stamps.
+struct Robot {
+  poise::sim::SimRng rng{7};
+  std::array<double, kCh> load{100, 100, 4, 4};
+  void frame(int64_t k, SensorFrame& f) {
+    f = SensorFrame{};
+    f.current.t_rx_ns = k * kMs;
+    f.current.seq = static_cast<uint32_t>(k);
+    f.current.n_channels = kCh;
+    f.current.flags = 0;
+    for (int c = 0; c < kCh; ++c)
+      f.current.counts[c] = static_cast<uint16_t>(std::lround(load[c] + 0.5 * rng.gaussian()));
+    f.imu.t_rx_ns = k * kMs;
+    f.imu.flags = 0;
+    for (int a = 0; a < 3; ++a) {
+      f.imu.gyro_radps[a] = 0.0066 * rng.gaussian();
+      f.imu.accel_mps2[a] = (a == 2 ? 9.81 : 0.0) + 0.042 * rng.gaussian();
+    }
+    f.joints.flags = poise::kSampleMissing;
+  }
+};
+
+TEST(SensorHealth, healthy_noisy_frames_are_never_frozen) {
+  SensorHealth h;
+  h.init(HealthConfig{}, channels());
+  Robot r;
+  SensorFrame f, checked;
+  for (int64_t k = 0; k < 20000; ++k) {
+    r.frame(k, f);
+    ASSERT_EQ(h.step(f, k * kMs, checked), 0u) << "cycle " << k;
+    ASSERT_EQ(checked.current.flags, 0u);
+  }
+}
+
+TEST(SensorHealth, stuck_counts_with_fresh_stamps_are_frozen_after_the_configured_frames) {
+  HealthConfig cfg;
+  SensorHealth h;
+  h.init(cfg, channels());
+  Robot r;
+  SensorFrame f, checked, held;
+  for (int64_t k = 0; k < 100; ++k) {
+    r.frame(k, f);
+    EXPECT_EQ(h.step(f, k * kMs, checked), 0u);
+    held = f;
+  }
+  int flagged_at = -1;
+  for (int64_t k = 100; k < 150; ++k) {
+    r.frame(k, f);
+    f.current.counts = held.current.counts;  // stuck: the same counts, a new frame
+    const uint32_t bits = h.step(f, k * kMs, checked);
+    if ((bits & poise::rt::kHealthCurrentFrozen) && flagged_at < 0) {
+      flagged_at = static_cast<int>(k - 100);
+      EXPECT_NE(checked.current.flags & poise::kSampleStale, 0u);
+      EXPECT_EQ(f.current.flags & poise::kSampleStale, 0u);  // the input itself is untouched
+    }
+  }
+  EXPECT_EQ(flagged_at, cfg.current_frozen_frames - 1);
+  // Fresh values again: no longer frozen.
+  r.frame(150, f);
+  EXPECT_EQ(h.step(f, 150 * kMs, checked) & poise::rt::kHealthCurrentFrozen, 0u);
+}
+
+TEST(SensorHealth, a_repeated_old_frame_is_not_counted_as_frozen) {
+  // The same frame (same sequence number and stamp) read again is a stale board, which the age
+  // check reports; it is not a new frame with old values.
+  SensorHealth h;
+  h.init(HealthConfig{}, channels());
+  Robot r;
+  SensorFrame f, checked;
+  r.frame(0, f);
+  for (int64_t k = 0; k < 100; ++k)
+    EXPECT_EQ(h.step(f, k * kMs, checked) & poise::rt::kHealthCurrentFrozen, 0u);
+}
+
+TEST(SensorHealth, frozen_imu_is_flagged_and_nan_is_left_to_the_corrupt_check) {
+  HealthConfig cfg;
+  SensorHealth h;
+  h.init(cfg, channels());
+  Robot r;
+  SensorFrame f, checked, held;
+  for (int64_t k = 0; k < 50; ++k) {
+    r.frame(k, f);
+    h.step(f, k * kMs, checked);
+    held = f;
+  }
+  uint32_t bits = 0;
+  for (int64_t k = 50; k < 50 + cfg.imu_frozen_samples; ++k) {
+    r.frame(k, f);
+    f.imu.gyro_radps = held.imu.gyro_radps;
+    f.imu.accel_mps2 = held.imu.accel_mps2;
+    bits = h.step(f, k * kMs, checked);
+  }
+  EXPECT_NE(bits & poise::rt::kHealthImuFrozen, 0u);
+  EXPECT_NE(checked.imu.flags & poise::kSampleStale, 0u);
+
+  h.init(cfg, channels());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int64_t k = 0; k < 50; ++k) {
+    r.frame(k, f);
+    if (k >= 20) f.imu.gyro_radps = {nan, nan, nan};
+    EXPECT_EQ(h.step(f, k * kMs, checked) & poise::rt::kHealthImuFrozen, 0u);
+  }
+}
+
+TEST(SensorHealth, non_finite_joint_feedback_is_flagged_corrupt_for_the_estimator) {
+  SensorHealth h;
+  h.init(HealthConfig{}, channels());
+  Robot r;
+  SensorFrame f, checked;
+  r.frame(0, f);
+  f.joints.flags = 0;
+  f.joints.n_joints = 3;
+  f.joints.q_rad[1] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(h.step(f, 0, checked) & poise::rt::kHealthJointsNonFinite, 0u);
+  EXPECT_NE(checked.joints.flags & poise::kSampleCorrupt, 0u);
+}
+
+TEST(SensorHealth, a_loaded_channel_at_idle_while_its_partner_loads_up_is_limp) {
+  HealthConfig cfg;
+  SensorHealth h;
+  h.init(cfg, channels());
+  Robot r;
+  SensorFrame f, checked;
+  const int64_t learn = static_cast<int64_t>(cfg.limp_learn_s * 1000) + 10;
+  for (int64_t k = 0; k < learn; ++k) {
+    r.frame(k, f);
+    ASSERT_EQ(h.step(f, k * kMs, checked), 0u);
+  }
+  // Channel 0 goes to idle, channel 1 (its partner) takes the load.
+  r.load = {2, 200, 4, 4};
+  int64_t limp_at = -1;
+  for (int64_t k = learn; k < learn + 400; ++k) {
+    r.frame(k, f);
+    if ((h.step(f, k * kMs, checked) & poise::rt::kHealthServoLimp) && limp_at < 0) limp_at = k - learn;
+  }
+  EXPECT_EQ(h.limp_channel(), 0);
+  EXPECT_NEAR(static_cast<double>(limp_at), cfg.limp_hold_s * 1000, 2);
+}
+
+TEST(SensorHealth, a_short_unloading_or_an_unloaded_partner_is_not_limp) {
+  HealthConfig cfg;
+  SensorHealth h;
+  h.init(cfg, channels());
+  Robot r;
+  SensorFrame f, checked;
+  int64_t k = 0;
+  for (; k < 1100; ++k) {
+    r.frame(k, f);
+    h.step(f, k * kMs, checked);
+  }
+  // A push unloads channel 0 onto channel 1 for less than the hold time.
+  r.load = {2, 200, 4, 4};
+  for (int64_t end = k + static_cast<int64_t>(cfg.limp_hold_s * 1000) - 20; k < end; ++k) {
+    r.frame(k, f);
+    EXPECT_EQ(h.step(f, k * kMs, checked) & poise::rt::kHealthServoLimp, 0u);
+  }
+  // Channel 0 at idle for long, but nothing took its load (the robot sat down, say): not limp.
+  r.load = {2, 100, 4, 4};
+  for (int64_t end = k + 1000; k < end; ++k) {
+    r.frame(k, f);
+    EXPECT_EQ(h.step(f, k * kMs, checked) & poise::rt::kHealthServoLimp, 0u);
+  }
+  // Channels 2 and 3 never carried load: they are not judged at all.
+  r.load = {100, 100, 2, 200};
+  for (int64_t end = k + 1000; k < end; ++k) {
+    r.frame(k, f);
+    EXPECT_EQ(h.step(f, k * kMs, checked) & poise::rt::kHealthServoLimp, 0u);
+  }
+}
+
+TEST(SensorHealth, step_does_not_allocate) {
+  SensorHealth h;
+  h.init(HealthConfig{}, channels());
+  Robot r;
+  SensorFrame f, checked;
+  poise::rt::AllocScope scope;
+  for (int64_t k = 0; k < 3000; ++k) {
+    r.frame(k, f);
+    if (k > 1500) f.current.counts[0] = 2;
+    h.step(f, k * kMs, checked);
+  }
+  EXPECT_EQ(scope.allocations(), 0u);
+}
+
+}  // namespace

@@ -96,6 +96,11 @@ class FrameClock {
     return true;
   }
   uint32_t skipped() const { return skipped_; }
+  // Ticks from now until the next frame is due; 0 when it is due or overdue.
+  uint16_t ticks_to_next(uint16_t now) const {
+    const int16_t d = static_cast<int16_t>(static_cast<uint16_t>(next_ - now));
+    return d > 0 ? static_cast<uint16_t>(d) : 0;
+  }
 
  private:
   uint16_t period_;

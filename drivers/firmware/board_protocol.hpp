@@ -52,6 +52,8 @@ class BoardProtocol {
   }
 
   uint32_t frames_skipped() const { return clock_.skipped(); }
+  // Ticks until the next frame is due (0: due now); meaningful while streaming.
+  uint16_t ticks_to_next_frame(uint16_t now) const { return clock_.ticks_to_next(now); }
 
  private:
   uint8_t n_;

@@ -3,6 +3,9 @@
 // - ADC: AVcc (5 V) reference, prescaler 128 (125 kHz, 104 µs a conversion), one conversion
 //   at a time started from its own completion interrupt; fw::AdcScheduler decides the
 //   channel order, discards the first conversion after each multiplexer move and averages.
+//   Sweeps run back to back in legacy mode. While streaming, each sweep is started
+//   kSweepLeadTicks before its frame is due and the chain rests after it, so a frame carries
+//   counts at most a sweep old (0.3..6.7 ms) instead of up to a sweep plus a frame period.
 // - UART0 (the USB serial port): 115200 baud 8N1 (U2X, UBRR 16: 117647 baud, +2.1 %, what
 //   the Arduino core uses too), interrupt-driven receive and transmit rings.
 // - Timer1: 1 kHz tick; frames every 10 ticks (100 Hz) once the host sent 'F'.
@@ -35,9 +38,13 @@ const uint8_t kPins[kChannels] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
 const uint8_t kOversample = 4;
 const uint16_t kFramePeriodTicks = 10;  // 1 kHz ticks: 100 Hz frames
 const uint16_t kImuRetryTicks = 1000;   // an absent IMU is looked for once a second
+// A sweep (11 × 5 × 104 µs = 5.72 ms) plus a tick of margin for interrupt latency.
+const uint16_t kSweepLeadTicks = 7;
 
 AdcScheduler g_adc(kPins, kChannels, kOversample);
 volatile bool g_sweep_ready = false;
+volatile bool g_adc_paced = false;  // streaming: the chain stops after each sweep
+volatile bool g_adc_idle = false;   // it has stopped; the main loop starts the next sweep
 volatile uint16_t g_ticks = 0;
 
 // Rings: power-of-two sizes, one producer and one consumer each (ISR and main loop).
@@ -152,8 +159,13 @@ bool imu_read(int16_t* raw6) {
 
 ISR(ADC_vect) {
   const uint16_t raw = ADC;
-  if (g_adc.on_conversion(raw)) g_sweep_ready = true;
+  const bool sweep_done = g_adc.on_conversion(raw);
+  if (sweep_done) g_sweep_ready = true;
   adc_select(g_adc.current_pin());
+  if (sweep_done && g_adc_paced) {
+    g_adc_idle = true;
+    return;
+  }
   ADCSRA |= (1 << ADSC);
 }
 
@@ -201,6 +213,7 @@ int main() {
   bool imu_ok = imu_init();
   uint16_t last_imu = 0;
   uint16_t last_imu_try = 0;
+  uint16_t sweep_for = 0;  // the frame tick the last paced sweep was started for
   uint8_t out[kBoardTxBytes];
   for (;;) {
     wdt_reset();
@@ -231,6 +244,18 @@ int main() {
       imu_ok = imu_init();
     }
     uart_write(out, proto.on_tick(now, counts, imu_ok ? imu_raw : 0, out));
+    // The next sweep: at once in legacy mode; while streaming, kSweepLeadTicks before the
+    // frame it is for.
+    g_adc_paced = proto.streaming();
+    if (g_adc_idle) {
+      const uint16_t frame_tick = static_cast<uint16_t>(now + proto.ticks_to_next_frame(now));
+      if (!proto.streaming() ||
+          (proto.ticks_to_next_frame(now) <= kSweepLeadTicks && frame_tick != sweep_for)) {
+        sweep_for = frame_tick;  // one sweep per frame
+        g_adc_idle = false;
+        ADCSRA |= (1 << ADSC);
+      }
+    }
     // Idle until the next interrupt, unless one came during this pass (a tick, a byte, a
     // sweep): checked with interrupts off, and `sei` lets one more instruction (the sleep)
     // run before any interrupt, so none can slip in between the check and the sleep.

@@ -156,6 +156,55 @@ TEST(AvrBoard, StreamsFramesAt100HzWithGoodCrcAndSequence) {
   EXPECT_TRUE(got.imu.empty());
 }
 
+// A step on the inputs reaches the host in the first frame whose sweep began after it: the
+// sweep for a frame starts 7 ticks before the frame is due, so that frame leaves the board
+// 7..17 ms after the step (free-running sweeps could take a sweep plus a frame period more:
+// up to 21 ms). Ten steps at phases spread over a frame period.
+TEST(AvrBoard, AStepReachesTheFirstFrameWhoseSweepBeganAfterIt) {
+  AvrBoard b(config(/*imu_present=*/false));
+  set_inputs(b);
+  b.run_for(20 * kMs);
+  b.send({'F'});
+  b.run_for(50 * kMs);
+  const uint32_t lo_mV = 1000, hi_mV = 2000;
+  const auto lo = static_cast<uint16_t>(lo_mV * 1023 / 5000);
+  const auto hi = static_cast<uint16_t>(hi_mV * 1023 / 5000);
+  double worst_ms = 0;
+  for (int k = 0; k < 10; ++k) {
+    for (int c : {0, 10}) b.set_millivolts(c, lo_mV);
+    b.run_for(40 * kMs + 1'030'000);  // settle, and move the phase on by 1.03 ms
+    const uint64_t t_step = b.sim_ns();
+    for (int c : {0, 10}) b.set_millivolts(c, hi_mV);
+    b.run_for(40 * kMs);
+    hw::FramedParser parser(kChannels);
+    Collected got;
+    std::vector<uint64_t> t_frame;
+    const std::vector<TxByte> log = b.tx_log();
+    for (std::size_t i = 0; i < log.size(); ++i) {
+      if (log[i].t_ns < t_step) continue;
+      const std::size_t before = got.currents.size();
+      parser.push(log[i].byte, got);
+      if (got.currents.size() > before) t_frame.push_back(log[i].t_ns);
+    }
+    ASSERT_GE(got.currents.size(), 3u);
+    std::size_t first_full = got.currents.size();
+    for (std::size_t i = 0; i < got.currents.size(); ++i) {
+      const CurrentCounts& f = got.currents[i];
+      EXPECT_TRUE(f.counts[0] == lo || f.counts[0] >= hi - 1) << "step " << k;  // no mixing
+      if (f.counts[0] == hi && f.counts[10] == hi) {
+        first_full = i;
+        break;
+      }
+    }
+    ASSERT_LT(first_full, got.currents.size()) << "step " << k;
+    // The frame's start: its last byte's time less its 30 bytes on the line (2.6 ms).
+    const double after_ms = static_cast<double>(t_frame[first_full] - t_step) * 1e-6 - 2.55;
+    worst_ms = std::max(worst_ms, after_ms);
+    EXPECT_LT(after_ms, 17.2) << "step " << k;
+  }
+  EXPECT_GT(worst_ms, 12.0);  // the phases did span a frame period
+}
+
 TEST(AvrBoard, ImuFramesCarryTheChipsDataAfterConfiguringThem) {
   AvrBoard b(config(/*imu_present=*/true));
   set_inputs(b);

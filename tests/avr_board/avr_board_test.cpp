@@ -19,10 +19,10 @@ namespace imu = poise::fw::imu;
 constexpr int kChannels = 11;
 constexpr uint64_t kMs = 1'000'000;
 
-// Channel c's input: 300 mV + 350 mV·c (0.3 .. 3.8 V), and the count simavr's converter makes
-// of it (millivolts · 1023 / AVcc, truncated; a real ADC would give 1024 / AVcc).
-uint32_t input_mV(int c) { return 300 + 350 * static_cast<uint32_t>(c); }
-uint16_t expected_count(int c) { return static_cast<uint16_t>(input_mV(c) * 1023 / 5000); }
+// Channel c reads count 61 + 71·c (0.3 .. 3.8 V): its input is the middle of that count's
+// step (the datasheet's transfer, floor(V · 1024 / 5 V)).
+uint16_t expected_count(int c) { return static_cast<uint16_t>(61 + 71 * c); }
+double centre_V(uint16_t count) { return (count + 0.5) * 5.0 / 1024.0; }
 
 AvrBoardConfig config(bool imu_present = true) {
   AvrBoardConfig cfg;
@@ -33,7 +33,7 @@ AvrBoardConfig config(bool imu_present = true) {
 }
 
 void set_inputs(AvrBoard& b) {
-  for (int c = 0; c < kChannels; ++c) b.set_millivolts(c, input_mV(c));
+  for (int c = 0; c < kChannels; ++c) b.set_input_V(c, centre_V(expected_count(c)));
 }
 
 std::vector<uint8_t> bytes_since(const std::vector<TxByte>& log, uint64_t t_ns) {
@@ -166,15 +166,13 @@ TEST(AvrBoard, AStepReachesTheFirstFrameWhoseSweepBeganAfterIt) {
   b.run_for(20 * kMs);
   b.send({'F'});
   b.run_for(50 * kMs);
-  const uint32_t lo_mV = 1000, hi_mV = 2000;
-  const auto lo = static_cast<uint16_t>(lo_mV * 1023 / 5000);
-  const auto hi = static_cast<uint16_t>(hi_mV * 1023 / 5000);
+  const uint16_t lo = 204, hi = 409;  // 1.0 V, 2.0 V
   double worst_ms = 0;
   for (int k = 0; k < 10; ++k) {
-    for (int c : {0, 10}) b.set_millivolts(c, lo_mV);
+    for (int c : {0, 10}) b.set_input_V(c, centre_V(lo));
     b.run_for(40 * kMs + 1'030'000);  // settle, and move the phase on by 1.03 ms
     const uint64_t t_step = b.sim_ns();
-    for (int c : {0, 10}) b.set_millivolts(c, hi_mV);
+    for (int c : {0, 10}) b.set_input_V(c, centre_V(hi));
     b.run_for(40 * kMs);
     hw::FramedParser parser(kChannels);
     Collected got;

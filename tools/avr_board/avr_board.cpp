@@ -3,7 +3,9 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <chrono>
 #include <cstdarg>
 #include <cstdio>
@@ -407,8 +409,11 @@ AvrBoard::~AvrBoard() {
   if (impl_->avr) avr_terminate(impl_->avr);
 }
 
-void AvrBoard::set_millivolts(int channel, uint32_t mV) {
-  if (channel >= 0 && channel < kAdcInputs) impl_->mv[channel].store(mV, std::memory_order_relaxed);
+void AvrBoard::set_input_V(int channel, double v_V) {
+  if (channel < 0 || channel >= kAdcInputs) return;
+  // simavr's converter is mV·1023/AVcc; the datasheet's is V·1024/AVcc.
+  const double mV = std::clamp(v_V * 1e3 * 1024.0 / 1023.0, 0.0, 8191.0);
+  impl_->mv[channel].store(static_cast<uint32_t>(std::lround(mV)), std::memory_order_relaxed);
 }
 void AvrBoard::set_imu_raw(const std::array<int16_t, 6>& raw) {
   std::lock_guard<std::mutex> l(impl_->mu);

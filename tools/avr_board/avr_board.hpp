@@ -5,9 +5,11 @@
 //
 // - UART0 to a pseudo-terminal master (the host driver opens the slave, as the USB serial
 //   port), at the line's byte rate (the simulated UART's own timing).
-// - Every ADC input driven from a millivolt value per channel (set_millivolts): fixed values
-//   for tests, or the simulated robot's sensing chain (poise-emu --firmware), sampled when
-//   the conversion starts, as the sample-and-hold does.
+// - Every ADC input driven from a voltage per channel (set_input_V): fixed values for tests,
+//   or the simulated robot's sensing chain (poise-emu --firmware), sampled when the
+//   conversion starts, as the sample-and-hold does. simavr converts whole millivolts as
+//   mV·1023/AVcc; the harness scales the input by 1024/1023, so that the count is the
+//   datasheet's floor(V·1024/AVcc) to within the 1 mV step (0.2 count).
 // - A virtual ITG-3200 (0x68) and ADXL345 (0x53) on the TWI bus: identity, configuration and
 //   data registers, auto-incrementing reads; absent chips NACK their address.
 // - Test hooks: stall the main loop (the watchdog must reset the board), count resets, log
@@ -85,8 +87,8 @@ class AvrBoard {
   AvrBoard(const AvrBoard&) = delete;
   AvrBoard& operator=(const AvrBoard&) = delete;
 
-  // The ADC input voltage of one channel (0..15), in millivolts.
-  void set_millivolts(int channel, uint32_t mV);
+  // The ADC input voltage of one channel (0..15). Unit: [V]
+  void set_input_V(int channel, double v_V);
   // Raw sensor values the chips' data registers hold: gyro x, y, z (ITG-3200 LSB), accel
   // x, y, z (ADXL345 full-resolution LSB).
   void set_imu_raw(const std::array<int16_t, 6>& raw);

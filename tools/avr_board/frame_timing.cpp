@@ -93,7 +93,7 @@ int run(int argc, char** argv) {
   cfg.pty_master_fd = pty.master();
   cfg.log_tx = true;
   poise::avr::AvrBoard board(cfg);
-  for (int c = 0; c < 11; ++c) board.set_millivolts(c, 500 + 300 * static_cast<uint32_t>(c));
+  for (int c = 0; c < 11; ++c) board.set_input_V(c, 0.5 + 0.3 * c);
 
   const int fd = ::open(pty.slave_path().c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
   if (fd < 0) throw std::runtime_error("cannot open " + pty.slave_path());

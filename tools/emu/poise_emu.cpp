@@ -208,8 +208,7 @@ int run(int argc, char** argv) {
 #ifdef POISE_HAVE_AVR_BOARD
     if (avr_board) {
       for (int c = 0; c < robot.n_channels(); ++c) {
-        const double v = robot.adc_input_V(c) + adc_noise_V * adc_noise.gaussian();
-        avr_board->set_millivolts(c, static_cast<uint32_t>(std::clamp(v * 1e3, 0.0, 8191.0)));
+        avr_board->set_input_V(c, robot.adc_input_V(c) + adc_noise_V * adc_noise.gaussian());
       }
       avr_board->set_imu_raw(imu_raw);
     }

@@ -5,7 +5,7 @@
 //   channel order, discards the first conversion after each multiplexer move and averages.
 //   Sweeps run back to back in legacy mode. While streaming, each sweep is started
 //   kSweepLeadTicks before its frame is due and the chain rests after it, so a frame carries
-//   counts at most a sweep old (0.3..6.7 ms) instead of up to a sweep plus a frame period.
+//   counts at most a sweep old (about 1..7 ms) instead of up to a sweep plus a frame period.
 // - UART0 (the USB serial port): 115200 baud 8N1 (U2X, UBRR 16: 117647 baud, +2.1 %, what
 //   the Arduino core uses too), interrupt-driven receive and transmit rings.
 // - Timer1: 1 kHz tick; frames every 10 ticks (100 Hz) once the host sent 'F'.

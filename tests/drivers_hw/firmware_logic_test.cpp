@@ -101,6 +101,24 @@ TEST(FirmwareFrameClock, CountsSkippedFramesWhenLate) {
   EXPECT_TRUE(c.due(40));
 }
 
+// What the board's paced ADC sweeps start from: ticks left until the frame, 0 once due,
+// across the 16-bit wrap.
+TEST(FirmwareFrameClock, TicksToNextCountDownToTheDueFrameAcrossWrap) {
+  FrameClock c(10);
+  ASSERT_TRUE(c.due(0));
+  EXPECT_EQ(c.ticks_to_next(0), 10);
+  EXPECT_EQ(c.ticks_to_next(7), 3);
+  EXPECT_EQ(c.ticks_to_next(10), 0);  // due
+  EXPECT_EQ(c.ticks_to_next(12), 0);  // overdue
+  for (uint16_t t = 1; t < 65530; ++t) (void)c.due(t);
+  EXPECT_EQ(c.ticks_to_next(65525), 5);
+  ASSERT_TRUE(c.due(65530));  // the next frame is due at 65540, i.e. tick 4 after the wrap
+  EXPECT_EQ(c.ticks_to_next(65535), 5);
+  EXPECT_EQ(c.ticks_to_next(0), 4);
+  EXPECT_EQ(c.ticks_to_next(4), 0);
+  EXPECT_EQ(c.skipped(), 0u);
+}
+
 TEST(FirmwareBoardProtocol, AnswersPollsAndStreamsOnlyAfterStart) {
   BoardProtocol p(2, 10);
   const uint16_t counts[2] = {1, 2};

@@ -81,7 +81,8 @@ def trial(build, spec, push_t, firmware, seed, fifo):
         if after:
             e = after[0]
             res.update({"latency_ms": round((e["t_s"] - t_push) * 1e3, 2), "region": e["region"],
-                        "class": e["class"], "direction": e["direction"]})
+                        "class": e["class"], "direction": e["direction"],
+                        "magnitude_Nm": round(e["magnitude_Nm"], 3)})
         return res
 
 

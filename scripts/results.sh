@@ -51,12 +51,12 @@ if [ "$SIZE" = default ]; then
   TIMING_S=20; TIMING_ROUNDS=2; BENCH_MIN_TIME=0.2; RING_REPS=3
   EST_TRIALS=100; EST_QUIET=3; FAST_TRIALS=100; BOUND_TRIALS=60
   SWEEP_IT=5; LOW_TRIALS=60; GA_REPEAT=5; GA_POSE_SEEDS="3"; GA_POSE_THESIS=600
-  TEL_S=30; STANCE_ARGS=""; R1_EVALS=300; FUZZ_S=10
+  TEL_S=30; STANCE_ARGS=""; R1_EVALS=300; FUZZ_S=10; AVR_S=20; AVR_TRIALS=5
 else
   TIMING_S=3; TIMING_ROUNDS=1; BENCH_MIN_TIME=0.01; RING_REPS=1
   EST_TRIALS=20; EST_QUIET=1; FAST_TRIALS=20; BOUND_TRIALS=20
   SWEEP_IT=2; LOW_TRIALS=10; GA_REPEAT=2; GA_POSE_SEEDS="1"; GA_POSE_THESIS=150
-  TEL_S=5; STANCE_ARGS="--quick"; R1_EVALS=60; FUZZ_S=3
+  TEL_S=5; STANCE_ARGS="--quick"; R1_EVALS=60; FUZZ_S=3; AVR_S=3; AVR_TRIALS=1
 fi
 
 T0=$(date +%s)
@@ -210,6 +210,20 @@ firmware_size() {
 if command -v avr-g++ > /dev/null && command -v avr-size > /dev/null; then
   STEP_CMD="cmake --build build --target poise-firmware && avr-size -C --mcu=atmega2560 build/firmware/poise-current-board.elf"
   step firmware "current-board firmware size" -- firmware_size
+fi
+
+# --- the firmware image in simavr ---------------------------------------------------------------
+if [ -f tools/avr_board/push_latency.py ] && cmake --build "$BUILD" -j2 --target poise-avr-timing \
+    poise-emu > "$WORK/avr_build.log" 2>&1 && [ -x "$BIN/poise-avr-timing" ]; then
+  ELF=$(find "$BUILD" -name 'poise-current-board.elf' | head -1)
+  step avr_timing "firmware image frame timing, normal scheduling" -- "$BIN/poise-avr-timing" \
+    --firmware "$ELF" --seconds "$AVR_S"
+  if chrt -f 70 true 2> /dev/null; then
+    step avr_timing_fifo "firmware image frame timing, SCHED_FIFO 70" -- chrt -f 70 \
+      "$BIN/poise-avr-timing" --firmware "$ELF" --seconds "$AVR_S"
+  fi
+  step push_latency "push detection through the drivers, emulator and firmware image" -- python3 \
+    tools/avr_board/push_latency.py --build "$BUILD" --trials "$AVR_TRIALS" --emu-fifo 70
 fi
 
 # --- fuzzing -----------------------------------------------------------------------------------
@@ -674,6 +688,19 @@ if "fuzz" in steps:
       "**A target failed: its reproducer is in build-fuzz/.**")
     w("")
     stamp("fuzz")
+
+if "avr_timing" in steps or "push_latency" in steps:
+    w("## 10. The firmware image in simavr")
+    w("")
+    for n in ("avr_timing", "avr_timing_fifo", "push_latency"):
+        if n in steps:
+            w(f"**{steps[n]['title']}**")
+            w("")
+            w("```")
+            L.extend(log(n).strip().splitlines()[-40:])
+            w("```")
+            w("")
+    stamp("avr_timing", "avr_timing_fifo", "push_latency")
 
 failed = [s["title"] for s in steps.values() if s["rc"] != 0]
 if failed:

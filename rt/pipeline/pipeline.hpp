@@ -1,7 +1,7 @@
 #pragma once
 // The fixed order of one control cycle, and nothing else:
 //
-//   read (driver) → estimate → policy → safety → limit → write (driver)
+//   read (driver) → sensor health → estimate → policy → safety → limit → write (driver)
 //
 // The stages are plain objects behind small interfaces (RobotIo, EstimatorStage, PolicyStage);
 // the pipeline owns the order, the safe stance, and the last word on limits. It knows nothing
@@ -20,6 +20,7 @@
 #include "rt/fixed_rate_loop.hpp"
 #include "rt/pipeline/output_limiter.hpp"
 #include "rt/pipeline/safety_supervisor.hpp"
+#include "rt/pipeline/sensor_health.hpp"
 
 namespace poise::rt {
 
@@ -28,6 +29,8 @@ struct PipelineConfig {
   JointLimits limits;                                // from the robot description
   std::array<double, kMaxJoints> safe_stance_rad{};  // held in safe mode (the standing pose)
   SafetyConfig safety;
+  HealthConfig health;
+  HealthChannels channels;  // the current channels' idle draw, for SensorHealth
 };
 
 class Pipeline final {
@@ -40,6 +43,7 @@ class Pipeline final {
   void step(const CycleInfo& cycle, bool overran, CycleRecord& out);
 
   const SafetySupervisor& safety() const { return safety_; }
+  const SensorHealth& health() const { return health_; }
   const OutputLimiter& limiter() const { return limiter_; }
   uint32_t driver_faults() const { return driver_faults_; }
   int64_t first_fault_ns() const { return first_fault_ns_; }
@@ -50,6 +54,8 @@ class Pipeline final {
   EstimatorStage* estimator_ = nullptr;
   PolicyStage* policy_ = nullptr;
   SafetySupervisor safety_;
+  SensorHealth health_;
+  SensorFrame checked_;  // the frame as the estimator sees it (SensorHealth's flags added)
   OutputLimiter limiter_;
   JointCommand last_cmd_;
   double dt_s_ = 0.001;

@@ -11,6 +11,7 @@
 #include <optional>
 #include <thread>
 
+#include "drivers/faults/faulty_robot.hpp"
 #include "drivers/replay/replay_robot.hpp"
 #include "estimators/model/robot_model.hpp"
 #include "estimators/push/imu_only_detector.hpp"
@@ -25,6 +26,7 @@
 #include "rt/fixed_rate_loop.hpp"
 #include "rt/pipeline/pipeline.hpp"
 #include "rt/pipeline/recorder.hpp"
+#include "rt/poised/pipeline_setup.hpp"
 #include "rt/poised/poised_config.hpp"
 #include "rt/poised/poised_report.hpp"
 #include "rt/poised/push_event_log.hpp"
@@ -64,6 +66,9 @@ and moves the legs into balancing poses, at a fixed rate on a real-time thread.
   --record FILE        write every cycle's inputs and outputs here
   --input FILE         the recording to replay (with --driver replay)
   --no-telemetry       do not publish over DDS
+  --fault SPEC         inject a fault in the simulator, WHAT:KIND@T[+DUR][,sigma=X], e.g.
+                       imu:nan@2+0.2, current_board:stuck@2+0.5, servo:r_knee:limp@2,
+                       loop:overrun@2+0.03 (repeatable; see docs/faults.md)
 
 Without real-time privileges (CAP_SYS_NICE, CAP_IPC_LOCK) the loop runs on the normal
 scheduler and says so once. Exit codes: 0 ok, 1 runtime failure (the simulation became unstable,
@@ -80,6 +85,7 @@ struct RunOptions {
   bool deterministic = false;
   uint64_t cycles = 0;  // 0: until SIGINT/SIGTERM
   std::vector<std::string> pushes;
+  std::vector<std::string> faults;  // --fault specs, parsed once the joints are known
   bool telemetry = true;
   std::string record_path, report_path, input_path;  // "" when not given
 };
@@ -99,6 +105,10 @@ RunOptions read_run_options(const CliArgs& args, PoisedConfig& cfg) {
                                                          "': use current or imu");
   }
   o.deterministic = args.has("--deterministic");
+  o.faults = args.all("--fault");
+  if (!o.faults.empty() && o.driver != "sim") {
+    throw ConfigError("command line", "--fault", "faults are injected in the simulator only");
+  }
   if (args.has("--duration") && args.has("--cycles")) {
     throw ConfigError("command line", "--duration", "give --duration or --cycles, not both");
   }
@@ -129,6 +139,7 @@ RunOptions read_run_options(const CliArgs& args, PoisedConfig& cfg) {
 struct Robot {
   std::unique_ptr<RobotIo> owner;
   std::unique_ptr<ReplayRobot> replay;
+  std::unique_ptr<faults::FaultyRobot> faulty;  // between the robot and the pipeline, if asked
   RobotIo* io = nullptr;
 #ifdef POISE_HAVE_SIM
   sim::SimRobot* sim = nullptr;
@@ -141,6 +152,9 @@ Robot open_robot(PoisedConfig& cfg, RunOptions& o, const CliArgs& args) {
   Robot r;
   if (o.driver == "replay") {
     r.replay = std::make_unique<ReplayRobot>(o.input_path);
+    if (!r.replay->warning().empty()) {
+      std::fprintf(stderr, "poised: %s\n", r.replay->warning().c_str());
+    }
     cfg.rate_hz = r.replay->header().rate_hz;  // a replay runs at the recorded rate
     if (o.cycles == 0 || o.cycles > r.replay->cycles()) o.cycles = r.replay->cycles();
     r.io = r.replay.get();
@@ -178,8 +192,10 @@ Robot open_robot(PoisedConfig& cfg, RunOptions& o, const CliArgs& args) {
   return r;
 }
 
-// The estimator and the policy the pipeline runs.
+// The estimator and the policy the pipeline runs, and the configurations they came from.
 struct Stages {
+  est::EstimatorConfig ecfg;
+  policy::PolicySetup policy;
   std::unique_ptr<EstimatorStage> estimator;
   std::unique_ptr<PolicyStage> controller;
 };
@@ -188,36 +204,44 @@ struct Stages {
 Stages make_stages(const PoisedConfig& cfg, const std::shared_ptr<const model::RobotModel>& model) {
   Stages st;
   if (cfg.estimator.empty()) throw ConfigError(cfg.file, "estimator", "is missing");
-  const est::EstimatorConfig ecfg = est::load_estimator_config(cfg.estimator);
+  st.ecfg = est::load_estimator_config(cfg.estimator);
   if (cfg.estimator_kind == "current") {
     auto e = std::make_unique<est::PushEstimator>();
-    e->init(ecfg, model);
+    e->init(st.ecfg, model);
     st.estimator = std::move(e);
   } else {
     auto e = std::make_unique<est::ImuOnlyDetector>();
-    e->init(ecfg);
+    e->init(st.ecfg);
     st.estimator = std::move(e);
   }
   if (cfg.policy.empty()) throw ConfigError(cfg.file, "policy", "is missing");
-  const policy::PolicySetup ps = policy::load_policy_setup(cfg.policy);
+  st.policy = policy::load_policy_setup(cfg.policy);
+  const policy::PolicySetup& ps = st.policy;
   st.controller = policy::make_controller(cfg.controller, ps.joints, ps.table, ps.cfg);
   return st;
 }
 
-// Step 4: the pipeline's limits and safe stance, from the robot description.
-rt::PipelineConfig pipeline_config(const PoisedConfig& cfg, const model::RobotModel& model) {
-  rt::PipelineConfig pc;
-  pc.rate_hz = cfg.rate_hz;
-  pc.safety = cfg.safety;
-  pc.limits.n_joints = static_cast<uint16_t>(model.nq());
-  const auto& standing = model.standing();
-  for (int j = 0; j < model.nq(); ++j) {
-    pc.limits.q_min_rad[j] = model.joints[j].lower_rad;
-    pc.limits.q_max_rad[j] = model.joints[j].upper_rad;
-    pc.limits.v_max_radps[j] = model.joints[j].velocity_rad_s;
-    pc.safe_stance_rad[j] = standing[j];
+// Step 4: the simulated faults asked for (--fault), between the robot and the pipeline where a
+// real board's would be, on the loop's clock.
+void add_faults(const PoisedConfig& cfg, const RunOptions& o, const model::RobotModel& model,
+                const rt::PipelineConfig& pc, rt::LoopClock& clock, Robot& robot) {
+  if (o.faults.empty()) return;
+  std::vector<std::string> joint_names;
+  for (const auto& j : model.joints) joint_names.push_back(j.short_name);
+  std::vector<faults::FaultSpec> specs;
+  const double duration_s = static_cast<double>(o.cycles) / cfg.rate_hz;
+  for (const auto& text : o.faults) {
+    specs.push_back(faults::parse_fault_spec(text, joint_names));
+    if (o.cycles > 0) faults::check_fault_in_run(specs.back(), duration_s);
   }
-  return pc;
+  const faults::FaultTiming ft = fault_timing(cfg, pc.channels.max_counts);
+  LimpServos* limp = nullptr;
+#ifdef POISE_HAVE_SIM
+  limp = robot.sim;
+#endif
+  robot.faulty =
+      std::make_unique<faults::FaultyRobot>(*robot.io, specs, ft, robot.seed, limp, &clock);
+  robot.io = robot.faulty.get();
 }
 
 // Where the RT thread's records go, each over a ring to its own thread.
@@ -246,7 +270,8 @@ std::unique_ptr<Outputs> open_outputs(const PoisedConfig& cfg, const RunOptions&
     std::snprintf(h.driver, sizeof h.driver, "%s", o.driver.c_str());
     std::snprintf(h.config, sizeof h.config, "%s", cfg.file.c_str());
     out->recorder = std::make_unique<rt::Recorder>(o.record_path, h,
-                                                   static_cast<std::size_t>(cfg.record_ring));
+                                                   static_cast<std::size_t>(cfg.record_ring),
+                                                   std::chrono::milliseconds(cfg.record_flush_ms));
   }
   return out;
 }
@@ -288,7 +313,7 @@ struct RunResult {
 // run-ending driver fault, or SIGINT/SIGTERM. Nothing in the loop allocates (counted).
 RunResult run_loop(const PoisedConfig& cfg, const RunOptions& o, const model::RobotModel& model,
                    Robot& robot, rt::Pipeline& pipeline, Outputs& out, PushEventLog& events,
-                   rt::FixedRateLoop& loop) {
+                   rt::FixedRateLoop& loop, rt::VirtualClock& virt, int64_t period_ns) {
   RunResult res;
   rt::Watchdog watchdog([&] { return loop.completed_cycles(); });
   std::signal(SIGINT, on_signal);
@@ -317,6 +342,7 @@ RunResult run_loop(const PoisedConfig& cfg, const RunOptions& o, const model::Ro
       overruns_seen = loop.stats().overruns;
       pipeline.step(c, overran, rec);
       events.record(rec.est, rec.t_ns);
+      if (robot.faulty) robot.faulty->observe(rec.t_ns, rec.safe_reasons, rec.health, overran);
       if (replay) {
         const rt::CycleRecord& want = replay->current();
         if (std::memcmp(reinterpret_cast<const char*>(&rec) + rt::kCycleRecordOutputOffset,
@@ -325,6 +351,10 @@ RunResult run_loop(const PoisedConfig& cfg, const RunOptions& o, const model::Ro
           if (res.first_mismatch < 0) res.first_mismatch = static_cast<int64_t>(c.index);
           ++res.replay_mismatches;
         }
+        // The recorded run missed deadlines here (an overrun): take this cycle as long, so
+        // that the loop skips the same deadlines and counts the same overrun.
+        const int64_t next = replay->next_t_ns();
+        if (next > c.deadline_ns + period_ns) virt.advance(next - period_ns + 1 - virt.now_ns());
       }
       if (out.recorder) {
         if (o.deterministic) {
@@ -396,12 +426,23 @@ int report_run(const PoisedConfig& cfg, const RunOptions& o, Robot& robot,
     exit_code = kExitRuntime;
   }
   add_events_report(report, events, truth);
+  if (robot.faulty) {
+    double fallen_t_s = -1;
+#ifdef POISE_HAVE_SIM
+    if (robot.sim && robot.sim->ground_truth().fallen) {
+      fallen_t_s = robot.sim->ground_truth().fallen_t_s;
+    }
+#endif
+    add_faults_report(report, *robot.faulty, fallen_t_s);
+  }
   if (robot.replay) {
     report["replay"] = {{"input", o.input_path},
                         {"cycles", loop.stats().cycles},
                         {"output_mismatches", res.replay_mismatches},
                         {"first_mismatch_cycle", res.first_mismatch},
-                        {"time_mismatches", robot.replay->time_mismatches()}};
+                        {"time_mismatches", robot.replay->time_mismatches()},
+                        {"cut_short", !robot.replay->warning().empty()},
+                        {"warning", robot.replay->warning()}};
     if (res.replay_mismatches > 0 || robot.replay->time_mismatches() > 0) {
       std::fprintf(stderr,
                    "poised: replay did not reproduce the recording: %llu of %llu cycles "
@@ -413,11 +454,22 @@ int report_run(const PoisedConfig& cfg, const RunOptions& o, Robot& robot,
     }
   }
   if (out.recorder) {
+    const rt::RecorderStats rs = out.recorder->stats();
     report["record"] = {{"file", o.record_path},
-                        {"written", out.recorder->written()},
-                        {"dropped", out.recorder->dropped()}};
+                        {"written", rs.written},
+                        {"dropped", out.recorder->dropped()},
+                        {"write_errors", rs.write_errors},
+                        {"records_lost", rs.records_lost},
+                        {"error", rs.first_errno ? std::strerror(rs.first_errno) : ""},
+                        {"flush_period_ms", cfg.record_flush_ms}};
     if (!record_ok) {
-      std::fprintf(stderr, "poised: writing the recording failed\n");
+      std::fprintf(stderr,
+                   "poised: writing the recording failed (%s): %llu write errors, %llu "
+                   "records not stored; the file holds the %llu before and between\n",
+                   std::strerror(rs.first_errno),
+                   static_cast<unsigned long long>(rs.write_errors),
+                   static_cast<unsigned long long>(rs.records_lost),
+                   static_cast<unsigned long long>(rs.written));
       exit_code = kExitRuntime;
     }
   }
@@ -447,7 +499,7 @@ int main(int argc, char** argv) {
     const CliArgs args(argc, argv,
                        {.valued = {"--config", "--driver", "--rate", "--duration", "--cycles",
                                    "--seed", "--push", "--controller", "--estimator", "--report",
-                                   "--record", "--input"},
+                                   "--record", "--input", "--fault"},
                         .switches = {"--deterministic", "--no-telemetry"}});
     if (args.help()) {
       std::fputs(kHelp, stdout);
@@ -459,9 +511,14 @@ int main(int argc, char** argv) {
     const auto model =
         std::make_shared<const model::RobotModel>(model::load_robot_model(cfg.robot));
     Stages stages = make_stages(cfg, model);
+    const rt::PipelineConfig pc = make_pipeline_config(cfg, *model, stages.ecfg,
+                                                       stages.policy.joints);
+    rt::MonotonicClock mono;
+    rt::VirtualClock virt(robot.replay ? robot.replay->clock_start_ns() : 0);
+    rt::LoopClock& clock = opts.deterministic ? static_cast<rt::LoopClock&>(virt) : mono;
+    add_faults(cfg, opts, *model, pc, clock, robot);
     rt::Pipeline pipeline;
-    pipeline.init(pipeline_config(cfg, *model), *robot.io, *stages.estimator, *stages.controller,
-                  cfg.file);
+    pipeline.init(pc, *robot.io, *stages.estimator, *stages.controller, cfg.file);
 
     // Keep every non-RT thread (telemetry, recorder, watchdog, and Cyclone's own threads, which
     // inherit the affinity of the thread that creates them) off the RT thread's CPU.
@@ -469,13 +526,11 @@ int main(int argc, char** argv) {
     const std::unique_ptr<Outputs> outputs = open_outputs(cfg, opts, *model, robot.seed);
     const auto events = std::make_unique<PushEventLog>();
 
-    rt::MonotonicClock mono;
-    rt::VirtualClock virt(robot.replay ? robot.replay->clock_start_ns() : 0);
-    rt::LoopClock& clock = opts.deterministic ? static_cast<rt::LoopClock&>(virt) : mono;
-    rt::FixedRateLoop loop(clock, static_cast<int64_t>(1e9 / cfg.rate_hz + 0.5));
+    const auto period_ns = static_cast<int64_t>(1e9 / cfg.rate_hz + 0.5);
+    rt::FixedRateLoop loop(clock, period_ns);
 
     const RunResult result =
-        run_loop(cfg, opts, *model, robot, pipeline, *outputs, *events, loop);
+        run_loop(cfg, opts, *model, robot, pipeline, *outputs, *events, loop, virt, period_ns);
     if (outputs->publisher) outputs->publisher->stop();
     const bool record_ok = outputs->recorder ? outputs->recorder->stop() : true;
     robot.io->deactivate();

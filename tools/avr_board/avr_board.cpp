@@ -3,7 +3,9 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <chrono>
 #include <cstdarg>
 #include <cstdio>
@@ -58,6 +60,10 @@ int64_t mono_ns() {
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return int64_t{ts.tv_sec} * 1'000'000'000 + ts.tv_nsec;
 }
+
+// simavr's own sleep handler waits out the idle time on the wall clock; the harness keeps
+// time itself (run_for as fast as possible, start() paced), so an idle CPU only skips ahead.
+void no_wall_sleep(avr_t*, avr_cycle_count_t) {}
 
 void quiet_logger(avr_t*, const int level, const char* format, va_list ap) {
   if (level > LOG_ERROR) return;  // simavr's warnings and traces are not the board's output
@@ -351,6 +357,7 @@ AvrBoard::AvrBoard(const AvrBoardConfig& cfg) : impl_(std::make_unique<Impl>()) 
   if (!m.avr) throw std::runtime_error("simavr has no atmega2560 core");
   avr_init(m.avr);
   m.avr->log = LOG_ERROR;
+  m.avr->sleep = &no_wall_sleep;
   avr_load_firmware(m.avr, &fw);
   m.avr->frequency = kCpuHz;
   m.avr->vcc = m.avr->avcc = m.avr->aref = cfg.avcc_mV;
@@ -402,8 +409,11 @@ AvrBoard::~AvrBoard() {
   if (impl_->avr) avr_terminate(impl_->avr);
 }
 
-void AvrBoard::set_millivolts(int channel, uint32_t mV) {
-  if (channel >= 0 && channel < kAdcInputs) impl_->mv[channel].store(mV, std::memory_order_relaxed);
+void AvrBoard::set_input_V(int channel, double v_V) {
+  if (channel < 0 || channel >= kAdcInputs) return;
+  // simavr's converter is mV·1023/AVcc; the datasheet's is V·1024/AVcc.
+  const double mV = std::clamp(v_V * 1e3 * 1024.0 / 1023.0, 0.0, 8191.0);
+  impl_->mv[channel].store(static_cast<uint32_t>(std::lround(mV)), std::memory_order_relaxed);
 }
 void AvrBoard::set_imu_raw(const std::array<int16_t, 6>& raw) {
   std::lock_guard<std::mutex> l(impl_->mu);

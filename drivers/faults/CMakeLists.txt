@@ -2,4 +2,5 @@
 # parser and FaultyRobot, a RobotIo around the simulated robot.
 add_library(poise_faults STATIC fault_spec.cpp faulty_robot.cpp)
 add_library(poise::faults ALIAS poise_faults)
-target_link_libraries(poise_faults PUBLIC poise::driver_io poise::rt PRIVATE poise::warnings)
+target_link_libraries(poise_faults PUBLIC poise::driver_io poise::rt poise::sim_rng
+  PRIVATE poise::warnings)

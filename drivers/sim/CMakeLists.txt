@@ -1,5 +1,13 @@
 # The simulated TigerBot (MuJoCo): servo, supply-current, sensing-chain and IMU models, pushes,
 # and SimRobot behind poise::RobotIo. Only with POISE_WITH_SIM: the robot's build has no MuJoCo.
+
+# The simulator's seeded noise, header-only and without MuJoCo: also drawn by the fault
+# injector (drivers/faults), which every build has.
+add_library(poise_sim_rng INTERFACE)
+add_library(poise::sim_rng ALIAS poise_sim_rng)
+target_sources(poise_sim_rng INTERFACE FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}
+  FILES sim_rng.hpp)
+
 if(POISE_WITH_SIM)
   find_package(mujoco REQUIRED)
   add_library(poise_sim STATIC
@@ -13,7 +21,8 @@ if(POISE_WITH_SIM)
     sim_robot.cpp)
   add_library(poise::sim ALIAS poise_sim)
   target_include_directories(poise_sim PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(poise_sim PUBLIC poise::driver_io poise::rt poise::model mujoco::mujoco
+  target_link_libraries(poise_sim PUBLIC poise::driver_io poise::rt poise::model poise::sim_rng
+                        mujoco::mujoco
                         poise::yaml_fields
                         PRIVATE poise::warnings)
   if(POISE_WITH_BENCH)

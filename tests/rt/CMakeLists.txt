@@ -9,6 +9,7 @@ add_executable(test_rt
   test_sensor_health.cpp
   test_yaml_fields.cpp
   test_cli_args.cpp)
-target_link_libraries(test_rt PRIVATE poise::rt poise::pipeline poise::rt_tools poise::yaml_fields poise::alloc_counter GTest::gtest_main
+target_link_libraries(test_rt PRIVATE poise::rt poise::pipeline poise::rt_tools poise::yaml_fields
+  poise::sim_rng poise::alloc_counter GTest::gtest_main
   poise::warnings)
 gtest_discover_tests(test_rt DISCOVERY_TIMEOUT 30)

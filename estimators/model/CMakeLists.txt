@@ -5,6 +5,7 @@ pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 add_library(poise_model
   dh_table.cpp
   gravity.cpp
+  inertial_torque.cpp
   kinematics.cpp
   leg_ik.cpp
   mjcf_export.cpp

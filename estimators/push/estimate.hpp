@@ -27,6 +27,9 @@ enum EstimateFlags : uint32_t {
   kEstOffCentre = 1u << 10,        // one foot carries most of the weight (load_share_left): the
                                    // location patterns hold only from a centred stance
                                    // (docs/method.md §7.4)
+  kEstWithdrawn = 1u << 11,        // the event in progress is not a push: its estimated
+                                   // magnitude is not above the onset threshold (a rebound,
+                                   // the answer to an earlier push); retracted as a foot slip is
   kEstimateUnsafe = kEstCurrentMissing | kEstCurrentStale | kEstCurrentCorrupt | kEstImuMissing |
                     kEstImuStale | kEstImuCorrupt | kEstFallen,
 };

@@ -180,6 +180,19 @@ EstimatorConfig load_estimator_config(const std::string& path, bool require_trai
     d.fail("ramp", "missing (needed for kind: ramp_fit)");
   }
 
+  if (root.has("own_motion")) {
+    const Fields om = root.map("own_motion");
+    om.known({"enabled", "tracking_lag_s", "mechanical_lag_s", "noload_A",
+              "noload_full_speed_radps"});
+    OwnMotionConfig& o = cfg.own_motion;
+    o.enabled = om.get<bool>("enabled", true);
+    o.tracking_lag_s = om.number("tracking_lag_s", 0, 1, o.tracking_lag_s);
+    o.mechanical_lag_s = om.number("mechanical_lag_s", 0, 1, o.mechanical_lag_s);
+    o.noload_A = om.number("noload_A", 0, 10, o.noload_A);
+    o.noload_full_speed_radps =
+        om.number("noload_full_speed_radps", 1e-3, 100, o.noload_full_speed_radps);
+  }
+
   const Fields m = root.map("magnitude");
   cfg.soft_max_Nm = m.number("soft_max_Nm", 0, 100);
   cfg.medium_max_Nm = m.number("medium_max_Nm", 0, 100);

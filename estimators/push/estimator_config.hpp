@@ -91,6 +91,21 @@ struct TrainedParams {
   std::vector<double> feature_mean, feature_scale;  // x = (f - mean) / scale
 };
 
+// The robot's own motion (docs/estimation.md, "Own motion"): what the servos draw to move the
+// limbs along the command, predicted and subtracted before anything is judged. Hobby servos report
+// no angle, so the joint angles are the command as the servos track it: a position loop with a
+// derivative term is, for the output, a first-order lag of (derivative_s + full-duty error /
+// no-load speed), ≈ 30 ms for the RS-1270, and the limbs' inertia a second, shorter one. The
+// current then carries the torque that accelerates the links (InertialTorque, from the robot
+// model) on top of gravity's, and the motor's no-load current whenever it turns.
+struct OwnMotionConfig {
+  bool enabled = false;
+  double tracking_lag_s = 0.03;          // the servo loop's lag of the output behind the command
+  double mechanical_lag_s = 0.005;       // the limbs' (a second lag after the first)
+  double noload_A = 0.145;               // a turning motor draws this much more ...
+  double noload_full_speed_radps = 0.5;  // ... from this speed up (ramping from zero)
+};
+
 struct EstimatorConfig {
   std::string file;        // this file, for messages
   std::string robot_yaml;  // resolved path
@@ -130,6 +145,8 @@ struct EstimatorConfig {
   int ramp_reference_samples = 20;      // the level before it
   double ramp_sample_period_s = 0.001;  // the board's sample period (the fitted shape's time axis)
   double onset_roll_Nm = 0.12;
+
+  OwnMotionConfig own_motion{};
 
   // Magnitude: push_Nm from the window's peaks by the region's trained regression
   // (TrainedParams::magnitude); class by thresholds on push_Nm.

@@ -39,6 +39,7 @@ void PushEstimator::init(const EstimatorConfig& cfg,
   cfg_ = cfg;
   model_ = std::move(model);
   data_ = model::make_robot_data(*model_);
+  inertial_.init(*model_);
   conv_.init(cfg_.current);
   base_i_.init(cfg_.baseline);
   base_raw_.init(cfg_.baseline);
@@ -73,7 +74,12 @@ void PushEstimator::update_ramp_fit() {
   const CurrentReading& reading = st_.reading;
   const int n = cfg_.current.n_channels;
   const int N = cfg_.ramp_window_samples, M = cfg_.ramp_reference_samples, L = N + M;
-  for (int c = 0; c < n; ++c) rs.ring_A[c][rs.head] = reading.raw_A[c];
+  // With own_motion the fit sees the current beyond what the commanded motion draws.
+  for (int c = 0; c < n; ++c)
+    rs.ring_A[c][rs.head] =
+        reading.raw_A[c] - (cfg_.own_motion.enabled
+                                ? st_.motion.rc_Nm[c] / cfg_.current.cal[c].torque_constant_Nm_per_A
+                                : 0.0);
   rs.head = (rs.head + 1) % L;
   if (rs.n < L) ++rs.n;
   rs.pitch_Nm = rs.roll_Nm = 0;
@@ -162,6 +168,8 @@ void PushEstimator::update_imu(const SensorFrame& in, double dt_s, Estimate& out
     // While standing still at start-up the tilt is the mean specific force's: one odd first
     // sample (a chip's filter starting up) must not take the filter seconds to forget.
     tilt_of(s.accel_ref, s.tilt_pitch, s.tilt_roll);
+    s.ref_pitch = s.tilt_pitch;
+    s.ref_roll = s.tilt_roll;
     s.tilt_primed = true;
   } else if (!s.tilt_primed) {
     s.tilt_pitch = pitch_acc;
@@ -183,13 +191,32 @@ void PushEstimator::update_imu(const SensorFrame& in, double dt_s, Estimate& out
 }
 
 void PushEstimator::update_gravity(const SensorFrame& in, const JointCommand& last_cmd,
-                                   Estimate& out) {
+                                   double dt_s, Estimate& out) {
   TorqueState& ts = st_.torque;
   const int nq = model_->nq();
+  const bool own_motion = cfg_.own_motion.enabled;
   if (in.joints.flags == 0 && in.joints.n_joints == nq) {
     for (int j = 0; j < nq; ++j) ts.q_rad[j] = in.joints.q_rad[j];
   } else if (last_cmd.n_joints == nq) {
-    for (int j = 0; j < nq; ++j) ts.q_rad[j] = last_cmd.q_rad[j];
+    if (own_motion) {
+      // The command as the servos track it: two lags in series (OwnMotionConfig).
+      MotionState& ms = st_.motion;
+      const auto gain = [dt_s](double tau_s) {
+        return tau_s > 0 && dt_s > 0 ? 1.0 - std::exp(-dt_s / tau_s) : 1.0;
+      };
+      const double a1 = ms.primed ? gain(cfg_.own_motion.tracking_lag_s) : 1.0;
+      const double a2 = ms.primed ? gain(cfg_.own_motion.mechanical_lag_s) : 1.0;
+      for (int j = 0; j < nq; ++j) {
+        ms.lag_rad[j] += a1 * (last_cmd.q_rad[j] - ms.lag_rad[j]);
+        const double q = ms.q_rad[j] + a2 * (ms.lag_rad[j] - ms.q_rad[j]);
+        ms.dq_radps[j] = ms.primed && dt_s > 0 ? (q - ms.q_rad[j]) / dt_s : 0.0;
+        ms.q_rad[j] = q;
+        ts.q_rad[j] = q;
+      }
+      ms.primed = true;
+    } else {
+      for (int j = 0; j < nq; ++j) ts.q_rad[j] = last_cmd.q_rad[j];
+    }
   }  // else: keep the standing pose set at init
   // R_WP from the tilt (yaw does not matter for gravity). The IMU sits on the torso, above the
   // waist's yaw joint only, so its tilt is the pelvis's.
@@ -203,10 +230,48 @@ void PushEstimator::update_gravity(const SensorFrame& in, const JointCommand& la
   for (int j = 0; j < nq; ++j) out.tau_gravity_Nm[j] = ts.tau_g_Nm[j];
   out.load_share_left = data_.load_share[model::kLeft];
   const double share = data_.load_share[model::kLeft];
+  if (own_motion) {
+    const Eigen::Matrix3d R_ref =
+        (Eigen::AngleAxisd(st_.imu.ref_pitch, Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(-st_.imu.ref_roll, Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
+    model::gravity_torque(*model_, data_, std::span<const double>(ts.q_rad.data(), nq), R_ref,
+                          model::Support::kDoubleByCom,
+                          std::span<double>(st_.motion.tau_ref_Nm.data(), nq));
+    update_own_motion(dt_s);
+  }
   if (share > cfg_.off_centre_share || 1.0 - share > cfg_.off_centre_share)
     out.flags |= kEstOffCentre;
   else
     out.flags &= ~kEstOffCentre;
+}
+
+void PushEstimator::update_own_motion(double dt_s) {
+  // What the servos draw to hold and move the predicted pose: gravity (just computed on it) and
+  // the torque that accelerates the links, plus the motor's no-load current while it turns;
+  // low-passed as each measured current is, so that like is subtracted from like.
+  MotionState& ms = st_.motion;
+  const int nq = model_->nq();
+  for (int j = 0; j < nq; ++j) ms.tau_Nm[j] = 0.0;
+  inertial_.step(*model_, data_, dt_s, std::span<double>(ms.tau_Nm.data(), nq));
+  const OwnMotionConfig& om = cfg_.own_motion;
+  const auto gain = [dt_s](double tau_s) {
+    return tau_s > 0 && dt_s > 0 ? 1.0 - std::exp(-dt_s / tau_s) : 1.0;
+  };
+  for (int c = 0; c < cfg_.current.n_channels; ++c) {
+    const ChannelCalibration& cal = cfg_.current.cal[c];
+    const int j = cfg_.channel_joint[c];
+    const double turning = std::min(1.0, std::abs(ms.dq_radps[j]) / om.noload_full_speed_radps);
+    const double noload_Nm = cal.torque_constant_Nm_per_A * om.noload_A * turning;
+    const double effort_Nm = std::abs(st_.torque.tau_g_Nm[j] + ms.tau_Nm[j]) + noload_Nm;
+    const double effort_ref_Nm = std::abs(ms.tau_ref_Nm[j] + ms.tau_Nm[j]) + noload_Nm;
+    const double fast_tau_s =
+        cfg_.current.undo_filter_lag ? cfg_.current.lag_smoothing_s : cal.filter_tau_s;
+    const bool first = !ms.filters_primed;
+    ms.fast_Nm[c] += (first ? 1.0 : gain(fast_tau_s)) * (effort_Nm - ms.fast_Nm[c]);
+    ms.rc_Nm[c] += (first ? 1.0 : gain(cal.filter_tau_s)) * (effort_ref_Nm - ms.rc_Nm[c]);
+  }
+  ms.filters_primed = true;
 }
 
 void PushEstimator::update_currents(Estimate& out) {
@@ -223,7 +288,9 @@ void PushEstimator::update_currents(Estimate& out) {
     const ChannelCalibration& cal = cfg_.current.cal[c];
     const int j = cfg_.channel_joint[c];
     const double tau = cal.torque_Nm(reading.i_A[c]);
-    ts.r_Nm[c] = tau - std::abs(ts.tau_g_Nm[j]);
+    // What the current carries beyond the model's prediction: gravity alone, or with own_motion
+    // everything the commanded motion draws.
+    ts.r_Nm[c] = tau - (cfg_.own_motion.enabled ? st_.motion.fast_Nm[c] : std::abs(ts.tau_g_Nm[j]));
     ts.ext_Nm[c] = base_r_.learned() ? std::abs(ts.r_Nm[c] - base_r_.mean(c)) : 0.0;
     out.current_A[c] = reading.i_A[c];
     out.delta_current_A[c] = base_i_.learned() ? reading.i_A[c] - base_i_.mean(c) : 0.0;
@@ -272,7 +339,8 @@ void PushEstimator::write_outputs(Estimate& out) const {
   else
     out.flags |= kEstBaselineLearning;
   // Direction: from the push's window once classified, else the instantaneous rates.
-  if (p.phase == Phase::kActive && !p.slip) {
+  const bool retracted = p.slip || p.withdrawn;
+  if (p.phase == Phase::kActive && !retracted) {
     out.sagittal_dir = p.held.sagittal_dir;
     out.coronal_dir = p.held.coronal_dir;
   } else {
@@ -282,12 +350,16 @@ void PushEstimator::write_outputs(Estimate& out) const {
   out.region = p.held.region;
   out.magnitude = p.held.magnitude;
   out.push_Nm = p.held.push_Nm;
-  out.push_active = p.phase != Phase::kIdle && !p.slip;
+  out.push_active = p.phase != Phase::kIdle && !retracted;
   out.push_onset_ns = p.onset_ns;
   if (p.slip)
     out.flags |= kEstFootSlip;
   else
     out.flags &= ~kEstFootSlip;
+  if (p.withdrawn)
+    out.flags |= kEstWithdrawn;
+  else
+    out.flags &= ~kEstWithdrawn;
 }
 
 void PushEstimator::step(const SensorFrame& in, const JointCommand& last_cmd, int64_t t_ns,
@@ -300,7 +372,7 @@ void PushEstimator::step(const SensorFrame& in, const JointCommand& last_cmd, in
   st_.last_t_ns = t_ns;
   check_inputs(in, t_ns, out);
   update_imu(in, dt_s, out);
-  update_gravity(in, last_cmd, out);
+  update_gravity(in, last_cmd, dt_s, out);
   if ((out.flags & kCurrentFlags) == 0)
     conv_.step(in.current, st_.reading);
   else
@@ -398,7 +470,7 @@ void PushEstimator::start_push(int64_t t_ns, Estimate& out) {
   p.feat = {};
   p.feat.n_channels = cfg_.current.n_channels;
   p.active_s = p.quiet_s = 0;
-  p.slip = false;
+  p.slip = p.withdrawn = false;
   p.held.region = PushRegion::kNone;
   p.held.magnitude = MagnitudeClass::kNone;
   p.held.push_Nm = 0;
@@ -450,7 +522,7 @@ void PushEstimator::track_end(double dt_s) {
   p.quiet_s = st_.sums.total_smooth_Nm < cfg_.end_Nm ? p.quiet_s + dt_s : 0.0;
   if (p.quiet_s >= cfg_.end_s || p.active_s > kMaxActive_s) {
     p.phase = Phase::kIdle;
-    p.slip = false;
+    p.slip = p.withdrawn = false;
   }
 }
 
@@ -475,7 +547,7 @@ void PushEstimator::detect(int64_t t_ns, double dt_s, Estimate& out) {
   }
   if (st_.fall.fallen) {
     p.phase = Phase::kIdle;
-    p.slip = false;
+    p.slip = p.withdrawn = false;
   }
 }
 
@@ -524,8 +596,12 @@ void PushEstimator::classify() {
   } else {
     p.held.push_Nm = ankle_sum_peak_Nm();
   }
-  if (p.slip) p.held.push_Nm = 0.0;
-  p.held.magnitude = p.slip                                 ? MagnitudeClass::kNone
+  // Not a push: a slip, or an event no larger than what the detector calls one (the body's
+  // rebound after a push, the answer to one); both are retracted, and marked.
+  p.withdrawn = !p.slip && p.held.push_Nm <= cfg_.onset_Nm;
+  if (p.withdrawn) p.held.region = PushRegion::kNone;
+  if (p.slip || p.withdrawn) p.held.push_Nm = 0.0;
+  p.held.magnitude = p.slip || p.withdrawn                  ? MagnitudeClass::kNone
                      : p.held.push_Nm <= cfg_.soft_max_Nm   ? MagnitudeClass::kSoft
                      : p.held.push_Nm <= cfg_.medium_max_Nm ? MagnitudeClass::kMedium
                                                             : MagnitudeClass::kHard;

@@ -27,6 +27,7 @@
 
 #include "estimators/current/current_converter.hpp"
 #include "estimators/current/standing_baseline.hpp"
+#include "estimators/model/inertial_torque.hpp"
 #include "estimators/model/robot_data.hpp"
 #include "estimators/model/robot_model.hpp"
 #include "estimators/push/estimator_config.hpp"
@@ -92,6 +93,7 @@ class PushEstimator final : public EstimatorStage {
     bool ref_learned = false, tilt_primed = false;
     double pitch_rate = 0, roll_rate = 0, yaw_rate = 0;  // base frame, bias removed. [rad/s]
     double tilt_pitch = 0, tilt_roll = 0;                // complementary filter. [rad]
+    double ref_pitch = 0, ref_roll = 0;  // the standing tilt (of accel_ref). [rad]
   };
   struct TorqueState {  // update_gravity, update_currents
     std::array<double, kMaxJoints> q_rad{};     // the pose gravity is computed for
@@ -103,6 +105,20 @@ class PushEstimator final : public EstimatorStage {
     std::array<std::array<double, kMaxRampSamples>, kMaxCurrentChannels> ring_A{};
     int head = 0, n = 0;
     double pitch_Nm = 0, roll_Nm = 0;  // the fitted torque change's norm per channel group
+  };
+  struct MotionState {  // update_own_motion: the command as the servos track it
+    bool primed = false, filters_primed = false;
+    std::array<double, kMaxJoints> lag_rad{};   // the first lag's output
+    std::array<double, kMaxJoints> q_rad{};     // the second's: the joints' predicted angles
+    std::array<double, kMaxJoints> dq_radps{};  // their speed
+    std::array<double, kMaxJoints> tau_Nm{};    // the inertial torque (moving the links), signed
+    // Gravity on the predicted pose at the standing tilt: what the command alone changes (the
+    // onset's prediction; a push's own tilt must stay in what the detector sees). [N·m]
+    std::array<double, kMaxJoints> tau_ref_Nm{};
+    // Per channel, the predicted servo effort |tau| + K·I_noload, low-passed as the measured
+    // currents are: as i_A (lag undone; gravity at the tilt, as without own_motion) and as raw_A
+    // (the board's RC; gravity at the standing tilt, for the onset). [N·m]
+    std::array<double, kMaxCurrentChannels> fast_Nm{}, rc_Nm{};
   };
   struct SumState {  // update_sums: the plane sums and the lead-lag detector's statistic
     bool have_prev = false, floor_primed = false;
@@ -117,7 +133,8 @@ class PushEstimator final : public EstimatorStage {
     int above = 0;  // fresh samples in a row over the onset threshold
     int64_t onset_ns = 0;
     double active_s = 0, quiet_s = 0;
-    bool slip = false;  // classified as a foot slip: retracted
+    bool slip = false;       // classified as a foot slip: retracted
+    bool withdrawn = false;  // classified as no push (magnitude not above onset_Nm): retracted
     PushFeatures feat{};
     PushRegion rule_region = PushRegion::kNone, lda_region = PushRegion::kNone;
     bool classified = false;  // in this cycle
@@ -133,6 +150,7 @@ class PushEstimator final : public EstimatorStage {
     CurrentReading reading{};
     ImuState imu;
     TorqueState torque;
+    MotionState motion;
     RampState ramp;
     SumState sums;
     PushState push;
@@ -142,7 +160,9 @@ class PushEstimator final : public EstimatorStage {
   // One cycle's steps, in the order step() runs them.
   void check_inputs(const SensorFrame& in, int64_t t_ns, Estimate& out);
   void update_imu(const SensorFrame& in, double dt_s, Estimate& out);
-  void update_gravity(const SensorFrame& in, const JointCommand& last_cmd, Estimate& out);
+  void update_gravity(const SensorFrame& in, const JointCommand& last_cmd, double dt_s,
+                      Estimate& out);
+  void update_own_motion(double dt_s);
   void update_currents(Estimate& out);
   void update_fall(double dt_s, Estimate& out);
   void detect(int64_t t_ns, double dt_s, Estimate& out);
@@ -164,6 +184,7 @@ class PushEstimator final : public EstimatorStage {
   CurrentConverter conv_;
   StandingBaseline base_i_, base_raw_, base_r_;
   RampShape ramp_shape_{};
+  model::InertialTorque inertial_;
   State st_{};
 };
 

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "estimators/model/gravity.hpp"
+#include "estimators/model/inertial_torque.hpp"
 #include "estimators/model/kinematics.hpp"
 #include "estimators/model/robot_model.hpp"
 #include "rt/alloc_counter.hpp"
@@ -35,6 +36,46 @@ Eigen::Matrix3d tilt(double roll, double pitch) {
   return (Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()) *
           Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()))
       .toRotationMatrix();
+}
+
+TEST_F(Gravity, load_torque_with_the_weights_as_loads_is_gravity_torque) {
+  // The inertial torque's moment sums are gravity's with other loads: with F_i = m_i g they
+  // must give gravity_torque exactly, in every support mode.
+  RobotData d = make_robot_data(m());
+  const size_t n = m().links.size();
+  std::vector<Eigen::Vector3d> F(n), N(n, Eigen::Vector3d::Zero()), sF(n), sM(n);
+  std::vector<double> tau(static_cast<size_t>(m().nq())), tau2(tau.size());
+  std::mt19937_64 rng(7);
+  double worst = 0;
+  for (int k = 0; k < 100; ++k) {
+    const auto q = random_pose(m(), rng);
+    const Eigen::Matrix3d R_WP = tilt(0.2 * (k % 3 - 1), 0.1 * (k % 5 - 2));
+    const Eigen::Vector3d g_P = R_WP.transpose() * Eigen::Vector3d(0, 0, -kGravity_m_s2);
+    for (Support s : {Support::kLeftFoot, Support::kRightFoot, Support::kDoubleByCom}) {
+      gravity_torque(m(), d, q, R_WP, s, tau);
+      for (size_t i = 0; i < n; ++i) F[i] = m().links[i].mass_kg * g_P;
+      load_torque(m(), d, F, N, sF, sM, tau2);
+      for (size_t j = 0; j < tau.size(); ++j) worst = std::max(worst, std::abs(tau[j] - tau2[j]));
+    }
+  }
+  EXPECT_LT(worst, 1e-12);
+}
+
+TEST_F(Gravity, inertial_torque_is_zero_at_rest_and_allocates_nothing) {
+  RobotData d = make_robot_data(m());
+  InertialTorque it;
+  it.init(m());
+  std::vector<double> tau(static_cast<size_t>(m().nq()), 0.0);
+  const std::vector<double>& q = m().standing();
+  ASSERT_TRUE(rt::alloc_counting_active());
+  rt::AllocScope scope;
+  for (int k = 0; k < 10; ++k) {
+    gravity_torque(m(), d, q, Eigen::Matrix3d::Identity(), Support::kDoubleByCom, tau);
+    for (double& x : tau) x = 0.0;
+    it.step(m(), d, 1e-3, tau);
+    for (double x : tau) EXPECT_LT(std::abs(x), 1e-9);
+  }
+  EXPECT_EQ(scope.allocations(), 0u);
 }
 
 TEST_F(Gravity, com_is_the_mass_weighted_mean_of_link_coms) {

@@ -34,6 +34,16 @@ TEST(ModelVsMujoco, gravity_equals_mujoco_inverse_dynamics_at_rest_within_1e_9) 
   EXPECT_LE(r.max_err_double_Nm, 1e-9);
 }
 
+TEST(ModelVsMujoco, inertial_torque_equals_mujoco_inverse_dynamics_along_a_trajectory) {
+  const RobotModel m = load_robot_model(test::tigerbot_yaml());
+  const InertialVsMujoco r = inertial_vs_mujoco(m, 100, 13);
+  EXPECT_EQ(r.samples, 200);
+  std::printf("inertial torque vs MuJoCo: max error %.3g N·m of %.3g N·m\n", r.max_err_Nm,
+              r.max_abs_tau_Nm);
+  EXPECT_GT(r.max_abs_tau_Nm, 0.1);  // the torques compared are not trivially small
+  EXPECT_LE(r.max_err_Nm, 2e-3 * r.max_abs_tau_Nm);
+}
+
 TEST(ModelVsMujoco, fk_check_detects_a_1mm_longer_thigh) {
   RobotModel m = load_robot_model(test::tigerbot_yaml());
   EXPECT_LE(fk_vs_mujoco(m, 10, 1).max_pos_err_m, 1e-12);

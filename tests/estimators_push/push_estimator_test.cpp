@@ -7,6 +7,7 @@
 #include <random>
 
 #include "estimators/model/gravity.hpp"
+#include "estimators/model/inertial_torque.hpp"
 #include "rt/alloc_counter.hpp"
 
 namespace poise::est {
@@ -32,9 +33,32 @@ class SyntheticRobot {
   double pitch_rate_ = 0, roll_rate_ = 0, yaw_rate_ = 0;
   std::array<double, 3> accel_{0, 0, 9.81};
 
+  // servo(): the joints follow the command through two lags (a servo's loop and the limbs'
+  // inertia) and each servo draws what holding and moving its joint takes, the inertial torque
+  // from the model and the motor's no-load current while it turns.
+  void servo(double lag_s, double mech_s, double noload_A, double full_speed_radps) {
+    servo_ = true;
+    lag_s_ = lag_s, mech_s_ = mech_s, noload_A_ = noload_A, full_speed_ = full_speed_radps;
+    lag_ = q_act_ = q_;
+    dq_.assign(q_.size(), 0.0);
+    inertial_.init(m_);
+  }
+
   SensorFrame frame(int64_t t_ns) {
-    model::gravity_torque(m_, data_, q_, Eigen::Matrix3d::Identity(), model::Support::kDoubleByCom,
-                          tau_g_);
+    if (servo_) {
+      for (std::size_t j = 0; j < q_.size(); ++j) {
+        lag_[j] += (1.0 - std::exp(-1e-3 / lag_s_)) * (q_[j] - lag_[j]);
+        const double q = q_act_[j] + (1.0 - std::exp(-1e-3 / mech_s_)) * (lag_[j] - q_act_[j]);
+        dq_[j] = (q - q_act_[j]) / 1e-3;
+        q_act_[j] = q;
+      }
+      model::gravity_torque(m_, data_, q_act_, Eigen::Matrix3d::Identity(),
+                            model::Support::kDoubleByCom, tau_g_);
+      inertial_.step(m_, data_, 1e-3, tau_g_);
+    } else {
+      model::gravity_torque(m_, data_, q_, Eigen::Matrix3d::Identity(),
+                            model::Support::kDoubleByCom, tau_g_);
+    }
     std::normal_distribution<double> adc_noise(0.0, 0.5);
     SensorFrame f;
     f.current.t_rx_ns = t_ns;
@@ -43,8 +67,10 @@ class SyntheticRobot {
     f.current.n_channels = static_cast<uint16_t>(cfg_.current.n_channels);
     for (int c = 0; c < cfg_.current.n_channels; ++c) {
       const ChannelCalibration& cal = cfg_.current.cal[c];
-      const double tau = std::abs(tau_g_[cfg_.channel_joint[c]]) + 0.02 + extra_Nm_[c];
-      const double i = cal.idle_A + tau / cal.torque_constant_Nm_per_A;
+      const int j = cfg_.channel_joint[c];
+      const double tau = std::abs(tau_g_[j]) + 0.02 + extra_Nm_[c];
+      const double turning = servo_ ? std::min(1.0, std::abs(dq_[j]) / full_speed_) : 0.0;
+      const double i = cal.idle_A + tau / cal.torque_constant_Nm_per_A + noload_A_ * turning;
       const double u = cal.gain_V_per_V * cal.shunt_ohm * i;
       v_[c] = v_[c] < 0 ? u : u + (v_[c] - u) * std::exp(-1e-3 / cal.filter_tau_s);
       const double counts = std::floor(v_[c] / cal.volts_per_count() + adc_noise(rng_));
@@ -74,6 +100,10 @@ class SyntheticRobot {
   std::vector<double> tau_g_;
   std::array<double, kMaxCurrentChannels> v_{};
   uint32_t seq_ = 0;
+  bool servo_ = false;
+  double lag_s_ = 0, mech_s_ = 0, noload_A_ = 0, full_speed_ = 1;
+  std::vector<double> lag_, q_act_, dq_;
+  model::InertialTorque inertial_;
 };
 
 struct Fixture : ::testing::Test {
@@ -89,6 +119,9 @@ struct Fixture : ::testing::Test {
     cfg.onset_Nm = 0.12;
     cfg.onset_roll_Nm = 0.12;
     cfg.end_Nm = 0.06;
+    // The synthetic robot takes a commanded pose at once (no servo lag, no inertia): nothing of
+    // the robot's own motion to subtract (the OwnMotion tests model it).
+    cfg.own_motion.enabled = false;
     reinit();
   }
   // After a change to cfg: a fresh estimator, and a robot built on its model (the old one holds
@@ -397,6 +430,106 @@ TEST_F(Fixture, step_allocates_nothing_through_quiet_push_and_classification) {
   run(1000);
   ASSERT_TRUE(rt::alloc_counting_active());
   rt::AllocScope scope;
+  push({{"LAL", 1.0}, {"RAL", 1.0}, {"LH", 0.4}, {"RH", 0.4}}, -0.3, 0);
+  EXPECT_EQ(scope.allocations(), 0u);
+}
+
+TEST_F(Fixture, an_event_no_larger_than_the_onset_threshold_is_withdrawn_and_marked) {
+  run(1000);
+  // The knees' currents jump (the ramp fit's pitch channels see it) but the ankles, whose sum is
+  // the untrained magnitude, stay quiet: an event with nothing about the feet is not a push.
+  bool withdrawn = false, active_after = false;
+  for (int k = 0; k < 400; ++k, t += kMs) {
+    const double s = k < 80 ? std::sin(M_PI * k / 80.0) : 0.0;
+    robot->extra_Nm_[ch("LK")] = 0.4 * s;
+    robot->extra_Nm_[ch("RK")] = 0.4 * s;
+    est.step(robot->frame(t), robot->command(), t, e);
+    if (est.classified()) {
+      EXPECT_EQ(e.region, PushRegion::kNone);
+      EXPECT_EQ(e.magnitude, MagnitudeClass::kNone);
+      EXPECT_EQ(e.push_Nm, 0.0);
+      withdrawn = (e.flags & kEstWithdrawn) != 0;
+    }
+    if (est.classified() || k > 250) active_after = active_after || e.push_active;
+  }
+  EXPECT_TRUE(withdrawn);
+  EXPECT_FALSE(active_after);
+  // A real push is not withdrawn.
+  push({{"LAL", 1.0}, {"RAL", 1.0}, {"LH", 0.4}, {"RH", 0.4}}, -0.3, 0);
+  EXPECT_EQ(e.flags & kEstWithdrawn, 0u);
+}
+
+// The robot moves itself: a fast squat and back, commanded, with the servos lagging the command
+// and drawing the torque that accelerates the links (the synthetic robot's servo()).
+struct OwnMotion : Fixture {
+  void SetUp() override {
+    Fixture::SetUp();
+    cfg.own_motion.enabled = true;
+    reinit();
+    const OwnMotionConfig& om = cfg.own_motion;
+    robot->servo(om.tracking_lag_s, om.mechanical_lag_s, om.noload_A, om.noload_full_speed_radps);
+  }
+  // Knees +0.3 rad (hips and ankles −0.15: the soles stay flat) in 60 ms, held, and back.
+  int squat_and_back() {
+    const auto& m = est.robot_model();
+    const std::vector<double>& standing = m.standing();
+    int onsets = 0;
+    for (int k = 0; k < 1200; ++k, t += kMs) {
+      const double s = k < 60 ? k / 60.0 : k < 500 ? 1.0 : k < 560 ? (560 - k) / 60.0 : 0.0;
+      for (const char* side : {"l_", "r_"}) {
+        const std::string p(side);
+        robot->q_[m.joint_index(p + "knee")] = standing[m.joint_index(p + "knee")] + 0.3 * s;
+        robot->q_[m.joint_index(p + "hip_pitch")] =
+            standing[m.joint_index(p + "hip_pitch")] - 0.15 * s;
+        robot->q_[m.joint_index(p + "ankle_pitch")] =
+            standing[m.joint_index(p + "ankle_pitch")] - 0.15 * s;
+      }
+      est.step(robot->frame(t), robot->command(), t, e);
+      onsets += e.push_onset;
+    }
+    return onsets;
+  }
+};
+
+TEST_F(OwnMotion, a_commanded_squat_and_its_return_are_not_pushes) {
+  run(1000);
+  EXPECT_EQ(squat_and_back(), 0);
+  EXPECT_FALSE(e.push_active);
+}
+
+TEST_F(OwnMotion, without_the_compensation_the_same_squat_reads_as_pushes) {
+  cfg.own_motion.enabled = false;
+  reinit();
+  const OwnMotionConfig& om = cfg.own_motion;
+  robot->servo(om.tracking_lag_s, om.mechanical_lag_s, om.noload_A, om.noload_full_speed_radps);
+  run(1000);
+  EXPECT_GE(squat_and_back(), 1);
+}
+
+TEST_F(OwnMotion, a_push_during_a_commanded_motion_is_still_found) {
+  run(1000);
+  const auto& m = est.robot_model();
+  const int knee = m.joint_index("l_knee");
+  const double q0 = robot->q_[knee];
+  int onsets = 0;
+  for (int k = 0; k < 400; ++k, t += kMs) {
+    robot->q_[knee] = q0 + 0.1 * std::min(1.0, k / 100.0);  // a slow knee bend meanwhile
+    const double s = k >= 150 && k < 250 ? std::sin(M_PI * (k - 150) / 100.0) : 0.0;
+    robot->extra_Nm_[ch("LAL")] = robot->extra_Nm_[ch("RAL")] = 1.0 * s;
+    est.step(robot->frame(t), robot->command(), t, e);
+    if (e.push_onset) {
+      ++onsets;
+      EXPECT_GE(k, 150);
+    }
+  }
+  EXPECT_EQ(onsets, 1);
+}
+
+TEST_F(OwnMotion, step_allocates_nothing_while_the_robot_moves_itself) {
+  run(1000);
+  ASSERT_TRUE(rt::alloc_counting_active());
+  rt::AllocScope scope;
+  squat_and_back();
   push({{"LAL", 1.0}, {"RAL", 1.0}, {"LH", 0.4}, {"RH", 0.4}}, -0.3, 0);
   EXPECT_EQ(scope.allocations(), 0u);
 }

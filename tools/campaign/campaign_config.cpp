@@ -56,7 +56,7 @@ std::string usage() {
          "                      [--train OUT.yaml] [--no-progress] [--fixed-points]\n"
          "                      [--sweep impulse [--sweep-iterations N] [--sweep-max-Nm X]]\n"
          "                      [--policy FILE] [--series] [--settle-s S] [--trained FILE]\n"
-         "                      [--magnitude-controllers hold,...]\n"
+         "                      [--magnitude-controllers hold,...] [--after-push-s S]\n"
          "  Runs seeded simulated pushes (trials spread round-robin over regions x magnitudes)\n"
          "  and quiet-standing trials; writes per-trial rows and summary tables to --json, SVG\n"
          "  plots of one trial per region to --plots, and with --train the classifier and\n"
@@ -67,7 +67,9 @@ std::string usage() {
          "  --settle-s overrides the sim's standing time before t = 0; --trained evaluates that\n"
          "  trained file instead of the estimator YAML's; --magnitude-controllers: whose trials "
          "fit\n"
-         "  the magnitude regression (default: every controller's).\n";
+         "  the magnitude regression (default: every controller's); --after-push-s overrides how\n"
+         "  long a pushed trial runs after its push starts (the extra events after a push are\n"
+         "  counted within it).\n";
 }
 
 CampaignConfig load_campaign_config(int argc, char** argv) {
@@ -75,7 +77,8 @@ CampaignConfig load_campaign_config(int argc, char** argv) {
       argc, argv,
       {"--config", "--json", "--trials", "--quiet-trials", "--seed", "--regions", "--magnitudes",
        "--controllers", "--threads", "--plots", "--train", "--sweep", "--sweep-iterations",
-       "--sweep-max-Nm", "--policy", "--settle-s", "--trained", "--magnitude-controllers"},
+       "--sweep-max-Nm", "--policy", "--settle-s", "--trained", "--magnitude-controllers",
+       "--after-push-s"},
       {"--no-progress", "--fixed-points", "--series"});
   CampaignConfig c;
   c.file = args.required("--config");
@@ -89,6 +92,7 @@ CampaignConfig load_campaign_config(int argc, char** argv) {
   c.push_t_min_s = pt[0];
   c.push_t_max_s = pt[1];
   c.after_push_s = y.number("after_push_s", 0.5, 100);
+  c.after_push_s = args.real("--after-push-s", c.after_push_s, 0.5, 100.0);
   c.quiet_trial_s = y.number("quiet_trial_s", 1, 3600);
   c.direction_jitter_deg = y.number("direction_jitter_deg", 0, 80);
   const auto d = range(y, "duration_s", 0.01, 1);

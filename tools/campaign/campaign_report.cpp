@@ -108,6 +108,8 @@ json trial_row(const TrialResult& r) {
     j["est_class"] = class_name(r.est_class);
     j["saturated"] = r.saturated;
     j["slip"] = r.slip;
+    j["extra_onsets"] = r.extra_onsets;
+    j["extra_events"] = r.extra_events;
   } else {
     j["length_s"] = s.length_s;
   }
@@ -139,7 +141,7 @@ json summarize(const CampaignConfig& cfg, const std::vector<TrialResult>& result
   for (const std::string& ctl : cfg.controllers) {
     std::vector<const TrialResult*> pushed;
     double quiet_s = 0;
-    int fa_cur = 0, fa_imu = 0, fallen = 0, faults = 0;
+    int fa_cur = 0, fa_imu = 0, fallen = 0, faults = 0, extra_onsets = 0, extra_events = 0;
     for (const TrialResult& r : results) {
       if (r.spec.controller != ctl) continue;
       quiet_s += r.quiet_s;
@@ -147,7 +149,11 @@ json summarize(const CampaignConfig& cfg, const std::vector<TrialResult>& result
       fa_imu += r.imu.false_alarms;
       fallen += r.fallen;
       faults += r.sim_fault;
-      if (!r.spec.quiet && !r.sim_fault) pushed.push_back(&r);
+      if (!r.spec.quiet && !r.sim_fault) {
+        pushed.push_back(&r);
+        extra_onsets += r.extra_onsets;
+        extra_events += r.extra_events;
+      }
     }
     json s;
     s["pushed_trials"] = pushed.size();
@@ -232,6 +238,13 @@ json summarize(const CampaignConfig& cfg, const std::vector<TrialResult>& result
                          {"imu", fa_imu},
                          {"current_per_min", minutes > 0 ? fa_cur / minutes : 0.0},
                          {"imu_per_min", minutes > 0 ? fa_imu / minutes : 0.0}};
+    // One event per push: what followed the push's detection within the trial.
+    const double n_pushed = pushed.empty() ? 1.0 : static_cast<double>(pushed.size());
+    s["extra"] = {{"onsets", extra_onsets},
+                  {"events", extra_events},
+                  {"onsets_per_trial", extra_onsets / n_pushed},
+                  {"events_per_trial", extra_events / n_pushed},
+                  {"after_push_s", cfg.after_push_s}};
     out[ctl] = s;
   }
   return out;
@@ -239,7 +252,7 @@ json summarize(const CampaignConfig& cfg, const std::vector<TrialResult>& result
 
 std::string summary_text(const json& summary) {
   std::ostringstream os;
-  char b[512];
+  char b[1024];
   for (const auto& [ctl, s] : summary.items()) {
     std::snprintf(
         b, sizeof b,
@@ -249,7 +262,8 @@ std::string summary_text(const json& summary) {
         "  detection: current %d p50 %.1f p95 %.1f ms; imu %d p50 %.1f p95 %.1f ms; "
         "ratio (both detected) p50 %.2f p95 %.2f\n"
         "  bound: a supply current 1 count off p50 %.1f p95 %.1f ms\n"
-        "  direction accuracy %.3f; false alarms in %.2f min: current %d, imu %d\n",
+        "  direction accuracy %.3f; false alarms in %.2f min: current %d, imu %d\n"
+        "  after the detected push (%.1f s): %d more onsets, %d kept as pushes (%.3f a trial)\n",
         ctl.c_str(), s["pushed_trials"].get<int>(), s["fallen"].get<int>(),
         s["region"]["rules"]["accuracy"].get<double>(),
         s["region"]["rules"]["accuracy_without_R2_R3"].get<double>(),
@@ -267,7 +281,9 @@ std::string summary_text(const json& summary) {
         s["detection"]["supply_one_count"]["p50_ms"].get<double>(),
         s["detection"]["supply_one_count"]["p95_ms"].get<double>(),
         s["direction_accuracy"].get<double>(), s["false_alarms"]["quiet_minutes"].get<double>(),
-        s["false_alarms"]["current"].get<int>(), s["false_alarms"]["imu"].get<int>());
+        s["false_alarms"]["current"].get<int>(), s["false_alarms"]["imu"].get<int>(),
+        s["extra"]["after_push_s"].get<double>(), s["extra"]["onsets"].get<int>(),
+        s["extra"]["events"].get<int>(), s["extra"]["events_per_trial"].get<double>());
     os << b;
   }
   return os.str();

@@ -57,6 +57,7 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec) {
   bool base_taken = false;
   int base_n = 0;
   double sag_prev = 0, cor_prev = 0;
+  bool extra_pending = false;  // an extra onset not classified yet
   std::vector<double> i_ref_A(static_cast<std::size_t>(nch), 0.0);
   const est::ChannelCalibration& cal0 = ctx.est.current.cal[0];
   const double amps_per_count = cal0.volts_per_count() / (cal0.gain_V_per_V * cal0.shunt_ohm);
@@ -115,7 +116,14 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec) {
       } else if (!res.current.detected && t_s - spec.t_push_s <= detect_window_s) {
         res.current.detected = true;
         res.current.latency_ms = static_cast<double>(t - push_ns) * 1e-6;
+      } else if (res.current.detected) {
+        ++res.extra_onsets;
+        extra_pending = true;
       }
+    }
+    if (extra_pending && estimator.classified() && !e_cur.push_onset) {
+      extra_pending = false;
+      if ((e_cur.flags & (kEstWithdrawn | kEstFootSlip)) == 0) ++res.extra_events;
     }
     if (estimator.classified() && res.current.detected && !res.classified) {
       res.classified = true;

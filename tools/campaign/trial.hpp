@@ -66,6 +66,10 @@ struct TrialResult {
   // -1: never within the trial. Unit: [ms]
   double supply_bound_ms = -1;
   bool classified = false;
+  // After the push's detection, further onsets of the current detector (the answer to the push,
+  // a rebound: each is one more event for whoever listens), and how many of them were kept as
+  // pushes at their classification (not withdrawn, not a foot slip).
+  int extra_onsets = 0, extra_events = 0;
   int rule_region = 0, lda_region = 0, reported_region = 0;
   double est_Nm = 0;
   int est_class = 0;

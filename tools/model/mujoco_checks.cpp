@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "estimators/model/gravity.hpp"
+#include "estimators/model/inertial_torque.hpp"
 #include "estimators/model/kinematics.hpp"
 #include "estimators/model/mjcf_export.hpp"
 #include "tools/model/model_checks.hpp"
@@ -186,6 +187,56 @@ GravityVsMujoco gravity_vs_mujoco(const RobotModel& model, int n_poses, uint64_t
     ++r.poses;
   }
   r.max_err_Nm = std::max(r.max_err_single_Nm, r.max_err_double_Nm);
+  return r;
+}
+
+InertialVsMujoco inertial_vs_mujoco(const RobotModel& model, int n_samples, uint64_t seed,
+                                    double dt_s) {
+  InertialVsMujoco r;
+  RobotData data = make_robot_data(model);
+  const auto nq = static_cast<size_t>(model.nq());
+  std::vector<double> q(nq), tau(nq);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> amp(-0.3, 0.3), freq(2.0, 12.0), phase(0.0, 6.3);
+  for (int s : {kLeft, kRight}) {
+    const auto su = static_cast<size_t>(s);
+    const MjModelPtr mm = load_string(to_mjcf(model, model.legs[su].foot));
+    const MjDataPtr dd(mj_makeData(mm.get()));
+    const std::vector<int> qadr = qpos_map(model, mm.get()), vadr = dof_map(model, mm.get());
+    for (int a = 0; a < 3; ++a) mm->opt.gravity[a] = 0.0;
+    for (int k = 0; k < n_samples; ++k) {
+      // q_j(t) = q0_j + A_j sin(w_j t + phi_j): pose, speed and acceleration in closed form.
+      const std::vector<double> q0 = random_pose(model, rng, 0.0, 0.0);
+      std::vector<double> A(nq), w(nq), ph(nq);
+      for (size_t j = 0; j < nq; ++j) A[j] = amp(rng), w[j] = freq(rng), ph[j] = phase(rng);
+      const auto at = [&](double t) {
+        for (size_t j = 0; j < nq; ++j) q[j] = q0[j] + A[j] * std::sin(w[j] * t + ph[j]);
+      };
+      InertialTorque it;
+      it.init(model);
+      const Support support = s == kLeft ? Support::kLeftFoot : Support::kRightFoot;
+      // Three poses, t = 0, h, 2h: the differences are centred on h.
+      for (int i = 0; i < 3; ++i) {
+        at(i * dt_s);
+        gravity_torque(model, data, q, Eigen::Matrix3d::Identity(), support, tau);
+        std::fill(tau.begin(), tau.end(), 0.0);
+        it.step(model, data, dt_s, tau);
+      }
+      const double t = dt_s;
+      for (size_t j = 0; j < nq; ++j) {
+        const double x = w[j] * t + ph[j];
+        dd->qpos[qadr[j]] = q0[j] + A[j] * std::sin(x);
+        dd->qvel[vadr[j]] = A[j] * w[j] * std::cos(x);
+        dd->qacc[vadr[j]] = -A[j] * w[j] * w[j] * std::sin(x);
+      }
+      mj_inverse(mm.get(), dd.get());
+      for (size_t j = 0; j < nq; ++j) {
+        r.max_err_Nm = std::max(r.max_err_Nm, std::abs(tau[j] - dd->qfrc_inverse[vadr[j]]));
+        r.max_abs_tau_Nm = std::max(r.max_abs_tau_Nm, std::abs(dd->qfrc_inverse[vadr[j]]));
+      }
+      ++r.samples;
+    }
+  }
   return r;
 }
 

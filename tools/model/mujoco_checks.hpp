@@ -35,4 +35,16 @@ FkVsMujoco fk_vs_mujoco(const RobotModel& model, int n_poses, uint64_t seed);
 GravityVsMujoco gravity_vs_mujoco(const RobotModel& model, int n_poses, uint64_t seed,
                                   double max_tilt_rad = 0.3);
 
+// The inertial torque (inertial_torque.hpp) against MuJoCo's inverse dynamics without gravity
+// (qfrc_inverse = M(q)·q̈ + c(q, q̇)) on the model re-rooted at each foot in turn, with that foot
+// as the single support, along a smooth random joint trajectory sampled every dt_s: the model's
+// finite differences of the poses against the analytic q̇ and q̈ at the middle sample.
+struct InertialVsMujoco {
+  double max_err_Nm = 0.0;
+  double max_abs_tau_Nm = 0.0;  // the scale the error is measured against
+  int samples = 0;
+};
+InertialVsMujoco inertial_vs_mujoco(const RobotModel& model, int n_samples, uint64_t seed,
+                                    double dt_s = 1e-4);
+
 }  // namespace poise::model

@@ -72,16 +72,32 @@ class SpscRing final {
     return true;
   }
 
-  // RT-safe, consumer only. False when the ring is empty.
+  // RT-safe, consumer only. False when the ring is empty. A copying peek() + release().
   [[nodiscard]] bool try_pop(T& out) {
+    const T* const p = peek();
+    if (p == nullptr) return false;
+    out = *p;
+    release();
+    return true;
+  }
+
+  // Zero-copy consumer: the oldest element in place, or nullptr when the ring is empty. The
+  // element stays the consumer's (the producer cannot overwrite it) until release(); read it
+  // straight from the slot instead of copying it out first. Consumer only, RT-safe.
+  [[nodiscard]] const T* peek() const {
     const uint64_t tail = consumer_.position;
-    Slot& slot = slots_[tail & mask_];
-    if (slot.seq.load(std::memory_order_acquire) != tail + 1) return false;  // not written yet
-    out = slot.value;
-    slot.seq.store(tail + capacity(), std::memory_order_release);  // the producer's next lap
+    const Slot& slot = slots_[tail & mask_];
+    if (slot.seq.load(std::memory_order_acquire) != tail + 1) return nullptr;
+    return &slot.value;
+  }
+
+  // Hands the slot peek() returned back to the producer. Only after a peek() that returned
+  // an element, and once per such peek(). Consumer only, RT-safe.
+  void release() {
+    const uint64_t tail = consumer_.position;
+    slots_[tail & mask_].seq.store(tail + capacity(), std::memory_order_release);
     consumer_.position = tail + 1;
     consumer_.count.store(tail + 1, std::memory_order_release);
-    return true;
   }
 
   // Either side: pushes refused because the ring was full, since construction.

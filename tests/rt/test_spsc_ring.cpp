@@ -137,5 +137,79 @@ TEST(SpscRing, two_threads_lossless_with_retry_checks_every_element) {
   EXPECT_EQ(expected, kCount);
 }
 
+TEST(SpscRing, peek_shows_the_oldest_element_in_place_until_release) {
+  SpscRing<int> r(4);
+  EXPECT_EQ(r.peek(), nullptr);
+  ASSERT_TRUE(r.try_push(1));
+  ASSERT_TRUE(r.try_push(2));
+  const int* p = r.peek();
+  ASSERT_NE(p, nullptr);
+  EXPECT_EQ(*p, 1);
+  EXPECT_EQ(r.peek(), p);  // peeking again takes nothing
+  EXPECT_EQ(r.size_approx(), 2u);
+  r.release();
+  EXPECT_EQ(r.size_approx(), 1u);
+  p = r.peek();
+  ASSERT_NE(p, nullptr);
+  EXPECT_EQ(*p, 2);
+  r.release();
+  EXPECT_EQ(r.peek(), nullptr);
+}
+
+// A peeked slot is still the consumer's: a full ring refuses the push that would overwrite it.
+TEST(SpscRing, a_peeked_slot_is_not_overwritten_before_release) {
+  SpscRing<int> r(2);
+  ASSERT_TRUE(r.try_push(10));
+  ASSERT_TRUE(r.try_push(11));
+  const int* p = r.peek();
+  ASSERT_NE(p, nullptr);
+  EXPECT_FALSE(r.try_push(12));
+  EXPECT_EQ(*p, 10);
+  EXPECT_EQ(r.dropped(), 1u);
+  r.release();
+  EXPECT_TRUE(r.try_push(12));
+  int v = 0;
+  ASSERT_TRUE(r.try_pop(v));
+  EXPECT_EQ(v, 11);
+  ASSERT_TRUE(r.try_pop(v));
+  EXPECT_EQ(v, 12);
+}
+
+// Two threads, the consumer reading every element in its slot (peek) and handing it back
+// (release): each arrives once, in order and intact, while the producer is writing the other
+// slots of a small ring. Run under ThreadSanitizer by scripts/test.sh.
+TEST(SpscRing, two_threads_peek_release_reads_every_element_intact_in_place) {
+  constexpr uint64_t kCount = 400'000;
+  SpscRing<Element> ring(16);
+  uint64_t refused = 0;  // the producer's own count of full-ring pushes
+  std::thread producer([&] {
+    for (uint64_t s = 0; s < kCount; ++s) {
+      Element e{s, check_of(s), {}};
+      for (int k = 0; k < 6; ++k) e.payload[k] = static_cast<double>(s * 3 + k);
+      while (!ring.try_push(e)) {
+        ++refused;
+        std::this_thread::yield();
+      }
+    }
+  });
+  uint64_t expected = 0, bad = 0;
+  while (expected < kCount) {
+    const Element* e = ring.peek();
+    if (e == nullptr) continue;
+    if (e->seq != expected || e->check != check_of(e->seq)) ++bad;
+    for (int k = 0; k < 6; ++k) {
+      if (e->payload[k] != static_cast<double>(e->seq * 3 + k)) ++bad;
+    }
+    // Read again after the checks: had the producer been let into the slot, this would differ.
+    if (e->seq != expected) ++bad;
+    ring.release();
+    ++expected;
+  }
+  producer.join();
+  EXPECT_EQ(bad, 0u);
+  EXPECT_EQ(ring.peek(), nullptr);
+  EXPECT_EQ(ring.dropped(), refused);
+}
+
 }  // namespace
 }  // namespace poise::rt

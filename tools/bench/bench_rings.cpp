@@ -1,7 +1,8 @@
 // Ring throughput: one producer thread and one consumer thread on different CPUs move
-// kTransfer elements through a 1024-slot queue; items/s is the figure. The same
-// element type, capacity, thread set-up and spin policy for poise's ring and for
-// boost::lockfree::spsc_queue, the reference.
+// kTransfer elements through a 1024-slot queue; items/s is the figure. The same element type,
+// capacity, thread set-up and spin policy for every queue: poise's ring (copying pop, and the
+// zero-copy peek/release the telemetry thread uses), a cached-index ring (the design of the
+// fastest public SPSC queues, written here) and boost::lockfree::spsc_queue.
 
 #include <benchmark/benchmark.h>
 #include <pthread.h>
@@ -11,7 +12,9 @@
 #include <boost/lockfree/spsc_queue.hpp>
 #include <cstdint>
 #include <memory>
+#include <new>
 #include <thread>
+#include <vector>
 
 #include "rt/mailbox.hpp"
 #include "rt/spsc_ring.hpp"
@@ -46,18 +49,103 @@ void unpin() {
   pthread_setaffinity_np(pthread_self(), sizeof(set), &set);
 }
 
-// The two queues behind one shape, so that the transfer loop is the same code for both.
+// A ring with cached indices, the design of rigtorp/SPSCQueue and folly's
+// ProducerConsumerQueue: a write index and a read index, each on its own cache line, and each
+// side keeping a private copy of the other side's index, refreshed only when the copy says
+// full (producer) or empty (consumer). So the shared index lines move between the cores once
+// per lap of the other side rather than once per element. Slots are packed, one slot kept
+// free to tell full from empty, and a line of padding either side of the slot array keeps
+// neighbouring allocations off its first and last lines.
+template <typename T>
+class CachedIndexRing {
+ public:
+  explicit CachedIndexRing(std::size_t capacity) : size_(capacity + 1), slots_(size_ + 2 * kPad) {}
+  bool push(const T& v) {
+    const std::size_t w = write_.load(std::memory_order_relaxed);
+    const std::size_t next = w + 1 == size_ ? 0 : w + 1;
+    if (next == read_cached_) {
+      read_cached_ = read_.load(std::memory_order_acquire);
+      if (next == read_cached_) return false;
+    }
+    slots_[w + kPad] = v;
+    write_.store(next, std::memory_order_release);
+    return true;
+  }
+  bool pop(T& out) {
+    const std::size_t r = read_.load(std::memory_order_relaxed);
+    if (r == write_cached_) {
+      write_cached_ = write_.load(std::memory_order_acquire);
+      if (r == write_cached_) return false;
+    }
+    out = slots_[r + kPad];
+    read_.store(r + 1 == size_ ? 0 : r + 1, std::memory_order_release);
+    return true;
+  }
+
+ private:
+  static constexpr std::size_t kPad = (poise::rt::kCacheLine - 1) / sizeof(T) + 1;
+  const std::size_t size_;
+  std::vector<T> slots_;
+  // The producer's line: its index and its copy of the consumer's.
+  alignas(poise::rt::kCacheLine) std::atomic<std::size_t> write_{0};
+  std::size_t read_cached_ = 0;
+  // The consumer's line.
+  alignas(poise::rt::kCacheLine) std::atomic<std::size_t> read_{0};
+  std::size_t write_cached_ = 0;
+  char pad_[poise::rt::kCacheLine - 2 * sizeof(std::size_t)]{};
+};
+
+// The queues behind one shape, so that the transfer loop is the same code for all of them.
+// consume(f) takes one element and hands it to f; false when empty.
 template <typename T>
 struct PoiseQueue {
   poise::rt::SpscRing<T> q{kCapacity};
   bool push(const T& e) { return q.try_push(e); }
-  bool pop(T& e) { return q.try_pop(e); }
+  template <typename F>
+  bool consume(F&& f) {
+    T e;
+    if (!q.try_pop(e)) return false;
+    f(e);
+    return true;
+  }
+};
+// The same ring read in place: what the telemetry thread does.
+template <typename T>
+struct PoisePeekQueue {
+  poise::rt::SpscRing<T> q{kCapacity};
+  bool push(const T& e) { return q.try_push(e); }
+  template <typename F>
+  bool consume(F&& f) {
+    const T* e = q.peek();
+    if (e == nullptr) return false;
+    f(*e);
+    q.release();
+    return true;
+  }
+};
+template <typename T>
+struct CachedIndexQueue {
+  CachedIndexRing<T> q{kCapacity};
+  bool push(const T& e) { return q.push(e); }
+  template <typename F>
+  bool consume(F&& f) {
+    T e;
+    if (!q.pop(e)) return false;
+    f(e);
+    return true;
+  }
 };
 template <typename T>
 struct BoostQueue {
   boost::lockfree::spsc_queue<T, boost::lockfree::capacity<kCapacity>> q;
   bool push(const T& e) { return q.push(e); }
-  bool pop(T& e) { return q.pop(e); }
+  template <typename F>
+  bool consume(F&& f) {
+    T e;
+    if (!q.pop(e)) return false;
+    f(e);
+    return true;
+  }
 };
 
 // Producer on CPU 1, consumer on CPU 0, both spinning on failure; kTransfer elements.
@@ -88,12 +176,8 @@ void BM_throughput(benchmark::State& state) {
     // yield, not spin: a same-priority FIFO producer sharing our CPU gets to run and move.
     while (!producer_pinned.load(std::memory_order_acquire)) std::this_thread::yield();
     pin(0);
-    T e{};
     for (uint64_t got = 0; got < kTransfer;) {
-      if (q->pop(e)) {
-        sum += e.seq;
-        ++got;
-      }
+      if (q->consume([&sum](const T& e) { sum += e.seq; })) ++got;
     }
     producer.join();
   }
@@ -134,15 +218,16 @@ void BM_poise_mailbox_publish_read(benchmark::State& state) {
 
 // Element sizes: 8 B (an index or a timestamp: the queue's own overhead dominates), 64 B (one
 // cache line: a sensor sample), 1 KiB (a telemetry record: copying dominates).
-#define POISE_RING_BENCH(bytes)                                                            \
-  BENCHMARK_TEMPLATE(BM_throughput, PoiseQueue<Element<bytes>>, Element<bytes>)            \
-      ->Name("poise_spsc_ring_throughput/" #bytes "B")                                   \
-      ->Unit(benchmark::kMillisecond)                                                      \
-      ->UseRealTime();                                                                     \
-  BENCHMARK_TEMPLATE(BM_throughput, BoostQueue<Element<bytes>>, Element<bytes>)            \
-      ->Name("boost_spsc_queue_throughput/" #bytes "B")                                  \
+#define POISE_RING_BENCH_ONE(queue, name, bytes)                                           \
+  BENCHMARK_TEMPLATE(BM_throughput, queue<Element<bytes>>, Element<bytes>)                 \
+      ->Name(name "_throughput/" #bytes "B")                                               \
       ->Unit(benchmark::kMillisecond)                                                      \
       ->UseRealTime()
+#define POISE_RING_BENCH(bytes)                                                            \
+  POISE_RING_BENCH_ONE(PoiseQueue, "poise_spsc_ring", bytes);                               \
+  POISE_RING_BENCH_ONE(PoisePeekQueue, "poise_spsc_ring_peek", bytes);                      \
+  POISE_RING_BENCH_ONE(CachedIndexQueue, "cached_index_ring", bytes);                       \
+  POISE_RING_BENCH_ONE(BoostQueue, "boost_spsc_queue", bytes)
 POISE_RING_BENCH(8);
 POISE_RING_BENCH(64);
 POISE_RING_BENCH(1024);

@@ -40,44 +40,4 @@ void BalanceStateMachine::step(const BalanceSignals& s, int64_t t_ns, PolicyOutp
   out.state = state_;
 }
 
-const char* to_string(BalanceState s) {
-  switch (s) {
-    case BalanceState::kStanding:
-      return "standing";
-    case BalanceState::kCountering:
-      return "countering";
-    case BalanceState::kHolding:
-      return "holding";
-    case BalanceState::kReturning:
-      return "returning";
-    case BalanceState::kSafe:
-      return "safe";
-  }
-  return "?";
-}
-
-const char* to_string(TransitionReason r) {
-  switch (r) {
-    case TransitionReason::kNone:
-      return "none";
-    case TransitionReason::kPushDetected:
-      return "push_detected";
-    case TransitionReason::kCurrentsSteady:
-      return "currents_steady";
-    case TransitionReason::kCurrentsFalling:
-      return "currents_falling";
-    case TransitionReason::kBackAtStance:
-      return "back_at_stance";
-    case TransitionReason::kPushAgain:
-      return "push_again";
-    case TransitionReason::kEstimateInvalid:
-      return "estimate_invalid";
-    case TransitionReason::kEstimateRecovered:
-      return "estimate_recovered";
-    case TransitionReason::kFallen:
-      return "fallen";
-  }
-  return "?";
-}
-
 }  // namespace poise::policy

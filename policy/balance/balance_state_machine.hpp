@@ -33,7 +33,4 @@ class BalanceStateMachine final {
   int64_t since_ns_ = 0;
 };
 
-const char* to_string(BalanceState s);
-const char* to_string(TransitionReason r);
-
 }  // namespace poise::policy

@@ -24,12 +24,17 @@ enum class TransitionReason : uint8_t {
   kFallen,            // any → safe
 };
 
+// Whether the push being countered was judged high on the body (it tips the whole body) or
+// low (it drives the legs out from under the torso); push_height.hpp decides.
+enum class PushHeight : uint8_t { kUnknown = 0, kHigh, kLow };
+
 struct PolicyOutput {
   int64_t t_ns = 0;
   BalanceState state = BalanceState::kStanding;
   BalanceState prev_state = BalanceState::kStanding;
   TransitionReason reason = TransitionReason::kNone;  // set in the cycle of a transition
   bool transition = false;
+  PushHeight push_height = PushHeight::kUnknown;  // the policy's verdict on the push countered
   double progress = 0;  // 0 = standing pose, 1 = the full balancing pose
 
   // Joint targets for this cycle, the description's joint order, within joint and rate

@@ -147,6 +147,7 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
 
   out.t_ns = t_ns;
   out.progress = law_->progress();
+  out.push_height = push_height_.verdict();
   out.n_joints = static_cast<uint16_t>(pj_.nq);
   out.q_target_rad = limiter_.command();
 }

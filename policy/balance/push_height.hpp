@@ -12,10 +12,9 @@
 #include <cstdint>
 
 #include "estimators/push/estimate.hpp"
+#include "policy/balance/policy_output.hpp"  // PushHeight
 
 namespace poise::policy {
-
-enum class PushHeight : uint8_t { kUnknown = 0, kHigh, kLow };
 
 class PushHeightTest final {
  public:

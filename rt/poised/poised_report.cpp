@@ -1,22 +1,8 @@
 #include "rt/poised/poised_report.hpp"
 
+#include "estimators/push/estimate_names.hpp"
+
 namespace poise {
-
-const char* region_name(PushRegion r) {
-  static const char* const kNames[] = {"none", "R1", "R2", "R3", "R4", "R5",
-                                       "R6",   "R7", "R8", "R9", "R10"};
-  const auto i = static_cast<unsigned>(r);
-  return i < 11 ? kNames[i] : "invalid";
-}
-
-const char* magnitude_name(MagnitudeClass m) {
-  switch (m) {
-    case MagnitudeClass::kSoft: return "soft";
-    case MagnitudeClass::kMedium: return "medium";
-    case MagnitudeClass::kHard: return "hard";
-    default: return "none";
-  }
-}
 
 std::vector<std::string> safe_reason_names(uint32_t r) {
   std::vector<std::string> out;
@@ -28,19 +14,6 @@ std::vector<std::string> safe_reason_names(uint32_t r) {
   return out;
 }
 
-namespace {
-std::string direction_name(int8_t sagittal, int8_t coronal) {
-  std::string s;
-  if (sagittal > 0) s = "falling_forward";
-  if (sagittal < 0) s = "falling_backward";
-  if (coronal != 0) {
-    if (!s.empty()) s += "+";
-    s += coronal > 0 ? "falling_left" : "falling_right";
-  }
-  return s.empty() ? "none" : s;
-}
-}  // namespace
-
 void add_events_report(nlohmann::json& report, const rt::Pipeline& pipeline,
                        const std::vector<TruePush>& truth) {
   nlohmann::json events = nlohmann::json::array();
@@ -48,10 +21,10 @@ void add_events_report(nlohmann::json& report, const rt::Pipeline& pipeline,
     const rt::DetectedPush& e = pipeline.event(i);
     const double t_s = static_cast<double>(e.t_ns) * 1e-9;
     nlohmann::json j = {{"t_s", t_s},
-                        {"region", region_name(e.region)},
+                        {"region", to_string(e.region)},
                         {"direction", direction_name(e.sagittal_dir, e.coronal_dir)},
                         {"magnitude_Nm", e.push_Nm},
-                        {"class", magnitude_name(e.magnitude)},
+                        {"class", to_string(e.magnitude)},
                         {"classified", e.classified}};
     if (e.foot_slip) j["foot_slip"] = true;
     const TruePush* match = nullptr;

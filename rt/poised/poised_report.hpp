@@ -19,8 +19,6 @@ struct TruePush {
   double magnitude_Nm = 0;
 };
 
-const char* region_name(PushRegion r);
-const char* magnitude_name(MagnitudeClass m);
 std::vector<std::string> safe_reason_names(uint32_t reasons);
 
 // events: every detection, with the true push it belongs to (the latest one that started at

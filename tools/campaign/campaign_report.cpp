@@ -5,15 +5,15 @@
 #include <cstdio>
 #include <sstream>
 
+#include "estimators/push/estimate_names.hpp"
+
 namespace poise::campaign {
 namespace {
 
 using nlohmann::json;
 
 const char* region_name(int r) {
-  static const char* kNames[] = {"none", "R1", "R2", "R3", "R4", "R5",
-                                 "R6",   "R7", "R8", "R9", "R10"};
-  return r >= 1 && r <= 10 ? kNames[r] : kNames[0];
+  return to_string(r >= 1 && r <= 10 ? static_cast<PushRegion>(r) : PushRegion::kNone);
 }
 
 // The direction the robot falls for a push from from_deg: from the front (0°) it falls

@@ -4,15 +4,19 @@
 telemetry:
   enabled: true
   domain_id: 0
-  # Loopback only (not a default: an empty dds_config means Cyclone's own default, which
-  # honours CYCLONEDDS_URI). To open telemetry to the robot's network use network.xml, here
-  # or by setting POISE_DDS_CONFIG=/path/to/network.xml in the controller's environment.
-  dds_config: loopback.xml
+  # Cyclone configuration. Empty (the default): POISE_DDS_CONFIG if set, else Cyclone's own
+  # when CYCLONEDDS_URI is set, else the shipped loopback.xml; poise-monitor and the other
+  # tools find it the same way, so they see each other with no flags. To open telemetry to the
+  # robot's network set dds_config: network.xml here (and give the monitor --dds-config or
+  # POISE_DDS_CONFIG), or set POISE_DDS_CONFIG=/path/to/network.xml for both.
+  dds_config: ""
   topic_prefix: poise        # native topics poise/currents, poise/events, ...
   event_history: 64          # events a late-joining monitor gets
   poll_period_us: 1000       # telemetry thread's sleep when both rings are empty
   status_period_ms: 1000     # poise/status republished this often (drop counts)
   max_batch: 512
+  wait_for_readers_ms: 0     # poised: wait this long for a reader on every topic before the
+                             # loop starts (a monitor started first sees cycle 0 on); 0: none
   decimation:                # publish every Nth cycle; 0 turns a topic off
     currents: 1
     commands: 1

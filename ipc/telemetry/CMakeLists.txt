@@ -20,6 +20,8 @@ target_link_libraries(poise_telemetry_types
   PUBLIC CycloneDDS::ddsc poise::rt poise::driver_io poise::yaml_fields)
 target_include_directories(poise_telemetry_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 add_dependencies(poise_telemetry_types poise_telemetry_idl_generate)
+set_source_files_properties(telemetry_config.cpp PROPERTIES
+  COMPILE_DEFINITIONS POISE_SHIPPED_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
 add_library(poise_telemetry STATIC telemetry_publisher.cpp)
 add_library(poise::telemetry ALIAS poise_telemetry)

@@ -41,7 +41,7 @@ TelemetryConfig parse_telemetry_config(const YAML::Node& node, const std::string
   if (!node || node.IsNull()) return c;
   const yaml::Fields t(node, file, "telemetry");
   t.known({"enabled", "domain_id", "dds_config", "topic_prefix", "decimation", "event_history",
-           "poll_period_us", "status_period_ms", "max_batch", "ros2"});
+           "poll_period_us", "status_period_ms", "max_batch", "wait_for_readers_ms", "ros2"});
   t.opt("enabled", c.enabled);
   c.domain_id = t.integer<uint32_t>("domain_id", 0, kMaxDomainId, c.domain_id);
   t.opt("dds_config", c.dds_config);
@@ -59,6 +59,8 @@ TelemetryConfig parse_telemetry_config(const YAML::Node& node, const std::string
   c.poll_period_us = t.integer<uint32_t>("poll_period_us", 50, 1000000, c.poll_period_us);
   c.status_period_ms = t.integer<uint32_t>("status_period_ms", 10, 3600000, c.status_period_ms);
   c.max_batch = t.integer<uint32_t>("max_batch", 1, 1000000, c.max_batch);
+  c.wait_for_readers_ms =
+      t.integer<uint32_t>("wait_for_readers_ms", 0, 600000, c.wait_for_readers_ms);
 
   if (const yaml::Fields d = t.at("decimation"); d.defined()) {
     d.known({"currents", "commands", "imu", "estimates", "state", "timing"});
@@ -93,10 +95,30 @@ TelemetryConfig load_telemetry_config(const std::string& file) {
   return parse_telemetry_config(root, file, base);
 }
 
+std::string shipped_dds_config() {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  // Installed: <prefix>/bin/<tool> next to <prefix>/share/poise/config.
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed =
+        exe.parent_path().parent_path() / "share/poise/config/dds/loopback.xml";
+    if (fs::is_regular_file(installed, ec)) return installed.string();
+  }
+  // A build tree: the source tree's config.
+  const fs::path source = fs::path(POISE_SHIPPED_CONFIG_DIR) / "dds/loopback.xml";
+  if (fs::is_regular_file(source, ec)) return source.string();
+  return "";
+}
+
 std::string effective_dds_config(const std::string& configured) {
   const char* env = std::getenv("POISE_DDS_CONFIG");
   if (env != nullptr && env[0] != '\0') return env;
-  return configured;
+  if (!configured.empty()) return configured;
+  // Whoever set CYCLONEDDS_URI chose Cyclone's own configuration mechanism: leave it to it.
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  if (uri != nullptr && uri[0] != '\0') return "";
+  return shipped_dds_config();
 }
 
 }  // namespace poise

@@ -39,8 +39,8 @@ struct Ros2Config {
 struct TelemetryConfig {
   bool enabled = true;
   uint32_t domain_id = 0;
-  // Cyclone DDS XML file. Empty: Cyclone's own default (which honours CYCLONEDDS_URI). The
-  // environment variable POISE_DDS_CONFIG, when set, overrides this field.
+  // Cyclone DDS XML file. Empty: found by effective_dds_config (the shipped loopback.xml
+  // unless the environment says otherwise). POISE_DDS_CONFIG, when set, overrides this field.
   std::string dds_config;
   std::string topic_prefix = "poise";  // native topics are <prefix>/currents, ...
   TopicDecimation decimation;
@@ -48,6 +48,9 @@ struct TelemetryConfig {
   uint32_t poll_period_us = 1000;    // how long the thread sleeps when both rings are empty
   uint32_t status_period_ms = 1000;  // status (with drop counts) republished this often
   uint32_t max_batch = 512;          // records drained per wake-up before looking at events
+  // poised waits this long at start-up for a reader on every published topic before its loop
+  // starts, so that a monitor started first sees the run from its first cycle; 0: no wait.
+  uint32_t wait_for_readers_ms = 0;
   Ros2Config ros2;
 };
 
@@ -59,7 +62,15 @@ TelemetryConfig parse_telemetry_config(const YAML::Node& node, const std::string
 // Loads a YAML file whose top level either is the telemetry mapping or has a `telemetry:` key.
 TelemetryConfig load_telemetry_config(const std::string& file);
 
-// The Cyclone configuration file to use: POISE_DDS_CONFIG if set, else config.dds_config.
+// The Cyclone configuration file to use, found the same way by the controller and by every
+// tool, so that a monitor started with no flags sees a controller started with its defaults:
+// POISE_DDS_CONFIG if set; else `configured` (the YAML's dds_config, a tool's --dds-config);
+// else, when CYCLONEDDS_URI is set, "" (Cyclone's default, which reads it); else the shipped
+// loopback.xml (shipped_dds_config()).
 std::string effective_dds_config(const std::string& configured);
+
+// config/dds/loopback.xml as installed (<prefix>/share/poise/config, found from the running
+// executable) or, in a build tree, the source tree's; "" when neither exists.
+std::string shipped_dds_config();
 
 }  // namespace poise

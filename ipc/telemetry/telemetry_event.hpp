@@ -12,8 +12,8 @@ namespace poise {
 
 enum class TelemetryEventKind : uint8_t {
   kInfo = 0,
-  kClassification = 1,    // region, direction, magnitude_Nm set
-  kPolicyTransition = 2,  // from_state -> to_state
+  kClassification = 1,    // region, sagittal_dir, coronal_dir, magnitude, magnitude_Nm set
+  kPolicyTransition = 2,  // from_state -> to_state, reason
   kSafeModeEntered = 3,   // flags: safe-mode reasons
   kSafeModeLeft = 4,
   kFault = 5,  // flags: which fault
@@ -27,12 +27,15 @@ struct TelemetryEvent {
   uint64_t cycle = 0;
   int64_t t_ns = 0;
   TelemetryEventKind kind = TelemetryEventKind::kInfo;
-  int32_t region = 0;
-  int32_t direction = 0;
+  int32_t region = 0;       // PushRegion
+  int8_t sagittal_dir = 0;  // as Estimate::sagittal_dir
+  int8_t coronal_dir = 0;
+  uint8_t magnitude = 0;    // MagnitudeClass
+  uint8_t reason = 0;       // TransitionReason
   double magnitude_Nm = 0.0;
-  int32_t from_state = 0;
+  int32_t from_state = 0;   // BalanceState
   int32_t to_state = 0;
-  uint32_t flags = 0;
+  uint32_t flags = 0;       // safe-mode reasons (safe mode entered), fault bits (fault)
   char text[kTextSize] = {};  // NUL-terminated, short human-readable note
 
   // RT-safe: copies at most kTextSize - 1 bytes and terminates.

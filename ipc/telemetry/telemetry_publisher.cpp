@@ -2,13 +2,18 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "ipc/telemetry/dds_error.hpp"
 #include "ipc/telemetry/dds_participant.hpp"
 #include "ipc/telemetry/telemetry_samples.hpp"
+#include "estimators/push/estimate_names.hpp"
+#include "policy/balance/policy_names.hpp"
 #include "poise_telemetry.h"
 #include "ros2_msgs.h"
 
@@ -43,20 +48,33 @@ struct StringSeq {
   }
 };
 
-std::vector<std::string> default_names(const char* stem, int n) {
+// ROS 2 JointStates are matched by name against the URDF: never publish them without.
+bool check_names(const TelemetryConfig& c, const TelemetryNames& n) {
+  if (c.enabled && c.ros2.enabled && (c.ros2.joint_states > 0 || c.ros2.external_torque > 0) &&
+      n.joint_names.empty()) {
+    throw std::invalid_argument("telemetry: ROS 2 joint states need the URDF joint names");
+  }
+  return true;
+}
+
+// A code's name table, from the estimator's or the policy's own to_string.
+template <typename Enum>
+std::vector<std::string> code_names(int count) {
   std::vector<std::string> v;
-  for (int i = 0; i < n; ++i) v.push_back(stem + std::to_string(i));
+  for (int i = 0; i < count; ++i) v.emplace_back(to_string(static_cast<Enum>(i)));
   return v;
 }
 
 }  // namespace
 
 struct TelemetryPublisher::Impl {
-  Impl(const TelemetryConfig& c, rt::SpscRing<TelemetryRecord>& r, rt::SpscRing<TelemetryEvent>& e)
+  Impl(const TelemetryConfig& c, const TelemetryNames& n, rt::SpscRing<TelemetryRecord>& r,
+       rt::SpscRing<TelemetryEvent>& e)
       : config(c),
+        names(n),
         records(r),
         events(e),
-        participant(c.enabled ? std::make_unique<DdsParticipant>(c.domain_id,
+        participant(check_names(c, n) && c.enabled ? std::make_unique<DdsParticipant>(c.domain_id,
                                                                  effective_dds_config(c.dds_config))
                               : nullptr) {
     decimation[idx(TopicId::kCurrents)] = c.decimation.currents;
@@ -86,21 +104,19 @@ struct TelemetryPublisher::Impl {
           dds_check(dds_create_writer(participant->handle(), topics[idx(id)], qos.get(), nullptr),
                     "cannot create writer for " + name);
     }
-    status.joint_names = default_names("joint", kMaxJoints);
-    status.channel_names = default_names("ch", kMaxCurrentChannels);
-    set_ros_names(status.joint_names);
+    ros_names.assign(names.joint_names);
+    joint_names.assign(names.joint_names);
+    joint_labels.assign(names.joint_labels);
+    channel_names.assign(names.channel_names);
+    state_names.assign(code_names<BalanceState>(kBalanceStateCount));
+    reason_names.assign(code_names<TransitionReason>(kTransitionReasonCount));
+    region_names.assign(code_names<PushRegion>(kPushRegionCount));
+    magnitude_names.assign(code_names<MagnitudeClass>(kMagnitudeClassCount));
+    height_names.assign(code_names<PushHeight>(kPushHeightCount));
     ros_position.assign(kMaxJoints, 0.0);
     ros_effort.assign(kMaxJoints, 0.0);
     ros_frame_id = c.ros2.imu_frame_id;
     ros_empty_frame_id.assign(1, '\0');
-  }
-
-  void set_ros_names(const std::vector<std::string>& names) {
-    std::vector<std::string> n = names;
-    // Every joint of a JointState needs a name; fill the rest so the sequences line up.
-    for (int i = static_cast<int>(n.size()); i < kMaxJoints; ++i)
-      n.push_back("joint" + std::to_string(i));
-    ros_names.assign(n);
   }
 
   bool due(TopicId id, uint64_t cycle) const {
@@ -157,7 +173,9 @@ struct TelemetryPublisher::Impl {
     const bool js = due(TopicId::kRosJointStates, c);
     const bool tq = due(TopicId::kRosExternalTorque, c);
     if (js || tq) {
-      const std::size_t n = std::min<std::size_t>(r.n_joints, kMaxJoints);
+      // Names and values line up: a joint without a name is not published (the constructor
+      // refuses ROS 2 topics without joint names).
+      const std::size_t n = std::min<std::size_t>({r.n_joints, kMaxJoints, ros_names.ptrs.size()});
       sensor_msgs_msg_dds__JointState_ m{};
       stamp(r.t_ns, m.header.stamp);
       m.header.frame_id = ros_empty_frame_id.data();
@@ -179,7 +197,9 @@ struct TelemetryPublisher::Impl {
       stamp(r.t_ns, m.header.stamp);
       m.header.frame_id = ros_frame_id.data();
       if ((r.estimate_flags & kEstimateOrientationValid) != 0) {
-        m.orientation = {r.q_WI_wxyz[1], r.q_WI_wxyz[2], r.q_WI_wxyz[3], r.q_WI_wxyz[0]};
+        std::array<double, 4> q{};
+        tilt_quaternion(r, q);
+        m.orientation = {q[1], q[2], q[3], q[0]};
       } else {
         // sensor_msgs/Imu's convention for "no orientation estimate".
         m.orientation = {0.0, 0.0, 0.0, 1.0};
@@ -212,10 +232,15 @@ struct TelemetryPublisher::Impl {
         events_published.fetch_add(1, std::memory_order_relaxed);
       }
     }
-    for (uint32_t n = 0; n < config.max_batch && records.try_pop(record); ++n) {
+    // Published straight from the ring's slot: a record is ~900 bytes, and the slot stays
+    // ours until release().
+    for (uint32_t n = 0; n < config.max_batch; ++n) {
+      const TelemetryRecord* r = records.peek();
+      if (r == nullptr) break;
       any = true;
+      publish(*r);
+      records.release();
       records_popped.fetch_add(1, std::memory_order_relaxed);
-      publish(record);
     }
     return any;
   }
@@ -224,11 +249,6 @@ struct TelemetryPublisher::Impl {
     std::lock_guard<std::mutex> lock(status_mutex);
     if (!status_dirty) return;
     status = pending_status;
-    if (status.joint_names.empty()) status.joint_names = default_names("joint", kMaxJoints);
-    if (status.channel_names.empty()) {
-      status.channel_names = default_names("ch", kMaxCurrentChannels);
-    }
-    set_ros_names(status.joint_names);
     status_dirty = false;
     status_changed = true;
   }
@@ -245,12 +265,14 @@ struct TelemetryPublisher::Impl {
     s.mlocked = status.mlocked;
     s.rate_hz = status.rate_hz;
     s.message = status.message.data();
-    joint_names.assign(status.joint_names);
-    channel_names.assign(status.channel_names);
-    state_names.assign(status.policy_state_names);
     s.joint_names = joint_names.view(joint_names.ptrs.size());
+    s.joint_labels = joint_labels.view(joint_labels.ptrs.size());
     s.channel_names = channel_names.view(channel_names.ptrs.size());
     s.policy_state_names = state_names.view(state_names.ptrs.size());
+    s.transition_reason_names = reason_names.view(reason_names.ptrs.size());
+    s.region_names = region_names.view(region_names.ptrs.size());
+    s.magnitude_names = magnitude_names.view(magnitude_names.ptrs.size());
+    s.push_height_names = height_names.view(height_names.ptrs.size());
     s.records_popped = records_popped.load(std::memory_order_relaxed);
     s.ring_drops = records.dropped();
     s.event_drops = events.dropped();
@@ -266,6 +288,7 @@ struct TelemetryPublisher::Impl {
   }
 
   TelemetryConfig config;
+  TelemetryNames names;
   rt::SpscRing<TelemetryRecord>& records;
   rt::SpscRing<TelemetryEvent>& events;
   std::unique_ptr<DdsParticipant> participant;  // null when telemetry is disabled
@@ -275,7 +298,6 @@ struct TelemetryPublisher::Impl {
   std::array<uint32_t, kTopicCount> seq{};  // next sequence number per topic
 
   // Telemetry-thread-owned scratch samples.
-  TelemetryRecord record;
   poise_telemetry_Currents currents{};
   poise_telemetry_Commands commands{};
   poise_telemetry_Imu imu{};
@@ -283,7 +305,8 @@ struct TelemetryPublisher::Impl {
   poise_telemetry_State state{};
   poise_telemetry_Timing timing{};
   poise_telemetry_Event event{};
-  StringSeq ros_names, joint_names, channel_names, state_names;
+  StringSeq ros_names, joint_names, joint_labels, channel_names;
+  StringSeq state_names, reason_names, region_names, magnitude_names, height_names;
   std::vector<double> ros_position, ros_effort;
   std::string ros_frame_id, ros_empty_frame_id;
   int64_t mono_to_wall_ns = 0;
@@ -300,10 +323,10 @@ struct TelemetryPublisher::Impl {
   std::array<std::atomic<uint64_t>, kTopicCount> per_topic{};
 };
 
-TelemetryPublisher::TelemetryPublisher(const TelemetryConfig& config,
+TelemetryPublisher::TelemetryPublisher(const TelemetryConfig& config, const TelemetryNames& names,
                                        rt::SpscRing<TelemetryRecord>& records,
                                        rt::SpscRing<TelemetryEvent>& events)
-    : impl_(std::make_unique<Impl>(config, records, events)) {}
+    : impl_(std::make_unique<Impl>(config, names, records, events)) {}
 
 TelemetryPublisher::~TelemetryPublisher() { stop(); }
 
@@ -385,6 +408,16 @@ uint32_t TelemetryPublisher::matched_readers(TopicId id) const {
   if (dds_get_publication_matched_status(w, &st) < 0) return 0;
   return st.current_count;
 }
+
+std::vector<TopicId> TelemetryPublisher::published_topics() const {
+  std::vector<TopicId> v;
+  for (TopicId id : kAllTopics) {
+    if (impl_->writers[idx(id)] > 0) v.push_back(id);
+  }
+  return v;
+}
+
+const TelemetryConfig& TelemetryPublisher::config() const { return impl_->config; }
 
 bool TelemetryPublisher::wait_for_readers(std::chrono::milliseconds timeout,
                                           const std::vector<TopicId>& topics) const {

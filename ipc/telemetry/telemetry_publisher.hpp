@@ -6,8 +6,8 @@
 //
 //   rt::SpscRing<TelemetryRecord> records(4096);
 //   rt::SpscRing<TelemetryEvent> events(256);
-//   TelemetryPublisher pub(load_telemetry_config("poised.yaml"), records, events);
-//   pub.set_status(status);   // start-up facts: RT privileges, names, rate
+//   TelemetryPublisher pub(load_telemetry_config("poised.yaml"), names, records, events);
+//   pub.set_status(status);   // how the loop runs: RT privileges, rate
 //   pub.start();
 //   ... RT loop pushes records and events ...
 //   pub.stop();               // drains what is left, publishes a final status, joins
@@ -49,8 +49,10 @@ class TelemetryPublisher final {
   // and discards. Construct it on a normal-priority, unpinned thread: Cyclone's own threads
   // (receive, timed events, garbage collection) inherit the creating thread's scheduling
   // policy and CPU affinity.
-  TelemetryPublisher(const TelemetryConfig& config, rt::SpscRing<TelemetryRecord>& records,
-                     rt::SpscRing<TelemetryEvent>& events);
+  // names label every sample from the first one on; with the ROS 2 joint-state topics on,
+  // names.joint_names must not be empty (std::invalid_argument).
+  TelemetryPublisher(const TelemetryConfig& config, const TelemetryNames& names,
+                     rt::SpscRing<TelemetryRecord>& records, rt::SpscRing<TelemetryEvent>& events);
   ~TelemetryPublisher();  // stop()
   TelemetryPublisher(const TelemetryPublisher&) = delete;
   TelemetryPublisher& operator=(const TelemetryPublisher&) = delete;
@@ -75,6 +77,9 @@ class TelemetryPublisher final {
   // matched reader, or the timeout passes. True if they all have.
   bool wait_for_readers(std::chrono::milliseconds timeout,
                         const std::vector<TopicId>& topics = {}) const;
+  // Every topic this publisher writes, the ROS 2 ones included.
+  std::vector<TopicId> published_topics() const;
+  const TelemetryConfig& config() const;
 
  private:
   struct Impl;

@@ -17,7 +17,7 @@ enum TelemetryEstimateBits : uint32_t {
   kEstimateTorqueValid = 1u << 0,       // tau_ext_Nm holds this cycle's estimate
   kEstimateSagittalValid = 1u << 1,     // sagittal_Nm / sagittal_rate_Nmps valid
   kEstimateCoronalValid = 1u << 2,      // coronal_Nm / coronal_rate_Nmps valid
-  kEstimateOrientationValid = 1u << 3,  // q_WI_wxyz valid
+  kEstimateOrientationValid = 1u << 3,  // tilt (and the orientation from it) valid
   kEstimateSaturated = 1u << 4,         // at least one current channel is pinned at full scale
   kEstimateBaselineReady = 1u << 5,     // the standing baseline has been captured
 };
@@ -38,26 +38,45 @@ struct TelemetryRecord {
   uint16_t n_joints = 0;
   std::array<double, kMaxJoints> q_cmd_rad{};  // commanded angle. Unit: [rad]
 
-  // IMU, IMU frame, and the estimated orientation of the IMU in the world.
+  // IMU, IMU frame. (The base's orientation is the estimator's tilt, below.)
   uint32_t imu_flags = 0;              // SampleFlags
   std::array<double, 3> gyro_radps{};  // Unit: [rad/s]
   std::array<double, 3> accel_mps2{};  // Unit: [m/s^2]
-  std::array<double, 4> q_WI_wxyz{1.0, 0.0, 0.0, 0.0};
 
-  // Estimates.
+  // Estimates (estimators/push/estimate.hpp has what each one means).
   uint32_t estimate_flags = 0;                  // TelemetryEstimateBits
+  uint32_t estimator_flags = 0;                 // the estimator's own EstimateFlags (problems)
   uint32_t joint_valid_mask = 0;                // bit j: tau_ext_Nm[j] valid
+  uint32_t saturated_mask = 0;                  // bit c: channel c at full scale
   std::array<double, kMaxJoints> tau_ext_Nm{};  // external torque magnitude. Unit: [N m]
   double sagittal_Nm = 0.0;                     // summed sagittal external torque. Unit: [N m]
   double sagittal_rate_Nmps = 0.0;              // Unit: [N m/s]
   double coronal_Nm = 0.0;
   double coronal_rate_Nmps = 0.0;
+  double sagittal_counts = 0.0;      // summed counts over the standing baseline (the thesis's)
+  double coronal_counts = 0.0;
+  double sagittal_counts_dif = 0.0;  // present sum minus the previous cycle's
+  double coronal_counts_dif = 0.0;
+  double tilt_pitch_rad = 0.0;       // positive forwards
+  double tilt_roll_rad = 0.0;        // positive towards the robot's left
+  double pitch_rate_radps = 0.0;     // base frame
+  double roll_rate_radps = 0.0;
+  double accel_fwd_mps2 = 0.0;       // specific force's change from standing, base frame
+  double accel_left_mps2 = 0.0;
+  double load_share_left = 0.5;      // model's share of the weight on the left foot (0..1)
+  double push_Nm = 0.0;              // estimated external torque about the feet. Unit: [N m]
 
   // Classification and policy.
-  int32_t policy_state = 0;    // policy's state code
-  int32_t region = 0;          // classified push region code, 0 = none
-  int32_t direction = 0;       // classified push direction code, 0 = none
-  double pose_progress = 0.0;  // 0 = standing, 1 = fully in the balancing pose
+  int32_t policy_state = 0;     // BalanceState
+  int32_t policy_reason = 0;    // TransitionReason, in the cycle of a transition (else 0)
+  int32_t region = 0;           // PushRegion, 0 = none
+  int8_t sagittal_dir = 0;      // +1 falling forward, −1 backward, 0 none
+  int8_t coronal_dir = 0;       // +1 falling left, −1 right, 0 none
+  uint8_t magnitude = 0;        // MagnitudeClass
+  uint8_t push_height = 0;      // PushHeight: the policy's verdict on the push countered
+  uint8_t push_active = 0;      // 1: a push is in progress
+  uint8_t policy_transition = 0;  // 1: the policy changed state this cycle
+  double pose_progress = 0.0;   // 0 = standing, 1 = fully in the balancing pose
   uint32_t safe_mode_reasons = 0;
 
   // Timing of this cycle.

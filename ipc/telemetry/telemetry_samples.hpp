@@ -3,6 +3,7 @@
 // Pure copies into caller-owned, preallocated samples: no allocation (fixed-size types).
 // And back, for subscribers: an event or status sample -> TelemetryEvent / ReceivedStatus.
 
+#include <array>
 #include <cstdint>
 
 #include "ipc/telemetry/telemetry_event.hpp"
@@ -11,6 +12,9 @@
 #include "poise_telemetry.h"
 
 namespace poise {
+
+// The base's orientation from the record's tilt (estimators/push/tilt_orientation.hpp).
+void tilt_quaternion(const TelemetryRecord& r, std::array<double, 4>& q_wxyz);
 
 void fill_sample(const TelemetryRecord& r, uint32_t seq, poise_telemetry_Currents& s);
 void fill_sample(const TelemetryRecord& r, uint32_t seq, poise_telemetry_Commands& s);

@@ -1,12 +1,26 @@
 #pragma once
-// The controller's configuration and status as telemetry reports it on poise/status:
-// whether it got real-time privileges, its rate, and the names that label the per-cycle
-// arrays. Set from start-up code (not the RT thread) with TelemetryPublisher::set_status.
+// What the controller tells telemetry beside the per-cycle records.
+//
+// TelemetryNames: the labels of the per-cycle arrays, fixed at start-up and given to the
+// publisher's constructor, so that no sample (in particular no ROS 2 JointState, whose names
+// robot_state_publisher matches against the URDF) is ever published without them.
+//
+// TelemetryStatus: how the loop runs (RT privileges, rate), known once the RT thread has
+// started; set with TelemetryPublisher::set_status.
+//
+// Both go out on poise/status, together with the names of the estimator's and the policy's
+// codes (estimators/push/estimate_names.hpp, policy/balance/policy_names.hpp).
 
 #include <string>
 #include <vector>
 
 namespace poise {
+
+struct TelemetryNames {
+  std::vector<std::string> joint_names;    // URDF joint names, description's joint order
+  std::vector<std::string> joint_labels;   // short labels (LHY, ...), same order
+  std::vector<std::string> channel_names;  // current-sense channel order
+};
 
 struct TelemetryStatus {
   bool realtime = false;  // false: running on the normal scheduler
@@ -15,10 +29,7 @@ struct TelemetryStatus {
   int cpu = -1;  // pinned CPU, -1 = not pinned
   bool mlocked = false;
   double rate_hz = 0.0;
-  std::string message;                          // e.g. "running without real-time privileges"
-  std::vector<std::string> joint_names;         // description's joint order
-  std::vector<std::string> channel_names;       // current-sense channel order
-  std::vector<std::string> policy_state_names;  // indexed by State.policy_state
+  std::string message;  // e.g. "running without real-time privileges"
 };
 
 }  // namespace poise

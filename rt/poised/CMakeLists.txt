@@ -1,7 +1,13 @@
 # poised, the controller process. Added from the top level after every part, because it links
 # them all; parts a build leaves out (the simulator, the hardware drivers) are left out here.
-add_executable(poised poised_main.cpp poised_config.cpp poised_report.cpp telemetry_fill.cpp)
-target_link_libraries(poised PRIVATE poise::pipeline poise::rt_tools poise::replay
+# The configuration reader and the cycle -> telemetry conversion, shared with poise-export.
+add_library(poise_poised_parts STATIC poised_config.cpp telemetry_fill.cpp)
+target_include_directories(poise_poised_parts PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(poise_poised_parts PUBLIC poise::rt poise::yaml_fields poise_telemetry_types
+  PRIVATE poise::warnings)
+
+add_executable(poised poised_main.cpp poised_report.cpp)
+target_link_libraries(poised PRIVATE poise_poised_parts poise::pipeline poise::rt_tools poise::replay
   poise::alloc_counter poise::yaml_fields poise::warnings)
 target_link_libraries(poised PRIVATE poise_model poise_est_push poise_policy poise_telemetry)
 if(TARGET poise_sim)

@@ -201,8 +201,18 @@ int main(int argc, char** argv) {
     std::unique_ptr<TelemetryPublisher> publisher;
     const bool telemetry = !args.has("--no-telemetry") && !cfg.telemetry.empty();
     if (telemetry) {
+      // The names label every sample from the first: the URDF's joint names (ROS 2 tools
+      // match them against the URDF), the short labels for people, the channels'.
+      TelemetryNames names;
+      for (const auto& j : model->joints) {
+        names.joint_names.push_back(j.name);
+        names.joint_labels.push_back(j.short_name);
+      }
+      for (const auto& c : model->current_channels) {
+        names.channel_names.push_back(model->joints[c.joint].short_name);
+      }
       publisher = std::make_unique<TelemetryPublisher>(load_telemetry_config(cfg.telemetry),
-                                                       tel_records, tel_events);
+                                                       names, tel_records, tel_events);
     }
     std::unique_ptr<rt::Recorder> recorder;
     if (args.has("--record")) {
@@ -227,8 +237,17 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
 
+    // Telemetry first (and, if asked, its readers), then the robot.
+    if (publisher) {
+      publisher->start();
+      const uint32_t wait_ms = publisher->config().wait_for_readers_ms;
+      if (wait_ms > 0 && !publisher->wait_for_readers(std::chrono::milliseconds(wait_ms),
+                                                      publisher->published_topics())) {
+        std::fprintf(stderr, "poised: no reader on every telemetry topic after %u ms, running\n",
+                     wait_ms);
+      }
+    }
     io->activate();
-    if (publisher) publisher->start();
     if (recorder) recorder->start();
     watchdog.start();
 
@@ -246,6 +265,7 @@ int main(int argc, char** argv) {
       rt::CycleRecord rec;
       TelemetryRecord tr;
       TelemetryFill fill;
+      std::array<TelemetryEvent, TelemetryFill::kMaxEvents> tel_cycle_events{};
       uint64_t overruns_seen = 0;
       rt::AllocScope scope;  // after start-up, nothing may allocate
       loop.run(cycles, [&](const rt::CycleInfo& c) {
@@ -273,8 +293,12 @@ int main(int argc, char** argv) {
         if (publisher) {
           fill.record(rec, c, loop.stats(), pipeline.safety().reasons(), tr);
           (void)tel_records.try_push(tr);  // the ring counts drops
-          TelemetryEvent ev;
-          if (fill.event(rec, ev) && !tel_events.try_push(ev)) ++telemetry_dropped_events;
+          const int n = fill.events(rec, tel_cycle_events);
+          for (int k = 0; k < n; ++k) {
+            if (!tel_events.try_push(tel_cycle_events[static_cast<std::size_t>(k)])) {
+              ++telemetry_dropped_events;
+            }
+          }
         }
         if (rec.in.fault & (kDriverFaultSimUnstable | kDriverFaultEndOfInput)) return false;
         return !g_stop.load(std::memory_order_relaxed);
@@ -293,11 +317,6 @@ int main(int argc, char** argv) {
       ts.mlocked = status.mlocked;
       ts.rate_hz = cfg.rate_hz;
       ts.message = status.degraded ? status.message : "real-time privileges granted";
-      for (const auto& j : model->joints) ts.joint_names.push_back(j.short_name);
-      for (const auto& c : model->current_channels) {
-        ts.channel_names.push_back(model->joints[c.joint].short_name);
-      }
-      ts.policy_state_names = {"standing", "countering", "holding", "returning", "safe"};
       publisher->set_status(ts);
     }
     rt_thread.join();

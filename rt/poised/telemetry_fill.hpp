@@ -3,6 +3,8 @@
 // happenings (a push detected, a policy transition, safe mode entered or left) into
 // TelemetryEvents. Runs on the RT thread: fixed-size copies only.
 
+#include <array>
+
 #include "ipc/telemetry/telemetry_event.hpp"
 #include "ipc/telemetry/telemetry_record.hpp"
 #include "rt/cycle_record.hpp"
@@ -15,9 +17,12 @@ class TelemetryFill final {
   // RT-safe.
   void record(const rt::CycleRecord& rec, const rt::CycleInfo& c, const rt::LoopStats& stats,
               uint32_t safe_reasons, TelemetryRecord& out);
-  // RT-safe. True (and ev filled) when this cycle has an event to publish; at most one a cycle,
-  // in order of importance: safe mode, push classified, push onset, policy transition.
-  bool event(const rt::CycleRecord& rec, TelemetryEvent& ev);
+  // Each kind that can happen in one cycle: safe mode entered or left, push onset, push
+  // classified, policy transition.
+  static constexpr int kMaxEvents = 4;
+  // RT-safe. Fills out[0..n) with this cycle's events (safe mode, push onset, push
+  // classified, policy transition, in that order) and returns n.
+  int events(const rt::CycleRecord& rec, std::array<TelemetryEvent, kMaxEvents>& out);
 
  private:
   int64_t prev_woke_ns_ = 0;

@@ -24,3 +24,16 @@ if(POISE_TSAN)
 else()
   gtest_discover_tests(test_ipc PROPERTIES TIMEOUT 60)
 endif()
+
+# poised itself as the publisher (needs the simulator): the defaults a user starts it with,
+# and the ROS 2 joint names.
+if(TARGET poised AND POISE_WITH_SIM)
+  add_executable(test_ipc_poised test_poised_telemetry.cpp)
+  target_include_directories(test_ipc_poised PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(test_ipc_poised PRIVATE ${_ipc_defs}
+    POISED_BIN="$<TARGET_FILE:poised>")
+  target_link_libraries(test_ipc_poised PRIVATE poise::telemetry_sub GTest::gtest_main
+    poise::warnings)
+  add_dependencies(test_ipc_poised poised poise-monitor)
+  gtest_discover_tests(test_ipc_poised PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+endif()

@@ -10,6 +10,7 @@
 
 #include "ipc/telemetry/telemetry_samples.hpp"
 #include "tests/ipc/telemetry_test_support.hpp"
+#include "ipc/telemetry/telemetry_names.hpp"
 #include "tools/monitor/cycle_csv_writer.hpp"
 #include "tools/monitor/demo_record.hpp"
 #include "tools/monitor/monitor_state.hpp"
@@ -61,17 +62,28 @@ TEST(CycleCsvWriter, joins_topics_on_the_cycle_and_leaves_missing_ones_empty) {
   ASSERT_EQ(rows.size(), 4u);
   EXPECT_EQ(rows[0][0], "cycle");
   EXPECT_EQ(rows[0][2], "policy_state");
-  EXPECT_EQ(rows[0][7], "wake_latency_ns");
+  EXPECT_EQ(rows[0][4], "policy_reason");
+  EXPECT_EQ(rows[0][6], "direction");
+  EXPECT_EQ(rows[0][9], "push_height");
+  EXPECT_EQ(rows[0][12], "wake_latency_ns");
   for (std::size_t i = 1; i < rows.size(); ++i) {
     ASSERT_EQ(rows[i].size(), rows[0].size());
     EXPECT_EQ(rows[i][0], std::to_string(i - 1));
   }
   TelemetryRecord r1;
   demo::make_demo_record(1, 10, r1);
-  EXPECT_EQ(rows[2][2], std::to_string(r1.policy_state));
-  EXPECT_EQ(rows[2][7], std::to_string(r1.wake_latency_ns));
+  // Codes as the estimator and the policy name them (demo cycle 1: state 0, region 1,
+  // sagittal_dir 0, coronal_dir −1, magnitude 1, push height 1).
+  EXPECT_EQ(rows[2][2], "standing");
+  EXPECT_EQ(rows[2][5], "R1");
+  EXPECT_EQ(rows[2][6], "falling_right");
+  EXPECT_EQ(rows[2][7], "soft");
+  EXPECT_EQ(rows[2][9], "high");
+  EXPECT_EQ(rows[1][4], "push_detected");  // demo cycle 0 is a transition, reason 1
+  EXPECT_EQ(rows[2][4], "none");
+  EXPECT_EQ(rows[2][12], std::to_string(r1.wake_latency_ns));
   EXPECT_EQ(rows[3][2], "");  // cycle 2: state lost
-  EXPECT_NE(rows[3][7], "");
+  EXPECT_NE(rows[3][12], "");
   std::remove(file.c_str());
 }
 
@@ -108,17 +120,39 @@ TEST(MonitorView, labels_joints_channels_and_states_with_the_status_names) {
   s.have_currents = s.have_estimates = s.have_commands = s.have_state = true;
   s.status.emplace();
   s.status->message = "running without real-time privileges";
-  s.status->joint_names = {"LAR", "LAL"};
+  s.status->joint_labels = {"LAR", "LAL"};
   s.status->channel_names = {"waist"};
-  s.status->policy_state_names = {"standing", "countering"};
   const std::string v = render_monitor_view(s, sub, 1.0);
   EXPECT_NE(v.find("NOT REAL-TIME"), std::string::npos);
   EXPECT_NE(v.find("running without real-time privileges"), std::string::npos);
   EXPECT_NE(v.find("LAL"), std::string::npos);
   EXPECT_NE(v.find("joint2"), std::string::npos);  // no name given: the index
   EXPECT_NE(v.find("waist"), std::string::npos);
-  EXPECT_NE(v.find("countering (1)"), std::string::npos);  // demo state at cycle 1500
+  // Demo cycle 1500: countering, region R4, sagittal −1, coronal +1, class none.
+  EXPECT_NE(v.find("state  countering"), std::string::npos) << v;
+  EXPECT_NE(v.find("R4 falling_backward+falling_left none"), std::string::npos) << v;
   EXPECT_NE(v.find("currents"), std::string::npos);
+}
+
+TEST(MonitorView, events_read_in_the_estimator_s_and_the_policy_s_words) {
+  TelemetryEvent t;
+  t.cycle = 12;
+  t.kind = TelemetryEventKind::kPolicyTransition;
+  t.from_state = static_cast<int32_t>(BalanceState::kStanding);
+  t.to_state = static_cast<int32_t>(BalanceState::kCountering);
+  t.reason = static_cast<uint8_t>(TransitionReason::kPushDetected);
+  EXPECT_NE(describe_event(t).find("standing -> countering (push_detected)"), std::string::npos)
+      << describe_event(t);
+  TelemetryEvent c;
+  c.kind = TelemetryEventKind::kClassification;
+  c.region = 3;
+  c.sagittal_dir = -1;
+  c.coronal_dir = 1;
+  c.magnitude = static_cast<uint8_t>(MagnitudeClass::kMedium);
+  c.magnitude_Nm = 2.5;
+  EXPECT_NE(describe_event(c).find("R3 falling_backward+falling_left medium 2.50 N m"),
+            std::string::npos)
+      << describe_event(c);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ipc/telemetry/telemetry_publisher.hpp"
+#include "ipc/telemetry/telemetry_samples.hpp"
 #include "ipc/telemetry/telemetry_subscriber.hpp"
 #include "tests/ipc/telemetry_test_support.hpp"
 #include "tools/monitor/demo_record.hpp"
@@ -27,6 +28,19 @@ TelemetryConfig pub_config() {
 }
 
 using test::sub_config;
+
+// The demo's joints and channels, named as poised names them (URDF names and labels).
+TelemetryNames demo_names() {
+  TelemetryNames n;
+  for (int j = 0; j < demo::kDemoJoints; ++j) {
+    n.joint_names.push_back(std::string("joint_").append(std::to_string(j)).append("_urdf"));
+    n.joint_labels.push_back(std::string("J").append(std::to_string(j)));
+  }
+  for (int c = 0; c < demo::kDemoChannels; ++c) {
+    n.channel_names.push_back(std::string("ch").append(std::to_string(c)));
+  }
+  return n;
+}
 
 TelemetryRecord demo(uint64_t cycle) {
   TelemetryRecord r;
@@ -57,7 +71,7 @@ TEST(TelemetryPublisher, per_cycle_samples_arrive_intact) {
   sub.set_handlers(h);
 
   Rings rings;
-  TelemetryPublisher pub(pub_config(), rings.records, rings.events);
+  TelemetryPublisher pub(pub_config(), demo_names(), rings.records, rings.events);
   pub.start();
   ASSERT_TRUE(pub.wait_for_readers(seconds(10)));
   ASSERT_TRUE(sub.wait_for_writers(seconds(10)));
@@ -92,7 +106,9 @@ TEST(TelemetryPublisher, per_cycle_samples_arrive_intact) {
       EXPECT_EQ(im.gyro_radps[k], r.gyro_radps[k]);
       EXPECT_EQ(im.accel_mps2[k], r.accel_mps2[k]);
     }
-    for (int k = 0; k < 4; ++k) EXPECT_EQ(im.q_WI_wxyz[k], r.q_WI_wxyz[k]);
+    std::array<double, 4> q{};
+    tilt_quaternion(r, q);
+    for (int k = 0; k < 4; ++k) EXPECT_EQ(im.q_WB_wxyz[k], q[k]);
     const auto& es = estimates.at(c);
     EXPECT_EQ(es.flags, r.estimate_flags);
     EXPECT_EQ(es.joint_valid_mask, r.joint_valid_mask);
@@ -101,10 +117,30 @@ TEST(TelemetryPublisher, per_cycle_samples_arrive_intact) {
     EXPECT_EQ(es.sagittal_rate_Nmps, r.sagittal_rate_Nmps);
     EXPECT_EQ(es.coronal_Nm, r.coronal_Nm);
     EXPECT_EQ(es.coronal_rate_Nmps, r.coronal_rate_Nmps);
+    EXPECT_EQ(es.estimator_flags, r.estimator_flags);
+    EXPECT_EQ(es.saturated_mask, r.saturated_mask);
+    EXPECT_EQ(es.sagittal_counts, r.sagittal_counts);
+    EXPECT_EQ(es.coronal_counts, r.coronal_counts);
+    EXPECT_EQ(es.sagittal_counts_dif, r.sagittal_counts_dif);
+    EXPECT_EQ(es.coronal_counts_dif, r.coronal_counts_dif);
+    EXPECT_EQ(es.tilt_pitch_rad, r.tilt_pitch_rad);
+    EXPECT_EQ(es.tilt_roll_rad, r.tilt_roll_rad);
+    EXPECT_EQ(es.pitch_rate_radps, r.pitch_rate_radps);
+    EXPECT_EQ(es.roll_rate_radps, r.roll_rate_radps);
+    EXPECT_EQ(es.accel_fwd_mps2, r.accel_fwd_mps2);
+    EXPECT_EQ(es.accel_left_mps2, r.accel_left_mps2);
+    EXPECT_EQ(es.load_share_left, r.load_share_left);
+    EXPECT_EQ(es.push_Nm, r.push_Nm);
     const auto& st = state.at(c);
     EXPECT_EQ(st.policy_state, r.policy_state);
+    EXPECT_EQ(st.policy_reason, r.policy_reason);
+    EXPECT_EQ(st.policy_transition, r.policy_transition != 0);
     EXPECT_EQ(st.region, r.region);
-    EXPECT_EQ(st.direction, r.direction);
+    EXPECT_EQ(st.sagittal_dir, r.sagittal_dir);
+    EXPECT_EQ(st.coronal_dir, r.coronal_dir);
+    EXPECT_EQ(st.magnitude, r.magnitude);
+    EXPECT_EQ(st.push_height, r.push_height);
+    EXPECT_EQ(st.push_active, r.push_active != 0);
     EXPECT_EQ(st.pose_progress, r.pose_progress);
     const auto& ti = timing.at(c);
     EXPECT_EQ(ti.wake_latency_ns, r.wake_latency_ns);
@@ -123,10 +159,9 @@ TEST(TelemetryPublisher, late_joining_subscriber_gets_latest_events_and_status) 
   TelemetryConfig cfg = pub_config();
   cfg.event_history = 4;
   Rings rings;
-  TelemetryPublisher pub(cfg, rings.records, rings.events);
+  TelemetryPublisher pub(cfg, demo_names(), rings.records, rings.events);
   TelemetryStatus status;
   status.message = "running without real-time privileges";
-  status.policy_state_names = {"standing", "countering"};
   pub.set_status(status);
   pub.start();
   for (uint64_t c = 0; c < 10; ++c) {
@@ -158,7 +193,11 @@ TEST(TelemetryPublisher, late_joining_subscriber_gets_latest_events_and_status) 
     }
   };
   h.decoded_event = [&](const TelemetryEvent& e) { decoded.push_back(e); };
-  h.decoded_status = [&](const ReceivedStatus& s) { decoded_names = s.policy_state_names; };
+  ReceivedStatus decoded_status;
+  h.decoded_status = [&](const ReceivedStatus& s) {
+    decoded_names = s.policy_state_names;
+    decoded_status = s;
+  };
   sub.set_handlers(h);
   const bool got = test::poll_until(sub, [&] { return events.size() >= 4 && !message.empty(); });
   ASSERT_TRUE(got) << events.size() << " events, first seq "
@@ -174,7 +213,9 @@ TEST(TelemetryPublisher, late_joining_subscriber_gets_latest_events_and_status) 
     EXPECT_STREQ(events[i].text, "demo transition");
   }
   EXPECT_EQ(message, "running without real-time privileges");
-  EXPECT_EQ(names, (std::vector<std::string>{"standing", "countering"}));
+  // The policy's own table, in BalanceState order.
+  EXPECT_EQ(names, (std::vector<std::string>{"standing", "countering", "holding", "returning",
+                                             "safe"}));
   // The decoded handlers see the same samples as values.
   ASSERT_EQ(decoded.size(), 4u);
   for (std::size_t i = 0; i < 4; ++i) {
@@ -184,6 +225,17 @@ TEST(TelemetryPublisher, late_joining_subscriber_gets_latest_events_and_status) 
     EXPECT_STREQ(decoded[i].text, "demo transition");
   }
   EXPECT_EQ(decoded_names, names);
+  EXPECT_EQ(decoded_status.joint_names, demo_names().joint_names);
+  EXPECT_EQ(decoded_status.joint_labels, demo_names().joint_labels);
+  EXPECT_EQ(decoded_status.channel_names, demo_names().channel_names);
+  ASSERT_EQ(decoded_status.region_names.size(), 11u);
+  EXPECT_EQ(decoded_status.region_names[3], "R3");
+  ASSERT_EQ(decoded_status.transition_reason_names.size(), 9u);
+  EXPECT_EQ(decoded_status.transition_reason_names[1], "push_detected");
+  EXPECT_EQ(decoded_status.magnitude_names,
+            (std::vector<std::string>{"none", "soft", "medium", "hard"}));
+  EXPECT_EQ(decoded_status.push_height_names,
+            (std::vector<std::string>{"unknown", "high", "low"}));
 }
 
 TEST(TelemetryPublisher, full_ring_counts_drops_and_publishes_the_count) {
@@ -203,7 +255,7 @@ TEST(TelemetryPublisher, full_ring_counts_drops_and_publishes_the_count) {
 
   rt::SpscRing<TelemetryRecord> records(8);
   rt::SpscRing<TelemetryEvent> events(4);
-  TelemetryPublisher pub(pub_config(), records, events);
+  TelemetryPublisher pub(pub_config(), demo_names(), records, events);
   ASSERT_TRUE(pub.wait_for_readers(seconds(10), {TopicId::kTiming, TopicId::kStatus}));
   ASSERT_TRUE(sub.wait_for_writers(seconds(10)));
 
@@ -244,11 +296,11 @@ TEST(TelemetryPublisher, stop_drains_the_rings_and_joins_the_thread) {
 
   Rings rings;
   {
-    TelemetryPublisher never_started(pub_config(), rings.records, rings.events);
+    TelemetryPublisher never_started(pub_config(), demo_names(), rings.records, rings.events);
     never_started.stop();  // neither hangs nor throws
     EXPECT_FALSE(never_started.running());
   }
-  TelemetryPublisher pub(pub_config(), rings.records, rings.events);
+  TelemetryPublisher pub(pub_config(), demo_names(), rings.records, rings.events);
   pub.start();
   pub.start();  // a second start is a no-op
   EXPECT_TRUE(pub.running());
@@ -287,7 +339,7 @@ TEST(TelemetryPublisher, disabled_publisher_has_no_dds_entities_but_drains_the_r
   cfg.enabled = false;
   TelemetrySubscriber sub(sub_config({TopicId::kCurrents, TopicId::kStatus}));
   Rings rings;
-  TelemetryPublisher pub(cfg, rings.records, rings.events);
+  TelemetryPublisher pub(cfg, demo_names(), rings.records, rings.events);
   pub.set_status(TelemetryStatus{});
   pub.start();
   for (uint64_t c = 0; c < 100; ++c) ASSERT_TRUE(rings.records.try_push(demo(c)));
@@ -321,7 +373,7 @@ TEST(TelemetryPublisher, decimation_publishes_every_nth_cycle_per_topic) {
   sub.set_handlers(h);
 
   Rings rings;
-  TelemetryPublisher pub(cfg, rings.records, rings.events);
+  TelemetryPublisher pub(cfg, demo_names(), rings.records, rings.events);
   pub.start();
   ASSERT_TRUE(
       pub.wait_for_readers(seconds(10), {TopicId::kCurrents, TopicId::kImu, TopicId::kState}));
@@ -377,10 +429,7 @@ TEST(TelemetryPublisher, ros2_option_publishes_joint_states_imu_and_torque_with_
   sub.set_handlers(h);
 
   Rings rings;
-  TelemetryPublisher pub(cfg, rings.records, rings.events);
-  TelemetryStatus status;
-  status.joint_names = {"LHY", "LHR", "LHP"};
-  pub.set_status(status);
+  TelemetryPublisher pub(cfg, demo_names(), rings.records, rings.events);
   pub.start();
   ASSERT_TRUE(sub.wait_for_writers(seconds(10)));
   for (uint64_t c = 0; c < 10; ++c) ASSERT_TRUE(rings.records.try_push(demo(c)));
@@ -390,9 +439,11 @@ TEST(TelemetryPublisher, ros2_option_publishes_joint_states_imu_and_torque_with_
 
   const TelemetryRecord r = demo(0);
   ASSERT_EQ(names[0].size(), r.n_joints);
-  EXPECT_EQ(names[0][0], "LHY");
-  EXPECT_EQ(names[0][2], "LHP");
-  EXPECT_EQ(names[0][3], "joint3");  // unnamed joints still get a name
+  // Every sample, the first included, carries the names given at construction.
+  for (const auto& n : names) {
+    ASSERT_EQ(n.size(), r.n_joints);
+    for (std::size_t j = 0; j < n.size(); ++j) EXPECT_EQ(n[j], demo_names().joint_names[j]);
+  }
   ASSERT_EQ(positions[0].size(), r.n_joints);
   ASSERT_EQ(efforts[0].size(), r.n_joints);
   for (std::size_t j = 0; j < r.n_joints; ++j) {
@@ -403,7 +454,15 @@ TEST(TelemetryPublisher, ros2_option_publishes_joint_states_imu_and_torque_with_
   EXPECT_EQ(imus[1].angular_velocity.x, r2.gyro_radps[0]);
   EXPECT_EQ(imus[1].angular_velocity.y, r2.gyro_radps[1]);
   EXPECT_EQ(imus[1].linear_acceleration.z, r2.accel_mps2[2]);
-  EXPECT_EQ(imus[1].orientation.w, r2.q_WI_wxyz[0]);  // ROS order: x, y, z, w
+  // The estimator's tilt as a quaternion, ROS order x, y, z, w; valid, so covariance[0] 0.
+  std::array<double, 4> q{};
+  tilt_quaternion(r2, q);
+  EXPECT_EQ(imus[1].orientation.w, q[0]);
+  EXPECT_EQ(imus[1].orientation.x, q[1]);
+  EXPECT_EQ(imus[1].orientation.y, q[2]);
+  EXPECT_EQ(imus[1].orientation.z, q[3]);
+  EXPECT_NE(q[0], 1.0);  // the demo record tilts
+  EXPECT_EQ(imus[1].orientation_covariance[0], 0.0);
 
   // What ROS 2 tools match on: topic names rt/<ns>/..., type names pkg::msg::dds_::Type_.
   EXPECT_EQ(topic_dds_name(TopicId::kRosJointStates, "poise", "poise"), "rt/poise/joint_states");

@@ -79,7 +79,10 @@ TEST(TelemetrySamples, event_and_status_samples_read_back_into_what_was_publishe
   e.t_ns = 123456789;
   e.kind = TelemetryEventKind::kClassification;
   e.region = 4;
-  e.direction = 2;
+  e.sagittal_dir = -1;
+  e.coronal_dir = 1;
+  e.magnitude = 2;
+  e.reason = 5;
   e.magnitude_Nm = 1.25;
   e.from_state = 1;
   e.to_state = 3;
@@ -95,7 +98,10 @@ TEST(TelemetrySamples, event_and_status_samples_read_back_into_what_was_publishe
   EXPECT_EQ(back.t_ns, e.t_ns);
   EXPECT_EQ(back.kind, e.kind);
   EXPECT_EQ(back.region, e.region);
-  EXPECT_EQ(back.direction, e.direction);
+  EXPECT_EQ(back.sagittal_dir, e.sagittal_dir);
+  EXPECT_EQ(back.coronal_dir, e.coronal_dir);
+  EXPECT_EQ(back.magnitude, e.magnitude);
+  EXPECT_EQ(back.reason, e.reason);
   EXPECT_EQ(back.magnitude_Nm, e.magnitude_Nm);
   EXPECT_EQ(back.from_state, e.from_state);
   EXPECT_EQ(back.to_state, e.to_state);

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "ipc/telemetry/telemetry_names.hpp"
 #include "rt/config_error.hpp"
 
 namespace poise {
@@ -21,6 +22,10 @@ void put(std::string& line, long long v) {
 void put(std::string& line, unsigned long long v) {
   line += ',';
   line += std::to_string(v);
+}
+void put(std::string& line, const char* name) {
+  line += ',';
+  line += name;
 }
 void empty(std::string& line, int n) { line.append(static_cast<std::size_t>(n), ','); }
 
@@ -44,14 +49,20 @@ CycleCsvWriter::CycleCsvWriter(const std::string& file, const std::vector<TopicI
   }
   if (want(TopicId::kImu)) {
     h += ",imu_flags,gyro_x_radps,gyro_y_radps,gyro_z_radps,accel_x_mps2,accel_y_mps2,"
-         "accel_z_mps2,q_WI_w,q_WI_x,q_WI_y,q_WI_z";
+         "accel_z_mps2,q_WB_w,q_WB_x,q_WB_y,q_WB_z";
   }
   if (want(TopicId::kEstimates)) {
-    h += ",estimate_flags,joint_valid_mask";
+    h += ",estimate_flags,estimator_flags,joint_valid_mask,saturated_mask";
     for (int j = 0; j < 24; ++j) h += ",tau_ext" + std::to_string(j) + "_Nm";
-    h += ",sagittal_Nm,sagittal_rate_Nmps,coronal_Nm,coronal_rate_Nmps";
+    h += ",sagittal_Nm,sagittal_rate_Nmps,coronal_Nm,coronal_rate_Nmps,sagittal_counts,"
+         "coronal_counts,sagittal_counts_dif,coronal_counts_dif,tilt_pitch_rad,tilt_roll_rad,"
+         "pitch_rate_radps,roll_rate_radps,accel_fwd_mps2,accel_left_mps2,load_share_left,"
+         "push_Nm";
   }
-  if (want(TopicId::kState)) h += ",policy_state,region,direction,pose_progress,safe_mode_reasons";
+  if (want(TopicId::kState)) {
+    h += ",policy_state,policy_transition,policy_reason,region,direction,magnitude,push_active,"
+         "push_height,pose_progress,safe_mode_reasons";
+  }
   if (want(TopicId::kTiming)) {
     h += ",wake_latency_ns,compute_ns,loop_period_ns,overruns,ring_drops,event_drops";
   }
@@ -128,7 +139,7 @@ void CycleCsvWriter::write_row(uint64_t cycle, const Row& r) {
       put(line, static_cast<unsigned long long>(s.flags));
       for (double v : s.gyro_radps) put(line, v);
       for (double v : s.accel_mps2) put(line, v);
-      for (double v : s.q_WI_wxyz) put(line, v);
+      for (double v : s.q_WB_wxyz) put(line, v);
     } else {
       empty(line, 11);
     }
@@ -137,26 +148,37 @@ void CycleCsvWriter::write_row(uint64_t cycle, const Row& r) {
     const auto& s = r.estimates;
     if (r.has[slot(TopicId::kEstimates)]) {
       put(line, static_cast<unsigned long long>(s.flags));
+      put(line, static_cast<unsigned long long>(s.estimator_flags));
       put(line, static_cast<unsigned long long>(s.joint_valid_mask));
+      put(line, static_cast<unsigned long long>(s.saturated_mask));
       for (double v : s.tau_ext_Nm) put(line, v);
-      put(line, s.sagittal_Nm);
-      put(line, s.sagittal_rate_Nmps);
-      put(line, s.coronal_Nm);
-      put(line, s.coronal_rate_Nmps);
+      for (double v : {s.sagittal_Nm, s.sagittal_rate_Nmps, s.coronal_Nm, s.coronal_rate_Nmps,
+                       s.sagittal_counts, s.coronal_counts, s.sagittal_counts_dif,
+                       s.coronal_counts_dif, s.tilt_pitch_rad, s.tilt_roll_rad, s.pitch_rate_radps,
+                       s.roll_rate_radps, s.accel_fwd_mps2, s.accel_left_mps2, s.load_share_left,
+                       s.push_Nm}) {
+        put(line, v);
+      }
     } else {
-      empty(line, 2 + 24 + 4);
+      empty(line, 4 + 24 + 16);
     }
   }
   if (want(TopicId::kState)) {
     const auto& s = r.state;
     if (r.has[slot(TopicId::kState)]) {
-      put(line, static_cast<long long>(s.policy_state));
-      put(line, static_cast<long long>(s.region));
-      put(line, static_cast<long long>(s.direction));
+      namespace tn = telemetry_names;
+      put(line, tn::policy_state(s.policy_state));
+      put(line, static_cast<unsigned long long>(s.policy_transition ? 1 : 0));
+      put(line, tn::reason(s.policy_reason));
+      put(line, tn::region(s.region));
+      put(line, tn::direction(s.sagittal_dir, s.coronal_dir));
+      put(line, tn::magnitude(s.magnitude));
+      put(line, static_cast<unsigned long long>(s.push_active ? 1 : 0));
+      put(line, tn::push_height(s.push_height));
       put(line, s.pose_progress);
       put(line, static_cast<unsigned long long>(s.safe_mode_reasons));
     } else {
-      empty(line, 5);
+      empty(line, 10);
     }
   }
   if (want(TopicId::kTiming)) {

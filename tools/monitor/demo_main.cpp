@@ -140,12 +140,19 @@ int run(const Options& o) {
   poise::rt::SpscRing<poise::TelemetryEvent> events(256);
   std::optional<poise::TelemetryPublisher> publisher;
   if (!o.no_telemetry) {
-    publisher.emplace(config, records, events);
+    poise::TelemetryNames names;
+    for (int j = 0; j < poise::demo::kDemoJoints; ++j) {
+      names.joint_names.push_back(std::string("demo_joint_").append(std::to_string(j)));
+      names.joint_labels.push_back(std::string("J").append(std::to_string(j)));
+    }
+    for (int c = 0; c < poise::demo::kDemoChannels; ++c) {
+      names.channel_names.push_back(std::string("ch").append(std::to_string(c)));
+    }
+    publisher.emplace(config, names, records, events);
     poise::TelemetryStatus status;
     status.realtime = false;
     status.rate_hz = o.rate_hz;
     status.message = "poise-telemetry-demo: fake loop, normal scheduler";
-    status.policy_state_names = {"standing", "countering", "returning", "safe"};
     publisher->set_status(status);
     publisher->start();
     if (o.wait_subscriber_s > 0 &&

@@ -83,10 +83,7 @@ int run(const poise::MonitorOptions& o) {
     state.on_event(e);
     // Events are rare and matter: in plain mode each gets its own line.
     if (o.plain || !isatty(STDOUT_FILENO)) {
-      std::printf("event cycle %llu %s %d -> %d region %d %.2f N m %s\n",
-                  static_cast<unsigned long long>(e.cycle),
-                  poise::to_string(e.kind), e.from_state,
-                  e.to_state, e.region, e.magnitude_Nm, e.text);
+      std::printf("event %s\n", poise::describe_event(e).c_str());
     }
   };
   h.decoded_status = [&](const poise::ReceivedStatus& s) { state.on_status(s); };

@@ -1,11 +1,13 @@
 #include "tools/monitor/monitor_view.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <string>
 
 #include "ipc/telemetry/telemetry_event.hpp"
+#include "ipc/telemetry/telemetry_names.hpp"
 
 namespace poise {
 namespace {
@@ -28,6 +30,31 @@ std::string name_or_index(const std::vector<std::string>& names, std::size_t i, 
 double us(int64_t ns) { return static_cast<double>(ns) / 1e3; }
 
 }  // namespace
+
+std::string describe_event(const TelemetryEvent& e) {
+  namespace tn = telemetry_names;
+  std::string out;
+  appendf(out, "cycle %-8llu %-18s", static_cast<unsigned long long>(e.cycle), to_string(e.kind));
+  switch (e.kind) {
+    case TelemetryEventKind::kClassification:
+      appendf(out, " %s %s %s %.2f N m", tn::region(e.region),
+              tn::direction(e.sagittal_dir, e.coronal_dir), tn::magnitude(e.magnitude),
+              e.magnitude_Nm);
+      break;
+    case TelemetryEventKind::kPolicyTransition:
+      appendf(out, " %s -> %s (%s)", tn::policy_state(e.from_state), tn::policy_state(e.to_state),
+              tn::reason(e.reason));
+      break;
+    case TelemetryEventKind::kSafeModeEntered:
+    case TelemetryEventKind::kFault:
+      appendf(out, " flags 0x%x", e.flags);
+      break;
+    default:
+      break;
+  }
+  appendf(out, "  %s", e.text);
+  return out;
+}
 
 std::string render_monitor_view(const MonitorState& s, const TelemetrySubscriber& sub,
                                 double elapsed_s) {
@@ -59,16 +86,26 @@ std::string render_monitor_view(const MonitorState& s, const TelemetrySubscriber
             static_cast<unsigned long long>(s.timing.event_drops));
   }
   if (s.have_state) {
-    const auto ps = static_cast<std::size_t>(s.state.policy_state < 0 ? 0 : s.state.policy_state);
-    appendf(out, "state  %s (%d)  region %d  direction %d  pose %.2f  safe-mode reasons 0x%x\n",
-            name_or_index(st.policy_state_names, ps, "state").c_str(), s.state.policy_state,
-            s.state.region, s.state.direction, s.state.pose_progress, s.state.safe_mode_reasons);
+    namespace tn = telemetry_names;
+    const auto& t = s.state;
+    appendf(out, "state  %s  pose %.2f  push %s%s %s %s  height %s  safe mode %s\n",
+            tn::policy_state(t.policy_state), t.pose_progress, t.push_active ? "active " : "",
+            tn::region(t.region), tn::direction(t.sagittal_dir, t.coronal_dir),
+            tn::magnitude(t.magnitude), tn::push_height(t.push_height),
+            t.safe_mode_reasons == 0 ? "off" : "ON");
   }
   if (s.have_estimates) {
+    const auto& e = s.estimates;
     appendf(out,
-            "push   sagittal %.3f N m (%+.2f N m/s)  coronal %.3f N m (%+.2f N m/s)  flags 0x%x\n",
-            s.estimates.sagittal_Nm, s.estimates.sagittal_rate_Nmps, s.estimates.coronal_Nm,
-            s.estimates.coronal_rate_Nmps, s.estimates.flags);
+            "push   sagittal %.3f N m (%+.2f N m/s, %.0f counts)  coronal %.3f N m (%+.2f N m/s,"
+            " %.0f counts)  about the feet %.2f N m  flags 0x%x\n",
+            e.sagittal_Nm, e.sagittal_rate_Nmps, e.sagittal_counts, e.coronal_Nm,
+            e.coronal_rate_Nmps, e.coronal_counts, e.push_Nm, e.estimator_flags);
+    appendf(out,
+            "body   tilt pitch %+.2f deg roll %+.2f deg  rate %+.3f / %+.3f rad/s  accel fwd %+.2f"
+            " left %+.2f m/s^2  load left %.0f %%\n",
+            e.tilt_pitch_rad * 180.0 / M_PI, e.tilt_roll_rad * 180.0 / M_PI, e.pitch_rate_radps,
+            e.roll_rate_radps, e.accel_fwd_mps2, e.accel_left_mps2, 100.0 * e.load_share_left);
   }
   if (s.have_imu) {
     appendf(out, "imu    gyro [%+.3f %+.3f %+.3f] rad/s  accel [%+.2f %+.2f %+.2f] m/s^2\n",
@@ -91,7 +128,7 @@ std::string render_monitor_view(const MonitorState& s, const TelemetrySubscriber
         std::min<std::size_t>(s.have_estimates ? s.estimates.n_joints : s.commands.n_joints, 24);
     for (std::size_t j = 0; j < n; ++j) {
       const bool valid = s.have_estimates && ((s.estimates.joint_valid_mask >> j) & 1u) != 0;
-      appendf(out, "  %-12s", name_or_index(st.joint_names, j, "joint").c_str());
+      appendf(out, "  %-12s", name_or_index(st.joint_labels.empty() ? st.joint_names : st.joint_labels, j, "joint").c_str());
       if (s.have_commands) {
         appendf(out, " %+9.4f", s.commands.q_cmd_rad[j]);
       } else {
@@ -107,12 +144,7 @@ std::string render_monitor_view(const MonitorState& s, const TelemetrySubscriber
   }
   if (!s.events.empty()) {
     appendf(out, "events (%llu seen)\n", static_cast<unsigned long long>(s.events_seen));
-    for (const TelemetryEvent& e : s.events) {
-      appendf(out, "  cycle %-8llu %-18s region %d dir %d %.2f N m  %d -> %d  %s\n",
-              static_cast<unsigned long long>(e.cycle),
-              to_string(e.kind), e.region, e.direction, e.magnitude_Nm, e.from_state, e.to_state,
-              e.text);
-    }
+    for (const TelemetryEvent& e : s.events) out += "  " + describe_event(e) + "\n";
   }
   out += render_monitor_summary(sub, s.status, elapsed_s);
   return out;

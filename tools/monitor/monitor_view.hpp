@@ -10,6 +10,10 @@
 
 namespace poise {
 
+// One event in words: kind, and for a classification region, direction, class and size; for
+// a policy transition the states and the reason. The live view and the plain log use it.
+std::string describe_event(const TelemetryEvent& e);
+
 std::string render_monitor_view(const MonitorState& state, const TelemetrySubscriber& sub,
                                 double elapsed_s);
 

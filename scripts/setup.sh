@@ -37,3 +37,25 @@ if [ ${#missing[@]} -gt 0 ]; then
   apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 echo "setup.sh: all ${#packages[@]} packages present"
+
+# Test-only tools from npm: an MCAP reader independent of poise (Foxglove's @mcap/core and its
+# ROS 2 CDR decoder) for tests/tools_export, which looks for them here.
+node_dir=/opt/poise-test-node
+node_packages=(@mcap/core@2.2.2 @foxglove/rosmsg@5.0.5 @foxglove/rosmsg2-serialization@3.1.0)
+if ! command -v npm >/dev/null; then
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get install -y -q --no-install-recommends nodejs npm
+fi
+missing_node=0
+for p in "${node_packages[@]}"; do
+  name=${p%@*}
+  version=${p##*@}
+  installed=$(node -p "require('$node_dir/node_modules/$name/package.json').version" 2>/dev/null \
+              || true)
+  [ "$installed" = "$version" ] || missing_node=1
+done
+if [ $missing_node -ne 0 ]; then
+  mkdir -p "$node_dir"
+  npm install --prefix "$node_dir" --no-audit --no-fund --no-save "${node_packages[@]}"
+fi
+echo "setup.sh: npm test tools present in $node_dir"

@@ -7,7 +7,7 @@ if(POISE_WITH_SIM AND TARGET poise::sim AND TARGET poise::est_push)
   add_library(poise::campaign ALIAS poise_campaign)
   target_include_directories(poise_campaign PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(poise_campaign PUBLIC poise::est_push poise::sim poise::policy poise::rt_tools
-                        nlohmann_json::nlohmann_json Threads::Threads PRIVATE poise::yaml_fields
+                        nlohmann_json::nlohmann_json Threads::Threads PRIVATE poise::yaml_fields poise_svg
                         poise::warnings)
   add_executable(poise-campaign main.cpp)
   target_link_libraries(poise-campaign PRIVATE poise_campaign poise::warnings)

@@ -1,7 +1,7 @@
 #pragma once
 // SVG plots of one trial like the thesis's Figs 13.2–13.9: each current channel's counts over
 // the standing baseline, the sagittal and coronal sums, and their difference per cycle, against
-// time around the push. Plain SVG, no library. Not RT.
+// time around the push. Drawn with tools/svg. Not RT.
 
 #include <string>
 #include <vector>

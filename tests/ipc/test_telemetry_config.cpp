@@ -103,11 +103,28 @@ TEST(TelemetryConfig, load_accepts_a_telemetry_section_or_a_bare_mapping) {
   EXPECT_THROW(load_telemetry_config(a), ConfigError);
 }
 
-TEST(TelemetryConfig, shipped_file_loads_and_points_at_the_loopback_xml) {
+// The shipped file names no Cyclone file: poised finds it as every tool does.
+TEST(TelemetryConfig, shipped_file_loads_and_leaves_the_dds_config_to_effective_dds_config) {
   const TelemetryConfig c = load_telemetry_config(POISE_SOURCE_DIR "/config/dds/telemetry.yaml");
-  EXPECT_EQ(c.dds_config, POISE_SOURCE_DIR "/config/dds/loopback.xml");
+  EXPECT_EQ(c.dds_config, "");
+  EXPECT_EQ(c.domain_id, 0u);
+  EXPECT_EQ(c.wait_for_readers_ms, 0u);
   EXPECT_FALSE(c.ros2.enabled);
   EXPECT_EQ(c.decimation.currents, 1u);
+}
+
+// Environment, then the configured file, then Cyclone's own (CYCLONEDDS_URI), then the
+// shipped loopback.xml, which a build tree finds in the source tree.
+TEST(TelemetryConfig, effective_dds_config_falls_back_to_the_shipped_loopback_xml) {
+  unsetenv("POISE_DDS_CONFIG");
+  unsetenv("CYCLONEDDS_URI");
+  EXPECT_EQ(shipped_dds_config(), POISE_SOURCE_DIR "/config/dds/loopback.xml");
+  EXPECT_EQ(effective_dds_config(""), POISE_SOURCE_DIR "/config/dds/loopback.xml");
+  EXPECT_EQ(effective_dds_config("/etc/a.xml"), "/etc/a.xml");
+  setenv("CYCLONEDDS_URI", "file:///etc/cyclone.xml", 1);
+  EXPECT_EQ(effective_dds_config(""), "");
+  EXPECT_EQ(effective_dds_config("/etc/a.xml"), "/etc/a.xml");
+  unsetenv("CYCLONEDDS_URI");
 }
 
 TEST(TelemetryConfig, poise_dds_config_environment_variable_overrides_the_file) {

@@ -472,5 +472,40 @@ TEST(TelemetryPublisher, ros2_option_publishes_joint_states_imu_and_torque_with_
   EXPECT_STREQ(topic_descriptor(TopicId::kRosImu)->m_typename, "sensor_msgs::msg::dds_::Imu_");
 }
 
+// ROS 2 joint states are matched by name: a publisher without the names refuses to exist.
+TEST(TelemetryPublisher, ros2_joint_states_without_joint_names_are_refused) {
+  TelemetryConfig cfg = pub_config();
+  cfg.ros2.enabled = true;
+  Rings rings;
+  EXPECT_THROW(TelemetryPublisher(cfg, TelemetryNames{}, rings.records, rings.events),
+               std::invalid_argument);
+  cfg.ros2.joint_states = cfg.ros2.external_torque = 0;  // IMU only: no names needed
+  EXPECT_NO_THROW(TelemetryPublisher(cfg, TelemetryNames{}, rings.records, rings.events));
+}
+
+// No orientation estimate (IMU missing, stale or corrupt): sensor_msgs/Imu's convention.
+TEST(TelemetryPublisher, ros2_imu_without_an_orientation_says_so) {
+  TelemetryConfig cfg = pub_config();
+  cfg.ros2.enabled = true;
+  cfg.ros2.imu = 1;
+  TelemetrySubscriber sub(sub_config({TopicId::kRosImu}));
+  std::vector<sensor_msgs_msg_dds__Imu_> imus;
+  SubscriberHandlers h;
+  h.ros_imu = [&](const sensor_msgs_msg_dds__Imu_& m) { imus.push_back(m); };
+  sub.set_handlers(h);
+  Rings rings;
+  TelemetryPublisher pub(cfg, demo_names(), rings.records, rings.events);
+  pub.start();
+  ASSERT_TRUE(sub.wait_for_writers(seconds(10)));
+  TelemetryRecord r = demo(0);
+  r.estimate_flags &= ~kEstimateOrientationValid;
+  ASSERT_TRUE(rings.records.try_push(r));
+  ASSERT_TRUE(test::poll_until(sub, [&] { return imus.size() == 1; }));
+  pub.stop();
+  EXPECT_EQ(imus[0].orientation_covariance[0], -1.0);
+  EXPECT_EQ(imus[0].orientation.w, 1.0);
+  EXPECT_EQ(imus[0].angular_velocity.x, r.gyro_radps[0]);
+}
+
 }  // namespace
 }  // namespace poise

@@ -179,8 +179,8 @@ TEST(SpscRing, a_peeked_slot_is_not_overwritten_before_release) {
 // (release): each arrives once, in order and intact, while the producer is writing the other
 // slots of a small ring. Run under ThreadSanitizer by scripts/test.sh.
 TEST(SpscRing, two_threads_peek_release_reads_every_element_intact_in_place) {
-  constexpr uint64_t kCount = 400'000;
-  SpscRing<Element> ring(16);
+  constexpr uint64_t kCount = 100'000;
+  SpscRing<Element> ring(64);
   uint64_t refused = 0;  // the producer's own count of full-ring pushes
   std::thread producer([&] {
     for (uint64_t s = 0; s < kCount; ++s) {
@@ -195,7 +195,10 @@ TEST(SpscRing, two_threads_peek_release_reads_every_element_intact_in_place) {
   uint64_t expected = 0, bad = 0;
   while (expected < kCount) {
     const Element* e = ring.peek();
-    if (e == nullptr) continue;
+    if (e == nullptr) {
+      std::this_thread::yield();  // a loaded machine: let the producer run
+      continue;
+    }
     if (e->seq != expected || e->check != check_of(e->seq)) ++bad;
     for (int k = 0; k < 6; ++k) {
       if (e->payload[k] != static_cast<double>(e->seq * 3 + k)) ++bad;

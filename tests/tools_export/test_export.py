@@ -33,6 +33,7 @@ def run(*args, expect=0):
 def record(poised, config, tmp):
     rec, rep = os.path.join(tmp, "run.rec"), os.path.join(tmp, "report.json")
     run(poised, "--config", config, "--driver", "sim", "--deterministic", "--no-telemetry",
+        "--controller", "poise",
         "--duration", "2", "--push", "R1:medium@0.8", "--record", rec, "--report", rep)
     with open(rep) as f:
         return rec, json.load(f)
@@ -78,15 +79,14 @@ def mcap_is_read_by_an_independent_reader(poised, export, plot, config, urdf, tm
     check(r["types"]["/poise/imu"]["type"] == "sensor_msgs/msg/Imu", "imu type")
     # Decoded by Foxglove's decoder from the file's own schema: URDF names, a unit quaternion.
     js = r["first"]["/poise/joint_states"]
-    check(len(js["name"]) == 23 and set(js["name"]) <= urdf_joints(urdf),
-          f"joint names {js['name']}")
-    check(len(js["position"]) == 23, "positions")
+    check(sorted(js["name"]) == sorted(urdf_joints(urdf)), f"joint names {js['name']}")
+    check(len(js["position"]) == len(js["name"]), "positions")
     imu = r["first"]["/poise/imu"]
     q = imu["orientation"]
     check(abs(math.sqrt(q["x"]**2 + q["y"]**2 + q["z"]**2 + q["w"]**2) - 1) < 1e-9, f"q {q}")
     check(len(imu["orientation_covariance"]) == 9, "covariance")
     est = r["first"]["/poise/estimate"]
-    check("accel_fwd_mps2" in est and "region" in est and len(est["tau_ext_nm"]) == 23,
+    check("accel_fwd_mps2" in est and "region" in est and len(est["tau_ext_nm"]) == len(js["name"]),
           f"estimate {est.keys()}")
     ev = r["first"]["/poise/events"]
     check(ev["kind"] in ("info", "classification", "policy_transition", "safe_mode_entered",

@@ -1,9 +1,10 @@
 // poise-export: a poised recording (poised --record) as an MCAP file with ROS 2 message
 // schemas (ros2msg, CDR), which Foxglove and PlotJuggler open as they open a ROS 2 bag.
 
+#include <algorithm>
+#include <array>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -12,7 +13,7 @@
 #include "rt/cli_args.hpp"
 #include "rt/config_error.hpp"
 #include "rt/poised/telemetry_fill.hpp"
-#include "rt/recording_format.hpp"
+#include "rt/pipeline/recording_format.hpp"
 #include "tools/export/mcap_writer.hpp"
 #include "tools/export/recording_robot.hpp"
 #include "tools/export/ros2_export.hpp"

@@ -1,6 +1,8 @@
 #include "tools/export/mcap_writer.hpp"
 
+#include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cstring>
 
 #include "rt/config_error.hpp"
@@ -76,7 +78,9 @@ McapWriter::McapWriter(const std::string& path, const std::string& profile,
                        const std::string& library)
     : path_(path) {
   file_ = std::fopen(path.c_str(), "wb");
-  if (file_ == nullptr) throw ConfigError(path, "--mcap", "cannot write: " + std::string(std::strerror(errno)));
+  if (file_ == nullptr) {
+    throw ConfigError(path, "--mcap", "cannot write: " + std::string(std::strerror(errno)));
+  }
   put(std::vector<uint8_t>(kMagic, kMagic + 8));
   Bytes h;
   h.str(profile);
@@ -96,7 +100,6 @@ void McapWriter::put(const std::vector<uint8_t>& bytes) {
   if (!bytes.empty() && std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size()) {
     failed_ = true;
   }
-  data_crc_ = crc32(data_crc_, bytes.data(), bytes.size());
   offset_ += bytes.size();
 }
 
@@ -159,10 +162,10 @@ void McapWriter::flush_chunk() {
   Bytes c;
   c.le(chunk_start_);
   c.le(chunk_end_);
-  c.le(static_cast<uint64_t>(chunk_.size()));              // uncompressed size
-  c.le(crc32(0, chunk_.data(), chunk_.size()));            // uncompressed CRC
-  c.str("");                                               // no compression
-  c.le(static_cast<uint64_t>(chunk_.size()));              // records: uint64 length
+  c.le(static_cast<uint64_t>(chunk_.size()));    // uncompressed size
+  c.le(crc32(0, chunk_.data(), chunk_.size()));  // uncompressed CRC
+  c.str("");                                     // no compression
+  c.le(static_cast<uint64_t>(chunk_.size()));    // records: uint64 length
   c.raw(chunk_);
   const std::vector<uint8_t> chunk_record = record(kChunk, c);
   put(chunk_record);
@@ -193,7 +196,7 @@ void McapWriter::close() {
   if (file_ == nullptr) return;
   flush_chunk();
   Bytes de;
-  de.le(data_crc_);  // CRC of everything from the magic up to this record
+  de.le(uint32_t{0});  // data-section CRC: 0 = not computed (the spec allows it)
   put(record(kDataEnd, de));
 
   // The summary: schemas, channels, statistics and chunk indexes, each a group that a summary

@@ -3,7 +3,7 @@
 // PlotJuggler open like a ROS 2 bag. Debian 12 packages no MCAP library, so this writes the
 // published format itself: the header, schemas and channels, messages in uncompressed chunks
 // with a message index per channel, and a summary (schemas, channels, statistics, chunk
-// indexes, summary offsets) that lets readers seek, each with its CRC-32. Not RT.
+// indexes, summary offsets) that lets readers seek; chunk and summary CRC-32s. Not RT.
 
 #include <cstdint>
 #include <cstdio>
@@ -53,14 +53,13 @@ class McapWriter final {
     std::vector<std::pair<uint16_t, uint64_t>> index_offsets;  // channel -> message index
   };
 
-  void put(const std::vector<uint8_t>& bytes);  // to the file, CRC of the data section
+  void put(const std::vector<uint8_t>& bytes);  // to the file
   void flush_chunk();
 
   std::string path_;
   std::FILE* file_ = nullptr;
   bool failed_ = false;
   uint64_t offset_ = 0;    // bytes written so far
-  uint32_t data_crc_ = 0;  // running CRC-32 of everything before the data end record
   std::vector<Schema> schemas_;
   std::vector<Channel> channels_;
   std::vector<ChunkIndex> chunk_indexes_;

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "rt/recording_format.hpp"
+#include "rt/pipeline/recording_format.hpp"
 
 namespace poise {
 

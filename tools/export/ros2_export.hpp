@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "ipc/telemetry/telemetry_event.hpp"
-#include "rt/cycle_record.hpp"
+#include "rt/pipeline/cycle_record.hpp"
 
 namespace poise::mcap {
 

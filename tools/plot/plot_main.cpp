@@ -2,6 +2,7 @@
 // each current channel, the sagittal and coronal sums, the tilt, and the policy's state, all
 // against time with the run's events marked; the whole run, and each push close up.
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -16,7 +17,7 @@
 #include "rt/cli_args.hpp"
 #include "rt/config_error.hpp"
 #include "rt/poised/telemetry_fill.hpp"
-#include "rt/recording_format.hpp"
+#include "rt/pipeline/recording_format.hpp"
 #include "tools/export/recording_robot.hpp"
 #include "tools/svg/svg_figure.hpp"
 

@@ -36,7 +36,7 @@ void BM_TelemetryPublishRecord(benchmark::State& state) {
   cfg.dds_config = POISE_DDS_LOOPBACK_XML;
   poise::rt::SpscRing<poise::TelemetryRecord> records(8192);
   poise::rt::SpscRing<poise::TelemetryEvent> events(16);
-  poise::TelemetryPublisher pub(cfg, records, events);
+  poise::TelemetryPublisher pub(cfg, poise::TelemetryNames{}, records, events);
   pub.start();
   poise::TelemetryRecord r;
   uint64_t cycle = 0;

@@ -19,10 +19,10 @@ namespace imu = poise::fw::imu;
 constexpr int kChannels = 11;
 constexpr uint64_t kMs = 1'000'000;
 
-// Channel c's input: 300 mV + 350 mV·c (0.3 .. 3.8 V), and the count simavr's converter makes
-// of it (millivolts · 1023 / AVcc, truncated; a real ADC would give 1024 / AVcc).
-uint32_t input_mV(int c) { return 300 + 350 * static_cast<uint32_t>(c); }
-uint16_t expected_count(int c) { return static_cast<uint16_t>(input_mV(c) * 1023 / 5000); }
+// Channel c reads count 61 + 71·c (0.3 .. 3.8 V): its input is the middle of that count's
+// step (the datasheet's transfer, floor(V · 1024 / 5 V)).
+uint16_t expected_count(int c) { return static_cast<uint16_t>(61 + 71 * c); }
+double centre_V(uint16_t count) { return (count + 0.5) * 5.0 / 1024.0; }
 
 AvrBoardConfig config(bool imu_present = true) {
   AvrBoardConfig cfg;
@@ -33,7 +33,7 @@ AvrBoardConfig config(bool imu_present = true) {
 }
 
 void set_inputs(AvrBoard& b) {
-  for (int c = 0; c < kChannels; ++c) b.set_millivolts(c, input_mV(c));
+  for (int c = 0; c < kChannels; ++c) b.set_input_V(c, centre_V(expected_count(c)));
 }
 
 std::vector<uint8_t> bytes_since(const std::vector<TxByte>& log, uint64_t t_ns) {
@@ -154,6 +154,53 @@ TEST(AvrBoard, StreamsFramesAt100HzWithGoodCrcAndSequence) {
     EXPECT_NEAR(dt_ms, 10.0, 0.1) << "frame " << i;
   }
   EXPECT_TRUE(got.imu.empty());
+}
+
+// A step on the inputs reaches the host in the first frame whose sweep began after it: the
+// sweep for a frame starts 7 ticks before the frame is due, so that frame leaves the board
+// 7..17 ms after the step (free-running sweeps could take a sweep plus a frame period more:
+// up to 21 ms). Ten steps at phases spread over a frame period.
+TEST(AvrBoard, AStepReachesTheFirstFrameWhoseSweepBeganAfterIt) {
+  AvrBoard b(config(/*imu_present=*/false));
+  set_inputs(b);
+  b.run_for(20 * kMs);
+  b.send({'F'});
+  b.run_for(50 * kMs);
+  const uint16_t lo = 204, hi = 409;  // 1.0 V, 2.0 V
+  double worst_ms = 0;
+  for (int k = 0; k < 10; ++k) {
+    for (int c : {0, 10}) b.set_input_V(c, centre_V(lo));
+    b.run_for(40 * kMs + 1'030'000);  // settle, and move the phase on by 1.03 ms
+    const uint64_t t_step = b.sim_ns();
+    for (int c : {0, 10}) b.set_input_V(c, centre_V(hi));
+    b.run_for(40 * kMs);
+    hw::FramedParser parser(kChannels);
+    Collected got;
+    std::vector<uint64_t> t_frame;
+    const std::vector<TxByte> log = b.tx_log();
+    for (std::size_t i = 0; i < log.size(); ++i) {
+      if (log[i].t_ns < t_step) continue;
+      const std::size_t before = got.currents.size();
+      parser.push(log[i].byte, got);
+      if (got.currents.size() > before) t_frame.push_back(log[i].t_ns);
+    }
+    ASSERT_GE(got.currents.size(), 3u);
+    std::size_t first_full = got.currents.size();
+    for (std::size_t i = 0; i < got.currents.size(); ++i) {
+      const CurrentCounts& f = got.currents[i];
+      EXPECT_TRUE(f.counts[0] == lo || f.counts[0] >= hi - 1) << "step " << k;  // no mixing
+      if (f.counts[0] == hi && f.counts[10] == hi) {
+        first_full = i;
+        break;
+      }
+    }
+    ASSERT_LT(first_full, got.currents.size()) << "step " << k;
+    // The frame's start: its last byte's time less its 30 bytes on the line (2.6 ms).
+    const double after_ms = static_cast<double>(t_frame[first_full] - t_step) * 1e-6 - 2.55;
+    worst_ms = std::max(worst_ms, after_ms);
+    EXPECT_LT(after_ms, 17.2) << "step " << k;
+  }
+  EXPECT_GT(worst_ms, 12.0);  // the phases did span a frame period
 }
 
 TEST(AvrBoard, ImuFramesCarryTheChipsDataAfterConfiguringThem) {

@@ -49,10 +49,9 @@ void unpin() {
   pthread_setaffinity_np(pthread_self(), sizeof(set), &set);
 }
 
-// A ring with cached indices, the design of rigtorp/SPSCQueue and folly's
-// ProducerConsumerQueue: a write index and a read index, each on its own cache line, and each
-// side keeping a private copy of the other side's index, refreshed only when the copy says
-// full (producer) or empty (consumer). So the shared index lines move between the cores once
+// A ring with cached indices, the design of rigtorp/SPSCQueue: a write index and a read
+// index, each on its own cache line, and each side keeping a private copy of the other side's
+// index, refreshed only when the copy says full (producer) or empty (consumer). So the shared index lines move between the cores once
 // per lap of the other side rather than once per element. Slots are packed, one slot kept
 // free to tell full from empty, and a line of padding either side of the slot array keeps
 // neighbouring allocations off its first and last lines.
@@ -86,13 +85,13 @@ class CachedIndexRing {
   static constexpr std::size_t kPad = (poise::rt::kCacheLine - 1) / sizeof(T) + 1;
   const std::size_t size_;
   std::vector<T> slots_;
-  // The producer's line: its index and its copy of the consumer's.
+  // Each index and each side's private copy of the other's on a line of its own, as in
+  // rigtorp/SPSCQueue: the other side's reads of an index never touch the copy beside it.
   alignas(poise::rt::kCacheLine) std::atomic<std::size_t> write_{0};
-  std::size_t read_cached_ = 0;
-  // The consumer's line.
+  alignas(poise::rt::kCacheLine) std::size_t read_cached_ = 0;  // the producer's
   alignas(poise::rt::kCacheLine) std::atomic<std::size_t> read_{0};
-  std::size_t write_cached_ = 0;
-  char pad_[poise::rt::kCacheLine - 2 * sizeof(std::size_t)]{};
+  alignas(poise::rt::kCacheLine) std::size_t write_cached_ = 0;  // the consumer's
+  char pad_[poise::rt::kCacheLine - sizeof(std::size_t)]{};
 };
 
 // The queues behind one shape, so that the transfer loop is the same code for all of them.

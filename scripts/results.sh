@@ -89,7 +89,7 @@ step() {
 
 # --- build -----------------------------------------------------------------------------------
 TARGETS="poised poise-bench poise-timing poise-model poise-campaign poise-stance poise-ga \
-poise-monitor poise-telemetry-demo"
+poise-monitor poise-telemetry-demo poise-export"
 if [ ! -f "$BUILD/CMakeCache.txt" ]; then
   cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release > "$WORK/configure.log" 2>&1 ||
     { echo "results.sh: cmake configure failed (see $WORK/configure.log)" >&2; exit 1; }
@@ -110,9 +110,11 @@ RING_CMD=("$BIN/poise-bench" --benchmark_filter=throughput --benchmark_repetitio
   --benchmark_report_aggregates_only=true --benchmark_min_time="$BENCH_MIN_TIME"
   --benchmark_format=json --benchmark_out="$WORK/rings.json")
 if chrt -f 50 true 2> /dev/null; then
-  step rings "rings against boost::lockfree, SCHED_FIFO 50" -- chrt -f 50 "${RING_CMD[@]}"
+  step rings "rings against a cached-index ring and boost::lockfree, SCHED_FIFO 50" -- \
+    chrt -f 50 "${RING_CMD[@]}"
 else
-  step rings "rings against boost::lockfree (no SCHED_FIFO)" -- "${RING_CMD[@]}"
+  step rings "rings against a cached-index ring and boost::lockfree (no SCHED_FIFO)" -- \
+    "${RING_CMD[@]}"
 fi
 
 # --- every hot path ----------------------------------------------------------------------------
@@ -182,22 +184,38 @@ step ga_poses "thesis GA against CMA-ES on chest_front_hard" -- python3 tools/ga
   --out-dir "$WORK/ga_poses"
 
 # --- telemetry ---------------------------------------------------------------------------------
+# poised and poise-monitor as a user starts them: no flags, no environment (the DDS
+# configuration both find by effective_dds_config, domain 0).
 telemetry_loss() {
-  export POISE_DDS_CONFIG="$ROOT/config/dds/loopback.xml"
-  local dom=$((20 + $$ % 200))
-  "$BIN/poise-monitor" --domain "$dom" --plain --until-publisher-stops \
+  env -u POISE_DDS_CONFIG -u CYCLONEDDS_URI "$BIN/poise-monitor" --plain --until-publisher-stops \
     --duration $((TEL_S + 40)) > "$WORK/monitor.txt" 2>&1 &
   local mon=$!
-  "$BIN/poise-telemetry-demo" --domain "$dom" --duration "$TEL_S" --wait-subscriber 10
+  sleep 2
+  env -u POISE_DDS_CONFIG -u CYCLONEDDS_URI "$BIN/poised" --config config/tigerbot.yaml \
+    --driver sim --duration "$TEL_S" > "$WORK/poised_telemetry.txt" 2>&1
   local rc=$?
   wait "$mon" || rc=1
   tail -20 "$WORK/monitor.txt"
   return $rc
 }
-STEP_CMD="export POISE_DDS_CONFIG=config/dds/loopback.xml
-$BIN/poise-monitor --domain D --plain --until-publisher-stops --duration $((TEL_S + 40)) > monitor.txt &
-$BIN/poise-telemetry-demo --domain D --duration $TEL_S --wait-subscriber 10"
-step telemetry "telemetry over loopback" -- telemetry_loss
+STEP_CMD="$BIN/poise-monitor --plain --until-publisher-stops --duration $((TEL_S + 40)) > monitor.txt &
+sleep 2; $BIN/poised --config config/tigerbot.yaml --driver sim --duration $TEL_S"
+step telemetry "telemetry at 1 kHz, poised and poise-monitor with their defaults" -- telemetry_loss
+
+# A recording exported to MCAP and read back by @mcap/core and Foxglove's CDR decoder
+# (scripts/setup.sh installs them): messages per topic against the cycles poised ran.
+mcap_export() {
+  "$BIN/poised" --config config/tigerbot.yaml --driver sim --deterministic --no-telemetry \
+    --controller poise --duration 2 --push R1:medium@0.8 --record "$WORK/run.rec" \
+    --report "$WORK/run_report.json" > /dev/null &&
+  "$BIN/poise-export" "$WORK/run.rec" --mcap "$WORK/run.mcap" &&
+  NODE_PATH=/opt/poise-test-node/node_modules node tests/tools_export/read_mcap.js \
+    "$WORK/run.mcap" > "$WORK/mcap_read.json"
+}
+STEP_CMD="$BIN/poised --config config/tigerbot.yaml --driver sim --deterministic --no-telemetry --controller poise --duration 2 --push R1:medium@0.8 --record run.rec --report run_report.json
+$BIN/poise-export run.rec --mcap run.mcap
+NODE_PATH=/opt/poise-test-node/node_modules node tests/tools_export/read_mcap.js run.mcap"
+step mcap "a recording as MCAP, read by @mcap/core" -- mcap_export
 
 # --- firmware ----------------------------------------------------------------------------------
 firmware_size() {
@@ -363,10 +381,13 @@ else:
     w("")
 stamp("timing")
 
-w("### 1.2 Rings against boost::lockfree::spsc_queue")
+w("### 1.2 Rings: poise's against a cached-index ring and boost::lockfree::spsc_queue")
 w("")
 w("Items per second through 1024 slots, producer on CPU 1, consumer on CPU 0, median of the "
-  "repetitions.")
+  "repetitions. *poise*: `rt/spsc_ring.hpp` with its copying `try_pop`; *peek*: the same ring "
+  "read in place (`peek` / `release`); *cached index*: the design of rigtorp/SPSCQueue, written "
+  "in the benchmark; *boost*: `boost::lockfree::spsc_queue`. Goals: poise ≥ 1.0× the cached-"
+  "index ring and ≥ 1.5× boost at every size.")
 w("")
 rb = load("rings.json")
 if rb:
@@ -377,21 +398,23 @@ if rb:
         name = b.get("run_name", b["name"]).split("/repeats")[0]
         if "items_per_second" in b:
             med[name] = b["items_per_second"]
+    kinds = (("poise_spsc_ring_peek", "peek"), ("poise_spsc_ring", "poise"),
+             ("cached_index_ring", "cached"), ("boost_spsc_queue", "boost"))
     rows = {}
     for name, v in med.items():
-        m = re.match(r"BM_(poise|boost)\w*?/?(\d+)?", name)
-        kind = "poise" if "poise" in name else ("boost" if "boost" in name else None)
-        sz = re.search(r"(\d+)(?!.*\d)", name)
+        kind = next((k for prefix, k in kinds if name.startswith(prefix + "_throughput")), None)
+        sz = re.search(r"/(\d+)B", name)
         if kind and sz:
             rows.setdefault(sz.group(1), {})[kind] = v
     if rows:
-        w("| element (bytes) | poise items/s | boost items/s | poise ÷ boost |")
-        w("|---|---|---|---|")
+        w("| element (bytes) | poise | peek | cached index | boost | poise ÷ cached | poise ÷ boost |")
+        w("|---|---|---|---|---|---|---|")
         for sz in sorted(rows, key=int):
-            p, b = rows[sz].get("poise"), rows[sz].get("boost")
-            ratio = f"{p / b:.2f}" if p and b else "—"
-            w(f"| {sz} | {p / 1e6:.1f} M | {b / 1e6:.1f} M | {ratio} |" if p and b else
-              f"| {sz} | {p} | {b} | — |")
+            r = rows[sz]
+            cell = lambda k: f"{r[k] / 1e6:.1f} M" if r.get(k) else "—"
+            ratio = lambda k: f"{r['poise'] / r[k]:.2f}" if r.get("poise") and r.get(k) else "—"
+            w(f"| {sz} | {cell('poise')} | {cell('peek')} | {cell('cached')} | {cell('boost')} | "
+              f"{ratio('cached')} | {ratio('boost')} |")
         w("")
     else:
         for name, v in sorted(med.items()):
@@ -642,18 +665,40 @@ if txt:
 stamp("ga_poses")
 
 # ---------------------------------------------------------------- telemetry
-w("## 7. Telemetry over loopback (1 kHz)")
+w("## 7. Telemetry at 1 kHz, poised and poise-monitor with their defaults")
 w("")
 txt = log("telemetry").strip()
 if txt:
     w("The monitor's closing summary (per topic: received, sequence gaps, received ÷ the "
-      "publisher's own count):")
+      "publisher's own count). Goal: ≥ 99.9 % of the per-cycle samples.")
     w("")
     w("```")
     L.extend(txt.splitlines()[-20:])
     w("```")
     w("")
 stamp("telemetry")
+
+w("### 7.1 A recording as MCAP, read by @mcap/core")
+w("")
+mr = load("mcap_read.json")
+rr = load("run_report.json")
+if mr and rr:
+    cycles = rr.get("cycles")
+    w(f"poised ran {cycles} cycles; messages per topic as `@mcap/core` read them through the "
+      "indexes (each decoded by Foxglove's ROS 2 CDR decoder from the file's own schema), and "
+      "record by record with every CRC checked:")
+    w("")
+    w("| topic | type | indexed read | streamed read |")
+    w("|---|---|---|---|")
+    for topic, n in mr["counts"].items():
+        w(f"| `{topic}` | `{mr['types'][topic]['type']}` | {n} | {mr['streamed'].get(topic, '—')} |")
+    w("")
+    w(f"Statistics record: {mr['statistics']['messageCount']} messages in {mr['chunks']} chunks.")
+    w("")
+else:
+    w("Not measured (the step failed; see its command).")
+    w("")
+stamp("mcap")
 
 # ---------------------------------------------------------------- firmware
 if "firmware" in steps:

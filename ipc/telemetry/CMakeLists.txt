@@ -26,6 +26,8 @@ target_sources(poise_telemetry_types
   PUBLIC FILE_SET idl_headers TYPE HEADERS BASE_DIRS ${CMAKE_CURRENT_BINARY_DIR}
     FILES ${CMAKE_CURRENT_BINARY_DIR}/poise_telemetry.h ${CMAKE_CURRENT_BINARY_DIR}/ros2_msgs.h)
 add_dependencies(poise_telemetry_types poise_telemetry_idl_generate)
+set_source_files_properties(telemetry_config.cpp PROPERTIES
+  COMPILE_DEFINITIONS POISE_SHIPPED_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
 add_library(poise_telemetry STATIC telemetry_publisher.cpp)
 add_library(poise::telemetry ALIAS poise_telemetry)

@@ -4,8 +4,6 @@
 // mean; this class only orders the states and records why each transition happened. RT-safe.
 
 #include <cstdint>
-#include <string>
-#include <vector>
 
 #include "policy/balance/policy_output.hpp"
 
@@ -34,11 +32,5 @@ class BalanceStateMachine final {
   BalanceState state_ = BalanceState::kStanding;
   int64_t since_ns_ = 0;
 };
-
-const char* to_string(BalanceState s);
-// Every state's name, indexed by BalanceState's value (what telemetry's State.policy_state
-// refers to). Not RT-safe.
-std::vector<std::string> balance_state_names();
-const char* to_string(TransitionReason r);
 
 }  // namespace poise::policy

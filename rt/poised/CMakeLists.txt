@@ -1,7 +1,7 @@
 # poised, the controller process. Added from the top level after every part, because it links
 # them all; parts a build leaves out (the simulator, the hardware drivers) are left out here.
 # poised's configuration and the pipeline's setup from it, shared with poise-campaign's fault
-# trials (which run the same pipeline).
+# trials (which run the same pipeline), poise-export and poise-plot.
 add_library(poise_poised_setup STATIC poised_config.cpp pipeline_setup.cpp)
 target_link_libraries(poise_poised_setup PUBLIC poise::pipeline poise::faults poise_model
   poise_est_push_config poise_policy poise::yaml_fields PRIVATE poise::warnings)
@@ -15,9 +15,16 @@ add_library(poise_push_event_log STATIC push_event_log.cpp)
 target_include_directories(poise_push_event_log PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(poise_push_event_log PUBLIC poise::estimate PRIVATE poise::warnings)
 
-add_executable(poised poised_main.cpp poised_report.cpp telemetry_fill.cpp)
-target_link_libraries(poised PRIVATE poise_poised_setup poise::pipeline poise::rt_tools
-  poise::replay poise::faults poise::alloc_counter poise::yaml_fields poise_push_event_log
+# A cycle as telemetry sees it (records and events), shared with poise-export and poise-plot.
+add_library(poise_telemetry_fill STATIC telemetry_fill.cpp)
+target_include_directories(poise_telemetry_fill PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(poise_telemetry_fill PUBLIC poise::rt poise::pipeline poise_telemetry_types
+  PRIVATE poise::warnings)
+
+add_executable(poised poised_main.cpp poised_report.cpp)
+target_link_libraries(poised PRIVATE poise_poised_setup poise_telemetry_fill poise::pipeline
+  poise::rt_tools poise::replay poise::faults poise::alloc_counter poise::yaml_fields
+  poise_push_event_log
   poise::warnings)
 target_link_libraries(poised PRIVATE poise_model poise_est_push poise_policy poise_telemetry)
 if(TARGET poise_sim)

@@ -18,7 +18,6 @@
 #include "estimators/push/push_estimator.hpp"
 #include "ipc/telemetry/telemetry_config.hpp"
 #include "ipc/telemetry/telemetry_publisher.hpp"
-#include "policy/balance/balance_state_machine.hpp"
 #include "policy/balance/make_controller.hpp"
 #include "rt/alloc_counter.hpp"
 #include "rt/cli_args.hpp"
@@ -258,8 +257,19 @@ std::unique_ptr<Outputs> open_outputs(const PoisedConfig& cfg, const RunOptions&
                                       const model::RobotModel& model, uint64_t seed) {
   auto out = std::make_unique<Outputs>(static_cast<std::size_t>(cfg.telemetry_ring));
   if (o.telemetry) {
+    // The names label every sample from the first: the URDF's joint names (ROS 2 tools
+    // match them against the URDF), the short labels for people, the channels'.
+    TelemetryNames names;
+    for (const auto& j : model.joints) {
+      names.joint_names.push_back(j.name);
+      names.joint_labels.push_back(j.short_name);
+    }
+    for (const auto& c : model.current_channels) {
+      names.channel_names.push_back(model.joints[c.joint].short_name);
+    }
     out->publisher = std::make_unique<TelemetryPublisher>(load_telemetry_config(cfg.telemetry),
-                                                          out->tel_records, out->tel_events);
+                                                          names, out->tel_records,
+                                                          out->tel_events);
   }
   if (!o.record_path.empty()) {
     rt::RecordingHeader h;
@@ -276,9 +286,8 @@ std::unique_ptr<Outputs> open_outputs(const PoisedConfig& cfg, const RunOptions&
   return out;
 }
 
-// What telemetry says once about the run: how the loop runs, the names of what it publishes.
-TelemetryStatus telemetry_status(const rt::RtStatus& status, double rate_hz,
-                                 const model::RobotModel& model) {
+// What telemetry says once about the run: how the loop runs.
+TelemetryStatus telemetry_status(const rt::RtStatus& status, double rate_hz) {
   TelemetryStatus ts;
   ts.realtime = status.policy == "SCHED_FIFO" && !status.degraded;
   ts.sched_policy = status.policy;
@@ -287,11 +296,6 @@ TelemetryStatus telemetry_status(const rt::RtStatus& status, double rate_hz,
   ts.mlocked = status.mlocked;
   ts.rate_hz = rate_hz;
   ts.message = status.degraded ? status.message : "real-time privileges granted";
-  for (const auto& j : model.joints) ts.joint_names.push_back(j.short_name);
-  for (const auto& c : model.current_channels) {
-    ts.channel_names.push_back(model.joints[c.joint].short_name);
-  }
-  ts.policy_state_names = policy::balance_state_names();
   return ts;
 }
 
@@ -311,16 +315,24 @@ struct RunResult {
 
 // Step 6: the fixed-rate loop on the RT thread until the run ends: the cycles asked for, a
 // run-ending driver fault, or SIGINT/SIGTERM. Nothing in the loop allocates (counted).
-RunResult run_loop(const PoisedConfig& cfg, const RunOptions& o, const model::RobotModel& model,
-                   Robot& robot, rt::Pipeline& pipeline, Outputs& out, PushEventLog& events,
+RunResult run_loop(const PoisedConfig& cfg, const RunOptions& o, Robot& robot, rt::Pipeline& pipeline, Outputs& out, PushEventLog& events,
                    rt::FixedRateLoop& loop, rt::VirtualClock& virt, int64_t period_ns) {
   RunResult res;
   rt::Watchdog watchdog([&] { return loop.completed_cycles(); });
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 
+  // Telemetry first (and, if asked, its readers), then the robot.
+  if (out.publisher) {
+    out.publisher->start();
+    const uint32_t wait_ms = out.publisher->config().wait_for_readers_ms;
+    if (wait_ms > 0 && !out.publisher->wait_for_readers(std::chrono::milliseconds(wait_ms),
+                                                        out.publisher->published_topics())) {
+      std::fprintf(stderr, "poised: no reader on every telemetry topic after %u ms, running\n",
+                   wait_ms);
+    }
+  }
   robot.io->activate();
-  if (out.publisher) out.publisher->start();
   if (out.recorder) out.recorder->start();
   watchdog.start();
 
@@ -332,6 +344,7 @@ RunResult run_loop(const PoisedConfig& cfg, const RunOptions& o, const model::Ro
     rt::CycleRecord rec;
     TelemetryRecord tr;
     TelemetryFill fill;
+    std::array<TelemetryEvent, TelemetryFill::kMaxEvents> tel_cycle_events{};
     uint64_t overruns_seen = 0;
     ReplayRobot* const replay = robot.replay.get();
     rt::AllocScope scope;  // after start-up, nothing may allocate
@@ -366,8 +379,12 @@ RunResult run_loop(const PoisedConfig& cfg, const RunOptions& o, const model::Ro
       if (out.publisher) {
         fill.record(rec, c, loop.stats(), pipeline.safety().reasons(), tr);
         (void)out.tel_records.try_push(tr);  // the ring counts drops
-        TelemetryEvent ev;
-        if (fill.event(rec, ev) && !out.tel_events.try_push(ev)) ++res.telemetry_dropped_events;
+        const int n = fill.events(rec, tel_cycle_events);
+        for (int k = 0; k < n; ++k) {
+          if (!out.tel_events.try_push(tel_cycle_events[static_cast<std::size_t>(k)])) {
+            ++res.telemetry_dropped_events;
+          }
+        }
       }
       // The cycle that saw the fault has written the safe stance; the run ends on it.
       if (rec.in.fault & kRunEndingFaults) return false;
@@ -378,7 +395,7 @@ RunResult run_loop(const PoisedConfig& cfg, const RunOptions& o, const model::Ro
   // Off the RT thread: say once how the loop runs, in the log and in telemetry.
   while (!rt_started.load(std::memory_order_acquire)) std::this_thread::yield();
   if (res.status.degraded) std::fprintf(stderr, "poised: %s\n", res.status.message.c_str());
-  if (out.publisher) out.publisher->set_status(telemetry_status(res.status, cfg.rate_hz, model));
+  if (out.publisher) out.publisher->set_status(telemetry_status(res.status, cfg.rate_hz));
   rt_thread.join();
   res.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -530,7 +547,7 @@ int main(int argc, char** argv) {
     rt::FixedRateLoop loop(clock, period_ns);
 
     const RunResult result =
-        run_loop(cfg, opts, *model, robot, pipeline, *outputs, *events, loop, virt, period_ns);
+        run_loop(cfg, opts, robot, pipeline, *outputs, *events, loop, virt, period_ns);
     if (outputs->publisher) outputs->publisher->stop();
     const bool record_ok = outputs->recorder ? outputs->recorder->stop() : true;
     robot.io->deactivate();

@@ -24,8 +24,6 @@ namespace faults {
 class FaultyRobot;
 }
 
-const char* region_name(PushRegion r);
-const char* magnitude_name(MagnitudeClass m);
 std::vector<std::string> safe_reason_names(uint32_t reasons);
 std::vector<std::string> driver_fault_names(uint32_t faults);  // DriverFault bits
 std::vector<std::string> health_names(uint32_t health);  // rt::HealthBits

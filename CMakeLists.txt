@@ -73,7 +73,6 @@ add_subdirectory(estimators)
 add_subdirectory(policy)
 add_subdirectory(ipc)
 add_subdirectory(tools)
-add_subdirectory(deploy)
 # poised links every part, so it comes after them all; until the estimator and the policy
 # are in the tree it cannot be built.
 if(TARGET poise_est_push AND TARGET poise_policy)
@@ -84,5 +83,5 @@ endif()
 if(POISE_WITH_TESTS)
   add_subdirectory(tests)
 endif()
-
-install(DIRECTORY config/ DESTINATION share/poise/config)
+# Last: what is installed, once every program exists.
+add_subdirectory(deploy)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Builds poise and runs every test: the Release build's full ctest suite, then the lock-free
-# structures' two-thread stress tests again under ThreadSanitizer, then (where present) a
-# short run of every fuzz target. Run scripts/setup.sh first (the README's command does).
+# Builds poise and runs every test: the Release build's full ctest suite, the Debian package
+# (built, installed, run and removed again), the lock-free structures' two-thread stress tests
+# again under ThreadSanitizer, then (where present) a short run of every fuzz target.
+# Run scripts/setup.sh first (the README's command does).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc)
@@ -10,6 +11,9 @@ echo "== Release build and ctest"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs" --timeout 600
+
+echo "== Debian package: build, install, run, verify the unit, remove"
+bash scripts/package.sh --check
 
 echo "== ThreadSanitizer: rings, mailbox, loop"
 cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPOISE_TSAN=ON -DPOISE_WITH_SIM=OFF \

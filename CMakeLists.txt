@@ -84,4 +84,5 @@ if(POISE_WITH_TESTS)
   add_subdirectory(tests)
 endif()
 # Last: what is installed, once every program exists.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
 add_subdirectory(deploy)

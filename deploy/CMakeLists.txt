@@ -4,9 +4,13 @@
 # runs at install time: CMAKE_INSTALL_PREFIX there is --prefix, or /usr inside `cpack`.
 # The programs a robot owner runs: the controller, its monitor, the timing check, the robot
 # model's checks, the board emulator and the campaigns (training a classifier).
+# `cmake --build build --target installed-programs` builds just these, so packaging does not
+# wait for the tests (installing does not depend on `all`: CMAKE_SKIP_INSTALL_ALL_DEPENDENCY).
+add_custom_target(installed-programs)
 foreach(program poised poise-monitor poise-timing poise-model poise-emu poise-campaign)
   if(TARGET ${program})
     install(TARGETS ${program} RUNTIME DESTINATION bin)
+    add_dependencies(installed-programs ${program})
   endif()
 endforeach()
 
@@ -21,6 +25,8 @@ set(CPACK_PACKAGE_CONTACT "poise maintainers <poise@localhost>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
   "balance controller for servo-driven humanoid robots (current-sensing push recovery)")
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+# With CPACK_SET_DESTDIR the prefix cpack installs to is CPACK_INSTALL_PREFIX.
+set(CPACK_INSTALL_PREFIX /usr)
 # The install script writes absolute paths (/etc/poise); DESTDIR makes them land in the package.
 set(CPACK_SET_DESTDIR ON)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)

@@ -7,6 +7,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 [ -f build/CPackConfig.cmake ] || { echo "package.sh: build/ not configured (run scripts/test.sh or cmake first)" >&2; exit 2; }
+cmake --build build -j"$(nproc)" --target installed-programs >/dev/null
 (cd build && cpack -G DEB -B package >/dev/null)
 deb=$(ls build/package/poise_*.deb)
 echo "package.sh: $deb"

@@ -1,7 +1,7 @@
 #pragma once
-// The simulated TigerBot: the robot behind poise::RobotIo, as its hardware behaves (SPEC §1-§3,
-// §7). MuJoCo runs the URDF's rigid bodies on a floor; each joint is driven by an RS-1270 servo
-// model from the pulse width the SSC-32 would send; each sensed servo's supply current goes
+// The simulated TigerBot: the robot behind poise::RobotIo, as its hardware behaves (docs/method.md
+// §1-§3, §7). MuJoCo runs the URDF's rigid bodies on a floor; each joint is driven by an RS-1270
+// servo model from the pulse width the SSC-32 would send; each sensed servo's supply current goes
 // through the INA196/RC/ADC chain to the 10-bit counts the Arduino reports; the neck IMU reads
 // through its chips' models. Pushes are scheduled forces at named points (R1-R10).
 //
@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "drivers/io/robot_io.hpp"
+#include "drivers/io/servo_faults.hpp"
 #include "drivers/sim/imu_model.hpp"
 #include "drivers/sim/push_spec.hpp"
 #include "drivers/sim/rs1270_servo.hpp"
@@ -70,7 +71,7 @@ struct PushRecord {
   std::array<double, 3> offset_B{};  // the point's offset from the region's point (link frame)
 };
 
-class SimRobot final : public RobotIo {
+class SimRobot final : public RobotIo, public LimpServos {
  public:
   // Not RT-safe. Builds the model, allocates everything, puts the robot on the floor in its
   // standing pose and lets it settle for cfg.settle_s. Throws ConfigError.
@@ -84,6 +85,10 @@ class SimRobot final : public RobotIo {
   // RT-safe, allocation-free. Angles to SSC-32 pulse widths (the robot YAML's calibration,
   // rounded to 1 us, clamped to the pulse range); the servos follow from the next step.
   void write(int64_t t_ns, const JointCommand& cmd) override;
+  // RT-safe. A limp servo's drive produces no torque from the next physics step on (the joint
+  // moves freely but for the body's own dynamics) and it draws only its idle current; reset()
+  // makes every servo work again.
+  void set_servo_limp(int joint, bool limp) override;
 
   // Not RT-safe. Back to the settled standing robot of construction, with a new seed: no
   // pushes, time origin at the next read. Identical to a freshly built SimRobot whose config
@@ -113,6 +118,9 @@ class SimRobot final : public RobotIo {
   double joint_torque_Nm(int j) const { return joints_[j].tau_joint_Nm; }
   double joint_supply_A(int j) const { return joints_[j].i_supply_A; }
   double joint_pulse_us(int j) const { return joints_[j].pulse_us; }
+  // The voltage on a current channel's RC filter, i.e. at the board's ADC input (no ADC
+  // noise): what poise-emu --firmware feeds the simulated board's converter. Unit: [V]
+  double adc_input_V(int channel) const { return channels_[channel].chain.v_filter_V; }
   const mjModel_* model() const { return m_; }
   const mjData_* data() const { return d_; }
 
@@ -125,6 +133,7 @@ class SimRobot final : public RobotIo {
     double tau_joint_Nm = 0.0;
     double i_supply_A = 0.0;
     double i_accum_A = 0.0;  // summed over a step's substeps
+    bool limp = false;       // fault injection: the drive produces nothing
   };
   struct Channel {
     int joint = 0;

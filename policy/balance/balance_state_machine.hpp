@@ -1,7 +1,7 @@
 #pragma once
-// standing -> countering -> holding -> returning -> standing, and safe from anywhere (SPEC §8,
-// DESIGN "Safety"). The response laws decide what the signals mean; this class only orders
-// the states and records why each transition happened. RT-safe.
+// standing -> countering -> holding -> returning -> standing, and safe from anywhere
+// (docs/method.md §8.3, docs/architecture.md "Safety"). The response laws decide what the signals
+// mean; this class only orders the states and records why each transition happened. RT-safe.
 
 #include <cstdint>
 
@@ -32,8 +32,5 @@ class BalanceStateMachine final {
   BalanceState state_ = BalanceState::kStanding;
   int64_t since_ns_ = 0;
 };
-
-const char* to_string(BalanceState s);
-const char* to_string(TransitionReason r);
 
 }  // namespace poise::policy

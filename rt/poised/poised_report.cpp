@@ -1,22 +1,9 @@
 #include "rt/poised/poised_report.hpp"
 
+#include "drivers/faults/faulty_robot.hpp"
+#include "estimators/push/estimate_names.hpp"
+
 namespace poise {
-
-const char* region_name(PushRegion r) {
-  static const char* const kNames[] = {"none", "R1", "R2", "R3", "R4", "R5",
-                                       "R6",   "R7", "R8", "R9", "R10"};
-  const auto i = static_cast<unsigned>(r);
-  return i < 11 ? kNames[i] : "invalid";
-}
-
-const char* magnitude_name(MagnitudeClass m) {
-  switch (m) {
-    case MagnitudeClass::kSoft: return "soft";
-    case MagnitudeClass::kMedium: return "medium";
-    case MagnitudeClass::kHard: return "hard";
-    default: return "none";
-  }
-}
 
 std::vector<std::string> safe_reason_names(uint32_t r) {
   std::vector<std::string> out;
@@ -25,21 +12,58 @@ std::vector<std::string> safe_reason_names(uint32_t r) {
   if (r & rt::kSafeOverruns) out.emplace_back("overruns");
   if (r & rt::kSafeFallen) out.emplace_back("fallen");
   if (r & rt::kSafeDriverFault) out.emplace_back("driver_fault");
+  if (r & rt::kSafeSensorFrozen) out.emplace_back("sensor_frozen");
+  if (r & rt::kSafeServoLimp) out.emplace_back("servo_limp");
   return out;
 }
 
-namespace {
-std::string direction_name(int8_t sagittal, int8_t coronal) {
-  std::string s;
-  if (sagittal > 0) s = "falling_forward";
-  if (sagittal < 0) s = "falling_backward";
-  if (coronal != 0) {
-    if (!s.empty()) s += "+";
-    s += coronal > 0 ? "falling_left" : "falling_right";
-  }
-  return s.empty() ? "none" : s;
+std::vector<std::string> health_names(uint32_t h) {
+  std::vector<std::string> out;
+  if (h & rt::kHealthCurrentFrozen) out.emplace_back("current_frozen");
+  if (h & rt::kHealthImuFrozen) out.emplace_back("imu_frozen");
+  if (h & rt::kHealthServoLimp) out.emplace_back("servo_limp");
+  if (h & rt::kHealthJointsNonFinite) out.emplace_back("joints_non_finite");
+  if (h & rt::kHealthJointsUnusable) out.emplace_back("joints_unusable");
+  return out;
 }
-}  // namespace
+
+void add_faults_report(nlohmann::json& report, const faults::FaultyRobot& faulty,
+                       double fallen_t_s) {
+  nlohmann::json list = nlohmann::json::array();
+  const auto rel_s = [&](int64_t ns) -> nlohmann::json {
+    if (ns < 0) return nullptr;
+    return static_cast<double>(ns - faulty.t0_ns()) * 1e-9;
+  };
+  for (int i = 0; i < faulty.count(); ++i) {
+    const faults::FaultSpec& f = faulty.spec(i);
+    const faults::FaultOutcome& o = faulty.outcome(i);
+    nlohmann::json j;
+    j["spec"] = f.text;
+    j["device"] = f.device;
+    j["kind"] = faults::fault_kind_name(f.kind);
+    j["sensor_fault"] = faults::is_sensor_fault(f);
+    j["started"] = o.started;
+    j["t_s"] = f.t_s;
+    j["dur_s"] = f.dur_s > 0 ? nlohmann::json(f.dur_s) : nlohmann::json(nullptr);
+    j["ended_s"] = rel_s(o.end_ns);
+    j["detected"] = o.detected_ns >= 0;
+    j["detected_after_ms"] = o.detected_ns >= 0 && o.start_ns >= 0
+                                 ? nlohmann::json(static_cast<double>(o.detected_ns - o.start_ns) * 1e-6)
+                                 : nlohmann::json(nullptr);
+    j["safe_mode_reasons"] = safe_reason_names(o.reasons_caused);
+    j["health"] = health_names(o.health_caused);
+    j["overran"] = o.overran;
+    j["device_lost"] = o.device_lost;
+    j["safe_mode_left"] = o.ended && o.safe_mode_left;
+    j["safe_mode_left_s"] = rel_s(o.safe_mode_left_ns);
+    j["recovery_ms"] = o.safe_mode_left_ns >= 0 && o.end_ns >= 0
+                           ? nlohmann::json(static_cast<double>(o.safe_mode_left_ns - o.end_ns) * 1e-6)
+                           : nlohmann::json(nullptr);
+    j["fell"] = o.started && fallen_t_s >= 0 && fallen_t_s >= f.t_s;
+    list.push_back(j);
+  }
+  report["faults"] = list;
+}
 
 void add_events_report(nlohmann::json& report, const rt::Pipeline& pipeline,
                        const std::vector<TruePush>& truth) {
@@ -48,10 +72,10 @@ void add_events_report(nlohmann::json& report, const rt::Pipeline& pipeline,
     const rt::DetectedPush& e = pipeline.event(i);
     const double t_s = static_cast<double>(e.t_ns) * 1e-9;
     nlohmann::json j = {{"t_s", t_s},
-                        {"region", region_name(e.region)},
+                        {"region", to_string(e.region)},
                         {"direction", direction_name(e.sagittal_dir, e.coronal_dir)},
                         {"magnitude_Nm", e.push_Nm},
-                        {"class", magnitude_name(e.magnitude)},
+                        {"class", to_string(e.magnitude)},
                         {"classified", e.classified}};
     if (e.foot_slip) j["foot_slip"] = true;
     const TruePush* match = nullptr;

@@ -13,4 +13,3 @@ target_link_libraries(poise_mcap PUBLIC poise::rt poise::driver_io poise_telemet
 add_executable(poise-export export_main.cpp)
 target_link_libraries(poise-export PRIVATE poise_mcap poise_recording_robot poise_poised_setup
   poise_telemetry_fill poise::pipeline poise::rt_tools poise::warnings)
-install(TARGETS poise-export RUNTIME DESTINATION bin)

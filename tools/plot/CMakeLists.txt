@@ -2,4 +2,3 @@
 add_executable(poise-plot plot_main.cpp)
 target_link_libraries(poise-plot PRIVATE poise_svg poise_recording_robot poise_poised_setup
   poise_telemetry_fill poise::pipeline poise::rt_tools poise::warnings)
-install(TARGETS poise-plot RUNTIME DESTINATION bin)

@@ -40,20 +40,11 @@ or a file that is not a recording (message names file and reason).
 
 int run(int argc, char** argv) {
   // The recording is the one argument that is not a flag or a flag's value.
-  std::vector<char*> rest = {argv[0]};
-  std::string input;
-  for (int i = 1; i < argc; ++i) {
-    const bool flag = std::strncmp(argv[i], "--", 2) == 0;
-    if (flag) {
-      rest.push_back(argv[i]);
-      if (std::strcmp(argv[i], "--help") != 0 && i + 1 < argc) rest.push_back(argv[++i]);
-    } else if (input.empty()) {
-      input = argv[i];
-    } else {
-      throw poise::ConfigError("command line", argv[i], "a second recording");
-    }
+  const poise::CliArgs args(argc, argv, {.valued = {"--mcap", "--robot"}, .positionals = true});
+  if (args.positionals().size() > 1) {
+    throw poise::ConfigError("command line", args.positionals()[1], "a second recording");
   }
-  const poise::CliArgs args(static_cast<int>(rest.size()), rest.data(), {"--mcap", "--robot"}, {});
+  const std::string input = args.positionals().empty() ? "" : args.positionals()[0];
   if (args.help()) {
     std::cout << kHelp;
     return poise::kExitOk;

@@ -17,12 +17,14 @@ add_library(poise_telemetry_types STATIC
   telemetry_topics.cpp)
 target_link_libraries(poise_telemetry_types
   PRIVATE poise_telemetry_idl poise::warnings
-  PUBLIC CycloneDDS::ddsc poise::rt poise::driver_io poise::yaml_fields)
+  PUBLIC CycloneDDS::ddsc poise::rt poise::driver_io poise::estimate poise::policy_output
+         poise::yaml_fields)
 # The generated IDL headers are declared here, with the types, as this is the library that
 # passes their folder on (linking poise_telemetry_idl itself would compile its sources again).
 target_sources(poise_telemetry_types
   PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}
-    FILES dds_error.hpp received_status.hpp telemetry_record.hpp telemetry_status.hpp
+    FILES dds_error.hpp received_status.hpp telemetry_names.hpp telemetry_record.hpp
+          telemetry_status.hpp
   PUBLIC FILE_SET idl_headers TYPE HEADERS BASE_DIRS ${CMAKE_CURRENT_BINARY_DIR}
     FILES ${CMAKE_CURRENT_BINARY_DIR}/poise_telemetry.h ${CMAKE_CURRENT_BINARY_DIR}/ros2_msgs.h)
 add_dependencies(poise_telemetry_types poise_telemetry_idl_generate)

@@ -16,7 +16,7 @@ add_executable(test_ipc
 target_include_directories(test_ipc PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(test_ipc PRIVATE ${_ipc_defs})
 target_link_libraries(test_ipc PRIVATE poise::telemetry poise::telemetry_sub poise_monitor_lib
-  poise_telemetry_demo_record GTest::gtest_main poise::warnings)
+  poise_telemetry_demo_record poise::alloc_counter GTest::gtest_main poise::warnings)
 add_dependencies(test_ipc poise-telemetry-demo poise-monitor)
 if(POISE_TSAN)
   gtest_discover_tests(test_ipc PROPERTIES TIMEOUT 120 ENVIRONMENT

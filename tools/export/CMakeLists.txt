@@ -6,8 +6,9 @@ target_link_libraries(poise_recording_robot PUBLIC poise::rt PRIVATE poise_poise
   poise_model poise::warnings)
 
 add_library(poise_mcap STATIC mcap_writer.cpp ros2_export.cpp)
-target_include_directories(poise_mcap PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(poise_mcap PUBLIC poise::rt poise::driver_io poise_telemetry_types
+target_sources(poise_mcap PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}
+  FILES cdr_writer.hpp)
+target_link_libraries(poise_mcap PUBLIC poise::rt poise::driver_io poise::pipeline poise_telemetry_types
   PRIVATE poise::warnings)
 
 add_executable(poise-export export_main.cpp)

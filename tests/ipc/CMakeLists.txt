@@ -11,8 +11,7 @@ add_executable(test_ipc
   test_telemetry_config.cpp
   test_telemetry_cross_process.cpp
   test_telemetry_publisher.cpp
-  test_telemetry_samples.cpp
-  $<TARGET_OBJECTS:poise::alloc_counter>)
+  test_telemetry_samples.cpp)
 target_include_directories(test_ipc PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(test_ipc PRIVATE ${_ipc_defs})
 target_link_libraries(test_ipc PRIVATE poise::telemetry poise::telemetry_sub poise_monitor_lib

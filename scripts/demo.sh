@@ -18,8 +18,9 @@ for p in r.get("pushes", []):
           f"{p['magnitude_Nm']:.2f} N·m peak")
 for e in r["events"]:
     lat = f", detected after {e['detect_latency_ms']:.1f} ms" if "detect_latency_ms" in e else ""
+    gone = " (withdrawn: not a push)" if e.get("withdrawn") or e.get("foot_slip") else ""
     print(f"  event  {e['region']} {e['class']} {e['direction']} at {e['t_s']:.3f} s, "
-          f"{e['magnitude_Nm']:.2f} N·m{lat}")
+          f"{e['magnitude_Nm']:.2f} N·m{lat}{gone}")
 print(f"  fallen {r['fallen']}, max tilt {r['max_tilt_deg']:.1f} deg, "
       f"safe-mode entries {r['safe_mode_entries']}")
 print(f"  compute p99 {r['compute_us']['p99']} us, heap allocations in loop "

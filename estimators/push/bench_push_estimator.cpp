@@ -32,14 +32,19 @@ poise::SensorFrame frame_at(int k, int n_channels) {
   return f;
 }
 
-void BM_estimator_push_step(benchmark::State& state) {
-  const auto cfg = poise::est::load_estimator_config(POISE_ESTIMATOR_YAML);
+// own_motion: with the robot's own motion predicted and subtracted, the command moving (both
+// knees swing ±0.1 rad at 2 Hz) so that the servo tracking and the inertial torque are live.
+void estimator_push_step(benchmark::State& state, bool own_motion) {
+  auto cfg = poise::est::load_estimator_config(POISE_ESTIMATOR_YAML);
+  cfg.own_motion.enabled = own_motion;
   poise::est::PushEstimator est;
   est.init(cfg);
   poise::JointCommand cmd;
   cmd.n_joints = static_cast<uint16_t>(est.robot_model().nq());
   const auto& standing = est.robot_model().standing();
   for (int j = 0; j < cmd.n_joints; ++j) cmd.q_rad[j] = standing[j];
+  const int knees[2] = {est.robot_model().joint_index("l_knee"),
+                        est.robot_model().joint_index("r_knee")};
   poise::Estimate out;
   int k = 0;
   for (; k < 1000; ++k) est.step(frame_at(k, cfg.current.n_channels), cmd, k * 1'000'000LL, out);
@@ -51,12 +56,19 @@ void BM_estimator_push_step(benchmark::State& state) {
     const int64_t t = (k + i) * 1'000'000LL;
     f.current.t_rx_ns = f.imu.t_rx_ns = t;
     f.current.seq = static_cast<uint32_t>(k + i);
+    if (own_motion)
+      for (int j : knees) cmd.q_rad[j] = standing[j] + 0.1 * std::sin(4 * M_PI * (k + i) * 1e-3);
     est.step(f, cmd, t, out);
     benchmark::DoNotOptimize(out);
     ++i;
   }
 }
+void BM_estimator_push_step(benchmark::State& state) { estimator_push_step(state, false); }
+void BM_estimator_push_step_own_motion(benchmark::State& state) {
+  estimator_push_step(state, true);
+}
 BENCHMARK(BM_estimator_push_step);
+BENCHMARK(BM_estimator_push_step_own_motion);
 
 void BM_estimator_imu_only_step(benchmark::State& state) {
   const auto cfg = poise::est::load_estimator_config(POISE_ESTIMATOR_YAML);

@@ -195,12 +195,14 @@ void PushEstimator::update_gravity(const SensorFrame& in, const JointCommand& la
   TorqueState& ts = st_.torque;
   const int nq = model_->nq();
   const bool own_motion = cfg_.own_motion.enabled;
-  if (in.joints.flags == 0 && in.joints.n_joints == nq) {
-    for (int j = 0; j < nq; ++j) ts.q_rad[j] = in.joints.q_rad[j];
-  } else if (last_cmd.n_joints == nq) {
-    if (own_motion) {
-      // The command as the servos track it: two lags in series (OwnMotionConfig).
-      MotionState& ms = st_.motion;
+  MotionState& ms = st_.motion;
+  if (own_motion) {
+    // The command as the servos track it: two lags in series (OwnMotionConfig). Always from
+    // the command, even when the driver measures the angles: the measured ones also move with
+    // the push, and what is subtracted must be the robot's own motion only.
+    if (!ms.primed)
+      for (int j = 0; j < nq; ++j) ms.lag_rad[j] = ms.q_rad[j] = ts.q_rad[j];
+    if (last_cmd.n_joints == nq) {
       const auto gain = [dt_s](double tau_s) {
         return tau_s > 0 && dt_s > 0 ? 1.0 - std::exp(-dt_s / tau_s) : 1.0;
       };
@@ -211,12 +213,14 @@ void PushEstimator::update_gravity(const SensorFrame& in, const JointCommand& la
         const double q = ms.q_rad[j] + a2 * (ms.lag_rad[j] - ms.q_rad[j]);
         ms.dq_radps[j] = ms.primed && dt_s > 0 ? (q - ms.q_rad[j]) / dt_s : 0.0;
         ms.q_rad[j] = q;
-        ts.q_rad[j] = q;
       }
       ms.primed = true;
-    } else {
-      for (int j = 0; j < nq; ++j) ts.q_rad[j] = last_cmd.q_rad[j];
     }
+  }
+  if (in.joints.flags == 0 && in.joints.n_joints == nq) {
+    for (int j = 0; j < nq; ++j) ts.q_rad[j] = in.joints.q_rad[j];
+  } else if (last_cmd.n_joints == nq) {
+    for (int j = 0; j < nq; ++j) ts.q_rad[j] = own_motion ? ms.q_rad[j] : last_cmd.q_rad[j];
   }  // else: keep the standing pose set at init
   // R_WP from the tilt (yaw does not matter for gravity). The IMU sits on the torso, above the
   // waist's yaw joint only, so its tilt is the pelvis's.
@@ -235,9 +239,9 @@ void PushEstimator::update_gravity(const SensorFrame& in, const JointCommand& la
         (Eigen::AngleAxisd(st_.imu.ref_pitch, Eigen::Vector3d::UnitY()) *
          Eigen::AngleAxisd(-st_.imu.ref_roll, Eigen::Vector3d::UnitX()))
             .toRotationMatrix();
-    model::gravity_torque(*model_, data_, std::span<const double>(ts.q_rad.data(), nq), R_ref,
+    model::gravity_torque(*model_, data_, std::span<const double>(ms.q_rad.data(), nq), R_ref,
                           model::Support::kDoubleByCom,
-                          std::span<double>(st_.motion.tau_ref_Nm.data(), nq));
+                          std::span<double>(ms.tau_ref_Nm.data(), nq));
     update_own_motion(dt_s);
   }
   if (share > cfg_.off_centre_share || 1.0 - share > cfg_.off_centre_share)

@@ -53,8 +53,8 @@ void Pipeline::step(const CycleInfo& cycle, bool overran, CycleRecord& out) {
   last_cmd_ = out.cmd;
 
   // A push is logged at its onset; region, class and size follow once the estimator has
-  // decided them (a window after the onset), and a push it withdraws as a foot slip stays
-  // in the log, marked.
+  // decided them (a window after the onset), and a push it withdraws (a foot slip, or no
+  // larger than the onset threshold) stays in the log, marked.
   if (out.est.push_onset) {
     open_event_ = -1;
     if (n_events_ < kMaxEvents) {
@@ -69,6 +69,7 @@ void Pipeline::step(const CycleInfo& cycle, bool overran, CycleRecord& out) {
   if (open_event_ >= 0) {
     DetectedPush& e = events_[open_event_];
     if (out.est.flags & kEstFootSlip) e.foot_slip = true;
+    if (out.est.flags & kEstWithdrawn) e.withdrawn = true;
     // Only while the push is active: on the cycle it ends, the estimate still carries the held
     // region but its direction is the instantaneous one again (about zero by then).
     if (out.est.push_active && out.est.region != PushRegion::kNone) {

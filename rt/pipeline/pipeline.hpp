@@ -42,6 +42,7 @@ struct DetectedPush {
   double push_Nm = 0;
   bool classified = false;  // the estimator decided region and class (it takes a window)
   bool foot_slip = false;   // withdrawn: the estimator recognised a foot slip, not a push
+  bool withdrawn = false;   // withdrawn: no larger than the onset threshold (kEstWithdrawn)
 };
 
 class Pipeline final {

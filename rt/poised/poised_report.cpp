@@ -78,6 +78,7 @@ void add_events_report(nlohmann::json& report, const rt::Pipeline& pipeline,
                         {"class", to_string(e.magnitude)},
                         {"classified", e.classified}};
     if (e.foot_slip) j["foot_slip"] = true;
+    if (e.withdrawn) j["withdrawn"] = true;
     const TruePush* match = nullptr;
     for (const TruePush& p : truth) {
       if (p.t_s <= t_s + 1e-9 && t_s - p.t_s <= 1.0) match = &p;

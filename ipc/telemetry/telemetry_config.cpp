@@ -98,11 +98,13 @@ TelemetryConfig load_telemetry_config(const std::string& file) {
 std::string shipped_dds_config() {
   namespace fs = std::filesystem;
   std::error_code ec;
-  // Installed: <prefix>/bin/<tool> next to <prefix>/share/poise/config.
+  // Installed (deploy/install_deploy.cmake.in): <prefix>/bin/<tool> with the configuration in
+  // <prefix>/etc/poise, or in /etc/poise when the prefix is /usr (the Debian package).
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
-    const fs::path installed =
-        exe.parent_path().parent_path() / "share/poise/config/dds/loopback.xml";
+    const fs::path prefix = exe.parent_path().parent_path();
+    const fs::path installed = prefix == "/usr" ? fs::path("/etc/poise/dds/loopback.xml")
+                                                : prefix / "etc/poise/dds/loopback.xml";
     if (fs::is_regular_file(installed, ec)) return installed.string();
   }
   // A build tree: the source tree's config.

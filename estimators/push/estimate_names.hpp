@@ -12,17 +12,21 @@ namespace poise {
 
 inline constexpr const char* to_string(PushRegion r) {
   constexpr const char* kNames[] = {"none", "R1", "R2", "R3", "R4", "R5",
-                                           "R6",   "R7", "R8", "R9", "R10"};
+                                    "R6",   "R7", "R8", "R9", "R10"};
   const auto i = static_cast<unsigned>(r);
   return i < sizeof kNames / sizeof kNames[0] ? kNames[i] : "invalid";
 }
 
 inline constexpr const char* to_string(MagnitudeClass m) {
   switch (m) {
-    case MagnitudeClass::kNone: return "none";
-    case MagnitudeClass::kSoft: return "soft";
-    case MagnitudeClass::kMedium: return "medium";
-    case MagnitudeClass::kHard: return "hard";
+    case MagnitudeClass::kNone:
+      return "none";
+    case MagnitudeClass::kSoft:
+      return "soft";
+    case MagnitudeClass::kMedium:
+      return "medium";
+    case MagnitudeClass::kHard:
+      return "hard";
   }
   return "invalid";
 }
@@ -48,10 +52,10 @@ inline constexpr const char* direction_name(int8_t sagittal, int8_t coronal) {
 
 // How many codes each enum has: the name tables above end there.
 inline constexpr int kPushRegionCount = 11;
-static_assert(std::string_view(to_string(static_cast<PushRegion>(kPushRegionCount - 1))) != "invalid" &&
-              std::string_view(to_string(static_cast<PushRegion>(kPushRegionCount))) == "invalid");
+static_assert(std::string_view(to_string(PushRegion{kPushRegionCount - 1})) != "invalid");
+static_assert(std::string_view(to_string(PushRegion{kPushRegionCount})) == "invalid");
 inline constexpr int kMagnitudeClassCount = 4;
-static_assert(std::string_view(to_string(static_cast<MagnitudeClass>(kMagnitudeClassCount - 1))) != "invalid" &&
-              std::string_view(to_string(static_cast<MagnitudeClass>(kMagnitudeClassCount))) == "invalid");
+static_assert(std::string_view(to_string(MagnitudeClass{kMagnitudeClassCount - 1})) != "invalid");
+static_assert(std::string_view(to_string(MagnitudeClass{kMagnitudeClassCount})) == "invalid");
 
 }  // namespace poise

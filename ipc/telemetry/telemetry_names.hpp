@@ -17,13 +17,15 @@ constexpr const char* name(int64_t code, int count) {
 }
 
 constexpr const char* policy_state(int64_t c) { return name<BalanceState>(c, kBalanceStateCount); }
-constexpr const char* reason(int64_t c) { return name<TransitionReason>(c, kTransitionReasonCount); }
+constexpr const char* reason(int64_t c) {
+  return name<TransitionReason>(c, kTransitionReasonCount);
+}
 constexpr const char* region(int64_t c) { return name<PushRegion>(c, kPushRegionCount); }
 constexpr const char* magnitude(int64_t c) { return name<MagnitudeClass>(c, kMagnitudeClassCount); }
 constexpr const char* push_height(int64_t c) { return name<PushHeight>(c, kPushHeightCount); }
+constexpr int8_t sign(int64_t v) { return v > 0 ? 1 : (v < 0 ? -1 : 0); }
 constexpr const char* direction(int64_t sagittal, int64_t coronal) {
-  return direction_name(static_cast<int8_t>(sagittal > 0 ? 1 : sagittal < 0 ? -1 : 0),
-                        static_cast<int8_t>(coronal > 0 ? 1 : coronal < 0 ? -1 : 0));
+  return direction_name(sign(sagittal), sign(coronal));
 }
 
 }  // namespace poise::telemetry_names

@@ -11,48 +11,66 @@ namespace poise {
 
 inline constexpr const char* to_string(BalanceState s) {
   switch (s) {
-    case BalanceState::kStanding: return "standing";
-    case BalanceState::kCountering: return "countering";
-    case BalanceState::kHolding: return "holding";
-    case BalanceState::kReturning: return "returning";
-    case BalanceState::kSafe: return "safe";
+    case BalanceState::kStanding:
+      return "standing";
+    case BalanceState::kCountering:
+      return "countering";
+    case BalanceState::kHolding:
+      return "holding";
+    case BalanceState::kReturning:
+      return "returning";
+    case BalanceState::kSafe:
+      return "safe";
   }
   return "invalid";
 }
 
 inline constexpr const char* to_string(TransitionReason r) {
   switch (r) {
-    case TransitionReason::kNone: return "none";
-    case TransitionReason::kPushDetected: return "push_detected";
-    case TransitionReason::kCurrentsSteady: return "currents_steady";
-    case TransitionReason::kCurrentsFalling: return "currents_falling";
-    case TransitionReason::kBackAtStance: return "back_at_stance";
-    case TransitionReason::kPushAgain: return "push_again";
-    case TransitionReason::kEstimateInvalid: return "estimate_invalid";
-    case TransitionReason::kEstimateRecovered: return "estimate_recovered";
-    case TransitionReason::kFallen: return "fallen";
+    case TransitionReason::kNone:
+      return "none";
+    case TransitionReason::kPushDetected:
+      return "push_detected";
+    case TransitionReason::kCurrentsSteady:
+      return "currents_steady";
+    case TransitionReason::kCurrentsFalling:
+      return "currents_falling";
+    case TransitionReason::kBackAtStance:
+      return "back_at_stance";
+    case TransitionReason::kPushAgain:
+      return "push_again";
+    case TransitionReason::kEstimateInvalid:
+      return "estimate_invalid";
+    case TransitionReason::kEstimateRecovered:
+      return "estimate_recovered";
+    case TransitionReason::kFallen:
+      return "fallen";
   }
   return "invalid";
 }
 
 inline constexpr const char* to_string(PushHeight h) {
   switch (h) {
-    case PushHeight::kUnknown: return "unknown";
-    case PushHeight::kHigh: return "high";
-    case PushHeight::kLow: return "low";
+    case PushHeight::kUnknown:
+      return "unknown";
+    case PushHeight::kHigh:
+      return "high";
+    case PushHeight::kLow:
+      return "low";
   }
   return "invalid";
 }
 
 // How many codes each enum has: the name tables above end there.
 inline constexpr int kBalanceStateCount = 5;
-static_assert(std::string_view(to_string(static_cast<BalanceState>(kBalanceStateCount - 1))) != "invalid" &&
-              std::string_view(to_string(static_cast<BalanceState>(kBalanceStateCount))) == "invalid");
+static_assert(std::string_view(to_string(BalanceState{kBalanceStateCount - 1})) != "invalid");
+static_assert(std::string_view(to_string(BalanceState{kBalanceStateCount})) == "invalid");
 inline constexpr int kTransitionReasonCount = 9;
-static_assert(std::string_view(to_string(static_cast<TransitionReason>(kTransitionReasonCount - 1))) != "invalid" &&
-              std::string_view(to_string(static_cast<TransitionReason>(kTransitionReasonCount))) == "invalid");
+static_assert(std::string_view(to_string(TransitionReason{kTransitionReasonCount - 1})) !=
+              "invalid");
+static_assert(std::string_view(to_string(TransitionReason{kTransitionReasonCount})) == "invalid");
 inline constexpr int kPushHeightCount = 3;
-static_assert(std::string_view(to_string(static_cast<PushHeight>(kPushHeightCount - 1))) != "invalid" &&
-              std::string_view(to_string(static_cast<PushHeight>(kPushHeightCount))) == "invalid");
+static_assert(std::string_view(to_string(PushHeight{kPushHeightCount - 1})) != "invalid");
+static_assert(std::string_view(to_string(PushHeight{kPushHeightCount})) == "invalid");
 
 }  // namespace poise

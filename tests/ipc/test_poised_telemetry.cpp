@@ -37,8 +37,8 @@ std::set<std::string> urdf_joint_names() {
   const std::string urdf = read_file(kConfigDir + "robots/tigerbot/tigerbot.urdf");
   std::set<std::string> names;
   const std::regex joint(R"re(<joint\s+name="([^"]+)"\s+type="([^"]+)")re");
-  for (auto it = std::sregex_iterator(urdf.begin(), urdf.end(), joint); it != std::sregex_iterator();
-       ++it) {
+  for (auto it = std::sregex_iterator(urdf.begin(), urdf.end(), joint);
+       it != std::sregex_iterator(); ++it) {
     if ((*it)[2] != "fixed") names.insert((*it)[1]);
   }
   return names;
@@ -139,9 +139,9 @@ TEST(PoisedTelemetry, a_monitor_with_no_flags_sees_poised_started_with_its_defau
       {POISE_MONITOR_BIN, "--plain", "--until-publisher-stops", "--duration", "60"}, out);
   ASSERT_TRUE(monitor.started());
   std::this_thread::sleep_for(seconds(2));  // the monitor's readers are up
-  test::ChildProcess poised({POISED_BIN, "--config", kConfigDir + "tigerbot.yaml", "--driver",
-                             "sim", "--duration", "3"},
-                            out + ".poised");
+  test::ChildProcess poised(
+      {POISED_BIN, "--config", kConfigDir + "tigerbot.yaml", "--driver", "sim", "--duration", "3"},
+      out + ".poised");
   ASSERT_TRUE(poised.wait(seconds(60)));
   EXPECT_EQ(poised.exit_code(), 0);
   ASSERT_TRUE(monitor.wait(seconds(30)));

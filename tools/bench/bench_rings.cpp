@@ -51,8 +51,9 @@ void unpin() {
 
 // A ring with cached indices, the design of rigtorp/SPSCQueue: a write index and a read
 // index, each on its own cache line, and each side keeping a private copy of the other side's
-// index, refreshed only when the copy says full (producer) or empty (consumer). So the shared index lines move between the cores once
-// per lap of the other side rather than once per element. Slots are packed, one slot kept
+// index, refreshed only when the copy says full (producer) or empty (consumer). So the shared
+// index lines move between the cores once per lap of the other side rather than once per
+// element. Slots are packed, one slot kept
 // free to tell full from empty, and a line of padding either side of the slot array keeps
 // neighbouring allocations off its first and last lines.
 template <typename T>

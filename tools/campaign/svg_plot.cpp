@@ -31,8 +31,11 @@ void write_trial_svg(const std::string& path, const TrialResult& r,
     }
     return s;
   };
-  svg::Panel a{"Joint currents over standing (ADC counts, as the board reports them)", "counts",
-               {}, {}, true};
+  svg::Panel a{"Joint currents over standing (ADC counts, as the board reports them)",
+               "counts",
+               {},
+               {},
+               true};
   for (std::size_t c = 0; c < channel_names.size(); ++c) {
     a.series.push_back(series(channel_names[c], [c](const SeriesPoint& p) {
       return c < p.counts_over.size() ? p.counts_over[c] : 0.0;

@@ -12,8 +12,8 @@
 
 #include "rt/cli_args.hpp"
 #include "rt/config_error.hpp"
-#include "rt/poised/telemetry_fill.hpp"
 #include "rt/pipeline/recording_format.hpp"
+#include "rt/poised/telemetry_fill.hpp"
 #include "tools/export/mcap_writer.hpp"
 #include "tools/export/recording_robot.hpp"
 #include "tools/export/ros2_export.hpp"
@@ -96,7 +96,8 @@ int run(int argc, char** argv) {
     write(kEstimate, r.t_ns, estimate_cdr(r, names));
     write(kPolicy, r.t_ns, policy_cdr(r));
     const int n = fill.events(r, events);
-    for (int k = 0; k < n; ++k) write(kEvents, r.t_ns, event_cdr(events[static_cast<std::size_t>(k)]));
+    for (int k = 0; k < n; ++k)
+      write(kEvents, r.t_ns, event_cdr(events[static_cast<std::size_t>(k)]));
   }
   w.close();
 

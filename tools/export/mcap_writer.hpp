@@ -59,7 +59,7 @@ class McapWriter final {
   std::string path_;
   std::FILE* file_ = nullptr;
   bool failed_ = false;
-  uint64_t offset_ = 0;    // bytes written so far
+  uint64_t offset_ = 0;  // bytes written so far
   std::vector<Schema> schemas_;
   std::vector<Channel> channels_;
   std::vector<ChunkIndex> chunk_indexes_;

@@ -20,9 +20,9 @@ RecordingRobot recording_robot(const std::string& recording, const rt::Recording
     try {
       r.robot_yaml = load_poised_config(config).robot;
     } catch (const ConfigError& e) {
-      throw ConfigError(recording, "config",
-                        "cannot read the configuration it names (" + std::string(e.what()) +
-                            "); give --robot");
+      throw ConfigError(
+          recording, "config",
+          "cannot read the configuration it names (" + std::string(e.what()) + "); give --robot");
     }
   }
   const model::RobotModel m = model::load_robot_model(r.robot_yaml);

@@ -46,7 +46,8 @@ const std::array<Ros2Schema, kRos2TopicCount>& schemas() {
                     {{"geometry_msgs/Quaternion", "float64 x\nfloat64 y\nfloat64 z\nfloat64 w\n"},
                      {"geometry_msgs/Vector3", "float64 x\nfloat64 y\nfloat64 z\n"}});
     return std::array<Ros2Schema, kRos2TopicCount>{{
-        {"/poise/joint_states", "sensor_msgs/msg/JointState", with_deps(joint_state, header_deps())},
+        {"/poise/joint_states", "sensor_msgs/msg/JointState",
+         with_deps(joint_state, header_deps())},
         {"/poise/joint_feedback", "sensor_msgs/msg/JointState",
          with_deps(joint_state, header_deps())},
         {"/poise/imu", "sensor_msgs/msg/Imu",
@@ -106,7 +107,9 @@ std::size_t joints(const rt::CycleRecord& r, const Ros2Names& n) {
 
 }  // namespace
 
-const Ros2Schema& ros2_schema(Ros2Topic topic) { return schemas()[static_cast<std::size_t>(topic)]; }
+const Ros2Schema& ros2_schema(Ros2Topic topic) {
+  return schemas()[static_cast<std::size_t>(topic)];
+}
 
 std::vector<uint8_t> joint_states_cdr(const rt::CycleRecord& r, const Ros2Names& n) {
   CdrWriter w;
@@ -172,9 +175,9 @@ std::vector<uint8_t> estimate_cdr(const rt::CycleRecord& r, const Ros2Names& n) 
   put_header(w, r.t_ns, "");
   w.put(e.flags);
   for (double v : {e.sagittal_Nm, e.sagittal_rate_Nmps, e.coronal_Nm, e.coronal_rate_Nmps,
-                   e.sagittal_counts, e.coronal_counts, e.sagittal_counts_dif,
-                   e.coronal_counts_dif, e.tilt_pitch_rad, e.tilt_roll_rad, e.pitch_rate_radps,
-                   e.roll_rate_radps, e.accel_fwd_mps2, e.accel_left_mps2, e.load_share_left}) {
+                   e.sagittal_counts, e.coronal_counts, e.sagittal_counts_dif, e.coronal_counts_dif,
+                   e.tilt_pitch_rad, e.tilt_roll_rad, e.pitch_rate_radps, e.roll_rate_radps,
+                   e.accel_fwd_mps2, e.accel_left_mps2, e.load_share_left}) {
     w.put(v);
   }
   w.put_string(to_string(e.region));

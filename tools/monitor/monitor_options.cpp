@@ -12,7 +12,10 @@ const char* const kMonitorUsage =
     "                     [--dds-config FILE] [--prefix P] [--ros-ns NS] [--refresh HZ]\n"
     "                     [--plain] [--until-publisher-stops]\n"
     "topics: currents commands imu estimates state timing events status\n"
-    "        ros_joint_states ros_imu ros_external_torque (default: all but ros_*)\n";
+    "        ros_joint_states ros_imu ros_external_torque (default: all but ros_*)\n"
+    "With no flags it subscribes on domain 0 with the DDS configuration poised finds:\n"
+    "POISE_DDS_CONFIG, else (with CYCLONEDDS_URI set) Cyclone's own, else the shipped\n"
+    "config/dds/loopback.xml; --dds-config names another file (docs/telemetry.md).\n";
 
 MonitorOptions parse_monitor_options(int argc, const char* const* argv) {
   MonitorOptions o;

@@ -128,7 +128,8 @@ std::string render_monitor_view(const MonitorState& s, const TelemetrySubscriber
         std::min<std::size_t>(s.have_estimates ? s.estimates.n_joints : s.commands.n_joints, 24);
     for (std::size_t j = 0; j < n; ++j) {
       const bool valid = s.have_estimates && ((s.estimates.joint_valid_mask >> j) & 1u) != 0;
-      appendf(out, "  %-12s", name_or_index(st.joint_labels.empty() ? st.joint_names : st.joint_labels, j, "joint").c_str());
+      const auto& labels = st.joint_labels.empty() ? st.joint_names : st.joint_labels;
+      appendf(out, "  %-12s", name_or_index(labels, j, "joint").c_str());
       if (s.have_commands) {
         appendf(out, " %+9.4f", s.commands.q_cmd_rad[j]);
       } else {

@@ -16,14 +16,16 @@
 #include "ipc/telemetry/telemetry_names.hpp"
 #include "rt/cli_args.hpp"
 #include "rt/config_error.hpp"
-#include "rt/poised/telemetry_fill.hpp"
 #include "rt/pipeline/recording_format.hpp"
+#include "rt/poised/telemetry_fill.hpp"
 #include "tools/export/recording_robot.hpp"
 #include "tools/svg/svg_figure.hpp"
 
 namespace {
 
-constexpr const char* kHelp = R"(usage: poise-plot RUN.rec --out DIR [--robot ROBOT.yaml] [--before S] [--after S]
+constexpr const char* kHelp =
+    R"(usage: poise-plot RUN.rec --out DIR [--robot ROBOT.yaml] [--before S]
+                  [--after S]
 Draws a poised recording (poised --record) as SVG figures in DIR, against time (s):
   run.svg        the whole run
   push_N.svg     each detected push, from --before s before its onset to --after s after
@@ -71,17 +73,26 @@ poise::svg::Figure figure(const poise::rt::Recording& rec, const poise::Recordin
   f.t1 = t1;
   for (const Event& e : events) f.markers.push_back({e.t_s, e.label});
   const std::size_t nc = rec.header.n_channels;
-  Panel currents{"Joint currents per channel (ADC counts, as the board reports them)", "counts",
-                 {}, {}, false};
+  Panel currents{"Joint currents per channel (ADC counts, as the board reports them)",
+                 "counts",
+                 {},
+                 {},
+                 false};
   currents.series.resize(nc);
   for (std::size_t c = 0; c < nc; ++c) {
-    currents.series[c].name = c < robot.channel_names.size() ? robot.channel_names[c]
-                                                             : "ch" + std::to_string(c);
+    currents.series[c].name =
+        c < robot.channel_names.size() ? robot.channel_names[c] : "ch" + std::to_string(c);
   }
-  Panel sums{"Summed currents over standing: sagittal and coronal (Current_sum)", "counts",
-             {{"sagittal", {}, {}, false}, {"coronal", {}, {}, false}}, {}, true};
-  Panel tilt{"Tilt from the IMU (pitch positive forwards, roll positive left)", "deg",
-             {{"pitch", {}, {}, false}, {"roll", {}, {}, false}}, {}, true};
+  Panel sums{"Summed currents over standing: sagittal and coronal (Current_sum)",
+             "counts",
+             {{"sagittal", {}, {}, false}, {"coronal", {}, {}, false}},
+             {},
+             true};
+  Panel tilt{"Tilt from the IMU (pitch positive forwards, roll positive left)",
+             "deg",
+             {{"pitch", {}, {}, false}, {"roll", {}, {}, false}},
+             {},
+             true};
   Panel state{"Policy state", "", {{"state", {}, {}, true}}, {}, true};
   for (int s = 0; s < poise::kBalanceStateCount; ++s) {
     state.y_names.emplace_back(poise::to_string(static_cast<poise::BalanceState>(s)));
@@ -134,7 +145,8 @@ int run(int argc, char** argv) {
   const double after = args.real("--after", 1.2, 0.01, 60.0);
   const poise::rt::Recording rec = poise::rt::read_recording(input);
   if (rec.cycles.empty()) throw poise::ConfigError(input, "cycles", "the recording has none");
-  const poise::RecordingRobot robot = poise::recording_robot(input, rec.header, args.str("--robot", ""));
+  const poise::RecordingRobot robot =
+      poise::recording_robot(input, rec.header, args.str("--robot", ""));
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
   if (ec) throw poise::ConfigError(out, "--out", "cannot create: " + ec.message());

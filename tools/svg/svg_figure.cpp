@@ -19,11 +19,16 @@ constexpr int kW = 860, kH = 200, kX = 70, kGap = 60, kTop = 50;
 std::string escape(const std::string& s) {
   std::string o;
   for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else if (c == '\'') o += "&apos;";
-    else o += c;
+    if (c == '<')
+      o += "&lt;";
+    else if (c == '>')
+      o += "&gt;";
+    else if (c == '&')
+      o += "&amp;";
+    else if (c == '\'')
+      o += "&apos;";
+    else
+      o += c;
   }
   return o;
 }
@@ -155,7 +160,8 @@ std::string render(const Figure& f) {
   os << "<svg xmlns='http://www.w3.org/2000/svg' width='1000' height='" << height
      << "' font-family='sans-serif'>\n<rect width='100%' height='100%' fill='white'/>\n"
      << "<text x='70' y='22' font-size='15'>" << escape(f.title) << "</text>\n";
-  for (int i = 0; i < n; ++i) draw_panel(os, f, f.panels[static_cast<std::size_t>(i)], kTop + i * (kH + kGap));
+  for (int i = 0; i < n; ++i)
+    draw_panel(os, f, f.panels[static_cast<std::size_t>(i)], kTop + i * (kH + kGap));
   // Marker labels once, above the first panel.
   if (n > 0) {
     const double span_t = f.t1 > f.t0 ? f.t1 - f.t0 : 1.0;

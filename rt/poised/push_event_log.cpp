@@ -3,8 +3,8 @@
 namespace poise {
 
 // A push is logged at its onset; region, class and size follow once the estimator has decided
-// them (a window after the onset), and a push it withdraws as a foot slip stays in the log,
-// marked.
+// them (a window after the onset), and a push it withdraws (a foot slip, or no larger than the
+// onset threshold) stays in the log, marked.
 void PushEventLog::record(const Estimate& est, int64_t t_ns) {
   if (est.push_onset) {
     open_ = -1;
@@ -20,6 +20,7 @@ void PushEventLog::record(const Estimate& est, int64_t t_ns) {
   if (open_ < 0) return;
   DetectedPush& e = events_[open_];
   if (est.flags & kEstFootSlip) e.foot_slip = true;
+  if (est.flags & kEstWithdrawn) e.withdrawn = true;
   // Only while the push is active: on the cycle it ends, the estimate still carries the held
   // region but its direction is the instantaneous one again (about zero by then).
   if (est.push_active && est.region != PushRegion::kNone) {

@@ -2,7 +2,7 @@
 # Absent fields keep their defaults (policy/balance/policy_config.hpp); unknown ones are errors.
 robot: ../robots/tigerbot/tigerbot.yaml
 pose_table: pose_table.yaml
-controller: poise            # poise | thesis | passive | ankle | hip
+controller: poise            # poise | thesis | passive | ankle | hip | imu_step
 
 limits:
   servo_speed_radps: 9.5     # RS-1270: 60 deg / 0.11 s
@@ -75,6 +75,30 @@ return:
   approach_side: 1
   settle_speed_radps: 0.5
   at_stance_rad: 0.002
+
+# The capture step (policy/balance/capture_step.hpp, docs/policy.md): poise and the imu_step
+# baseline step when the capture point (linear inverted pendulum over the soles, from the robot
+# model's standing COM and soles) lies beyond the soles by more than recoverable_m. poise also
+# moves the prediction by the push torque the currents measure, as if it lasted push_horizon_s.
+step:
+  enabled: true              # poise steps (imu_step always does)
+  recoverable_m: 0.0
+  push_horizon_s: 0.05
+  margin_m: 0.02             # the stepping sole's centre lands this far beyond the capture point
+  max_step_m: 0.15           # within this of the foot's standing place
+  min_width_m: 0.08          # sole centres at least this far apart sideways: no leg crossing
+  lift_m: 0.025
+  press_m: 0.005
+  swing_min_s: 0.12
+  stance_drop_m: 0.0         # the stance knee bends: the hips come down, the swing foot reaches further
+  replan_until: 0.7          # the landing point follows the capture point for this share of the swing
+  recentre_s: 0.3            # after touchdown: pelvis level and over the middle of the feet
+  still_radps: 0.3
+  settle_max_s: 0.8
+  shift_s: 0.45              # the return: pelvis over the stance foot, and back
+  return_swing_s: 0.35       # the return: the stepped foot back beside the stance foot
+  second_step_m: 0.01
+  max_reach_m: 0.295         # hip to ankle centre; thigh + shin = 0.30
 
 safe:
   recover_cycles: 20

@@ -354,6 +354,8 @@ RobotModel load_robot_model(const std::string& yaml_path) {
         const auto& b = static_cast<const urdf::Box&>(*col->geometry);
         const Pose X_FB = to_pose(col->origin);
         leg.p_F_sole = X_FB * Eigen::Vector3d(0, 0, -0.5 * b.dim.z);
+        leg.sole_length_m = b.dim.x;  // the box is axis-aligned with the foot frame (TigerBot)
+        leg.sole_width_m = b.dim.y;
         have_sole = true;
         break;
       }

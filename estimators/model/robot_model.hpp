@@ -68,6 +68,7 @@ struct Leg {
   double thigh_m = 0.0;                                // hip centre to knee axis
   double shin_m = 0.0;                                 // knee axis to ankle centre
   Eigen::Vector3d p_F_sole = Eigen::Vector3d::Zero();  // sole centre in the foot frame
+  double sole_length_m = 0.0, sole_width_m = 0.0;       // the sole box's x and y sizes
   DhTable dh;
 };
 

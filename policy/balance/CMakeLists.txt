@@ -5,6 +5,7 @@ pkg_check_modules(POLICY_URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 add_library(poise_policy STATIC
   balance_state_machine.cpp
   body_feedback.cpp
+  capture_step.cpp
   damped_law.cpp
   imu_pd_controller.cpp
   joint_limiter.cpp

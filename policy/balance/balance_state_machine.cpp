@@ -8,8 +8,20 @@ void BalanceStateMachine::step(const BalanceSignals& s, int64_t t_ns, PolicyOutp
   if (state_ != BalanceState::kSafe && (s.fallen || s.unsafe)) {
     next = BalanceState::kSafe;
     why = s.fallen ? TransitionReason::kFallen : TransitionReason::kEstimateInvalid;
+  } else if (s.step && state_ != BalanceState::kSafe && state_ != BalanceState::kStepping &&
+             state_ != BalanceState::kLanding) {
+    next = BalanceState::kStepping, why = TransitionReason::kCaptureOutside;
   } else {
     switch (state_) {
+      case BalanceState::kStepping:
+        if (s.placed) next = BalanceState::kLanding, why = TransitionReason::kFootPlaced;
+        break;
+      case BalanceState::kLanding:
+        if (s.landed)
+          next = BalanceState::kReturning, why = TransitionReason::kLandedStill;
+        else if (s.landed_timeout)
+          next = BalanceState::kReturning, why = TransitionReason::kLandedTimeout;
+        break;
       case BalanceState::kSafe:
         if (s.recovered) next = BalanceState::kStanding, why = TransitionReason::kEstimateRecovered;
         break;
@@ -52,6 +64,10 @@ const char* to_string(BalanceState s) {
       return "returning";
     case BalanceState::kSafe:
       return "safe";
+    case BalanceState::kStepping:
+      return "stepping";
+    case BalanceState::kLanding:
+      return "landing";
   }
   return "?";
 }
@@ -76,6 +92,14 @@ const char* to_string(TransitionReason r) {
       return "estimate_recovered";
     case TransitionReason::kFallen:
       return "fallen";
+    case TransitionReason::kCaptureOutside:
+      return "capture_outside";
+    case TransitionReason::kFootPlaced:
+      return "foot_placed";
+    case TransitionReason::kLandedStill:
+      return "landed_still";
+    case TransitionReason::kLandedTimeout:
+      return "landed_timeout";
   }
   return "?";
 }

@@ -1,6 +1,6 @@
 #pragma once
 // standing -> countering -> holding -> returning -> standing, and safe from anywhere (SPEC §8,
-// DESIGN "Safety"). The response laws decide what the signals mean; this class only orders
+// DESIGN "Safety"). With a capture step: any of those -> stepping -> landing -> returning. The response laws decide what the signals mean; this class only orders
 // the states and records why each transition happened. RT-safe.
 
 #include <cstdint>
@@ -18,6 +18,8 @@ struct BalanceSignals {
   bool rising = false;     // the push is still growing
   bool release = false;    // the push is over and the body is still: go back
   bool at_stance = false;  // the command is back at the standing pose (approach done)
+  // The capture step (capture_step.hpp): started, foot placed, landed (still or timed out).
+  bool step = false, placed = false, landed = false, landed_timeout = false;
 };
 
 class BalanceStateMachine final {

@@ -3,7 +3,9 @@
 // through all its states.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
+#include <ctime>
 
 #include "policy/balance/make_controller.hpp"
 
@@ -33,7 +35,7 @@ poise::Estimate push_estimate(int64_t cycle) {
 void BM_policy_step(benchmark::State& st, const char* name) {
   static const poise::policy::PolicySetup setup =
       poise::policy::load_policy_setup(POISE_POLICY_CONFIG);
-  auto ctl = poise::policy::make_controller(name, setup.joints, setup.table, setup.cfg);
+  auto ctl = poise::policy::make_controller(name, setup.joints, setup.table, setup.cfg, &*setup.robot);
   poise::SensorFrame in{};
   poise::PolicyOutput out{};
   int64_t cycle = 0;
@@ -50,5 +52,54 @@ BENCHMARK_CAPTURE(BM_policy_step, thesis, "thesis");
 BENCHMARK_CAPTURE(BM_policy_step, passive, "passive");
 BENCHMARK_CAPTURE(BM_policy_step, ankle, "ankle");
 BENCHMARK_CAPTURE(BM_policy_step, hip, "hip");
+BENCHMARK_CAPTURE(BM_policy_step, imu_step, "imu_step");
+
+// The capture step (issue 15) at 1 kHz: every 4 s a backward fall that the stance cannot hold
+// (tilt and rate as the simulated robot shows them 0.1 s into a 15 N·m chest push), so the step
+// runs decision, swing, landing and the return step once per 4000 cycles. max_cpu_ns: the slowest
+// cycle seen in the thread's CPU time (the decision and the phase changes solve the most IK; wall
+// time on a shared machine would measure preemption).
+poise::Estimate falling_estimate(int64_t cycle) {
+  poise::Estimate e;
+  e.flags = 0;
+  const double t = static_cast<double>(cycle % 4000) * 0.001;
+  if (t > 1.5 && t < 1.7) {
+    e.pitch_rate_radps = -1.5;
+    e.tilt_pitch_rad = -1.5 * (t - 1.5);
+    e.sagittal_Nm = 8.0;
+    e.sagittal_dir = -1;
+    e.push_active = true;
+    e.region = poise::PushRegion::kR1;
+  }
+  return e;
+}
+
+void BM_capture_step(benchmark::State& st, const char* name) {
+  static const poise::policy::PolicySetup setup =
+      poise::policy::load_policy_setup(POISE_POLICY_CONFIG);
+  auto ctl = poise::policy::make_controller(name, setup.joints, setup.table, setup.cfg,
+                                            &*setup.robot);
+  poise::SensorFrame in{};
+  poise::PolicyOutput out{};
+  int64_t cycle = 0, steps = 0, worst_ns = 0;
+  for (auto _ : st) {
+    const poise::Estimate e = falling_estimate(cycle);
+    timespec a{}, b{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &a);
+    ctl->step(e, in, cycle * 1'000'000, out);
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b);
+    if (cycle >= 4000)  // the first step warms the caches
+      worst_ns = std::max<int64_t>(worst_ns, (b.tv_sec - a.tv_sec) * 1'000'000'000 +
+                                               (b.tv_nsec - a.tv_nsec));
+    steps += out.transition && out.state == poise::BalanceState::kStepping;
+    benchmark::DoNotOptimize(out);
+    ++cycle;
+  }
+  st.counters["max_cpu_ns"] = static_cast<double>(worst_ns);
+  st.counters["steps"] = static_cast<double>(steps);
+}
+
+BENCHMARK_CAPTURE(BM_capture_step, poise, "poise")->Iterations(40000);
+BENCHMARK_CAPTURE(BM_capture_step, imu_step, "imu_step")->Iterations(40000);
 
 }  // namespace

@@ -10,6 +10,9 @@
 // pose table. The same limiter and safe stance as the pose controller; the
 // state is standing, or countering while the offset is larger than 0.01 rad.
 
+#include <memory>
+
+#include "policy/balance/capture_step.hpp"
 #include "policy/balance/imu_axes.hpp"
 #include "policy/balance/joint_limiter.hpp"
 #include "policy/balance/policy_config.hpp"
@@ -20,11 +23,16 @@ namespace poise::policy {
 
 enum class PdStrategy : uint8_t { kAnkle, kHip };
 
+// With a robot model (the imu_step baseline, issue 15) it also takes poise's capture step
+// (capture_step.hpp), decided from the IMU alone: the capture point from the tilt and rate, no
+// push estimate. standing/countering -> stepping -> landing -> returning -> standing.
 class ImuPdController final : public PolicyStage {
  public:
-  ImuPdController(const PolicyJoints& pj, const PolicyConfig& cfg, PdStrategy strategy);
+  ImuPdController(const PolicyJoints& pj, const PolicyConfig& cfg, PdStrategy strategy,
+                  const model::RobotModel* step_robot = nullptr);
   void step(const Estimate& est, const SensorFrame& in, int64_t t_ns, PolicyOutput& out) override;
   const JointLimiter& limiter() const { return limiter_; }
+  const CaptureStep* capture_step() const { return step_.get(); }
 
  private:
   PolicyJoints pj_;
@@ -33,6 +41,8 @@ class ImuPdController final : public PolicyStage {
   PdStrategy strategy_;
   JointLimiter limiter_;
   TiltReference ref_;
+  std::unique_ptr<CaptureStep> step_;
+  bool after_step_ = false;  // the step is done; the command goes back to the stance
   BalanceState state_ = BalanceState::kStanding;
   int64_t last_t_ns_ = 0;
   bool started_ = false;

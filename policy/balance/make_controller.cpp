@@ -7,27 +7,36 @@
 namespace poise::policy {
 
 const std::vector<std::string>& controller_names() {
-  static const std::vector<std::string> names = {"poise", "thesis", "passive", "ankle", "hip"};
+  static const std::vector<std::string> names = {"poise", "thesis", "passive", "ankle", "hip",
+                                                  "imu_step"};
   return names;
 }
 
 std::unique_ptr<PolicyStage> make_controller(const std::string& name, const PolicyJoints& pj,
-                                             const PoseTable& table, const PolicyConfig& cfg) {
-  if (name == "poise") return std::make_unique<PoseController>(pj, table, cfg, false);
+                                             const PoseTable& table, const PolicyConfig& cfg,
+                                             const model::RobotModel* robot) {
+  if (name == "poise") return std::make_unique<PoseController>(pj, table, cfg, false, robot);
   if (name == "thesis") return std::make_unique<PoseController>(pj, table, cfg, true);
   if (name == "passive") return std::make_unique<PassiveController>(pj, cfg);
   if (name == "ankle") return std::make_unique<ImuPdController>(pj, cfg, PdStrategy::kAnkle);
   if (name == "hip") return std::make_unique<ImuPdController>(pj, cfg, PdStrategy::kHip);
+  if (name == "imu_step") {
+    if (!robot)
+      throw ConfigError(cfg.path.empty() ? "command line" : cfg.path, "controller",
+                        "imu_step needs the robot model (the step planner's)");
+    return std::make_unique<ImuPdController>(pj, cfg, PdStrategy::kAnkle, robot);
+  }
   throw ConfigError(cfg.path.empty() ? "command line" : cfg.path, "controller",
-                    "unknown controller '" + name + "' (poise, thesis, passive, ankle, hip)");
+                    "unknown controller '" + name +
+                        "' (poise, thesis, passive, ankle, hip, imu_step)");
 }
 
 PolicySetup load_policy_setup(const std::string& config_path) {
   PolicySetup s;
   s.cfg = load_policy_config(config_path);
   s.joints = load_policy_joints(s.cfg.robot_yaml);
-  const model::RobotModel robot = model::load_robot_model(s.cfg.robot_yaml);
-  s.table = load_pose_table(s.cfg.pose_table_yaml, s.joints, &robot);
+  s.robot = model::load_robot_model(s.cfg.robot_yaml);
+  s.table = load_pose_table(s.cfg.pose_table_yaml, s.joints, &*s.robot);
   return s;
 }
 

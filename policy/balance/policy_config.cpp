@@ -26,6 +26,10 @@ class Section {
     v = f_.integer(key, lo, hi, v);
     return *this;
   }
+  Section& known_also(const char* key) {
+    keys_.push_back(key);
+    return *this;
+  }
   void done() const { f_.known(keys_); }
 
  private:
@@ -54,7 +58,7 @@ PolicyConfig load_policy_config(const std::string& path) {
   c.pose_table_yaml = root.file_path("pose_table");
   root.opt("controller", c.controller);
   root.known({"robot", "pose_table", "controller", "limits", "thesis", "damped", "feedback",
-              "ankle", "hip", "return", "safe"});
+              "ankle", "hip", "return", "step", "safe"});
 
   Section(root.at("limits"))
       .num("servo_speed_radps", c.limits.servo_speed_radps, 0.01, 100)
@@ -117,6 +121,31 @@ PolicyConfig load_policy_config(const std::string& path) {
     throw ConfigError(path, "return.approach_side", "must be +1 or -1");
   if (c.ret.approach_rad > 0 && c.ret.at_stance_rad >= c.ret.approach_rad)
     throw ConfigError(path, "return.at_stance_rad", "must be below approach_rad");
+  auto& st = c.step;
+  {
+    const yaml::Fields sf = root.at("step");
+    if (sf.defined()) sf.opt("enabled", st.enabled);
+    Section(sf)
+        .num("recoverable_m", st.recoverable_m, -0.1, 0.2)
+        .num("push_horizon_s", st.push_horizon_s, 0, 0.5)
+        .num("margin_m", st.margin_m, -0.05, 0.1)
+        .num("max_step_m", st.max_step_m, 0, 0.3)
+        .num("min_width_m", st.min_width_m, 0, 0.3)
+        .num("lift_m", st.lift_m, 0, 0.1)
+        .num("press_m", st.press_m, 0, 0.03)
+        .num("swing_min_s", st.swing_min_s, 0.02, 2)
+        .num("stance_drop_m", st.stance_drop_m, 0, 0.1)
+        .num("replan_until", st.replan_until, 0, 1)
+        .num("recentre_s", st.recentre_s, 0.01, 5)
+        .num("still_radps", st.still_radps, 0, 10)
+        .num("settle_max_s", st.settle_max_s, 0, 10)
+        .num("shift_s", st.shift_s, 0.01, 5)
+        .num("return_swing_s", st.return_swing_s, 0.01, 5)
+        .num("second_step_m", st.second_step_m, 0, 0.2)
+        .num("max_reach_m", st.max_reach_m, 0.05, 1)
+        .known_also("enabled")
+        .done();
+  }
   Section(root.at("safe"))
       .integer("recover_cycles", c.safe.recover_cycles, 1, 100000)
       .num("speed_radps", c.safe.speed_radps, 0.01, 100)

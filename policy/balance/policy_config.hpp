@@ -91,6 +91,29 @@ struct ReturnSettings {
   double at_stance_rad = 0.002;  // within this of the target counts as arrived
 };
 
+// The capture step (capture_step.hpp): when to step, where, and how fast. Lengths in the ground
+// frame (x forward, y left), times in seconds.
+struct StepSettings {
+  bool enabled = true;           // poise steps (the IMU-only stepping baseline always does)
+  double recoverable_m = 0.0;    // a capture point this far outside the soles is still held
+  double push_horizon_s = 0.05;  // currents: the measured push torque is assumed to last this long
+  double margin_m = 0.02;        // the stepping sole's centre lands this far beyond the capture point
+  double max_step_m = 0.12;      // landing within this of the foot's standing place
+  double min_width_m = 0.08;     // sole centres at least this far apart sideways (no crossing)
+  double lift_m = 0.025;         // swing height of the sole
+  double press_m = 0.005;        // the placed foot is commanded this far below the floor
+  double swing_min_s = 0.12;     // the swing lasts at least this long
+  double stance_drop_m = 0.0;    // the stance leg bends this much in the swing (reach)
+  double replan_until = 0.7;     // share of the swing during which the landing point follows ξ
+  double recentre_s = 0.3;       // after touchdown: pelvis level and over the middle of the feet
+  double still_radps = 0.3;      // landed: the body is still below this rate
+  double settle_max_s = 0.8;     // ... or this long after touchdown
+  double shift_s = 0.45;         // return: pelvis over the stance foot, and back
+  double return_swing_s = 0.35;  // return: the stepped foot back beside the stance foot
+  double second_step_m = 0.01;   // the return steps only if the foot landed this far away
+  double max_reach_m = 0.295;    // hip centre to ankle centre at most (thigh + shin 0.30)
+};
+
 struct SafeSettings {
   int recover_cycles = 20;   // consecutive valid estimates before leaving safe
   double speed_radps = 2.0;  // the safe stance is approached at this speed
@@ -108,6 +131,7 @@ struct PolicyConfig {
   PdSettings ankle{1.0, 0.05, 1.0, 0.05, 0.35};
   PdSettings hip{1.5, 0.08, 1.0, 0.05, 0.5};
   ReturnSettings ret;
+  StepSettings step;
   SafeSettings safe;
 };
 

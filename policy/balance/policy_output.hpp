@@ -9,7 +9,16 @@
 
 namespace poise {
 
-enum class BalanceState : uint8_t { kStanding = 0, kCountering, kHolding, kReturning, kSafe };
+// Codes are published (telemetry's policy_state): new states go at the end.
+enum class BalanceState : uint8_t {
+  kStanding = 0,
+  kCountering,
+  kHolding,
+  kReturning,
+  kSafe,
+  kStepping,  // a capture step's swing: one foot in the air (capture_step.hpp)
+  kLanding,   // both feet down after the step, re-centring over them
+};
 
 // Why the state machine moved (recorded with every transition).
 enum class TransitionReason : uint8_t {
@@ -22,6 +31,11 @@ enum class TransitionReason : uint8_t {
   kEstimateInvalid,   // any → safe
   kEstimateRecovered, // safe → standing
   kFallen,            // any → safe
+  kCaptureOutside,    // standing/countering/holding/returning → stepping: the capture point left
+                      // what the stance can hold
+  kFootPlaced,        // stepping → landing
+  kLandedStill,       // landing → returning (the return step): the body came to rest
+  kLandedTimeout,     // landing → returning: still moving after step.settle_max_s
 };
 
 struct PolicyOutput {

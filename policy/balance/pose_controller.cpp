@@ -8,7 +8,8 @@
 namespace poise::policy {
 
 PoseController::PoseController(const PolicyJoints& pj, const PoseTable& table,
-                               const PolicyConfig& cfg, bool thesis_law)
+                               const PolicyConfig& cfg, bool thesis_law,
+                               const model::RobotModel* robot)
     : pj_(pj),
       table_(table),
       cfg_(cfg),
@@ -20,6 +21,9 @@ PoseController::PoseController(const PolicyJoints& pj, const PoseTable& table,
   else
     law_ = std::make_unique<DampedLaw>(cfg_.damped, table_);
   limiter_.init(pj_, cfg_.limits);
+  if (robot && cfg_.step.enabled && !thesis_law)
+    step_ = std::make_unique<CaptureStep>(*robot, pj_, cfg_.step, cfg_.limits.servo_speed_radps,
+                                          true);
   // The approach point is a posture, not just a side per joint: the leg joints move in a pattern
   // that keeps the soles flat and the trunk's lean unchanged (knee +a with hip and ankle pitch
   // -a/2 each: a slight squat; hip roll +a with ankle roll -a), mirror-symmetric between the legs
@@ -66,6 +70,7 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
     sm_.reset(t_ns);
     feedback_.reset();
     push_height_.clear();
+    if (step_) step_->reset();
     // Start from where the servos are, when the hardware says so.
     if (in.joints.flags == 0 && in.joints.n_joints == pj_.nq) {
       JointVec q{};
@@ -77,7 +82,10 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
   last_t_ns_ = t_ns > last_t_ns_ ? t_ns : last_t_ns_;
 
   BalanceSignals sig;
-  sig.fallen = (est.flags & kEstFallen) != 0;
+  // During a capture step and its return the estimator's fall flag (tilt or rate beyond its
+  // bound) is what the step answers, not a reason to give up on it.
+  const bool step_busy = step_ && (step_->active() || after_step_);
+  sig.fallen = (est.flags & kEstFallen) != 0 && !step_busy;
   sig.unsafe = (est.flags & (kEstimateUnsafe & ~kEstFallen)) != 0;
   valid_cycles_ = (sig.fallen || sig.unsafe) ? 0 : valid_cycles_ + 1;
   sig.recovered = valid_cycles_ >= cfg_.safe.recover_cycles &&
@@ -86,14 +94,39 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
   const double t_in_state_s = static_cast<double>(t_ns - sm_.since_ns()) * 1e-9;
   if (!sig.fallen && !sig.unsafe) law_->observe(est, before, t_in_state_s, sig);
   sig.at_stance = settling_ && limiter_.reached(pj_.standing_rad, cfg_.ret.at_stance_rad);
+  if (step_) {
+    if (before == BalanceState::kStanding) step_->track_standing(est, dt_s);
+    const bool outside = step_->check(est);
+    sig.step = outside && !step_busy && !sig.unsafe && !sig.fallen && before != BalanceState::kSafe;
+    if (step_busy) sig.push = sig.rising = sig.release = false;
+    sig.placed = step_event_ == StepEvent::kPlaced;
+    sig.landed = step_event_ == StepEvent::kLanded;
+    sig.landed_timeout = step_event_ == StepEvent::kLandedTimeout;
+    step_event_ = StepEvent::kNone;
+  }
 
   sm_.step(sig, t_ns, out);
   const BalanceState state = sm_.state();
-  law_->advance(est, state, out.transition, dt_s);
+  if (step_ && state == BalanceState::kSafe) {
+    step_->reset();
+    after_step_ = false;
+  }
+  if (state == BalanceState::kStanding) after_step_ = false;
+  const bool stepping = step_ && (step_->active() || (out.transition && sig.step &&
+                                                       state == BalanceState::kStepping));
+  if (stepping)
+    law_->reset();  // the step owns the legs: no table pose under way when it hands back
+  else
+    law_->advance(est, state, out.transition, dt_s);
 
   JointVec q_d;
   double speed = cfg_.limits.servo_speed_radps;
-  if (state == BalanceState::kSafe) {
+  if (stepping) {
+    // The stance leg keeps the body feedback (added below); the step writes the legs after it.
+    q_d = pj_.standing_rad;
+    settling_ = false;
+    approach_w_ = 0;
+  } else if (state == BalanceState::kSafe) {
     q_d = pj_.standing_rad;
     speed = cfg_.safe.speed_radps;
     settling_ = false;
@@ -142,6 +175,13 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
                        static_cast<double>(t_ns - push_t_ns_) * 1e-9 < cfg_.feedback.boost_s;
     if (!(state == BalanceState::kReturning && settling_))
       feedback_.add(pj_, est, boost, push_height_.verdict(), q_d);
+  }
+  if (stepping) {
+    step_event_ = step_->update(est, sig.step, dt_s, q_d);
+    if (step_event_ == StepEvent::kDone) {
+      step_->release();
+      after_step_ = true;
+    }
   }
   limiter_.step(q_d, dt_s, speed);
 

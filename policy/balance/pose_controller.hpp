@@ -7,12 +7,16 @@
 // backlash leaves the robot in the same standing pose every time. On an unsafe estimate the
 // safe stance is the standing pose, approached at the safe speed. poise (not the thesis's law)
 // adds its body feedback (body_feedback.hpp) to the pose from the push's detection until the
-// last approach to the stance.
+// last approach to the stance. With a robot model and step.enabled, poise also takes a capture step
+// (capture_step.hpp) when the capture point leaves what the stance can hold: the step owns the
+// legs from the decision to the return's end (stepping, landing, returning), then the usual last
+// approach brings the command to the stance.
 
 #include <memory>
 
 #include "policy/balance/balance_state_machine.hpp"
 #include "policy/balance/body_feedback.hpp"
+#include "policy/balance/capture_step.hpp"
 #include "policy/balance/joint_limiter.hpp"
 #include "policy/balance/policy_config.hpp"
 #include "policy/balance/policy_joints.hpp"
@@ -26,14 +30,16 @@ namespace poise::policy {
 class PoseController final : public PolicyStage {
  public:
   // Not RT. The controller keeps copies of pj, table and cfg.
+  // robot: the model the capture step plans with (nullptr: no step).
   PoseController(const PolicyJoints& pj, const PoseTable& table, const PolicyConfig& cfg,
-                 bool thesis_law);
+                 bool thesis_law, const model::RobotModel* robot = nullptr);
   void step(const Estimate& est, const SensorFrame& in, int64_t t_ns, PolicyOutput& out) override;
 
   const ResponseLaw& law() const { return *law_; }
   const JointLimiter& limiter() const { return limiter_; }
   bool settling() const { return settling_; }
   const JointVec& approach_point() const { return approach_; }
+  const CaptureStep* capture_step() const { return step_.get(); }
 
  private:
   void desired(JointVec& q_d) const;
@@ -45,6 +51,9 @@ class PoseController final : public PolicyStage {
   JointLimiter limiter_;
   BodyFeedback feedback_;
   PushHeightTest push_height_;  // high or low: the feedback's ankle damping depends on it
+  std::unique_ptr<CaptureStep> step_;
+  StepEvent step_event_ = StepEvent::kNone;  // last cycle's, for this cycle's machine
+  bool after_step_ = false;  // the step is done; the last approach to the stance is under way
   bool use_feedback_ = false;
   JointVec approach_{};  // standing + side * approach_rad: where the last approach starts
   bool started_ = false;

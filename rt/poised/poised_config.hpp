@@ -18,7 +18,7 @@ struct PoisedConfig {
   std::string estimator;      // estimator YAML
   std::string estimator_kind = "current";  // current | imu
   std::string policy;         // policy YAML (pose table, laws)
-  std::string controller = "poise";        // poise | thesis | passive | ankle | hip
+  std::string controller = "poise";        // poise | thesis | passive | ankle | hip | imu_step
   std::string telemetry;      // telemetry YAML (ipc/)
   double rate_hz = 1000;
   rt::RtConfig rt;

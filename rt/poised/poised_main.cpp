@@ -15,7 +15,9 @@
 #include "estimators/model/robot_model.hpp"
 #include "estimators/push/imu_only_detector.hpp"
 #include "estimators/push/push_estimator.hpp"
+#include "policy/balance/balance_state_machine.hpp"
 #include "policy/balance/make_controller.hpp"
+#include "policy/balance/transition_log.hpp"
 #include "rt/alloc_counter.hpp"
 #include "rt/cli_args.hpp"
 #include "rt/config_error.hpp"
@@ -54,7 +56,7 @@ and moves the legs into balancing poses, at a fixed rate on a real-time thread.
   --seed N             simulator noise seed (default: the sim configuration's)
   --push SPEC          simulated push REGION:MAGNITUDE@TIME, e.g. R1:medium@1.0, R9:2.5Nm@0.5
                        (repeatable; see docs/sim.md for from=, dur=, shape=)
-  --controller NAME    poise | thesis | passive | ankle | hip (default: the configuration's)
+  --controller NAME    poise | thesis | passive | ankle | hip | imu_step (default: the configuration's)
   --estimator KIND     current | imu (default: the configuration's)
   --report FILE.json   write the run's report here
   --record FILE        write every cycle's inputs and outputs here
@@ -175,7 +177,7 @@ int main(int argc, char** argv) {
     if (cfg.policy.empty()) throw ConfigError(cfg.file, "policy", "is missing");
     const policy::PolicySetup ps = policy::load_policy_setup(cfg.policy);
     std::unique_ptr<PolicyStage> controller =
-        policy::make_controller(cfg.controller, ps.joints, ps.table, ps.cfg);
+        policy::make_controller(cfg.controller, ps.joints, ps.table, ps.cfg, &*ps.robot);
 
     rt::PipelineConfig pc;
     pc.rate_hz = cfg.rate_hz;
@@ -238,6 +240,7 @@ int main(int argc, char** argv) {
     uint64_t replay_mismatches = 0;
     int64_t first_mismatch = -1;
     uint64_t telemetry_dropped_events = 0;
+    policy::TransitionLog transitions;  // the policy's state changes, for the report
     const auto wall_start = std::chrono::steady_clock::now();
 
     std::thread rt_thread([&] {
@@ -254,6 +257,7 @@ int main(int argc, char** argv) {
         const bool overran = loop.stats().overruns != overruns_seen;
         overruns_seen = loop.stats().overruns;
         pipeline.step(c, overran, rec);
+        transitions.record(rec.pol);
         if (replay) {
           const rt::CycleRecord& want = replay->current();
           if (std::memcmp(reinterpret_cast<const char*>(&rec) + rt::kCycleRecordOutputOffset,
@@ -297,7 +301,8 @@ int main(int argc, char** argv) {
       for (const auto& c : model->current_channels) {
         ts.channel_names.push_back(model->joints[c.joint].short_name);
       }
-      ts.policy_state_names = {"standing", "countering", "holding", "returning", "safe"};
+      for (int k = 0; k <= static_cast<int>(BalanceState::kLanding); ++k)
+        ts.policy_state_names.push_back(policy::to_string(static_cast<BalanceState>(k)));
       publisher->set_status(ts);
     }
     rt_thread.join();
@@ -326,6 +331,16 @@ int main(int argc, char** argv) {
                          {"rate_clamps", pipeline.limiter().stats().rate_clamps},
                          {"non_finite", pipeline.limiter().stats().non_finite}};
     report["wall_s"] = wall_s;
+    nlohmann::json tj = nlohmann::json::array();
+    for (std::size_t i = 0; i < transitions.size(); ++i) {
+      const policy::TransitionEntry& e = transitions[i];
+      tj.push_back({{"t_s", static_cast<double>(e.t_ns) * 1e-9},
+                    {"from", policy::to_string(e.from)},
+                    {"to", policy::to_string(e.to)},
+                    {"reason", policy::to_string(e.reason)}});
+    }
+    report["policy_transitions"] = tj;
+    report["policy_transitions_dropped"] = transitions.dropped();
     std::vector<TruePush> truth;
     int exit_code = kExitOk;
 #ifdef POISE_HAVE_SIM

@@ -1,5 +1,7 @@
 #include "rt/poised/telemetry_fill.hpp"
 
+#include "policy/balance/balance_state_machine.hpp"
+
 #include <algorithm>
 
 namespace poise {
@@ -85,7 +87,7 @@ bool TelemetryFill::event(const rt::CycleRecord& rec, TelemetryEvent& ev) {
     ev.from_state = static_cast<int32_t>(rec.pol.prev_state);
     ev.to_state = static_cast<int32_t>(rec.pol.state);
     ev.flags = static_cast<uint32_t>(rec.pol.reason);
-    ev.set_text("policy transition");
+    ev.set_text(policy::to_string(rec.pol.reason));  // why: the transition's reason by name
     return true;
   }
   return false;

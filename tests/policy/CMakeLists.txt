@@ -1,5 +1,6 @@
 # Tests of the balance policy (policy/balance/).
 add_executable(test_policy
+  test_capture_step.cpp
   test_controllers.cpp
   test_limits_property.cpp
   test_policy_config.cpp

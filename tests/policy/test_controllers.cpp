@@ -426,7 +426,7 @@ TEST(PolicyStep, allocates_nothing_for_every_controller) {
   ASSERT_TRUE(rt::alloc_counting_active());
   const auto& s = setup();
   for (const auto& name : controller_names()) {
-    auto ctl = make_controller(name, s.joints, s.table, s.cfg);
+    auto ctl = make_controller(name, s.joints, s.table, s.cfg, &*s.robot);
     SensorFrame in{};
     PolicyOutput o{};
     Estimate bad = test::quiet();

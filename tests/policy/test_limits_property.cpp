@@ -57,7 +57,7 @@ TEST(LimitsProperty, million_random_estimates_never_leave_joint_or_rate_limits) 
   const auto& pj = s.joints;
   constexpr int kCycles = 1'000'000;
   for (const auto& name : controller_names()) {
-    auto ctl = make_controller(name, pj, s.table, s.cfg);
+    auto ctl = make_controller(name, pj, s.table, s.cfg, &*s.robot);
     std::mt19937_64 rng(0x5eed + name.size());
     std::uniform_int_distribution<int64_t> gap(-2'000'000, 12'000'000);
     std::uniform_int_distribution<int> coin(0, 999);

@@ -70,7 +70,8 @@ TEST(PolicyConfig, unknown_controller_name_is_a_config_error) {
   const auto& s = test::setup();
   EXPECT_THROW(make_controller("lqr", s.joints, s.table, s.cfg), ConfigError);
   for (const auto& n : controller_names())
-    EXPECT_NE(make_controller(n, s.joints, s.table, s.cfg), nullptr);
+    EXPECT_NE(make_controller(n, s.joints, s.table, s.cfg, &*s.robot), nullptr);
+  EXPECT_THROW(make_controller("imu_step", s.joints, s.table, s.cfg), ConfigError);
 }
 
 }  // namespace

@@ -30,7 +30,7 @@ std::unique_ptr<PolicyStage> make_controller(const std::string& name,
     if (name != p) continue;
     // The policy's controllers (policy/balance/make_controller.hpp), with its own settings.
     const policy::PolicySetup s = policy::load_policy_setup(ctx.policy_yaml);
-    return policy::make_controller(name, s.joints, s.table, s.cfg);
+    return policy::make_controller(name, s.joints, s.table, s.cfg, &*s.robot);
   }
   std::string known;
   for (const std::string& n : controller_names()) known += (known.empty() ? "" : ", ") + n;

@@ -44,6 +44,17 @@ TrialSpec sweep_spec(const CampaignConfig& cfg, const SweepCell& c, double Nm, i
   return s;
 }
 
+// p50 and p95 (nearest rank) of the values, {} when there are none.
+nlohmann::json percentiles(std::vector<double> v) {
+  if (v.empty()) return nlohmann::json::object();
+  std::sort(v.begin(), v.end());
+  const auto at = [&](double q) {
+    const auto i = static_cast<size_t>(std::ceil(q * static_cast<double>(v.size()))) - 1;
+    return v[std::min(i, v.size() - 1)];
+  };
+  return {{"p50", at(0.5)}, {"p95", at(0.95)}, {"n", v.size()}};
+}
+
 }  // namespace
 
 double push_impulse_Nms(double peak_Nm, double duration_s) {
@@ -98,10 +109,17 @@ nlohmann::json sweep_summary(const CampaignConfig& cfg, const std::vector<SweepC
   // best[region/direction][controller] = largest survived N·m
   std::map<std::string, std::map<std::string, double>> best;
   for (const SweepCell& c : cells) {
-    int survived = 0, returned = 0, swings = 0;
+    int survived = 0, returned = 0, swings = 0, stepped = 0, stepped_survived = 0;
+    std::vector<double> decision_ms, touchdown_ms;
     for (const TrialResult& t : c.trials) {
+      if (t.steps > 0) {
+        ++stepped;
+        decision_ms.push_back(t.step_decision_ms);
+        if (t.step_touchdown_ms >= 0) touchdown_ms.push_back(t.step_touchdown_ms);
+      }
       if (t.fallen || t.sim_fault) continue;
       ++survived;
+      stepped_survived += t.steps > 0 ? 1 : 0;
       returned += t.returned_to_standing ? 1 : 0;
       swings += t.second_swing ? 1 : 0;
     }
@@ -119,7 +137,11 @@ nlohmann::json sweep_summary(const CampaignConfig& cfg, const std::vector<SweepC
          {"survived", survived},
          {"returned_to_standing", returned},
          {"second_swings", swings},
-         {"returned_share", survived > 0 ? static_cast<double>(returned) / survived : 0.0}});
+         {"returned_share", survived > 0 ? static_cast<double>(returned) / survived : 0.0},
+         {"stepped", stepped},
+         {"stepped_and_survived", stepped_survived},
+         {"step_decision_ms", percentiles(decision_ms)},
+         {"step_touchdown_ms", percentiles(touchdown_ms)}});
   }
   nlohmann::json ratios = nlohmann::json::object();
   for (const auto& [key, per] : best) {
@@ -132,6 +154,8 @@ nlohmann::json sweep_summary(const CampaignConfig& cfg, const std::vector<SweepC
     for (const char* n : {"ankle", "hip", "thesis"})
       if (per.count(n)) other = std::max(other, per.at(n));
     if (other > 0) r["poise_over_best_of_ankle_hip_thesis"] = p / other;
+    if (per.count("imu_step") && per.at("imu_step") > 0)
+      r["poise_over_imu_step"] = p / per.at("imu_step");
     ratios[key] = r;
   }
   return {{"duration_s", cfg.sweep_duration_s},
@@ -144,16 +168,16 @@ nlohmann::json sweep_summary(const CampaignConfig& cfg, const std::vector<SweepC
 std::string sweep_summary_text(const nlohmann::json& s) {
   std::ostringstream o;
   char line[256];
-  std::snprintf(line, sizeof line, "%-8s %-4s %-6s %10s %10s %8s %9s\n", "ctl", "reg", "dir",
-                "max_Nm", "max_Nms", "survived", "returned");
+  std::snprintf(line, sizeof line, "%-8s %-4s %-6s %10s %10s %8s %9s %7s\n", "ctl", "reg",
+                "dir", "max_Nm", "max_Nms", "survived", "returned", "stepped");
   o << "impulse sweep (half-sine, " << s["duration_s"].get<double>() << " s):\n" << line;
   for (const auto& r : s["cells"]) {
-    std::snprintf(line, sizeof line, "%-8s %-4s %-6s %9.2f%s %10.3f %8d %8.0f%%\n",
+    std::snprintf(line, sizeof line, "%-8s %-4s %-6s %9.2f%s %10.3f %8d %8.0f%% %7d\n",
                   r["controller"].get<std::string>().c_str(),
                   r["region"].get<std::string>().c_str(), r["direction"].get<std::string>().c_str(),
                   r["largest_survived_Nm"].get<double>(), r["capped"].get<bool>() ? "+" : " ",
                   r["largest_survived_impulse_Nms"].get<double>(), r["survived"].get<int>(),
-                  100.0 * r["returned_share"].get<double>());
+                  100.0 * r["returned_share"].get<double>(), r["stepped"].get<int>());
     o << line;
   }
   for (const auto& [key, r] : s["ratios"].items()) {

@@ -15,6 +15,26 @@
 
 namespace poise::campaign {
 
+namespace {
+
+bool before_push_now(int64_t t, int64_t push_ns, bool quiet) { return quiet || t < push_ns; }
+
+// Which feet touch the floor (bit 0 left, bit 1 right), from the simulator's contacts.
+unsigned feet_on_floor(const mjModel* m, const mjData* d, const int foot_body[2]) {
+  unsigned on = 0;
+  for (int i = 0; i < d->ncon; ++i) {
+    const int b1 = m->geom_bodyid[d->contact[i].geom1], b2 = m->geom_bodyid[d->contact[i].geom2];
+    for (int leg = 0; leg < 2; ++leg) {
+      const bool foot = b1 == foot_body[leg] || b2 == foot_body[leg];
+      const bool floor = b1 == 0 || b2 == 0;  // the world body holds the floor
+      if (foot && floor) on |= 1u << leg;
+    }
+  }
+  return on;
+}
+
+}  // namespace
+
 TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec) {
   const auto wall0 = std::chrono::steady_clock::now();
   TrialResult res;
@@ -60,6 +80,16 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec) {
   std::vector<double> i_ref_A(static_cast<std::size_t>(nch), 0.0);
   const est::ChannelCalibration& cal0 = ctx.est.current.cal[0];
   const double amps_per_count = cal0.volts_per_count() / (cal0.gain_V_per_V * cal0.shunt_ohm);
+  const mjModel* mm = robot.model();
+  const int foot_body[2] = {mj_name2id(mm, mjOBJ_BODY, ctx.model->legs[0].foot_link.c_str()),
+                            mj_name2id(mm, mjOBJ_BODY, ctx.model->legs[1].foot_link.c_str())};
+  auto feet_apart = [&] {
+    const double* a = robot.data()->xpos + 3 * foot_body[0];
+    const double* b = robot.data()->xpos + 3 * foot_body[1];
+    return std::hypot(a[0] - b[0], a[1] - b[1]);
+  };
+  double apart0 = 0;
+  bool lifted = false;       // the stepping foot left the floor since
   // The base's tilt: horizontal components of its z axis in the world (rad, small angles).
   double pre_x = 0, pre_y = 0, peak_x = 0, peak_y = 0, peak = 0, opposite = 0, dev = 0;
 
@@ -87,6 +117,21 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec) {
     estimator.step(frame, cmd, t, e_cur);
     imu_detector.step(frame, cmd, t, e_imu);
     controller->step(e_cur, frame, t, pout);
+    if (t < push_ns || spec.quiet) apart0 = feet_apart();
+    if (pout.transition && !before_push_now(t, push_ns, spec.quiet)) {
+      const double ms = static_cast<double>(t - push_ns) * 1e-6;
+      if (pout.state == BalanceState::kStepping) {
+        if (++res.steps == 1) res.step_decision_ms = ms;
+      } else if (pout.state == BalanceState::kLanding && res.step_placed_ms < 0) {
+        res.step_placed_ms = ms;
+      }
+    }
+    if (res.steps > 0 && res.step_touchdown_ms < 0) {
+      // Touchdown: both feet on the floor again after one of them left it.
+      const unsigned on = feet_on_floor(mm, robot.data(), foot_body);
+      if (on != 3u) lifted = true;
+      if (lifted && on == 3u) res.step_touchdown_ms = static_cast<double>(t - push_ns) * 1e-6;
+    }
     cmd.t_ns = t;
     cmd.n_joints = pout.n_joints;
     cmd.q_rad = pout.q_target_rad;
@@ -189,6 +234,9 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec) {
     cor_prev = e_cur.coronal_counts;
   }
   res.fallen = robot.ground_truth().fallen;
+  res.feet_down_at_end = feet_on_floor(mm, robot.data(), foot_body) == 3u;
+  res.feet_apart_error_m = std::abs(feet_apart() - apart0);
+  res.stance_at_end = res.feet_down_at_end && res.feet_apart_error_m < 0.01;
   constexpr double kDeg = 180.0 / 3.141592653589793;
   res.first_swing_deg = peak * kDeg;
   res.second_swing_deg = opposite * kDeg;
@@ -198,7 +246,7 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec) {
   res.final_state = static_cast<int>(pout.state);
   res.returned_to_standing = !res.fallen && !res.sim_fault &&
                              pout.state == BalanceState::kStanding && res.end_tilt_deg < 1.0 &&
-                             !res.second_swing;
+                             !res.second_swing && res.stance_at_end;
   res.max_tilt_deg = robot.ground_truth().max_tilt_deg;
   if (!robot.push_log().empty() && robot.push_log().front().applied)
     res.true_Nm = robot.push_log().front().magnitude_Nm;

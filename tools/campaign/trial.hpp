@@ -86,6 +86,15 @@ struct TrialResult {
   double first_swing_deg = 0, second_swing_deg = 0, end_tilt_deg = 0;
   bool second_swing = false;
   int final_state = 0;  // BalanceState at the end
+  // Capture steps (issue 15): how many the controller took, and for the first one the times from
+  // the push's start to the decision (transition to stepping), to the command's placement
+  // (stepping -> landing) and to the stepping foot's first floor contact after lift-off (the
+  // simulator's contacts). -1: none. At the end: both feet on the floor, and the soles' centres
+  // within 1 cm of their standing distance apart (the standing stance).
+  int steps = 0;
+  double step_decision_ms = -1, step_placed_ms = -1, step_touchdown_ms = -1;
+  bool feet_down_at_end = false, stance_at_end = false;
+  double feet_apart_error_m = 0;
   bool returned_to_standing =
       false;  // survived, state standing, tilt back within 1°, no second swing
 };

@@ -1,0 +1,206 @@
+// The capture step (policy/balance/capture_step.hpp): the capture point from the robot model, the
+// decision, the step's path by the closed-form IK (flat sole, no crossing), the return to the
+// exact standing pose, the recorded transitions and no allocation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "estimators/model/kinematics.hpp"
+#include "policy/balance/capture_step.hpp"
+#include "policy/balance/imu_pd_controller.hpp"
+#include "policy/balance/pose_controller.hpp"
+#include "policy_fixture.hpp"
+#include "rt/alloc_counter.hpp"
+
+namespace poise::policy {
+namespace {
+
+using test::setup;
+constexpr int64_t kMs = 1'000'000;
+
+// Standing still for 1.5 s, then a fall: backwards (pitch) or to the right (roll), at rate_radps,
+// for fall_s; then quiet again (the body caught).
+Estimate fall_estimate(double t_s, double pitch_rate, double roll_rate, double fall_s = 0.15) {
+  Estimate e = test::quiet();
+  if (t_s > 1.5 && t_s < 1.5 + fall_s) {
+    const double dt = t_s - 1.5;
+    e.pitch_rate_radps = pitch_rate;
+    e.tilt_pitch_rad = pitch_rate * dt;
+    e.roll_rate_radps = roll_rate;
+    e.tilt_roll_rad = -roll_rate * dt;  // the estimator's roll is positive towards the left
+  }
+  return e;
+}
+
+// The sole's orientation in the ground frame for the commanded leg, with the pelvis tilted as the
+// estimate says (the step keeps a flat sole against the floor, not against the pelvis).
+Eigen::Matrix3d sole_in_ground(const model::RobotModel& m, const PolicyJoints& pj, int leg,
+                               const JointVec& q, double pitch, double roll) {
+  model::LegAngles a{};
+  for (int s = 0; s < kLegSlots; ++s) a[s] = q[pj.leg[leg][s]];
+  const model::Pose X = model::leg_forward(m, leg, a);
+  const Eigen::Matrix3d R_GP = model::rotation_about(Eigen::Vector3d::UnitY(), pitch) *
+                               model::rotation_about(Eigen::Vector3d::UnitX(), roll);
+  return R_GP * X.R;
+}
+
+TEST(CaptureStep, capture_point_is_the_linear_inverted_pendulums_from_the_standing_model) {
+  const auto& s = setup();
+  CaptureStep cs(*s.robot, s.joints, s.cfg.step, 9.5, false);
+  EXPECT_GT(cs.z_com_m(), 0.2);
+  EXPECT_LT(cs.z_com_m(), 0.45);
+  EXPECT_NEAR(cs.omega_radps(), std::sqrt(9.81 / cs.z_com_m()), 1e-12);
+  // The support rectangle spans both soles (0.14 x 0.08 m each, 0.10 m apart).
+  EXPECT_NEAR(cs.support_y_max() - cs.support_y_min(), 0.18, 1e-9);
+  EXPECT_NEAR(cs.support_x_max() - cs.support_x_min(), 0.14, 1e-9);
+  Estimate e = test::quiet();
+  for (int i = 0; i < 1200; ++i) cs.track_standing(e, 0.001);
+  EXPECT_FALSE(cs.check(e));
+  // Falling backwards at 1 rad/s, tilted 0.1 rad: ξ = c + v/ω.
+  e.tilt_pitch_rad = -0.1;
+  e.pitch_rate_radps = -1.0;
+  const bool out = cs.check(e);
+  const double z = cs.z_com_m();
+  const double cx = cs.last_cp().cx_m;
+  EXPECT_NEAR(cs.last_cp().x_m, cx + z * std::cos(-0.1) * -1.0 / cs.omega_radps(), 1e-12);
+  EXPECT_LT(cs.last_cp().x_m, cs.support_x_min());
+  EXPECT_TRUE(out);
+  // The push estimate moves the prediction only when the currents are used.
+  e.push_active = true;
+  e.sagittal_Nm = 10.0;
+  e.sagittal_dir = -1;
+  cs.check(e);
+  const double imu_only = cs.last_cp().x_m;
+  CaptureStep with_currents(*s.robot, s.joints, s.cfg.step, 9.5, true);
+  for (int i = 0; i < 1200; ++i) with_currents.track_standing(test::quiet(), 0.001);
+  with_currents.check(e);
+  EXPECT_LT(with_currents.last_cp().x_m, imu_only - 0.01);
+}
+
+struct StepRun {
+  std::vector<BalanceState> states;
+  std::vector<TransitionReason> reasons;
+  PolicyOutput last{};
+  int swing_leg = -1;
+  double land_x = 0, land_y = 0;
+  double min_swing_sole_tilt = 1, max_lift = 0;  // cos of the placed sole's tilt; lift (m)
+};
+
+template <typename Ctl>
+StepRun run(Ctl& ctl, double pitch_rate, double roll_rate, double seconds = 6.0) {
+  const auto& s = setup();
+  StepRun r;
+  SensorFrame in{};
+  PolicyOutput o{};
+  const model::RobotModel& m = *s.robot;
+  model::LegAngles st{};
+  for (int k = 0; k < kLegSlots; ++k) st[k] = s.joints.standing_rad[s.joints.leg[0][k]];
+  const double z0 = model::leg_forward(m, 0, st).p.z();
+  for (int i = 0; i < static_cast<int>(seconds * 1000); ++i) {
+    const double t = i * 0.001;
+    const Estimate e = fall_estimate(t, pitch_rate, roll_rate);
+    ctl.step(e, in, i * kMs, o);
+    if (o.transition) r.states.push_back(o.state), r.reasons.push_back(o.reason);
+    const CaptureStep* cs = ctl.capture_step();
+    if (cs && cs->phase() == StepPhase::kSwing) {
+      r.swing_leg = cs->swing_leg();
+      r.land_x = cs->land_x_m(), r.land_y = cs->land_y_m();
+      model::LegAngles a{};
+      for (int k = 0; k < kLegSlots; ++k) a[k] = o.q_target_rad[s.joints.leg[cs->swing_leg()][k]];
+      r.max_lift = std::max(r.max_lift, model::leg_forward(m, cs->swing_leg(), a).p.z() - z0);
+    }
+  }
+  r.last = o;
+  return r;
+}
+
+TEST(CaptureStep, poise_steps_back_records_every_transition_and_ends_in_the_exact_stance) {
+  const auto& s = setup();
+  PoseController ctl(s.joints, s.table, s.cfg, false, &*s.robot);
+  ASSERT_NE(ctl.capture_step(), nullptr);
+  const StepRun r = run(ctl, -1.5, 0.0);
+  const std::vector<BalanceState> want = {BalanceState::kStepping, BalanceState::kLanding,
+                                          BalanceState::kReturning, BalanceState::kStanding};
+  EXPECT_EQ(r.states, want);
+  ASSERT_EQ(r.reasons.size(), 4u);
+  EXPECT_EQ(r.reasons[0], TransitionReason::kCaptureOutside);
+  EXPECT_EQ(r.reasons[1], TransitionReason::kFootPlaced);
+  EXPECT_TRUE(r.reasons[2] == TransitionReason::kLandedStill ||
+              r.reasons[2] == TransitionReason::kLandedTimeout);
+  EXPECT_EQ(r.reasons[3], TransitionReason::kBackAtStance);
+  // Backwards, beyond the heels, within the step's reach; the foot lifted; sole flat on the floor.
+  EXPECT_LT(r.land_x, ctl.capture_step()->support_x_min());
+  EXPECT_GE(r.land_x, ctl.capture_step()->sole_x_m(r.swing_leg) - s.cfg.step.max_step_m - 1e-9);
+  EXPECT_GT(r.max_lift, 0.5 * s.cfg.step.lift_m);
+  EXPECT_EQ(r.last.state, BalanceState::kStanding);
+  EXPECT_EQ(r.last.q_target_rad, s.joints.standing_rad);
+}
+
+TEST(CaptureStep, the_swing_keeps_the_sole_parallel_to_the_floor_within_the_joint_limits) {
+  const auto& s = setup();
+  CaptureStep cs(*s.robot, s.joints, s.cfg.step, 9.5, true);
+  for (int i = 0; i < 1200; ++i) cs.track_standing(test::quiet(), 0.001);
+  double worst_cos = 1;
+  int swing_cycles = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Estimate e = fall_estimate(1.5 + i * 0.001, -1.5, 0.0, 0.3);
+    const bool outside = cs.check(e);
+    JointVec q = s.joints.standing_rad;
+    cs.update(e, outside && !cs.active(), 0.001, q);
+    for (int j = 0; j < s.joints.nq; ++j) {
+      EXPECT_GE(q[j], s.joints.lower_rad[j] - 1e-9) << s.joints.names[j];
+      EXPECT_LE(q[j], s.joints.upper_rad[j] + 1e-9) << s.joints.names[j];
+    }
+    if (cs.phase() != StepPhase::kSwing) continue;
+    ++swing_cycles;
+    const Eigen::Matrix3d R = sole_in_ground(*s.robot, s.joints, cs.swing_leg(), q,
+                                             e.tilt_pitch_rad, -e.tilt_roll_rad);
+    worst_cos = std::min(worst_cos, R(2, 2));
+  }
+  EXPECT_GT(swing_cycles, 100);
+  EXPECT_GT(worst_cos, std::cos(0.01));  // a cycle whose target is out of reach holds the last solution
+}
+
+TEST(CaptureStep, a_fall_to_the_right_steps_with_the_right_leg_outwards_without_crossing) {
+  const auto& s = setup();
+  ImuPdController ctl(s.joints, s.cfg, PdStrategy::kAnkle, &*s.robot);
+  const StepRun r = run(ctl, 0.0, 1.5);  // roll rate about +x: the top goes right (-y)
+  EXPECT_EQ(r.swing_leg, kLegRight);
+  EXPECT_LT(r.land_y, ctl.capture_step()->support_y_min());
+  EXPECT_LE(r.land_y, ctl.capture_step()->sole_y_m(kLegLeft) - s.cfg.step.min_width_m + 1e-9);
+  ASSERT_FALSE(r.states.empty());
+  EXPECT_EQ(r.states.front(), BalanceState::kStepping);
+  EXPECT_EQ(r.last.state, BalanceState::kStanding);
+  EXPECT_EQ(r.last.q_target_rad, s.joints.standing_rad);
+}
+
+TEST(CaptureStep, a_sway_the_stance_holds_takes_no_step) {
+  const auto& s = setup();
+  PoseController ctl(s.joints, s.table, s.cfg, false, &*s.robot);
+  const StepRun r = run(ctl, -0.1, 0.05, 3.0);
+  for (BalanceState st : r.states) EXPECT_NE(st, BalanceState::kStepping);
+}
+
+TEST(CaptureStep, the_whole_step_allocates_nothing) {
+  ASSERT_TRUE(rt::alloc_counting_active());
+  const auto& s = setup();
+  PoseController poise_ctl(s.joints, s.table, s.cfg, false, &*s.robot);
+  ImuPdController imu_ctl(s.joints, s.cfg, PdStrategy::kAnkle, &*s.robot);
+  SensorFrame in{};
+  PolicyOutput a{}, b{};
+  int steps = 0;
+  rt::AllocScope scope;
+  for (int i = 0; i < 6000; ++i) {
+    const Estimate e = fall_estimate(i * 0.001, -1.5, 0.3);
+    poise_ctl.step(e, in, i * kMs, a);
+    imu_ctl.step(e, in, i * kMs, b);
+    steps += (a.transition && a.state == BalanceState::kStepping) +
+             (b.transition && b.state == BalanceState::kStepping);
+  }
+  EXPECT_EQ(scope.allocations(), 0u);
+  EXPECT_EQ(steps, 2);
+}
+
+}  // namespace
+}  // namespace poise::policy

@@ -1,7 +1,9 @@
 #pragma once
-// standing -> countering -> holding -> returning -> standing, and safe from anywhere (SPEC §8,
-// DESIGN "Safety"). With a capture step: any of those -> stepping -> landing -> returning. The response laws decide what the signals mean; this class only orders
-// the states and records why each transition happened. RT-safe.
+// standing -> countering -> holding -> returning -> standing, and safe from anywhere
+// (docs/method.md §8.3, docs/architecture.md "Safety"); with a capture step (capture_step.hpp):
+// any of the first four -> stepping -> landing -> returning. The response laws decide what the
+// signals mean; this class only orders the states and records why each transition happened.
+// RT-safe.
 
 #include <cstdint>
 

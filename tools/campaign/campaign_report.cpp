@@ -115,6 +115,7 @@ json trial_row(const TrialResult& r) {
   j["quiet_s"] = r.quiet_s;
   j["fallen"] = r.fallen;
   j["max_tilt_deg"] = r.max_tilt_deg;
+  j["steps"] = r.steps;
   if (r.sim_fault) j["sim_fault"] = r.fault_where;
   if (!r.series.empty()) {
     json& ser = j["series"];
@@ -139,9 +140,11 @@ json summarize(const CampaignConfig& cfg, const std::vector<TrialResult>& result
   for (const std::string& ctl : cfg.controllers) {
     std::vector<const TrialResult*> pushed;
     double quiet_s = 0;
-    int fa_cur = 0, fa_imu = 0, fallen = 0, faults = 0;
+    int fa_cur = 0, fa_imu = 0, fallen = 0, faults = 0, steps = 0, stepped_trials = 0;
     for (const TrialResult& r : results) {
       if (r.spec.controller != ctl) continue;
+      steps += r.steps;
+      stepped_trials += r.steps > 0;
       quiet_s += r.quiet_s;
       fa_cur += r.current.false_alarms;
       fa_imu += r.imu.false_alarms;
@@ -153,6 +156,8 @@ json summarize(const CampaignConfig& cfg, const std::vector<TrialResult>& result
     s["pushed_trials"] = pushed.size();
     s["fallen"] = fallen;
     s["sim_faults"] = faults;
+    s["capture_steps"] = steps;  // issue 15: a push the stance survives should take none
+    s["trials_with_a_step"] = stepped_trials;
     json& reg = s["region"];
     reg["rules"] = confusion(pushed, &TrialResult::rule_region, cfg.regions);
     reg["lda"] = confusion(pushed, &TrialResult::lda_region, cfg.regions);

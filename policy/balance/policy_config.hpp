@@ -94,7 +94,7 @@ struct ReturnSettings {
 // The capture step (capture_step.hpp): when to step, where, and how fast. Lengths in the ground
 // frame (x forward, y left), times in seconds.
 struct StepSettings {
-  bool enabled = true;           // poise steps (the IMU-only stepping baseline always does)
+  bool enabled = false;          // poise steps (the IMU-only stepping baseline always does)
   double recoverable_m = 0.0;    // a capture point this far outside the soles is still held
   double push_horizon_s = 0.05;  // currents: the measured push torque is assumed to last this long
   double margin_m = 0.02;        // the stepping sole's centre lands this far beyond the capture point

@@ -19,6 +19,16 @@ namespace {
 using test::setup;
 constexpr int64_t kMs = 1'000'000;
 
+// The shipped settings with poise's step switched on (it ships off: docs/policy.md says why).
+const PolicyConfig& step_cfg() {
+  static const PolicyConfig c = [] {
+    PolicyConfig k = setup().cfg;
+    k.step.enabled = true;
+    return k;
+  }();
+  return c;
+}
+
 // Standing still for 1.5 s, then a fall: backwards (pitch) or to the right (roll), at rate_radps,
 // for fall_s; then quiet again (the body caught).
 Estimate fall_estimate(double t_s, double pitch_rate, double roll_rate, double fall_s = 0.15) {
@@ -117,7 +127,7 @@ StepRun run(Ctl& ctl, double pitch_rate, double roll_rate, double seconds = 6.0)
 
 TEST(CaptureStep, poise_steps_back_records_every_transition_and_ends_in_the_exact_stance) {
   const auto& s = setup();
-  PoseController ctl(s.joints, s.table, s.cfg, false, &*s.robot);
+  PoseController ctl(s.joints, s.table, step_cfg(), false, &*s.robot);
   ASSERT_NE(ctl.capture_step(), nullptr);
   const StepRun r = run(ctl, -1.5, 0.0);
   const std::vector<BalanceState> want = {BalanceState::kStepping, BalanceState::kLanding,
@@ -177,7 +187,7 @@ TEST(CaptureStep, a_fall_to_the_right_steps_with_the_right_leg_outwards_without_
 
 TEST(CaptureStep, a_sway_the_stance_holds_takes_no_step) {
   const auto& s = setup();
-  PoseController ctl(s.joints, s.table, s.cfg, false, &*s.robot);
+  PoseController ctl(s.joints, s.table, step_cfg(), false, &*s.robot);
   const StepRun r = run(ctl, -0.1, 0.05, 3.0);
   for (BalanceState st : r.states) EXPECT_NE(st, BalanceState::kStepping);
 }
@@ -185,7 +195,7 @@ TEST(CaptureStep, a_sway_the_stance_holds_takes_no_step) {
 TEST(CaptureStep, the_whole_step_allocates_nothing) {
   ASSERT_TRUE(rt::alloc_counting_active());
   const auto& s = setup();
-  PoseController poise_ctl(s.joints, s.table, s.cfg, false, &*s.robot);
+  PoseController poise_ctl(s.joints, s.table, step_cfg(), false, &*s.robot);
   ImuPdController imu_ctl(s.joints, s.cfg, PdStrategy::kAnkle, &*s.robot);
   SensorFrame in{};
   PolicyOutput a{}, b{};

@@ -1,13 +1,13 @@
 # Hardware drivers: parsers, protocols, and the drivers over real pseudo-terminals.
 add_executable(poise_drivers_hw_tests
-  firmware_logic_test.cpp
-  board_parsers_test.cpp
-  serial_link_test.cpp
-  current_board_pty_test.cpp
-  ssc32_test.cpp
-  dynamixel_test.cpp
-  imu_i2c_test.cpp
-  hw_robot_test.cpp)
+  test_firmware_logic.cpp
+  test_board_parsers.cpp
+  test_serial_link.cpp
+  test_current_board_pty.cpp
+  test_ssc32.cpp
+  test_dynamixel.cpp
+  test_imu_i2c.cpp
+  test_hw_robot.cpp)
 target_include_directories(poise_drivers_hw_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(poise_drivers_hw_tests PRIVATE
   poise::hw_robot poise::current_board poise::ssc32 poise::dynamixel poise::imu poise::serial poise::firmware_logic poise::alloc_counter
@@ -17,7 +17,7 @@ gtest_discover_tests(poise_drivers_hw_tests DISCOVERY_TIMEOUT 30)
 
 # The drivers against the real poise-emu process (the simulated robot over ptys).
 if(POISE_WITH_SIM AND TARGET poise-emu)
-  add_executable(poise_drivers_hw_emu_tests emu_integration_test.cpp)
+  add_executable(poise_drivers_hw_emu_tests test_emu_integration.cpp)
   target_link_libraries(poise_drivers_hw_emu_tests PRIVATE poise::hw_robot yaml-cpp
                         GTest::gtest_main poise::warnings)
   target_compile_definitions(poise_drivers_hw_emu_tests PRIVATE

@@ -1,6 +1,6 @@
 # poise-campaign on the simulated robot: a few trials (seconds), the CLI's exit codes.
 if(TARGET poise::campaign)
-  add_executable(test_tools_campaign campaign_test.cpp)
+  add_executable(test_tools_campaign test_campaign.cpp)
   target_link_libraries(test_tools_campaign PRIVATE poise::campaign GTest::gtest_main
                         poise::warnings)
   target_compile_definitions(test_tools_campaign PRIVATE POISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -1,10 +1,10 @@
 add_executable(tools_ga_tests
-  fitness_plot_test.cpp
-  ga_operators_test.cpp
-  pagmo_optimiser_test.cpp
-  pose_score_test.cpp
-  test_function_test.cpp
-  thesis_ga_test.cpp)
+  test_fitness_plot.cpp
+  test_ga_operators.cpp
+  test_pagmo_optimiser.cpp
+  test_pose_score.cpp
+  test_test_function.cpp
+  test_thesis_ga.cpp)
 target_link_libraries(tools_ga_tests PRIVATE poise_ga GTest::gtest_main poise::warnings)
 gtest_discover_tests(tools_ga_tests)
 
@@ -45,7 +45,7 @@ endif()
 if(TARGET poise_ga_poses)
   find_package(nlohmann_json 3 REQUIRED)
   add_executable(tools_ga_poses_tests
-    pose_picture_test.cpp poses_table_test.cpp sim_pose_problem_test.cpp)
+    test_pose_picture.cpp test_poses_table.cpp test_sim_pose_problem.cpp)
   target_link_libraries(tools_ga_poses_tests PRIVATE poise_ga_poses GTest::gtest_main
                         nlohmann_json::nlohmann_json yaml-cpp poise::warnings)
   target_compile_definitions(tools_ga_poses_tests PRIVATE POISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -46,7 +46,7 @@ int feed_legacy(LegacyParser& p, const std::string& s, std::vector<CurrentCounts
   return errors;
 }
 
-TEST(LegacyParser, DecodesFourDigitCountsInChannelOrder) {
+TEST(LegacyParser, decodes_four_digit_counts_in_channel_order) {
   LegacyParser p(3);
   std::vector<CurrentCounts> got;
   EXPECT_EQ(feed_legacy(p, "100010232023\r\n", got), 0);
@@ -58,7 +58,7 @@ TEST(LegacyParser, DecodesFourDigitCountsInChannelOrder) {
   EXPECT_EQ(p.stats().lines_ok, 1u);
 }
 
-TEST(LegacyParser, AcceptsBareLineFeedTerminator) {
+TEST(LegacyParser, accepts_bare_line_feed_terminator) {
   LegacyParser p(1);
   std::vector<CurrentCounts> got;
   feed_legacy(p, "1500\n", got);
@@ -66,7 +66,7 @@ TEST(LegacyParser, AcceptsBareLineFeedTerminator) {
   EXPECT_EQ(got[0].counts[0], 500);
 }
 
-TEST(LegacyParser, RejectsEachMalformationByCauseAndResyncs) {
+TEST(LegacyParser, rejects_each_malformation_by_cause_and_resyncs) {
   LegacyParser p(2);
   std::vector<CurrentCounts> got;
   EXPECT_EQ(feed_legacy(p, "10a01000\r\n", got), 1);    // wrong digit
@@ -85,7 +85,7 @@ TEST(LegacyParser, RejectsEachMalformationByCauseAndResyncs) {
   EXPECT_EQ(got[0].counts[1], 2);
 }
 
-TEST(LegacyParser, EndlessGarbageWithoutNewlineUsesBoundedMemory) {
+TEST(LegacyParser, endless_garbage_without_newline_uses_bounded_memory) {
   LegacyParser p(16);
   std::vector<CurrentCounts> got;
   feed_legacy(p, std::string(100000, '7'), got);
@@ -93,7 +93,7 @@ TEST(LegacyParser, EndlessGarbageWithoutNewlineUsesBoundedMemory) {
   EXPECT_EQ(p.stats().overlong, 1u);
 }
 
-TEST(LegacyParser, ResetMidLineCountsTruncated) {
+TEST(LegacyParser, reset_mid_line_counts_truncated) {
   LegacyParser p(2);
   std::vector<CurrentCounts> got;
   feed_legacy(p, "1000", got);
@@ -103,7 +103,7 @@ TEST(LegacyParser, ResetMidLineCountsTruncated) {
   EXPECT_EQ(got.size(), 1u);
 }
 
-TEST(FramedParser, DecodesCurrentAndImuFrames) {
+TEST(FramedParser, decodes_current_and_imu_frames) {
   FramedParser p(3);
   Collect s;
   feed(p, frame(7, {1, 512, 1023}), s);
@@ -118,7 +118,7 @@ TEST(FramedParser, DecodesCurrentAndImuFrames) {
   EXPECT_EQ(s.rejects, 0);
 }
 
-TEST(FramedParser, SkipsGarbageBetweenFrames) {
+TEST(FramedParser, skips_garbage_between_frames) {
   FramedParser p(2);
   Collect s;
   feed(p, {0x00, 0xA5, 0x11, 0x5A, 0xA5, 0xA5}, s);  // junk including lone sync bytes
@@ -127,7 +127,7 @@ TEST(FramedParser, SkipsGarbageBetweenFrames) {
   EXPECT_EQ(p.stats().garbage_bytes, 6u);
 }
 
-TEST(FramedParser, CrcErrorRejectsFrameAndNextFrameStillDecodes) {
+TEST(FramedParser, crc_error_rejects_frame_and_next_frame_still_decodes) {
   FramedParser p(2);
   Collect s;
   auto bad = frame(1, {5, 6});
@@ -139,7 +139,7 @@ TEST(FramedParser, CrcErrorRejectsFrameAndNextFrameStillDecodes) {
   EXPECT_EQ(s.currents[0].counts[0], 7);
 }
 
-TEST(FramedParser, FindsFrameThatStartsInsideATruncatedOne) {
+TEST(FramedParser, finds_frame_that_starts_inside_a_truncated_one) {
   FramedParser p(2);
   Collect s;
   auto cut = frame(1, {5, 6});
@@ -150,7 +150,7 @@ TEST(FramedParser, FindsFrameThatStartsInsideATruncatedOne) {
   EXPECT_EQ(s.currents[0].seq, 2u);
 }
 
-TEST(FramedParser, OverlongChannelCountIsABadHeader) {
+TEST(FramedParser, overlong_channel_count_is_a_bad_header) {
   FramedParser p(2);
   Collect s;
   feed(p, {0xA5, 0x5A, 0x01, 0, 0, 17}, s);
@@ -160,7 +160,7 @@ TEST(FramedParser, OverlongChannelCountIsABadHeader) {
   EXPECT_EQ(s.currents.size(), 1u);
 }
 
-TEST(FramedParser, RejectsCountsAbove1023AndWrongChannelCount) {
+TEST(FramedParser, rejects_counts_above_1023_and_wrong_channel_count) {
   FramedParser p(2);
   Collect s;
   feed(p, frame(1, {5, 1024}), s);
@@ -172,7 +172,7 @@ TEST(FramedParser, RejectsCountsAbove1023AndWrongChannelCount) {
   EXPECT_TRUE(s.currents.empty());
 }
 
-TEST(FramedParser, CountsSequenceGapsAcrossWrap) {
+TEST(FramedParser, counts_sequence_gaps_across_wrap) {
   FramedParser p(1);
   Collect s;
   feed(p, frame(65534, {1}), s);
@@ -180,7 +180,7 @@ TEST(FramedParser, CountsSequenceGapsAcrossWrap) {
   EXPECT_EQ(p.stats().seq_gaps, 2u);
 }
 
-TEST(FramedParser, ResetMidFrameCountsTruncated) {
+TEST(FramedParser, reset_mid_frame_counts_truncated) {
   FramedParser p(1);
   Collect s;
   auto f = frame(1, {1});

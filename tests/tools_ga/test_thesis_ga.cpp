@@ -1,9 +1,8 @@
-#include "tools/ga/thesis_ga.hpp"
-
 #include <gtest/gtest.h>
 
 #include "tests/tools_ga/guessed_sphere.hpp"
 #include "tools/ga/test_function.hpp"
+#include "tools/ga/thesis_ga.hpp"
 #include "tools/ga/thread_evaluator.hpp"
 
 namespace poise::ga {

@@ -1,8 +1,8 @@
-#include "estimators/current/standing_baseline.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include "estimators/current/standing_baseline.hpp"
 
 namespace poise::est {
 namespace {

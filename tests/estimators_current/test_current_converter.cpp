@@ -1,9 +1,8 @@
-#include "estimators/current/current_converter.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "estimators/current/current_converter.hpp"
 #include "rt/alloc_counter.hpp"
 
 namespace poise::est {

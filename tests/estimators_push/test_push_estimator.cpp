@@ -1,5 +1,3 @@
-#include "estimators/push/push_estimator.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,6 +6,7 @@
 
 #include "estimators/model/gravity.hpp"
 #include "estimators/model/inertial_torque.hpp"
+#include "estimators/push/push_estimator.hpp"
 #include "rt/alloc_counter.hpp"
 
 namespace poise::est {
@@ -106,7 +105,7 @@ class SyntheticRobot {
   model::InertialTorque inertial_;
 };
 
-struct Fixture : ::testing::Test {
+struct PushEstimatorTest : ::testing::Test {
   EstimatorConfig cfg = load_estimator_config(kYaml);
   PushEstimator est;
   std::unique_ptr<SyntheticRobot> robot;
@@ -166,7 +165,7 @@ struct Fixture : ::testing::Test {
   }
 };
 
-TEST_F(Fixture, learns_the_baseline_then_stands_quietly_without_false_alarms) {
+TEST_F(PushEstimatorTest, learns_the_baseline_then_stands_quietly_without_false_alarms) {
   run(100);
   EXPECT_NE(e.flags & kEstBaselineLearning, 0u);
   EXPECT_EQ(run(20000), -1);
@@ -178,7 +177,7 @@ TEST_F(Fixture, learns_the_baseline_then_stands_quietly_without_false_alarms) {
   EXPECT_EQ(e.n_joints, 13);
 }
 
-TEST_F(Fixture, external_torque_is_what_the_current_carries_beyond_gravity) {
+TEST_F(PushEstimatorTest, external_torque_is_what_the_current_carries_beyond_gravity) {
   run(1000);
   robot->extra_Nm_[ch("RAL")] = 0.8;
   run(400);  // settled through the RC filter
@@ -190,7 +189,7 @@ TEST_F(Fixture, external_torque_is_what_the_current_carries_beyond_gravity) {
   EXPECT_NEAR(e.sagittal_counts, 0.8 / 0.69 / (5.0 / 1024 / 1.6), 25);
 }
 
-TEST_F(Fixture, chest_push_is_detected_quickly_and_classified_r1_with_direction) {
+TEST_F(PushEstimatorTest, chest_push_is_detected_quickly_and_classified_r1_with_direction) {
   run(1000);
   const int64_t t_push = t;
   int64_t onset_ns = -1;
@@ -217,7 +216,7 @@ TEST_F(Fixture, chest_push_is_detected_quickly_and_classified_r1_with_direction)
 // The ramp fit (detector.kind ramp_fit): a current step behind the 47 ms RC shows as the step's
 // size once the window lies wholly after it, long before the filtered counts get there
 // (after 10 ms they have 19 % of it).
-TEST_F(Fixture, ramp_fit_reads_a_current_step_through_the_rc_filter_within_its_window) {
+TEST_F(PushEstimatorTest, ramp_fit_reads_a_current_step_through_the_rc_filter_within_its_window) {
   ASSERT_EQ(cfg.onset_detector, OnsetDetector::kRampFit);
   cfg.onset_Nm = cfg.onset_roll_Nm = 10.0;  // no onset: watch the statistic alone
   reinit();
@@ -231,7 +230,7 @@ TEST_F(Fixture, ramp_fit_reads_a_current_step_through_the_rc_filter_within_its_w
   EXPECT_LT(est.detection_roll_Nm(), 0.03);
 }
 
-TEST_F(Fixture, ramp_fit_judges_the_roll_channels_against_their_own_threshold) {
+TEST_F(PushEstimatorTest, ramp_fit_judges_the_roll_channels_against_their_own_threshold) {
   cfg.onset_Nm = 10.0;
   cfg.onset_roll_Nm = 0.1;
   reinit();
@@ -243,7 +242,7 @@ TEST_F(Fixture, ramp_fit_judges_the_roll_channels_against_their_own_threshold) {
   EXPECT_LT(est.detection_Nm(), 0.05);
 }
 
-TEST_F(Fixture, lead_lag_detector_still_finds_the_chest_push) {
+TEST_F(PushEstimatorTest, lead_lag_detector_still_finds_the_chest_push) {
   cfg.onset_detector = OnsetDetector::kLeadLag;
   cfg.onset_samples = 3;
   reinit();
@@ -261,7 +260,7 @@ TEST_F(Fixture, lead_lag_detector_still_finds_the_chest_push) {
   EXPECT_LT(onset, 40);
 }
 
-TEST_F(Fixture, features_keep_the_time_course_of_each_channel_over_the_window) {
+TEST_F(PushEstimatorTest, features_keep_the_time_course_of_each_channel_over_the_window) {
   run(1000);
   // A push that loads the right ankle at once and the left hip only later.
   bool seen = false;
@@ -297,7 +296,7 @@ TEST_F(Fixture, features_keep_the_time_course_of_each_channel_over_the_window) {
   EXPECT_DOUBLE_EQ(u[5], 1.0);
 }
 
-TEST_F(Fixture, rules_tell_shin_thigh_shoulder_and_coronal_pushes_apart) {
+TEST_F(PushEstimatorTest, rules_tell_shin_thigh_shoulder_and_coronal_pushes_apart) {
   // The rules with their documented default ratios (the shipped YAML tunes them on the sim).
   cfg.rules = RuleParams{};
   reinit();
@@ -316,7 +315,7 @@ TEST_F(Fixture, rules_tell_shin_thigh_shoulder_and_coronal_pushes_apart) {
             PushRegion::kR10);
 }
 
-TEST_F(Fixture, a_foot_slip_is_not_a_push) {
+TEST_F(PushEstimatorTest, a_foot_slip_is_not_a_push) {
   run(1000);
   bool slip = false, active_after = false;
   for (int k = 0; k < 400; ++k, t += kMs) {
@@ -334,7 +333,7 @@ TEST_F(Fixture, a_foot_slip_is_not_a_push) {
   EXPECT_FALSE(active_after);
 }
 
-TEST_F(Fixture, falling_is_flagged_and_is_no_push) {
+TEST_F(PushEstimatorTest, falling_is_flagged_and_is_no_push) {
   run(1000);
   robot->accel_ = {-9.81 * std::sin(0.8), 0, 9.81 * std::cos(0.8)};  // tipped 0.8 rad forwards
   run(2000);
@@ -348,7 +347,7 @@ TEST_F(Fixture, falling_is_flagged_and_is_no_push) {
 // The tilt's two parts agree on the roll sense: the robot leans 0.1 rad to its left over
 // 200 ms (gyro about −x, gravity tipping towards −y) and stays there; the tilt follows it and
 // stays, positive left, instead of the accelerometer pulling one way and the gyro the other.
-TEST_F(Fixture, roll_tilt_from_gyro_and_accelerometer_agree_positive_left) {
+TEST_F(PushEstimatorTest, roll_tilt_from_gyro_and_accelerometer_agree_positive_left) {
   run(1000);
   constexpr double kLean_rad = 0.1;
   for (int k = 0; k < 200; ++k) {
@@ -363,7 +362,8 @@ TEST_F(Fixture, roll_tilt_from_gyro_and_accelerometer_agree_positive_left) {
   EXPECT_NEAR(e.tilt_roll_rad, kLean_rad, 0.01);
 }
 
-TEST_F(Fixture, reports_the_specific_force_change_from_standing_positive_forwards_and_left) {
+TEST_F(PushEstimatorTest,
+       reports_the_specific_force_change_from_standing_positive_forwards_and_left) {
   run(1000);
   EXPECT_NEAR(e.accel_fwd_mps2, 0.0, 1e-9);
   EXPECT_NEAR(e.accel_left_mps2, 0.0, 1e-9);
@@ -374,7 +374,7 @@ TEST_F(Fixture, reports_the_specific_force_change_from_standing_positive_forward
   EXPECT_NEAR(e.accel_left_mps2, -0.5, 1e-9);
 }
 
-TEST_F(Fixture, an_off_centre_pose_moves_the_expected_currents_not_the_push_detector) {
+TEST_F(PushEstimatorTest, an_off_centre_pose_moves_the_expected_currents_not_the_push_detector) {
   run(1000);
   // The commanded pose leans on the left leg: hip rolls shift the pelvis over the left foot. The
   // currents follow the model's gravity torque (the synthetic robot draws exactly that).
@@ -393,7 +393,7 @@ TEST_F(Fixture, an_off_centre_pose_moves_the_expected_currents_not_the_push_dete
   EXPECT_LT(e.coronal_Nm, 0.1);
 }
 
-TEST_F(Fixture, flags_saturated_nan_stale_and_corrupt_inputs) {
+TEST_F(PushEstimatorTest, flags_saturated_nan_stale_and_corrupt_inputs) {
   run(1000);
   SensorFrame f = robot->frame(t);
   f.current.counts[3] = 1023;
@@ -426,7 +426,7 @@ TEST_F(Fixture, flags_saturated_nan_stale_and_corrupt_inputs) {
   EXPECT_EQ(e.flags & kEstimateUnsafe, 0u);
 }
 
-TEST_F(Fixture, step_allocates_nothing_through_quiet_push_and_classification) {
+TEST_F(PushEstimatorTest, step_allocates_nothing_through_quiet_push_and_classification) {
   run(1000);
   ASSERT_TRUE(rt::alloc_counting_active());
   rt::AllocScope scope;
@@ -434,7 +434,7 @@ TEST_F(Fixture, step_allocates_nothing_through_quiet_push_and_classification) {
   EXPECT_EQ(scope.allocations(), 0u);
 }
 
-TEST_F(Fixture, an_event_no_larger_than_the_onset_threshold_is_withdrawn_and_marked) {
+TEST_F(PushEstimatorTest, an_event_no_larger_than_the_onset_threshold_is_withdrawn_and_marked) {
   run(1000);
   // The knees' currents jump (the ramp fit's pitch channels see it) but the ankles, whose sum is
   // the untrained magnitude, stay quiet: an event with nothing about the feet is not a push.
@@ -461,9 +461,9 @@ TEST_F(Fixture, an_event_no_larger_than_the_onset_threshold_is_withdrawn_and_mar
 
 // The robot moves itself: a fast squat and back, commanded, with the servos lagging the command
 // and drawing the torque that accelerates the links (the synthetic robot's servo()).
-struct OwnMotion : Fixture {
+struct OwnMotion : PushEstimatorTest {
   void SetUp() override {
-    Fixture::SetUp();
+    PushEstimatorTest::SetUp();
     cfg.own_motion.enabled = true;
     reinit();
     const OwnMotionConfig& om = cfg.own_motion;

@@ -39,7 +39,7 @@ class EmuProcess {
     posix_spawn_file_actions_adddup2(&fa, fds[1], STDOUT_FILENO);
     posix_spawn_file_actions_addclose(&fa, fds[0]);
     const std::string config = std::string(POISE_SOURCE_DIR) + "/config/tigerbot.yaml";
-    std::vector<char*> argv = {const_cast<char*>(POISE_EMU_BIN),  const_cast<char*>("--config"),
+    std::vector<char*> argv = {const_cast<char*>(POISE_EMU_BIN), const_cast<char*>("--config"),
                                const_cast<char*>(config.c_str()), const_cast<char*>("--duration"),
                                const_cast<char*>("60")};
     if (!firmware.empty()) {
@@ -133,7 +133,7 @@ LoopResult run_loop(HwRobot& robot, double seconds) {
   return r;
 }
 
-TEST(EmuIntegration, FramedBoardSerialImuAndSsc32AgainstTheSimulatedRobot) {
+TEST(EmuIntegration, framed_board_serial_imu_and_ssc32_against_the_simulated_robot) {
   EmuProcess emu;
   ASSERT_TRUE(emu.ready());
   HwRobot robot(emu_config(emu, BoardProtocolKind::kFramed));
@@ -156,7 +156,7 @@ TEST(EmuIntegration, FramedBoardSerialImuAndSsc32AgainstTheSimulatedRobot) {
 #ifdef POISE_FIRMWARE_ELF
 // The same, with the board's real firmware image in simavr between the simulated robot's
 // sensing chain and the driver.
-TEST(EmuIntegration, FramedBoardThroughTheFirmwareImageAgainstTheSimulatedRobot) {
+TEST(EmuIntegration, framed_board_through_the_firmware_image_against_the_simulated_robot) {
   EmuProcess emu(POISE_FIRMWARE_ELF);
   ASSERT_TRUE(emu.ready());
   HwRobot robot(emu_config(emu, BoardProtocolKind::kFramed));
@@ -177,7 +177,7 @@ TEST(EmuIntegration, FramedBoardThroughTheFirmwareImageAgainstTheSimulatedRobot)
 }
 #endif
 
-TEST(EmuIntegration, LegacyBoardProtocolAgainstTheSimulatedRobot) {
+TEST(EmuIntegration, legacy_board_protocol_against_the_simulated_robot) {
   EmuProcess emu;
   ASSERT_TRUE(emu.ready());
   HwRobot robot(emu_config(emu, BoardProtocolKind::kLegacy));

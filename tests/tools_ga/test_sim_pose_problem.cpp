@@ -1,9 +1,8 @@
-#include "tools/ga/sim_pose_problem.hpp"
-
 #include <gtest/gtest.h>
 
 #include "rt/config_error.hpp"
 #include "tools/ga/poses_config.hpp"
+#include "tools/ga/sim_pose_problem.hpp"
 
 namespace poise::ga {
 namespace {

@@ -1,9 +1,9 @@
-#include "tools/ga/test_function.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
+
+#include "tools/ga/test_function.hpp"
 
 namespace poise::ga {
 namespace {

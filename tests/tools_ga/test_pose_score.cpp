@@ -1,8 +1,8 @@
-#include "tools/ga/pose_score.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include "tools/ga/pose_score.hpp"
 
 namespace poise::ga {
 namespace {

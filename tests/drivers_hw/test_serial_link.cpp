@@ -1,12 +1,11 @@
 // The termios layer: baud rates, raw bytes both ways over a pty, and a missing device.
-#include "drivers/serial/serial_link.hpp"
-
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cstring>
 #include <vector>
 
+#include "drivers/serial/serial_link.hpp"
 #include "drivers/serial/serial_port.hpp"
 #include "tests/drivers_hw/wait_until.hpp"
 #include "tools/emu/pty_pair.hpp"
@@ -16,7 +15,7 @@ namespace {
 
 namespace dev = poise::emu;
 
-TEST(SerialPort, KnowsTheBaudRatesOfTheHardware) {
+TEST(SerialPort, knows_the_baud_rates_of_the_hardware) {
   for (int b : {9600, 19200, 38400, 57600, 115200, 230400, 1000000, 2000000, 3000000, 4000000}) {
     EXPECT_TRUE(baud_to_speed(b).has_value()) << b;
   }
@@ -24,7 +23,7 @@ TEST(SerialPort, KnowsTheBaudRatesOfTheHardware) {
   EXPECT_FALSE(baud_to_speed(0).has_value());
 }
 
-TEST(SerialPort, PassesAllByteValuesRawBothWays) {
+TEST(SerialPort, passes_all_byte_values_raw_both_ways) {
   dev::PtyPair pty;
   SerialPort port;
   ASSERT_TRUE(port.open(pty.slave_path(), 115200));
@@ -51,7 +50,7 @@ TEST(SerialPort, PassesAllByteValuesRawBothWays) {
   EXPECT_EQ(back, all);
 }
 
-TEST(SerialPort, EmptyLineReadsAsWouldBlockAndClosedMasterAsHangup) {
+TEST(SerialPort, empty_line_reads_as_would_block_and_closed_master_as_hangup) {
   dev::PtyPair pty;
   SerialPort port;
   ASSERT_TRUE(port.open(pty.slave_path(), 57600));
@@ -65,7 +64,7 @@ TEST(SerialPort, EmptyLineReadsAsWouldBlockAndClosedMasterAsHangup) {
   EXPECT_EQ(port.read_some(buf, sizeof buf, n), SerialPort::Io::kHangup);
 }
 
-TEST(SerialPort, MissingDeviceAndBadBaudFailToOpen) {
+TEST(SerialPort, missing_device_and_bad_baud_fail_to_open) {
   SerialPort port;
   EXPECT_FALSE(port.open("/nonexistent/tty", 115200));
   EXPECT_NE(port.error(), 0);
@@ -79,7 +78,7 @@ class NullDevice final : public SerialDevice {
   int64_t on_tick(SerialLink&, int64_t now_ns) override { return now_ns + 5'000'000; }
 };
 
-TEST(SerialLink, AbsentDeviceIsRetriedAndCountedWithoutBlockingStop) {
+TEST(SerialLink, absent_device_is_retried_and_counted_without_blocking_stop) {
   NullDevice dev;
   SerialLinkConfig cfg;
   cfg.path = "/nonexistent/tty";

@@ -1,5 +1,3 @@
-#include "estimators/push/lda_classifier.hpp"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -8,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "estimators/push/lda_classifier.hpp"
 #include "estimators/push/logistic_training.hpp"
 #include "estimators/push/rule_classifier.hpp"
 

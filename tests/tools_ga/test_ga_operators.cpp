@@ -1,10 +1,10 @@
-#include "tools/ga/ga_operators.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <set>
+
+#include "tools/ga/ga_operators.hpp"
 
 namespace poise::ga {
 namespace {

@@ -22,7 +22,7 @@ void add_chips(test::FakeI2cBus& bus) {
   bus.set(0x53, adxl345::kDevId, {0xE5});
 }
 
-TEST(Itg3200Adxl345, InitChecksIdentitiesAndWritesTheDatasheetConfiguration) {
+TEST(Itg3200Adxl345, init_checks_identities_and_writes_the_datasheet_configuration) {
   test::FakeI2cBus bus;
   add_chips(bus);
   Itg3200Adxl345 imu(bus, {});
@@ -37,7 +37,7 @@ TEST(Itg3200Adxl345, InitChecksIdentitiesAndWritesTheDatasheetConfiguration) {
   EXPECT_EQ(bus.writes(0x53).back(), (std::pair<uint8_t, uint8_t>{0x2D, 0x08}));
 }
 
-TEST(Itg3200Adxl345, AcceptsEitherGyroAddressBitAndRejectsWrongChips) {
+TEST(Itg3200Adxl345, accepts_either_gyro_address_bit_and_rejects_wrong_chips) {
   test::FakeI2cBus bus;
   add_chips(bus);
   bus.set(0x68, itg3200::kWhoAmI, {0x69});  // AD0 high variant reports bit 0 set
@@ -53,7 +53,7 @@ TEST(Itg3200Adxl345, AcceptsEitherGyroAddressBitAndRejectsWrongChips) {
   EXPECT_EQ(none.init(), Itg3200Adxl345::Status::kBusError);
 }
 
-TEST(Itg3200Adxl345, DecodesBigEndianGyroAndLittleEndianAccelToSi) {
+TEST(Itg3200Adxl345, decodes_big_endian_gyro_and_little_endian_accel_to_si) {
   test::FakeI2cBus bus;
   add_chips(bus);
   // temp -13200 (35 °C); gyro x = +1438 (≈100 °/s), y = -1, z = 0x0100
@@ -78,7 +78,7 @@ TEST(Itg3200Adxl345, DecodesBigEndianGyroAndLittleEndianAccelToSi) {
   EXPECT_NEAR(r.accel_mps2[1], -256 * 0.0039 * 9.80665, 1e-12);
 }
 
-TEST(Itg3200Adxl345, SaturatedGyroAndImpossibleAccelAreOutOfRange) {
+TEST(Itg3200Adxl345, saturated_gyro_and_impossible_accel_are_out_of_range) {
   ImuRaw raw;
   ImuReading r;
   raw.gyro[1] = INT16_MIN;
@@ -90,7 +90,7 @@ TEST(Itg3200Adxl345, SaturatedGyroAndImpossibleAccelAreOutOfRange) {
   EXPECT_EQ(scale_imu(raw, r), 0u);
 }
 
-TEST(I2cImu, PublishesTimeStampedReadingsAndRecoversFromBusErrors) {
+TEST(I2cImu, publishes_time_stamped_readings_and_recovers_from_bus_errors) {
   test::FakeI2cBus bus;
   add_chips(bus);
   bus.set(0x53, 0x32, {0, 0, 0, 0, 0x00, 0x01});  // z = 256 LSB ≈ 1 g
@@ -120,7 +120,7 @@ TEST(I2cImu, PublishesTimeStampedReadingsAndRecoversFromBusErrors) {
   imu.stop();
 }
 
-TEST(I2cImu, MissingI2cDeviceNodeIsCountedNotFatal) {
+TEST(I2cImu, missing_i2c_device_node_is_counted_not_fatal) {
   I2cImuConfig cfg;
   cfg.device = "/nonexistent/i2c-9";
   cfg.retry_ms = 5;

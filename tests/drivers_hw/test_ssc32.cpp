@@ -1,12 +1,11 @@
 // SSC-32: calibration, command text, line budget, reply parsing, and the driver over a pty.
-#include "drivers/ssc32/ssc32.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 #include <string>
 
+#include "drivers/ssc32/ssc32.hpp"
 #include "drivers/ssc32/ssc32_calibration.hpp"
 #include "drivers/ssc32/ssc32_command.hpp"
 #include "drivers/ssc32/ssc32_reply_parser.hpp"
@@ -21,7 +20,7 @@ namespace dev = poise::emu;
 
 using std::numbers::pi;
 
-TEST(Ssc32Calibration, AppliesCentreDirectionAndScale) {
+TEST(Ssc32Calibration, applies_centre_direction_and_scale) {
   Ssc32Channel c;
   c.centre_us = 1450;
   c.direction = -1;
@@ -32,7 +31,7 @@ TEST(Ssc32Calibration, AppliesCentreDirectionAndScale) {
   EXPECT_FALSE(pulse_width_us(c, 0.5).clamped);
 }
 
-TEST(Ssc32Calibration, ClampsToJointLimitsThenPulseRange) {
+TEST(Ssc32Calibration, clamps_to_joint_limits_then_pulse_range) {
   Ssc32Channel c;
   c.q_min_rad = -0.2;
   c.q_max_rad = 0.3;
@@ -51,7 +50,7 @@ TEST(Ssc32Calibration, ClampsToJointLimitsThenPulseRange) {
   EXPECT_TRUE(nan.clamped);
 }
 
-TEST(Ssc32Command, FormatsGroupMoveWithTime) {
+TEST(Ssc32Command, formats_group_move_with_time) {
   const int ch[3] = {0, 12, 31};
   const int pw[3] = {1500, 600, 2500};
   char out[64];
@@ -60,14 +59,14 @@ TEST(Ssc32Command, FormatsGroupMoveWithTime) {
   EXPECT_EQ(format_group_move(out, 10, ch, pw, 3, 20), 0u);  // does not fit: nothing
 }
 
-TEST(Ssc32Command, FormatsPulseQuery) {
+TEST(Ssc32Command, formats_pulse_query) {
   const int ch[2] = {3, 17};
   char out[32];
   const std::size_t n = format_query_pulse(out, sizeof out, ch, 2);
   EXPECT_EQ(std::string(out, n), "QP 3 QP 17 \r");
 }
 
-TEST(Ssc32Command, ThirteenChannelsAt115200FitAbout100MovesPerSecond) {
+TEST(Ssc32Command, thirteen_channels_at_115200_fit_about_100_moves_per_second) {
   int ch[13];
   for (int i = 0; i < 13; ++i) ch[i] = i;
   EXPECT_EQ(group_move_bytes(ch, 13, 20), 98u);
@@ -79,7 +78,7 @@ TEST(Ssc32Command, ThirteenChannelsAt115200FitAbout100MovesPerSecond) {
   EXPECT_LT(50.0 / max_move_rate_hz(115200, 108), 0.5);
 }
 
-TEST(Ssc32ReplyParser, DecodesOneBytePerChannelAndCountsErrors) {
+TEST(Ssc32ReplyParser, decodes_one_byte_per_channel_and_counts_errors) {
   Ssc32ReplyParser p;
   EXPECT_FALSE(p.push(150));  // nothing asked
   EXPECT_EQ(p.stats().unexpected_bytes, 1u);
@@ -135,7 +134,7 @@ struct Ssc32OnPty {
   SerialLink link;
 };
 
-TEST(Ssc32Pty, SendsCalibratedGroupMovesAndQueriesThemBack) {
+TEST(Ssc32Pty, sends_calibrated_group_moves_and_queries_them_back) {
   Ssc32OnPty s(two_channels());
   JointCommand cmd;
   cmd.n_joints = 3;
@@ -150,7 +149,7 @@ TEST(Ssc32Pty, SendsCalibratedGroupMovesAndQueriesThemBack) {
   EXPECT_EQ(s.servo.stats().clamped, 0u);
 }
 
-TEST(Ssc32Pty, OutOfRangeCommandIsClampedAndCounted) {
+TEST(Ssc32Pty, out_of_range_command_is_clamped_and_counted) {
   Ssc32OnPty s(two_channels());
   JointCommand cmd;
   cmd.n_joints = 3;
@@ -161,7 +160,7 @@ TEST(Ssc32Pty, OutOfRangeCommandIsClampedAndCounted) {
   EXPECT_EQ(s.emu.malformed(), 0u);
 }
 
-TEST(Ssc32Pty, NoCommandMeansNoMoveAndSilentControllerTimesOut) {
+TEST(Ssc32Pty, no_command_means_no_move_and_silent_controller_times_out) {
   Ssc32Config cfg = two_channels();
   cfg.reply_timeout_ms = 20;
   Ssc32OnPty s(cfg, /*silent=*/true);
@@ -174,7 +173,7 @@ TEST(Ssc32Pty, NoCommandMeansNoMoveAndSilentControllerTimesOut) {
   EXPECT_GT(s.emu.moves(), 0u);
 }
 
-TEST(Ssc32Pty, MissingJointInCommandIsSkippedAndCounted) {
+TEST(Ssc32Pty, missing_joint_in_command_is_skipped_and_counted) {
   Ssc32OnPty s(two_channels());
   JointCommand cmd;
   cmd.n_joints = 1;  // joint 2 absent
@@ -190,7 +189,7 @@ TEST(Ssc32Pty, MissingJointInCommandIsSkippedAndCounted) {
 namespace poise::hw {
 namespace {
 
-TEST(Ssc32Pty, HeldServosAreSetOnceAfterOpen) {
+TEST(Ssc32Pty, held_servos_are_set_once_after_open) {
   Ssc32Config cfg = two_channels();
   cfg.held = {{24, 1600}, {9, 1400}};
   Ssc32OnPty s(cfg);

@@ -13,12 +13,12 @@
 namespace poise::fw {
 namespace {
 
-TEST(FirmwareCrc, MatchesTheCcittFalseCheckValue) {
+TEST(FirmwareCrc, matches_the_ccitt_false_check_value) {
   const char* s = "123456789";
   EXPECT_EQ(crc16_ccitt_false(reinterpret_cast<const uint8_t*>(s), 9), 0x29B1);
 }
 
-TEST(FirmwareFrame, EncodesHeaderValuesLittleEndianAndCrc) {
+TEST(FirmwareFrame, encodes_header_values_little_endian_and_crc) {
   const uint16_t v[3] = {0x0102, 1023, 0};
   uint8_t out[kMaxFrameBytes] = {};
   ASSERT_EQ(encode_frame(out, kTypeCurrents, 0xBEEF, v, 3), 6 + 2 * 3 + 2);
@@ -29,7 +29,7 @@ TEST(FirmwareFrame, EncodesHeaderValuesLittleEndianAndCrc) {
   EXPECT_EQ(out[13], crc >> 8);
 }
 
-TEST(FirmwareFrame, RefusesInvalidValueCounts) {
+TEST(FirmwareFrame, refuses_invalid_value_counts) {
   uint16_t v[17] = {};
   uint8_t out[64];
   EXPECT_EQ(encode_frame(out, kTypeCurrents, 0, v, 0), 0);
@@ -39,14 +39,14 @@ TEST(FirmwareFrame, RefusesInvalidValueCounts) {
   EXPECT_EQ(encode_frame(out, kTypeImu, 0, v, 6), 20);
 }
 
-TEST(FirmwareLegacy, RepliesCountPlus1000AsFourDigitsThenCrLf) {
+TEST(FirmwareLegacy, replies_count_plus_1000_as_four_digits_then_cr_lf) {
   const uint16_t counts[4] = {0, 5, 1023, 2000};  // 2000 is impossible: sent as 1023
   uint8_t out[32] = {};
   const uint8_t len = encode_legacy_reply(out, counts, 4);
   EXPECT_EQ(std::string(reinterpret_cast<char*>(out), len), "1000100520232023\r\n");
 }
 
-TEST(FirmwareAdc, DiscardsFirstConversionAfterMuxSwitchAndAverages) {
+TEST(FirmwareAdc, discards_first_conversion_after_mux_switch_and_averages) {
   const uint8_t pins[3] = {4, 0, 9};
   AdcScheduler s(pins, 3, 4);
   EXPECT_EQ(s.sweep_period_us(), 3u * 5u * kAdcConversionUs);
@@ -66,7 +66,7 @@ TEST(FirmwareAdc, DiscardsFirstConversionAfterMuxSwitchAndAverages) {
   EXPECT_EQ(s.current_pin(), 4);     // back to the first channel
 }
 
-TEST(FirmwareAdc, SnapshotOnlyChangesAtTheEndOfASweep) {
+TEST(FirmwareAdc, snapshot_only_changes_at_the_end_of_a_sweep) {
   const uint8_t pins[2] = {0, 1};
   AdcScheduler s(pins, 2, 1);
   for (int i = 0; i < 4; ++i) s.on_conversion(100);  // discard, ch0, discard, ch1
@@ -76,7 +76,7 @@ TEST(FirmwareAdc, SnapshotOnlyChangesAtTheEndOfASweep) {
   EXPECT_EQ(s.snapshot()[0], 100);
 }
 
-TEST(FirmwareAdc, ElevenChannelsSweepFitsA100HzFrame) {
+TEST(FirmwareAdc, eleven_channels_sweep_fits_a_100_hz_frame) {
   uint8_t pins[11];
   for (uint8_t i = 0; i < 11; ++i) pins[i] = i;
   AdcScheduler s(pins, 11, 4);
@@ -84,7 +84,7 @@ TEST(FirmwareAdc, ElevenChannelsSweepFitsA100HzFrame) {
   EXPECT_LT(s.sweep_period_us(), 10000u);
 }
 
-TEST(FirmwareFrameClock, FiresEveryPeriodWithoutDriftAcrossWrap) {
+TEST(FirmwareFrameClock, fires_every_period_without_drift_across_wrap) {
   FrameClock c(10);
   int fired = 0;
   for (uint32_t t = 0; t < 70000; ++t) fired += c.due(static_cast<uint16_t>(t)) ? 1 : 0;
@@ -92,7 +92,7 @@ TEST(FirmwareFrameClock, FiresEveryPeriodWithoutDriftAcrossWrap) {
   EXPECT_EQ(c.skipped(), 0u);
 }
 
-TEST(FirmwareFrameClock, CountsSkippedFramesWhenLate) {
+TEST(FirmwareFrameClock, counts_skipped_frames_when_late) {
   FrameClock c(10);
   EXPECT_TRUE(c.due(0));
   EXPECT_TRUE(c.due(35));  // 10, 20, 30 were due: one sent now, two skipped
@@ -103,7 +103,7 @@ TEST(FirmwareFrameClock, CountsSkippedFramesWhenLate) {
 
 // What the board's paced ADC sweeps start from: ticks left until the frame, 0 once due,
 // across the 16-bit wrap.
-TEST(FirmwareFrameClock, TicksToNextCountDownToTheDueFrameAcrossWrap) {
+TEST(FirmwareFrameClock, ticks_to_next_count_down_to_the_due_frame_across_wrap) {
   FrameClock c(10);
   ASSERT_TRUE(c.due(0));
   EXPECT_EQ(c.ticks_to_next(0), 10);
@@ -119,7 +119,7 @@ TEST(FirmwareFrameClock, TicksToNextCountDownToTheDueFrameAcrossWrap) {
   EXPECT_EQ(c.skipped(), 0u);
 }
 
-TEST(FirmwareBoardProtocol, AnswersPollsAndStreamsOnlyAfterStart) {
+TEST(FirmwareBoardProtocol, answers_polls_and_streams_only_after_start) {
   BoardProtocol p(2, 10);
   const uint16_t counts[2] = {1, 2};
   uint8_t out[kBoardTxBytes];
@@ -143,7 +143,7 @@ TEST(FirmwareBoardProtocol, AnswersPollsAndStreamsOnlyAfterStart) {
 namespace poise::fw {
 namespace {
 
-TEST(FirmwareImu, RegisterMapAgreesWithTheHostDriver) {
+TEST(FirmwareImu, register_map_agrees_with_the_host_driver) {
   namespace h = poise::hw;
   EXPECT_EQ(imu::kItgAddr, h::itg3200::kAddrAd0Low);
   EXPECT_EQ(imu::kItgWhoAmI, h::itg3200::kWhoAmI);
@@ -163,7 +163,7 @@ TEST(FirmwareImu, RegisterMapAgreesWithTheHostDriver) {
   EXPECT_EQ(imu::kAdxlMeasure, h::adxl345::kMeasure);
 }
 
-TEST(FirmwareImu, RawDecodingMatchesTheHostDriver) {
+TEST(FirmwareImu, raw_decoding_matches_the_host_driver) {
   const uint8_t gyro8[8] = {0, 0, 0x05, 0x9E, 0xFF, 0xFE, 0x80, 0x00};  // temp, then x, y, z
   const uint8_t accel[6] = {0x00, 0x01, 0x00, 0xFF, 0x34, 0x12};
   int16_t fw_raw[6];

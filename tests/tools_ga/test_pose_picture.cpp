@@ -1,12 +1,11 @@
 // Offscreen pictures of the simulated robot (EGL surfaceless Mesa, MuJoCo 2.2.2, libpng).
-#include "tools/ga/pose_picture.hpp"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <set>
 
 #include "tools/ga/png_file.hpp"
+#include "tools/ga/pose_picture.hpp"
 #include "tools/ga/poses_config.hpp"
 
 namespace poise::ga {

@@ -36,12 +36,12 @@ std::vector<dxl::Packet> parse_all(dxl::PacketParser& p, const Bytes& bytes) {
 
 // The examples below are the ones printed in ROBOTIS's Protocol 2.0 e-manual
 // (emanual.robotis.com/docs/en/dxl/protocol2/), for an XM430-W350 with ID 1 (and ID 2).
-TEST(DxlProtocol, BuildsRobotisPingExample) {
+TEST(DxlProtocol, builds_robotis_ping_example) {
   EXPECT_EQ(build(1, dxl::kInstPing, {}),
             (Bytes{0xFF, 0xFF, 0xFD, 0x00, 0x01, 0x03, 0x00, 0x01, 0x19, 0x4E}));
 }
 
-TEST(DxlProtocol, BuildsRobotisReadAndWriteExamples) {
+TEST(DxlProtocol, builds_robotis_read_and_write_examples) {
   EXPECT_EQ(
       build(1, dxl::kInstRead, {0x84, 0x00, 0x04, 0x00}),
       (Bytes{0xFF, 0xFF, 0xFD, 0x00, 0x01, 0x07, 0x00, 0x02, 0x84, 0x00, 0x04, 0x00, 0x1D, 0x15}));
@@ -50,7 +50,7 @@ TEST(DxlProtocol, BuildsRobotisReadAndWriteExamples) {
                    0x00, 0xCA, 0x89}));
 }
 
-TEST(DxlProtocol, BuildsRobotisSyncReadExample) {
+TEST(DxlProtocol, builds_robotis_sync_read_example) {
   const uint8_t ids[2] = {1, 2};
   Bytes out(64);
   out.resize(dxl::build_sync_read(out.data(), out.size(), dxl::kAddrPresentPosition, 4, ids, 2));
@@ -58,7 +58,7 @@ TEST(DxlProtocol, BuildsRobotisSyncReadExample) {
                         0x01, 0x02, 0xCE, 0xFA}));
 }
 
-TEST(DxlProtocol, BuildsRobotisSyncWriteExample) {
+TEST(DxlProtocol, builds_robotis_sync_write_example) {
   const uint8_t ids[2] = {1, 2};
   const uint8_t data[8] = {0x96, 0, 0, 0, 0xAA, 0, 0, 0};  // goal 150 and 170
   Bytes out(64);
@@ -68,7 +68,7 @@ TEST(DxlProtocol, BuildsRobotisSyncWriteExample) {
                         0x01, 0x96, 0x00, 0x00, 0x00, 0x02, 0xAA, 0x00, 0x00, 0x00, 0x82, 0x87}));
 }
 
-TEST(DxlProtocol, ParsesRobotisStatusExamples) {
+TEST(DxlProtocol, parses_robotis_status_examples) {
   dxl::PacketParser p;
   const auto pkts = parse_all(
       p,
@@ -88,12 +88,12 @@ TEST(DxlProtocol, ParsesRobotisStatusExamples) {
   EXPECT_EQ(p.stats().packets_ok, 3u);
 }
 
-TEST(DxlProtocol, CrcMatchesRobotisCheckValue) {
+TEST(DxlProtocol, crc_matches_robotis_check_value) {
   const char* s = "123456789";  // CRC-16/BUYPASS check value
   EXPECT_EQ(dxl::crc16(reinterpret_cast<const uint8_t*>(s), 9), 0xFEE8);
 }
 
-TEST(DxlProtocol, StuffsHeaderPatternInParamsAndParserRemovesIt) {
+TEST(DxlProtocol, stuffs_header_pattern_in_params_and_parser_removes_it) {
   const Bytes params = {0x00, 0xFF, 0xFF, 0xFD, 0x01, 0xFF, 0xFF, 0xFD};
   const Bytes pkt = build(3, dxl::kInstWrite, params);
   // Two stuffing bytes: LEN = 1 + 8 + 2 + 2.
@@ -108,7 +108,7 @@ TEST(DxlProtocol, StuffsHeaderPatternInParamsAndParserRemovesIt) {
 
 // The stuffed field begins at the instruction: an FF instruction followed by FF FD is the
 // header pattern and gets its FD, which the parser must take out again (found by fuzzing).
-TEST(DxlProtocol, StuffingRunThatStartsAtTheInstructionRoundTrips) {
+TEST(DxlProtocol, stuffing_run_that_starts_at_the_instruction_round_trips) {
   const Bytes params = {0xFF, 0xFD, 0x00, 0x01, 0x08};
   const Bytes pkt = build(1, 0xFF, params);
   EXPECT_EQ((Bytes(pkt.begin() + 7, pkt.end() - 2)),
@@ -119,7 +119,7 @@ TEST(DxlProtocol, StuffingRunThatStartsAtTheInstructionRoundTrips) {
   EXPECT_EQ(Bytes(got[0].params.begin(), got[0].params.begin() + got[0].n_params), params);
 }
 
-TEST(DxlProtocol, ParserRejectsCrcErrorsBadLengthsGarbageAndMissingStuffing) {
+TEST(DxlProtocol, parser_rejects_crc_errors_bad_lengths_garbage_and_missing_stuffing) {
   dxl::PacketParser p;
   Bytes good = build(1, dxl::kInstStatus, {0x00, 0x10, 0x20});
   Bytes bad_crc = good;
@@ -144,7 +144,7 @@ TEST(DxlProtocol, ParserRejectsCrcErrorsBadLengthsGarbageAndMissingStuffing) {
   EXPECT_GE(p.stats().garbage_bytes, 3u);
 }
 
-TEST(DxlDecode, PresentBlockAndAngleConversions) {
+TEST(DxlDecode, present_block_and_angle_conversions) {
   const uint8_t d[10] = {0xF6, 0xFF, 0, 0, 0, 0, 0x00, 0x0C, 0, 0};  // -10 LSB, 3072 ticks
   const DxlPresent p = decode_present(d);
   EXPECT_EQ(p.current_raw, -10);
@@ -183,7 +183,7 @@ SerialLinkConfig bus_link(const std::string& path) {
   return lc;
 }
 
-TEST(DxlBusPty, SyncReadGivesSignedCurrentsAndAngles) {
+TEST(DxlBusPty, sync_read_gives_signed_currents_and_angles) {
   dev::PtyPair pty;
   dev::DxlEmu emu(pty.master(), {1, 7});
   emu.set_follow_goal(false);
@@ -210,7 +210,7 @@ TEST(DxlBusPty, SyncReadGivesSignedCurrentsAndAngles) {
   EXPECT_EQ(bus.stats().crc_errors, 0u);
 }
 
-TEST(DxlBusPty, SyncWriteSendsCalibratedGoalPositions) {
+TEST(DxlBusPty, sync_write_sends_calibrated_goal_positions) {
   dev::PtyPair pty;
   dev::DxlEmu emu(pty.master(), {1, 7});
   DxlBus bus(two_servos());
@@ -232,7 +232,7 @@ TEST(DxlBusPty, SyncWriteSendsCalibratedGoalPositions) {
   }));
 }
 
-TEST(DxlBusPty, CorruptSilentAndErroringServosAreCounted) {
+TEST(DxlBusPty, corrupt_silent_and_erroring_servos_are_counted) {
   dev::PtyPair pty;
   dev::DxlEmu emu(pty.master(), {1, 7});
   emu.set_corrupt(7, true);

@@ -62,7 +62,7 @@ std::vector<uint64_t> current_frame_times(const std::vector<TxByte>& log) {
   return t;
 }
 
-TEST(AvrBoard, LegacyReplyCarriesAllElevenChannels) {
+TEST(AvrBoard, legacy_reply_carries_all_eleven_channels) {
   AvrBoard b(config());
   set_inputs(b);
   b.run_for(20 * kMs);  // boot and two 5.7 ms sweeps
@@ -76,7 +76,8 @@ TEST(AvrBoard, LegacyReplyCarriesAllElevenChannels) {
   hw::LegacyParser::Result r = hw::LegacyParser::Result::kNone;
   for (uint8_t byte : reply) r = parser.push(byte, out);
   ASSERT_EQ(r, hw::LegacyParser::Result::kLine);
-  for (int c = 0; c < kChannels; ++c) EXPECT_EQ(out.counts[c], expected_count(c)) << "channel " << c;
+  for (int c = 0; c < kChannels; ++c)
+    EXPECT_EQ(out.counts[c], expected_count(c)) << "channel " << c;
   const AvrBoardStats s = b.stats();
   for (int c = 0; c < kChannels; ++c) EXPECT_GT(s.conversions[c], 0u) << "channel " << c;
   for (int c = kChannels; c < kAdcInputs; ++c) EXPECT_EQ(s.conversions[c], 0u) << "channel " << c;
@@ -85,7 +86,7 @@ TEST(AvrBoard, LegacyReplyCarriesAllElevenChannels) {
 
 // simavr 1.6 keeps eight ADC input values: through its own input IRQs ADC8..10 read 0 —
 // although the firmware selects them (MUX5 set for exactly those conversions).
-TEST(AvrBoard, HighChannelsReadZeroInPlainSimavrThoughTheFirmwareSetsMux5) {
+TEST(AvrBoard, high_channels_read_zero_in_plain_simavr_though_the_firmware_sets_mux_5) {
   AvrBoardConfig cfg = config();
   cfg.serve_high_adc = false;
   AvrBoard b(cfg);
@@ -110,7 +111,7 @@ TEST(AvrBoard, HighChannelsReadZeroInPlainSimavrThoughTheFirmwareSetsMux5) {
 // simavr 1.6's TWI master leaves TWINT set when the firmware writes it as one and reports an
 // SLA+W's acknowledge with the data-byte code; the firmware, written to the datasheet, then
 // never finds the chips. With the harness's corrections (every other test) it does.
-TEST(AvrBoard, PlainSimavrTwiStatusHidesTheChipsFromDatasheetFirmware) {
+TEST(AvrBoard, plain_simavr_twi_status_hides_the_chips_from_datasheet_firmware) {
   AvrBoardConfig cfg = config(/*imu_present=*/true);
   cfg.twi_addr_status = false;
   AvrBoard b(cfg);
@@ -127,7 +128,7 @@ TEST(AvrBoard, PlainSimavrTwiStatusHidesTheChipsFromDatasheetFirmware) {
   EXPECT_TRUE(got.imu.empty());
 }
 
-TEST(AvrBoard, StreamsFramesAt100HzWithGoodCrcAndSequence) {
+TEST(AvrBoard, streams_frames_at_100_hz_with_good_crc_and_sequence) {
   AvrBoard b(config(/*imu_present=*/false));
   set_inputs(b);
   b.run_for(20 * kMs);
@@ -160,7 +161,7 @@ TEST(AvrBoard, StreamsFramesAt100HzWithGoodCrcAndSequence) {
 // sweep for a frame starts 7 ticks before the frame is due, so that frame leaves the board
 // 7..17 ms after the step (free-running sweeps could take a sweep plus a frame period more:
 // up to 21 ms). Ten steps at phases spread over a frame period.
-TEST(AvrBoard, AStepReachesTheFirstFrameWhoseSweepBeganAfterIt) {
+TEST(AvrBoard, a_step_reaches_the_first_frame_whose_sweep_began_after_it) {
   AvrBoard b(config(/*imu_present=*/false));
   set_inputs(b);
   b.run_for(20 * kMs);
@@ -203,7 +204,7 @@ TEST(AvrBoard, AStepReachesTheFirstFrameWhoseSweepBeganAfterIt) {
   EXPECT_GT(worst_ms, 12.0);  // the phases did span a frame period
 }
 
-TEST(AvrBoard, ImuFramesCarryTheChipsDataAfterConfiguringThem) {
+TEST(AvrBoard, imu_frames_carry_the_chips_data_after_configuring_them) {
   AvrBoard b(config(/*imu_present=*/true));
   set_inputs(b);
   const std::array<int16_t, 6> raw = {123, -456, 7890, -12, 34, 256};
@@ -236,7 +237,7 @@ TEST(AvrBoard, ImuFramesCarryTheChipsDataAfterConfiguringThem) {
   EXPECT_GE(s.imu_data_reads, 2 * 35u);  // both chips at 200 Hz for ~0.2 s
 }
 
-TEST(AvrBoard, NoImuFramesAndNackedAddressesWithoutTheChipsThenFoundOnceFitted) {
+TEST(AvrBoard, no_imu_frames_and_nacked_addresses_without_the_chips_then_found_once_fitted) {
   AvrBoard b(config(/*imu_present=*/false));
   set_inputs(b);
   b.run_for(20 * kMs);
@@ -264,7 +265,7 @@ TEST(AvrBoard, NoImuFramesAndNackedAddressesWithoutTheChipsThenFoundOnceFitted) 
   EXPECT_FALSE(got.imu.empty());
 }
 
-TEST(AvrBoard, WatchdogResetsTheBoardWhenTheMainLoopStalls) {
+TEST(AvrBoard, watchdog_resets_the_board_when_the_main_loop_stalls) {
   AvrBoard b(config(/*imu_present=*/false));
   set_inputs(b);
   b.run_for(20 * kMs);
@@ -292,7 +293,7 @@ TEST(AvrBoard, WatchdogResetsTheBoardWhenTheMainLoopStalls) {
   EXPECT_EQ(bytes_since(b.tx_log(), t_ask).size(), 46u);  // alive again, answering polls
 }
 
-TEST(AvrBoard, GarbageOnTheLineDoesNotWedgeIt) {
+TEST(AvrBoard, garbage_on_the_line_does_not_wedge_it) {
   AvrBoard b(config(/*imu_present=*/false));
   set_inputs(b);
   b.run_for(20 * kMs);

@@ -1,8 +1,8 @@
-#include "tools/ga/fitness_plot.hpp"
-
 #include <gtest/gtest.h>
 
 #include <stdexcept>
+
+#include "tools/ga/fitness_plot.hpp"
 
 namespace poise::ga {
 namespace {

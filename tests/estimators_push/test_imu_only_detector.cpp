@@ -1,11 +1,10 @@
-#include "estimators/push/imu_only_detector.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 #include <random>
 
+#include "estimators/push/imu_only_detector.hpp"
 #include "rt/alloc_counter.hpp"
 
 namespace poise::est {

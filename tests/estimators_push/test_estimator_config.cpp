@@ -1,5 +1,3 @@
-#include "estimators/push/estimator_config.hpp"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -7,6 +5,7 @@
 #include <regex>
 #include <sstream>
 
+#include "estimators/push/estimator_config.hpp"
 #include "rt/config_error.hpp"
 
 namespace poise::est {

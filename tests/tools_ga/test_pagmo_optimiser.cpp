@@ -1,8 +1,7 @@
-#include "tools/ga/pagmo_optimiser.hpp"
-
 #include <gtest/gtest.h>
 
 #include "tests/tools_ga/guessed_sphere.hpp"
+#include "tools/ga/pagmo_optimiser.hpp"
 #include "tools/ga/test_function.hpp"
 
 namespace poise::ga {

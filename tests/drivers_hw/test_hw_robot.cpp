@@ -1,8 +1,6 @@
 // HwRobot: configuration (good and bad fields), and the whole robot over pseudo-terminals:
 // current board + serial IMU + SSC-32, and a Dynamixel bus; staleness, absence, device loss,
 // and that read()/write() allocate nothing.
-#include "drivers/hw/hw_robot.hpp"
-
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -10,6 +8,7 @@
 #include <fstream>
 #include <string>
 
+#include "drivers/hw/hw_robot.hpp"
 #include "drivers/hw/hw_robot_config.hpp"
 #include "drivers/serial/monotonic_clock.hpp"
 #include "rt/alloc_counter.hpp"
@@ -72,7 +71,7 @@ hw:
       - {joint: 3, channel: 2}
 )";
 
-TEST(HwRobotConfig, ParsesDevicesRatesAgesAndCalibration) {
+TEST(HwRobotConfig, parses_devices_rates_ages_and_calibration) {
   const HwRobotConfig c = load(kGood);
   EXPECT_TRUE(c.board_enabled);
   EXPECT_EQ(c.board_link.path, "/dev/ttyACM0");
@@ -90,7 +89,7 @@ TEST(HwRobotConfig, ParsesDevicesRatesAgesAndCalibration) {
   EXPECT_EQ(c.ssc32.channels[1].joint, 3);
 }
 
-TEST(HwRobotConfig, TakesSsc32CalibrationFromTheRobotDescription) {
+TEST(HwRobotConfig, takes_ssc32_calibration_from_the_robot_description) {
   const std::string robot = std::string(POISE_SOURCE_DIR) + "/config/robots/tigerbot/tigerbot.yaml";
   const HwRobotConfig c =
       load("hw:\n  robot: " + robot + "\n  servos: {kind: ssc32, device: /dev/ttyUSB0}\n");
@@ -101,7 +100,7 @@ TEST(HwRobotConfig, TakesSsc32CalibrationFromTheRobotDescription) {
   EXPECT_EQ(c.ssc32.held.size(), 10u);
 }
 
-TEST(HwRobotConfig, DynamixelJoints) {
+TEST(HwRobotConfig, dynamixel_joints) {
   const HwRobotConfig c = load(R"(
 servos:
   kind: dynamixel
@@ -117,7 +116,7 @@ servos:
   EXPECT_EQ(c.joints_max_age_ns, 15'000'000);
 }
 
-TEST(HwRobotConfig, EveryBadFieldIsAConfigErrorNamingIt) {
+TEST(HwRobotConfig, every_bad_field_is_a_config_error_naming_it) {
   expect_bad("hw:\n  current_board: {device: /dev/x, baud: 12345}\n", "hw.current_board.baud");
   expect_bad("hw:\n  current_board: {device: /dev/x, protocol: morse}\n",
              "hw.current_board.protocol");
@@ -144,7 +143,7 @@ TEST(HwRobotConfig, EveryBadFieldIsAConfigErrorNamingIt) {
   expect_bad("hw: [1, 2]\n", "hw");
 }
 
-TEST(HwRobotConfig, Ssc32RateThatOverrunsTheLineIsRejected) {
+TEST(HwRobotConfig, ssc32_rate_that_overruns_the_line_is_rejected) {
   std::string joints;
   for (int i = 0; i < 13; ++i)
     joints += "{joint: " + std::to_string(i) + ", channel: " + std::to_string(16 + i) + "}, ";
@@ -159,7 +158,7 @@ TEST(HwRobotConfig, Ssc32RateThatOverrunsTheLineIsRejected) {
            "]}\n"));
 }
 
-TEST(HwRobotConfig, UnreadableFileIsAConfigError) {
+TEST(HwRobotConfig, unreadable_file_is_a_config_error) {
   EXPECT_THROW(load_hw_robot_config("/nonexistent/hw.yaml"), ConfigError);
 }
 
@@ -202,7 +201,7 @@ class HwRobotPty : public ::testing::Test {
   dev::Ssc32Emu servo_emu_;
 };
 
-TEST_F(HwRobotPty, ReadsFreshSamplesAndWritesServosWithoutAllocating) {
+TEST_F(HwRobotPty, reads_fresh_samples_and_writes_servos_without_allocating) {
   ASSERT_TRUE(rt::alloc_counting_active());
   HwRobot robot(config());
   robot.activate();
@@ -237,7 +236,7 @@ TEST_F(HwRobotPty, ReadsFreshSamplesAndWritesServosWithoutAllocating) {
   robot.deactivate();
 }
 
-TEST_F(HwRobotPty, SilentBoardGoesStaleThenRecovers) {
+TEST_F(HwRobotPty, silent_board_goes_stale_then_recovers) {
   HwRobot robot(config());
   robot.activate();
   SensorFrame f;
@@ -253,7 +252,7 @@ TEST_F(HwRobotPty, SilentBoardGoesStaleThenRecovers) {
   ASSERT_TRUE(read_until_fresh(robot, f));
 }
 
-TEST_F(HwRobotPty, StalenessFollowsTheLoopTimeGiven) {
+TEST_F(HwRobotPty, staleness_follows_the_loop_time_given) {
   HwRobot robot(config());
   robot.activate();
   SensorFrame f;
@@ -264,7 +263,7 @@ TEST_F(HwRobotPty, StalenessFollowsTheLoopTimeGiven) {
   EXPECT_NE(f.current.flags & kSampleStale, 0u);
 }
 
-TEST_F(HwRobotPty, UnpluggedBoardIsStaleThenADeviceLostFault) {
+TEST_F(HwRobotPty, unplugged_board_is_stale_then_a_device_lost_fault) {
   HwRobot robot(config());
   robot.activate();
   SensorFrame f;
@@ -279,7 +278,7 @@ TEST_F(HwRobotPty, UnpluggedBoardIsStaleThenADeviceLostFault) {
   EXPECT_EQ(robot.board_link()->stats().disconnects, 1u);
 }
 
-TEST(HwRobotMissing, NoDataEverIsMissingNotStale) {
+TEST(HwRobotMissing, no_data_ever_is_missing_not_stale) {
   dev::PtyPair pty;  // a board that never says anything
   HwRobotConfig c;
   c.board_enabled = true;
@@ -295,7 +294,7 @@ TEST(HwRobotMissing, NoDataEverIsMissingNotStale) {
   EXPECT_EQ(f.joints.flags, kSampleMissing);
 }
 
-TEST(HwRobotDynamixel, JointFeedbackFlowsAndGoesStaleWhenTheBusDies) {
+TEST(HwRobotDynamixel, joint_feedback_flows_and_goes_stale_when_the_bus_dies) {
   dev::PtyPair pty;
   auto emu = std::make_unique<dev::DxlEmu>(pty.master(), std::vector<uint8_t>{1, 2});
   emu->set_follow_goal(false);
@@ -334,7 +333,7 @@ TEST(HwRobotDynamixel, JointFeedbackFlowsAndGoesStaleWhenTheBusDies) {
 namespace poise::hw {
 namespace {
 
-TEST(HwRobotConfig, ShippedTigerbotConfigsLoad) {
+TEST(HwRobotConfig, shipped_tigerbot_configs_load) {
   for (const char* f : {"/config/hw/tigerbot_hw.yaml", "/config/hw/tigerbot_emu_hw.yaml"}) {
     const HwRobotConfig c = load_hw_robot_config(std::string(POISE_SOURCE_DIR) + f);
     EXPECT_TRUE(c.board_enabled) << f;

@@ -46,7 +46,7 @@ bool wait_for_count(CurrentBoard& board, uint16_t first, CurrentCounts& got) {
   });
 }
 
-TEST(CurrentBoardPty, LegacyPollsAndTimeStampsEachReply) {
+TEST(CurrentBoardPty, legacy_polls_and_time_stamps_each_reply) {
   PtyPair pty;
   BoardEmu emu(pty.master(), 11, 10);
   emu.set_counts({0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 1023});
@@ -70,7 +70,7 @@ TEST(CurrentBoardPty, LegacyPollsAndTimeStampsEachReply) {
   EXPECT_EQ(board.stats().bad_digit + board.stats().crc_errors, 0u);
 }
 
-TEST(CurrentBoardPty, FramedStreamsCountsAndSerialImu) {
+TEST(CurrentBoardPty, framed_streams_counts_and_serial_imu) {
   PtyPair pty;
   BoardEmu emu(pty.master(), 11, 5, /*with_imu=*/true);
   emu.set_counts({321});
@@ -128,7 +128,7 @@ class FramedInjection : public Injection {
   }
 };
 
-TEST_F(FramedInjection, GarbageBytesAreCountedAndFramesStillArrive) {
+TEST_F(FramedInjection, garbage_bytes_are_counted_and_frames_still_arrive) {
   emu_.send_raw({0x13, 0x37, 0xA5, 0x00, 0xFF});
   emu_.send_raw(frame(1, {11, 12}));
   CurrentCounts got;
@@ -137,7 +137,7 @@ TEST_F(FramedInjection, GarbageBytesAreCountedAndFramesStillArrive) {
   EXPECT_EQ(board_.stats().garbage_bytes, 5u);
 }
 
-TEST_F(FramedInjection, CrcErrorFlagsLastGoodSampleCorruptUntilNextGoodFrame) {
+TEST_F(FramedInjection, crc_error_flags_last_good_sample_corrupt_until_next_good_frame) {
   emu_.send_raw(frame(1, {11, 12}));
   CurrentCounts got;
   ASSERT_TRUE(wait_for_count(board_, 11, got));
@@ -155,7 +155,7 @@ TEST_F(FramedInjection, CrcErrorFlagsLastGoodSampleCorruptUntilNextGoodFrame) {
   EXPECT_EQ(board_.stats().seq_gaps, 1u);  // frame 2 never arrived intact
 }
 
-TEST_F(FramedInjection, TruncatedFrameIsDroppedAfterSilence) {
+TEST_F(FramedInjection, truncated_frame_is_dropped_after_silence) {
   auto f = frame(1, {11, 12});
   f.resize(f.size() - 3);
   emu_.send_raw(f);
@@ -166,7 +166,7 @@ TEST_F(FramedInjection, TruncatedFrameIsDroppedAfterSilence) {
   ASSERT_TRUE(wait_for_count(board_, 21, got));
 }
 
-TEST_F(FramedInjection, OverlongFrameHeaderIsRejected) {
+TEST_F(FramedInjection, overlong_frame_header_is_rejected) {
   emu_.send_raw({0xA5, 0x5A, 0x01, 0x00, 0x00, 200});
   emu_.send_raw(frame(1, {31, 32}));
   CurrentCounts got;
@@ -174,7 +174,7 @@ TEST_F(FramedInjection, OverlongFrameHeaderIsRejected) {
   EXPECT_EQ(board_.stats().bad_header, 1u);
 }
 
-TEST_F(FramedInjection, CountAbove1023IsOutOfRange) {
+TEST_F(FramedInjection, count_above_1023_is_out_of_range) {
   emu_.send_raw(frame(1, {11, 12}));
   CurrentCounts got;
   ASSERT_TRUE(wait_for_count(board_, 11, got));
@@ -187,7 +187,7 @@ TEST_F(FramedInjection, CountAbove1023IsOutOfRange) {
   EXPECT_EQ(got.counts[0], 11);
 }
 
-TEST_F(FramedInjection, SilentBoardIsAskedToStartAgainAndCountsTimeouts) {
+TEST_F(FramedInjection, silent_board_is_asked_to_start_again_and_counts_timeouts) {
   ASSERT_TRUE(wait_until([&] { return board_.stats().timeouts >= 2; }));
   // 'F' on open, then again after each silence timeout. The emulator's thread reads the bytes
   // on its own schedule: wait for it rather than race it.
@@ -210,7 +210,7 @@ class LegacyInjection : public Injection {
   }
 };
 
-TEST_F(LegacyInjection, WrongDigitsTruncatedOverlongAndOutOfRangeAreCounted) {
+TEST_F(LegacyInjection, wrong_digits_truncated_overlong_and_out_of_range_are_counted) {
   send("10051006\r\n");
   CurrentCounts got;
   ASSERT_TRUE(wait_for_count(board_, 5, got));
@@ -229,7 +229,7 @@ TEST_F(LegacyInjection, WrongDigitsTruncatedOverlongAndOutOfRangeAreCounted) {
   EXPECT_EQ(board_.stats().samples, 2u);
 }
 
-TEST(CurrentBoardPty, LegacySilentBoardTimesOutEveryPoll) {
+TEST(CurrentBoardPty, legacy_silent_board_times_out_every_poll) {
   PtyPair pty;
   BoardEmu emu(pty.master(), 2, 10);
   emu.set_silent(true);
@@ -245,7 +245,7 @@ TEST(CurrentBoardPty, LegacySilentBoardTimesOutEveryPoll) {
   EXPECT_EQ(board.stats().samples, 0u);
 }
 
-TEST(CurrentBoardPty, UnplugIsCountedAndReplugBehindSamePathResumes) {
+TEST(CurrentBoardPty, unplug_is_counted_and_replug_behind_same_path_resumes) {
   auto pty = std::make_unique<PtyPair>();
   auto emu = std::make_unique<BoardEmu>(pty->master(), 2, 5);
   emu->set_counts({40, 41});

@@ -1,5 +1,5 @@
 # HwRobot: the real robot behind RobotIo (current board, IMU, SSC-32 or Dynamixel), from YAML.
-add_library(poise_hw_robot STATIC hw_robot_config.cpp hw_robot.cpp)
+add_library(poise_hw_robot STATIC hw_robot_config.cpp hw_robot.cpp link_health.cpp)
 add_library(poise::hw_robot ALIAS poise_hw_robot)
 target_include_directories(poise_hw_robot PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(poise_hw_robot

@@ -54,6 +54,19 @@ bool HwRobot::link_lost(const SerialLink* link, int64_t t_ns, int64_t& down_sinc
   return t_ns - down_since_ns >= config_.device_lost_after_ns;
 }
 
+void HwRobot::count_flags(uint32_t flags, uint64_t HwSampleStats::*stale,
+                          uint64_t HwSampleStats::*missing, uint64_t HwSampleStats::*rejected) {
+  if (flags & kSampleMissing) samples_.add(missing);
+  if (flags & kSampleStale) samples_.add(stale);
+  if (rejected != nullptr && (flags & (kSampleCorrupt | kSampleOutOfRange))) samples_.add(rejected);
+}
+
+void HwRobot::count_lost(bool lost, bool& was_lost, uint64_t HwSampleStats::*went,
+                         uint64_t HwSampleStats::*back) {
+  if (lost != was_lost) samples_.add(lost ? went : back);
+  was_lost = lost;
+}
+
 void HwRobot::read(int64_t t_ns, SensorFrame& out) {
   out.fault = kDriverFaultNone;
 
@@ -62,6 +75,8 @@ void HwRobot::read(int64_t t_ns, SensorFrame& out) {
     out.current = current_;
     out.current.flags = age_flags(board_->currents().has_value(), current_.t_rx_ns, t_ns,
                                   config_.current_max_age_ns, current_.flags);
+    count_flags(out.current.flags, &HwSampleStats::current_stale,
+                &HwSampleStats::current_missing, &HwSampleStats::current_rejected);
   } else {
     out.current = CurrentCounts{};  // kSampleMissing
   }
@@ -71,6 +86,8 @@ void HwRobot::read(int64_t t_ns, SensorFrame& out) {
     out.imu = imu_;
     out.imu.flags =
         age_flags(imu_box_->has_value(), imu_.t_rx_ns, t_ns, config_.imu_max_age_ns, imu_.flags);
+    count_flags(out.imu.flags, &HwSampleStats::imu_stale, &HwSampleStats::imu_missing,
+                &HwSampleStats::imu_rejected);
   } else {
     out.imu = ImuReading{};
   }
@@ -80,14 +97,17 @@ void HwRobot::read(int64_t t_ns, SensorFrame& out) {
     out.joints = joints_;
     out.joints.flags = age_flags(dxl_->feedback().has_value(), joints_.t_rx_ns, t_ns,
                                  config_.joints_max_age_ns, joints_.flags);
+    count_flags(out.joints.flags, &HwSampleStats::joints_stale, &HwSampleStats::joints_missing,
+                nullptr);
   } else {
     out.joints = JointFeedback{};  // hobby servos report nothing
   }
 
-  if (link_lost(board_link_.get(), t_ns, board_down_since_ns_) ||
-      link_lost(servo_link_.get(), t_ns, servo_down_since_ns_)) {
-    out.fault |= kDriverFaultDeviceLost;
-  }
+  const bool board_lost = link_lost(board_link_.get(), t_ns, board_down_since_ns_);
+  const bool servos_lost = link_lost(servo_link_.get(), t_ns, servo_down_since_ns_);
+  count_lost(board_lost, board_lost_, &HwSampleStats::board_lost, &HwSampleStats::board_back);
+  count_lost(servos_lost, servos_lost_, &HwSampleStats::servos_lost, &HwSampleStats::servos_back);
+  if (board_lost || servos_lost) out.fault |= kDriverFaultDeviceLost;
 }
 
 void HwRobot::write(int64_t /*t_ns*/, const JointCommand& cmd) {

@@ -11,11 +11,29 @@
 
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "drivers/hw/hw_robot_config.hpp"
 #include "drivers/io/robot_io.hpp"
+#include "drivers/serial/counter_block.hpp"
 
 namespace poise::hw {
+
+// What the RT thread saw of the samples, counted in read() (one count per cycle).
+struct HwSampleStats {
+  uint64_t current_stale = 0;     // cycles whose current sample was older than max_age
+  uint64_t current_missing = 0;   // cycles with no current sample ever received
+  uint64_t current_rejected = 0;  // cycles whose current sample was a rejected frame's
+  uint64_t imu_stale = 0;
+  uint64_t imu_missing = 0;
+  uint64_t imu_rejected = 0;
+  uint64_t joints_stale = 0;  // Dynamixel feedback only
+  uint64_t joints_missing = 0;
+  uint64_t board_lost = 0;  // the board's link down for device_lost_after (kDriverFaultDeviceLost)
+  uint64_t board_back = 0;  // ... and up again
+  uint64_t servos_lost = 0;
+  uint64_t servos_back = 0;
+};
 
 class HwRobot final : public RobotIo {
  public:
@@ -41,12 +59,19 @@ class HwRobot final : public RobotIo {
   const DxlBus* dynamixel() const { return dxl_.get(); }
   const SerialLink* servo_link() const { return servo_link_.get(); }
   const HwRobotConfig& config() const { return config_; }
+  HwSampleStats sample_stats() const { return samples_.snapshot(); }
+  void link_counters(std::vector<LinkCounter>& out) const override;
 
  private:
   // Marks a sample's flags from its age (and absence) at loop time t_ns.
   static uint32_t age_flags(bool have, int64_t t_rx_ns, int64_t t_ns, int64_t max_age_ns,
                             uint32_t flags);
   bool link_lost(const SerialLink* link, int64_t t_ns, int64_t& down_since_ns) const;
+  // Counts the cycle's sample flags into the given fields.
+  void count_flags(uint32_t flags, uint64_t HwSampleStats::*stale,
+                   uint64_t HwSampleStats::*missing, uint64_t HwSampleStats::*rejected);
+  void count_lost(bool lost, bool& was_lost, uint64_t HwSampleStats::*went,
+                  uint64_t HwSampleStats::*back);
 
   HwRobotConfig config_;
   std::unique_ptr<CurrentBoard> board_;
@@ -62,6 +87,8 @@ class HwRobot final : public RobotIo {
   JointFeedback joints_;
   int64_t board_down_since_ns_ = -1;
   int64_t servo_down_since_ns_ = -1;
+  bool board_lost_ = false, servos_lost_ = false;  // RT thread's
+  CounterBlock<HwSampleStats> samples_;
 };
 
 }  // namespace poise::hw

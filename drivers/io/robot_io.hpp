@@ -4,6 +4,9 @@
 // hardware and a recording all implement it, so the pipeline code is the same for all three.
 
 #include <cstdint>
+#include <vector>
+
+#include "drivers/io/link_counter.hpp"
 
 #include "drivers/io/sensor_frame.hpp"
 
@@ -25,6 +28,10 @@ class RobotIo {
 
   // RT-safe: hand this cycle's joint targets to the servos. Never blocks.
   virtual void write(int64_t t_ns, const JointCommand& cmd) = 0;
+
+  // Not RT-safe (any non-RT thread, while the loop runs): appends every counter of the
+  // driver's links to its devices. Drivers without a wire (simulator, replay) have none.
+  virtual void link_counters(std::vector<LinkCounter>& /*out*/) const {}
 };
 
 }  // namespace poise

@@ -12,7 +12,22 @@ Ssc32::Ssc32(Ssc32Config config)
     : config_(std::move(config)),
       ch_(config_.channels.size() + config_.held.size()),
       pw_(config_.channels.size() + config_.held.size()),
-      text_(16 * (config_.channels.size() + config_.held.size()) + 16) {
+      text_(16 * (config_.channels.size() + config_.held.size()) + 16),
+      sent_us_(config_.channels.size(), -1),
+      prev_us_(config_.channels.size(), -1),
+      query_lo_us_(config_.channels.size(), -1),
+      query_hi_us_(config_.channels.size(), -1) {}
+
+void Ssc32::check_readback() {
+  const auto& got = reply_.pulse_us();
+  for (std::size_t i = 0; i < query_lo_us_.size(); ++i) {
+    if (query_lo_us_[i] < 0) continue;  // nothing sent on this channel yet
+    if (got[i] < query_lo_us_[i] - kSsc32ReadbackToleranceUs ||
+        got[i] > query_hi_us_[i] + kSsc32ReadbackToleranceUs) {
+      ++local_.readback_mismatches;
+      return;
+    }
+  }
 }
 
 void Ssc32::fold() {
@@ -28,6 +43,8 @@ void Ssc32::on_open(SerialLink& /*link*/, int64_t now_ns) {
   next_move_ns_ = now_ns;
   moves_since_query_ = 0;
   send_held_ = true;
+  std::fill(sent_us_.begin(), sent_us_.end(), -1);
+  std::fill(prev_us_.begin(), prev_us_.end(), -1);
 }
 
 void Ssc32::on_close() {
@@ -36,7 +53,9 @@ void Ssc32::on_close() {
 }
 
 void Ssc32::on_bytes(const uint8_t* data, std::size_t n, int64_t /*t_rx_ns*/) {
-  for (std::size_t i = 0; i < n; ++i) reply_.push(data[i]);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (reply_.push(data[i])) check_readback();
+  }
   fold();
 }
 
@@ -52,12 +71,15 @@ int64_t Ssc32::on_tick(SerialLink& link, int64_t now_ns) {
     commands_.read(cmd_);
     if (commands_.has_value() && !ch_.empty()) {
       int n = 0;
-      for (const Ssc32Channel& c : config_.channels) {
+      for (std::size_t i = 0; i < config_.channels.size(); ++i) {
+        const Ssc32Channel& c = config_.channels[i];
         if (c.joint >= cmd_.n_joints) {
           ++local_.missing_joint;
           continue;
         }
         const PulseWidth p = pulse_width_us(c, cmd_.q_rad[c.joint]);
+        prev_us_[i] = sent_us_[i] < 0 ? p.us : sent_us_[i];
+        sent_us_[i] = p.us;
         if (p.clamped) ++local_.clamped;
         ch_[n] = c.channel;
         pw_[n] = p.us;
@@ -90,6 +112,10 @@ int64_t Ssc32::on_tick(SerialLink& link, int64_t now_ns) {
         const std::size_t qlen = format_query_pulse(text_.data(), text_.size(), ch_.data(), nq);
         if (qlen > 0 && link.write(reinterpret_cast<const uint8_t*>(text_.data()), qlen)) {
           reply_.expect(nq);
+          for (std::size_t i = 0; i < sent_us_.size(); ++i) {
+            query_lo_us_[i] = std::min(prev_us_[i], sent_us_[i]);
+            query_hi_us_[i] = std::max(prev_us_[i], sent_us_[i]);
+          }
           query_sent_ns_ = now_ns;
           ++local_.queries_sent;
           moves_since_query_ = 0;

@@ -4,7 +4,11 @@
 // rate, turns it into pulse widths (calibrated and clamped) and sends one group move whose
 // time equals the command period, so the SSC-32 interpolates smoothly between commands.
 // Every query_every moves it also asks the pulse widths back ("QP"): the SSC-32 sends
-// nothing unasked, so this is the only way to notice a dead or unplugged controller.
+// nothing unasked, so this is the only way to notice a dead or unplugged controller. The
+// pulses read back are checked against what was sent: the SSC-32 answers with the pulse it
+// outputs at that moment, which, mid-move, lies between the previous move's pulse and the
+// latest one; a pulse outside that span (plus kSsc32ReadbackToleranceUs) is a mismatch (a
+// reset controller, a command lost on the line, a servo on the wrong channel).
 
 #include <cstdint>
 #include <vector>
@@ -34,6 +38,11 @@ struct Ssc32Config {
   int reply_timeout_ms = 30;
 };
 
+// QP answers in 10 µs steps (pulse / 10, truncated) and the move's start is the pulse output
+// when it arrived, a few µs off the previous target: 30 µs covers both, and is 1.5° on a
+// 2000 µs / 180° servo.
+inline constexpr int kSsc32ReadbackToleranceUs = 30;
+
 struct Ssc32Stats {
   uint64_t moves_sent = 0;
   uint64_t clamped = 0;        // channel values clamped to joint or pulse limits
@@ -43,6 +52,7 @@ struct Ssc32Stats {
   uint64_t reply_timeouts = 0;  // a query unanswered (or answered short)
   uint64_t unexpected_bytes = 0;
   uint64_t out_of_range = 0;  // a reply byte outside 50..250
+  uint64_t readback_mismatches = 0;  // replies with a pulse not between the last two sent
 };
 
 class Ssc32 final : public SerialDevice {
@@ -62,10 +72,14 @@ class Ssc32 final : public SerialDevice {
 
  private:
   void fold();
+  void check_readback();
 
   Ssc32Config config_;
   std::vector<int> ch_, pw_;  // sized once
   std::vector<char> text_;
+  // Per calibrated channel (config order): the pulse of the latest and of the previous move
+  // (-1: none since the port opened), and their copies when the outstanding query was sent.
+  std::vector<int> sent_us_, prev_us_, query_lo_us_, query_hi_us_;
   rt::Mailbox<JointCommand> commands_;
   JointCommand cmd_;
   Ssc32ReplyParser reply_;

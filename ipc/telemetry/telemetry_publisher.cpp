@@ -251,6 +251,15 @@ struct TelemetryPublisher::Impl {
     s.joint_names = joint_names.view(joint_names.ptrs.size());
     s.channel_names = channel_names.view(channel_names.ptrs.size());
     s.policy_state_names = state_names.view(state_names.ptrs.size());
+    s.link_health = status.link_health.data();
+    link_names.assign(status.link_counter_names);
+    s.link_counter_names = link_names.view(link_names.ptrs.size());
+    s.link_counter_values._length =
+        static_cast<uint32_t>(std::min(status.link_counter_values.size(), link_names.ptrs.size()));
+    s.link_counter_values._maximum = s.link_counter_values._length;
+    s.link_counter_values._buffer =
+        status.link_counter_values.empty() ? nullptr : status.link_counter_values.data();
+    s.link_counter_values._release = false;
     s.records_popped = records_popped.load(std::memory_order_relaxed);
     s.ring_drops = records.dropped();
     s.event_drops = events.dropped();
@@ -283,7 +292,7 @@ struct TelemetryPublisher::Impl {
   poise_telemetry_State state{};
   poise_telemetry_Timing timing{};
   poise_telemetry_Event event{};
-  StringSeq ros_names, joint_names, channel_names, state_names;
+  StringSeq ros_names, joint_names, channel_names, state_names, link_names;
   std::vector<double> ros_position, ros_effort;
   std::string ros_frame_id, ros_empty_frame_id;
   int64_t mono_to_wall_ns = 0;

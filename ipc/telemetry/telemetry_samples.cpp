@@ -137,6 +137,10 @@ void read_sample(const poise_telemetry_Status& s, ReceivedStatus& out) {
   out.joint_names = strings(s.joint_names);
   out.channel_names = strings(s.channel_names);
   out.policy_state_names = strings(s.policy_state_names);
+  out.link_health = s.link_health ? s.link_health : "";
+  out.link_counter_names = strings(s.link_counter_names);
+  out.link_counter_values.assign(s.link_counter_values._buffer,
+                                 s.link_counter_values._buffer + s.link_counter_values._length);
   out.t_ns = s.t_ns;
   out.status_seq = s.status_seq;
   out.records_popped = s.records_popped;

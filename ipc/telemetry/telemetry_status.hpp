@@ -3,6 +3,7 @@
 // whether it got real-time privileges, its rate, and the names that label the per-cycle
 // arrays. Set from start-up code (not the RT thread) with TelemetryPublisher::set_status.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,11 @@ struct TelemetryStatus {
   std::vector<std::string> joint_names;         // description's joint order
   std::vector<std::string> channel_names;       // current-sense channel order
   std::vector<std::string> policy_state_names;  // indexed by State.policy_state
+  // The hardware driver's link (drivers/hw/link_health.hpp), refreshed every 0.5 s while the
+  // loop runs; empty for drivers without a wire (simulator, replay).
+  std::string link_health;                      // e.g. "current_board up rejecting; imu fresh"
+  std::vector<std::string> link_counter_names;  // "device.counter", e.g. current_board.crc_errors
+  std::vector<uint64_t> link_counter_values;    // same order
 };
 
 }  // namespace poise

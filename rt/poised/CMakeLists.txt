@@ -10,7 +10,7 @@ if(TARGET poise_hw_robot)
   target_compile_definitions(poise_poised_setup PRIVATE POISE_HAVE_HW)
 endif()
 
-add_executable(poised poised_main.cpp poised_report.cpp telemetry_fill.cpp)
+add_executable(poised poised_main.cpp poised_report.cpp telemetry_fill.cpp link_report.cpp)
 target_link_libraries(poised PRIVATE poise_poised_setup poise::pipeline poise::rt_tools
   poise::replay poise::faults poise::alloc_counter poise::yaml_fields poise::warnings)
 target_link_libraries(poised PRIVATE poise_model poise_est_push poise_policy poise_telemetry)

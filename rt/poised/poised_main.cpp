@@ -24,6 +24,7 @@
 #include "rt/pipeline/pipeline.hpp"
 #include "rt/poised/pipeline_setup.hpp"
 #include "rt/poised/poised_config.hpp"
+#include "rt/poised/link_report.hpp"
 #include "rt/poised/poised_report.hpp"
 #include "rt/poised/telemetry_fill.hpp"
 #include "rt/pipeline/recorder.hpp"
@@ -38,6 +39,7 @@
 #ifdef POISE_HAVE_HW
 #include "drivers/hw/hw_robot.hpp"
 #include "drivers/hw/hw_robot_config.hpp"
+#include "drivers/hw/link_health.hpp"
 #endif
 
 namespace {
@@ -146,6 +148,9 @@ int main(int argc, char** argv) {
 #ifdef POISE_HAVE_SIM
     sim::SimRobot* simbot = nullptr;
 #endif
+#ifdef POISE_HAVE_HW
+    hw::HwRobot* hwbot = nullptr;
+#endif
     uint64_t seed = 0;
     if (driver == "sim") {
 #ifdef POISE_HAVE_SIM
@@ -170,7 +175,9 @@ int main(int argc, char** argv) {
     } else if (driver == "hw") {
 #ifdef POISE_HAVE_HW
       if (cfg.hw.empty()) throw ConfigError(cfg.file, "hw", "is needed for --driver hw");
-      io_owner = std::make_unique<hw::HwRobot>(hw::load_hw_robot_config(cfg.hw));
+      auto h = std::make_unique<hw::HwRobot>(hw::load_hw_robot_config(cfg.hw));
+      hwbot = h.get();
+      io_owner = std::move(h);
 #else
       throw ConfigError("command line", "--driver", "hw: this build has no hardware drivers");
 #endif
@@ -256,6 +263,7 @@ int main(int argc, char** argv) {
 
     rt::RtStatus status;
     std::atomic<bool> rt_started{false};  // status is set: tell the log and telemetry
+    std::atomic<bool> rt_done{false};
     uint64_t allocations = 0;
     uint64_t replay_mismatches = 0;
     int64_t first_mismatch = -1;
@@ -307,12 +315,13 @@ int main(int argc, char** argv) {
         return !g_stop.load(std::memory_order_relaxed);
       });
       allocations = scope.allocations();
+      rt_done.store(true, std::memory_order_release);
     });
     // Off the RT thread: say once how the loop runs, in the log and in telemetry.
     while (!rt_started.load(std::memory_order_acquire)) std::this_thread::yield();
     if (status.degraded) std::fprintf(stderr, "poised: %s\n", status.message.c_str());
+    TelemetryStatus ts;
     if (publisher) {
-      TelemetryStatus ts;
       ts.realtime = status.policy == "SCHED_FIFO" && !status.degraded;
       ts.sched_policy = status.policy;
       ts.priority = status.priority;
@@ -327,6 +336,38 @@ int main(int argc, char** argv) {
       ts.policy_state_names = {"standing", "countering", "holding", "returning", "safe"};
       publisher->set_status(ts);
     }
+    // While the loop runs, this thread watches the link: one line of health at start and
+    // whenever it changes, and the link counters in the telemetry status, from the counters
+    // the drivers publish lock-free (the RT thread is never asked for anything).
+    {
+#ifdef POISE_HAVE_HW
+      std::unique_ptr<hw::LinkHealthMonitor> health;
+      if (hwbot) health = std::make_unique<hw::LinkHealthMonitor>(*hwbot);
+#endif
+      std::vector<LinkCounter> counters;
+      const auto poll_period = std::chrono::milliseconds(500);
+      auto next_poll = std::chrono::steady_clock::now() + poll_period;
+      while (!rt_done.load(std::memory_order_acquire)) {
+        if (std::chrono::steady_clock::now() >= next_poll) {
+          next_poll += poll_period;
+          std::string health_text;
+#ifdef POISE_HAVE_HW
+          if (health) {
+            std::string line;
+            if (health->poll(line)) std::fprintf(stderr, "poised: %s\n", line.c_str());
+            health_text = health->state();
+          }
+#endif
+          counters.clear();
+          if (io_owner) io_owner->link_counters(counters);
+          if (publisher && !counters.empty()) {
+            set_link_status(ts, counters, health_text);
+            publisher->set_status(ts);
+          }
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+    }
     rt_thread.join();
     const double wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -335,6 +376,8 @@ int main(int argc, char** argv) {
     if (publisher) publisher->stop();
     bool record_ok = true;
     if (recorder) record_ok = recorder->stop();
+    std::vector<LinkCounter> final_counters;  // before deactivate: "connected" still says so
+    if (io_owner) io_owner->link_counters(final_counters);
     io->deactivate();
 
     // The report.
@@ -411,6 +454,7 @@ int main(int argc, char** argv) {
         exit_code = kExitRuntime;
       }
     }
+    if (!final_counters.empty()) report["link"] = link_report(final_counters);
     if (publisher) {
       const auto st = publisher->stats();
       report["telemetry"] = {{"records_dropped", tel_records.dropped()},

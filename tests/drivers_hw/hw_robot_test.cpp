@@ -2,6 +2,7 @@
 // current board + serial IMU + SSC-32, and a Dynamixel bus; staleness, absence, device loss,
 // and that read()/write() allocate nothing.
 #include "drivers/hw/hw_robot.hpp"
+#include "drivers/hw/link_health.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -249,8 +250,55 @@ TEST_F(HwRobotPty, SilentBoardGoesStaleThenRecovers) {
   }));
   EXPECT_EQ(f.current.counts[2], 300);   // the last value, marked stale
   EXPECT_EQ(f.fault, kDriverFaultNone);  // still plugged in
+  EXPECT_GE(robot.sample_stats().current_stale, 1u);
+  EXPECT_GE(robot.sample_stats().imu_stale, 1u);
+  EXPECT_EQ(robot.sample_stats().board_lost, 0u);
   board_emu_.set_silent(false);
   ASSERT_TRUE(read_until_fresh(robot, f));
+}
+
+TEST_F(HwRobotPty, LinkHealthLineChangesWithTheLinkAndCountersReachTheList) {
+  HwRobot robot(config());
+  robot.activate();
+  SensorFrame f;
+  ASSERT_TRUE(test::wait_until([&] {
+    robot.read(monotonic_ns(), f);
+    return f.current.flags == 0 && f.imu.flags == 0;
+  }));
+  LinkHealthMonitor health(robot);
+  robot.read(monotonic_ns(), f);
+  std::string line;
+  EXPECT_TRUE(health.poll(line));  // the first poll always says
+  EXPECT_EQ(health.state(), "current_board up; imu fresh; ssc32 up") << line;
+  robot.read(monotonic_ns(), f);
+  EXPECT_FALSE(health.poll(line)) << line;  // nothing changed
+  // A frame with a wrong CRC is rejected, and the line says so: sync, type, sequence,
+  // 11 channels, their counts, then a CRC of zero (not the frame's).
+  std::vector<uint8_t> bad = {0xA5, 0x5A, 0x01, 0x00, 0x00, 0x0B};
+  for (int i = 0; i < 22; ++i) bad.push_back(0x01);
+  bad.push_back(0x00);
+  bad.push_back(0x00);
+  board_emu_.send_raw(bad);
+  ASSERT_TRUE(test::wait_until([&] {
+    return rejected_frames(robot.current_board()->stats()) > 0;
+  })) << "no frame rejected";
+  EXPECT_TRUE(health.poll(line));
+  EXPECT_NE(health.state().find("current_board up rejecting"), std::string::npos) << line;
+  std::vector<LinkCounter> counters;
+  robot.link_counters(counters);
+  uint64_t rejected = 0, frames = 0;
+  for (const LinkCounter& c : counters) {
+    if (c.device == "current_board" && c.name == "rejected") rejected = c.value;
+    if (c.device == "current_board" && c.name == "frames") frames = c.value;
+  }
+  EXPECT_EQ(rejected, rejected_frames(robot.current_board()->stats()));
+  EXPECT_GT(frames, 0u);
+  // Unplugged: the line says the board is down.
+  board_emu_.stop();
+  board_pty_.close_master();
+  ASSERT_TRUE(test::wait_until([&] { return !robot.board_link()->connected(); }));
+  EXPECT_TRUE(health.poll(line));
+  EXPECT_EQ(health.state().rfind("current_board down", 0), 0u) << line;
 }
 
 TEST_F(HwRobotPty, StalenessFollowsTheLoopTimeGiven) {
@@ -277,6 +325,8 @@ TEST_F(HwRobotPty, UnpluggedBoardIsStaleThenADeviceLostFault) {
   }));
   EXPECT_NE(f.current.flags & kSampleStale, 0u);
   EXPECT_EQ(robot.board_link()->stats().disconnects, 1u);
+  EXPECT_EQ(robot.sample_stats().board_lost, 1u);
+  EXPECT_EQ(robot.sample_stats().board_back, 0u);
 }
 
 TEST(HwRobotMissing, NoDataEverIsMissingNotStale) {
@@ -293,6 +343,8 @@ TEST(HwRobotMissing, NoDataEverIsMissingNotStale) {
   EXPECT_EQ(f.current.flags, kSampleMissing);
   EXPECT_EQ(f.imu.flags, kSampleMissing);
   EXPECT_EQ(f.joints.flags, kSampleMissing);
+  EXPECT_EQ(robot.sample_stats().current_missing, 1u);
+  EXPECT_EQ(robot.sample_stats().imu_missing, 1u);
 }
 
 TEST(HwRobotDynamixel, JointFeedbackFlowsAndGoesStaleWhenTheBusDies) {

@@ -148,6 +148,24 @@ TEST(Ssc32Pty, SendsCalibratedGroupMovesAndQueriesThemBack) {
   EXPECT_EQ(s.emu.malformed(), 0u);
   EXPECT_EQ(s.servo.stats().reply_timeouts, 0u);
   EXPECT_EQ(s.servo.stats().clamped, 0u);
+  EXPECT_EQ(s.servo.stats().readback_mismatches, 0u);  // it answers what it was sent
+}
+
+TEST(Ssc32Pty, ReadBackOtherThanSentIsAMismatch) {
+  Ssc32OnPty s(two_channels());
+  s.emu.set_readback_offset_us(100);  // 5x the tolerance
+  JointCommand cmd;
+  cmd.n_joints = 3;
+  s.servo.commands().publish(cmd);
+  ASSERT_TRUE(test::wait_until([&] { return s.servo.stats().replies_ok >= 2; }));
+  EXPECT_GE(s.servo.stats().readback_mismatches, 1u);
+  // Within the tolerance (QP's 10 µs steps) it is not.
+  s.emu.set_readback_offset_us(kSsc32ReadbackToleranceUs - 10);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));  // a reply in flight
+  const uint64_t before = s.servo.stats().readback_mismatches;
+  const uint64_t ok = s.servo.stats().replies_ok;
+  ASSERT_TRUE(test::wait_until([&] { return s.servo.stats().replies_ok >= ok + 3; }));
+  EXPECT_EQ(s.servo.stats().readback_mismatches, before);
 }
 
 TEST(Ssc32Pty, OutOfRangeCommandIsClampedAndCounted) {

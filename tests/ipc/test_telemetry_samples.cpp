@@ -119,6 +119,14 @@ TEST(TelemetrySamples, event_and_status_samples_read_back_into_what_was_publishe
   ss.joint_names._buffer = joints;
   ss.policy_state_names._length = 1;
   ss.policy_state_names._buffer = states;
+  char health[] = "current_board up rejecting", crc[] = "current_board.crc_errors";
+  char* link_names[] = {crc};
+  uint64_t link_values[] = {29};
+  ss.link_health = health;
+  ss.link_counter_names._length = 1;
+  ss.link_counter_names._buffer = link_names;
+  ss.link_counter_values._length = 1;
+  ss.link_counter_values._buffer = link_values;
   ss.records_popped = 11;
   ss.ring_drops = 3;
   ss.event_drops = 1;
@@ -137,6 +145,9 @@ TEST(TelemetrySamples, event_and_status_samples_read_back_into_what_was_publishe
   EXPECT_EQ(r.joint_names, (std::vector<std::string>{"LAL", "LAR"}));
   EXPECT_TRUE(r.channel_names.empty());
   EXPECT_EQ(r.policy_state_names, (std::vector<std::string>{"standing"}));
+  EXPECT_EQ(r.link_health, "current_board up rejecting");
+  EXPECT_EQ(r.link_counter_names, (std::vector<std::string>{"current_board.crc_errors"}));
+  EXPECT_EQ(r.link_counter_values, (std::vector<uint64_t>{29}));
   EXPECT_EQ(r.t_ns, 42);
   EXPECT_EQ(r.status_seq, 7u);
   EXPECT_EQ(r.records_popped, 11u);

@@ -9,4 +9,12 @@ if(TARGET poised)
               $<TARGET_FILE:poised> ${PROJECT_SOURCE_DIR}/config/tigerbot.yaml)
     set_tests_properties(poised.${name} PROPERTIES TIMEOUT 300)
   endforeach()
+  # The hardware link made visible: poised --driver hw against poise-emu with a tenth of the
+  # board's frames garbled; every counter in the report, link health on stderr.
+  if(TARGET poise-emu AND TARGET poise_hw_robot)
+    add_test(NAME poised.hw_link_counters_against_emu
+      COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/emu/poised_on_emu.py
+              --build ${CMAKE_BINARY_DIR} --seconds 3 --garble 0.1 --no-telemetry --check)
+    set_tests_properties(poised.hw_link_counters_against_emu PROPERTIES TIMEOUT 120)
+  endif()
 endif()

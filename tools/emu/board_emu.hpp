@@ -46,6 +46,16 @@ class BoardEmu {
     std::lock_guard<std::mutex> l(mu_);
     write_all(bytes.data(), bytes.size());
   }
+  // Garbles a share of the streamed frames: one byte of each chosen one is flipped (the
+  // host's parser then rejects it by CRC or header, or loses sync for a while). Deterministic
+  // for a seed.
+  void set_garble(double share, uint64_t seed) {
+    std::lock_guard<std::mutex> l(mu_);
+    garble_share_ = share;
+    rng_ = seed * 0x9e3779b97f4a7c15ull + 1;
+  }
+  uint64_t frames_sent() const { return frames_.load(); }
+  uint64_t frames_garbled() const { return garbled_.load(); }
   uint64_t host_bytes() const { return host_bytes_.load(); }
   uint64_t polls_seen() const { return polls_.load(); }
 
@@ -82,8 +92,22 @@ class BoardEmu {
       std::lock_guard<std::mutex> l(mu_);
       const uint8_t len = proto_.on_tick(static_cast<uint16_t>(ms), counts_.data(),
                                          imu_ ? imu_raw_.data() : nullptr, out.data());
+      if (len > 0) {
+        frames_.fetch_add(1);
+        if (garble_share_ > 0 && uniform() < garble_share_) {
+          out[static_cast<std::size_t>(uniform() * len)] ^= 0x5a;
+          garbled_.fetch_add(1);
+        }
+      }
       write_all(out.data(), len);
     }
+  }
+
+  double uniform() {  // xorshift64*, [0, 1)
+    rng_ ^= rng_ >> 12;
+    rng_ ^= rng_ << 25;
+    rng_ ^= rng_ >> 27;
+    return static_cast<double>((rng_ * 0x2545f4914f6cdd1dull) >> 11) * 0x1.0p-53;
   }
 
   int fd_;
@@ -94,7 +118,9 @@ class BoardEmu {
   std::array<int16_t, 6> imu_raw_{};
   std::mutex mu_;
   std::atomic<bool> stop_{false}, silent_{false};
-  std::atomic<uint64_t> host_bytes_{0}, polls_{0};
+  std::atomic<uint64_t> host_bytes_{0}, polls_{0}, frames_{0}, garbled_{0};
+  double garble_share_ = 0;  // guarded by mu_
+  uint64_t rng_ = 1;
   std::thread thread_;
 };
 

@@ -51,14 +51,16 @@ void on_signal(int) { g_stop.store(true); }
 
 const char* kHelp =
     "poise-emu --config FILE [--link-dir DIR] [--duration S] [--push SPEC]... [--seed N]\n"
-    "          [--frame-period-ms N] [--firmware ELF]\n"
+    "          [--frame-period-ms N] [--firmware ELF] [--garble SHARE]\n"
     "Serves the simulated robot over pseudo-terminals: current-sense board (legacy and framed,\n"
     "with serial IMU frames) and SSC-32. Prints '<device> <path>' lines, then 'ready'.\n"
     "FILE is poised's configuration (its 'sim:' entry is used) or a simulator YAML.\n"
     "--firmware ELF: the board is that firmware image (build/firmware/poise-current-board.elf)\n"
     "run in simavr's ATmega2560, fed the sensing chain's ADC voltages (its own frame rate;\n"
     "--frame-period-ms does not apply). At the end, stderr has each push's CLOCK_MONOTONIC\n"
-    "start time ('push SPEC at monotonic T s').\n";
+    "start time ('push SPEC at monotonic T s').\n"
+    "--garble SHARE: flip one byte in that share (0..1) of the board's streamed frames (not\n"
+    "with --firmware); at the end, stderr says how many ('garbled N of M board frames').\n";
 
 // poised's configuration names the simulator YAML under `sim:`; a simulator YAML itself has
 // `robot:` and `physics:`.
@@ -97,7 +99,8 @@ int64_t now_ns() {
 int run(int argc, char** argv) {
   poise::CliArgs args(
       argc, argv,
-      {"--config", "--link-dir", "--duration", "--push", "--seed", "--frame-period-ms", "--firmware"},
+      {"--config", "--link-dir", "--duration", "--push", "--seed", "--frame-period-ms", "--firmware",
+       "--garble"},
       {});
   if (args.help()) {
     std::fputs(kHelp, stdout);
@@ -144,6 +147,10 @@ int run(int argc, char** argv) {
                                                    static_cast<uint8_t>(robot.n_channels()),
                                                    static_cast<uint16_t>(frame_ms),
                                                    /*with_imu=*/true);
+    board->set_garble(args.real("--garble", 0.0, 0.0, 1.0), cfg.seed);
+  }
+  if (args.has("--garble") && !board) {
+    throw poise::ConfigError("command line", "--garble", "not with --firmware");
   }
   poise::emu::Ssc32Emu ssc32(servo_pty.master());
 
@@ -246,6 +253,11 @@ int run(int argc, char** argv) {
                  static_cast<double>(s.realtime_lag_ns) * 1e-6, s.crashed ? ", core stopped" : "");
   }
 #endif
+  if (board && board->frames_garbled() > 0) {
+    std::fprintf(stderr, "poise-emu: garbled %llu of %llu board frames\n",
+                 static_cast<unsigned long long>(board->frames_garbled()),
+                 static_cast<unsigned long long>(board->frames_sent()));
+  }
   const auto& truth = robot.ground_truth();
   std::fprintf(stderr, "poise-emu: %.2f s simulated, max tilt %.1f deg, %s, %.3f s slip\n",
                truth.t_s, truth.max_tilt_deg, truth.fallen ? "fallen" : "standing",

@@ -31,6 +31,9 @@ class Ssc32Emu {
     if (thread_.joinable()) thread_.join();
   }
   void set_silent(bool s) { silent_.store(s); }
+  // Answers QP with the present pulse plus this (a controller whose outputs differ from what
+  // it was told: reset, a lost command, a servo on another channel).
+  void set_readback_offset_us(int us) { readback_offset_us_.store(us); }
   // The pulse being output now (0: never set).
   int pulse(int ch) {
     std::lock_guard<std::mutex> l(mu_);
@@ -92,7 +95,8 @@ class Ssc32Emu {
           malformed_.fetch_add(1);
           return;
         }
-        reply.push_back(static_cast<uint8_t>(present(ch, Clock::now()) / 10));
+        reply.push_back(
+            static_cast<uint8_t>((present(ch, Clock::now()) + readback_offset_us_.load()) / 10));
       }
       queries_.fetch_add(1);
       if (!silent_.load()) (void)!::write(fd_, reply.data(), reply.size());
@@ -148,6 +152,7 @@ class Ssc32Emu {
   int time_ms_ = 0;
   std::string last_;
   std::mutex mu_;
+  std::atomic<int> readback_offset_us_{0};
   std::atomic<bool> stop_{false}, silent_{false};
   std::atomic<uint64_t> moves_{0}, queries_{0}, malformed_{0};
   std::thread thread_;

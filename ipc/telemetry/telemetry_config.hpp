@@ -69,8 +69,8 @@ TelemetryConfig load_telemetry_config(const std::string& file);
 // loopback.xml (shipped_dds_config()).
 std::string effective_dds_config(const std::string& configured);
 
-// config/dds/loopback.xml as installed (<prefix>/share/poise/config, found from the running
-// executable) or, in a build tree, the source tree's; "" when neither exists.
+// config/dds/loopback.xml as installed (<prefix>/etc/poise, /etc/poise for a /usr prefix;
+// found from the running executable) or, in a build tree, the source tree's; "" when neither exists.
 std::string shipped_dds_config();
 
 }  // namespace poise

@@ -355,6 +355,13 @@ w(f"- size: `--size {size}`" + ("" if size == "default" else
   " — **token sizes to check the script: these figures are not the project's**"))
 if not root:
     w("- not run as root: SCHED_FIFO was refused, the real-time figures are on the normal scheduler")
+planned = ["timing", "rings", "bench", "model", "est", "fast", "series", "bound47", "bound16",
+           "sweep", "low", "demo_passive", "demo_poise", "stance", "r1", "r1_2x", "ga_table",
+           "ga_poses", "telemetry", "firmware", "avr_timing", "push_latency", "fuzz"]
+missing = [n for n in planned if n not in steps]
+if missing:
+    w("- **not measured in this run** (stopped before these steps): " +
+      ", ".join(f"`{n}`" for n in missing))
 w("")
 
 # ---------------------------------------------------------------- real time

@@ -19,12 +19,15 @@
 #include "ipc/telemetry/telemetry_config.hpp"
 #include "ipc/telemetry/telemetry_publisher.hpp"
 #include "policy/balance/make_controller.hpp"
+#include "policy/balance/policy_names.hpp"
+#include "policy/balance/transition_log.hpp"
 #include "rt/alloc_counter.hpp"
 #include "rt/cli_args.hpp"
 #include "rt/config_error.hpp"
 #include "rt/fixed_rate_loop.hpp"
 #include "rt/pipeline/pipeline.hpp"
 #include "rt/pipeline/recorder.hpp"
+#include "rt/poised/link_report.hpp"
 #include "rt/poised/pipeline_setup.hpp"
 #include "rt/poised/poised_config.hpp"
 #include "rt/poised/poised_report.hpp"
@@ -39,6 +42,7 @@
 #ifdef POISE_HAVE_HW
 #include "drivers/hw/hw_robot.hpp"
 #include "drivers/hw/hw_robot_config.hpp"
+#include "drivers/hw/link_health.hpp"
 #endif
 
 using namespace poise;
@@ -59,7 +63,7 @@ and moves the legs into balancing poses, at a fixed rate on a real-time thread.
   --seed N             simulator noise seed (default: the sim configuration's)
   --push SPEC          simulated push REGION:MAGNITUDE@TIME, e.g. R1:medium@1.0, R9:2.5Nm@0.5
                        (repeatable; see docs/sim.md for from=, dur=, shape=)
-  --controller NAME    poise | thesis | passive | ankle | hip (default: the configuration's)
+  --controller NAME    poise | thesis | passive | ankle | hip | imu_step (default: the configuration's)
   --estimator KIND     current | imu (default: the configuration's)
   --report FILE.json   write the run's report here
   --record FILE        write every cycle's inputs and outputs here
@@ -143,6 +147,9 @@ struct Robot {
 #ifdef POISE_HAVE_SIM
   sim::SimRobot* sim = nullptr;
 #endif
+#ifdef POISE_HAVE_HW
+  hw::HwRobot* hw = nullptr;
+#endif
   uint64_t seed = 0;  // the simulator's noise seed (0 elsewhere)
 };
 
@@ -182,7 +189,9 @@ Robot open_robot(PoisedConfig& cfg, RunOptions& o, const CliArgs& args) {
   } else {
 #ifdef POISE_HAVE_HW
     if (cfg.hw.empty()) throw ConfigError(cfg.file, "hw", "is needed for --driver hw");
-    r.owner = std::make_unique<hw::HwRobot>(hw::load_hw_robot_config(cfg.hw));
+    auto h = std::make_unique<hw::HwRobot>(hw::load_hw_robot_config(cfg.hw));
+    r.hw = h.get();
+    r.owner = std::move(h);
 #else
     throw ConfigError("command line", "--driver", "hw: this build has no hardware drivers");
 #endif
@@ -216,7 +225,8 @@ Stages make_stages(const PoisedConfig& cfg, const std::shared_ptr<const model::R
   if (cfg.policy.empty()) throw ConfigError(cfg.file, "policy", "is missing");
   st.policy = policy::load_policy_setup(cfg.policy);
   const policy::PolicySetup& ps = st.policy;
-  st.controller = policy::make_controller(cfg.controller, ps.joints, ps.table, ps.cfg);
+  st.controller =
+      policy::make_controller(cfg.controller, ps.joints, ps.table, ps.cfg, &*ps.robot);
   return st;
 }
 
@@ -315,8 +325,10 @@ struct RunResult {
 
 // Step 6: the fixed-rate loop on the RT thread until the run ends: the cycles asked for, a
 // run-ending driver fault, or SIGINT/SIGTERM. Nothing in the loop allocates (counted).
-RunResult run_loop(const PoisedConfig& cfg, const RunOptions& o, Robot& robot, rt::Pipeline& pipeline, Outputs& out, PushEventLog& events,
-                   rt::FixedRateLoop& loop, rt::VirtualClock& virt, int64_t period_ns) {
+RunResult run_loop(const PoisedConfig& cfg, const RunOptions& o, Robot& robot,
+                   rt::Pipeline& pipeline, Outputs& out, PushEventLog& events,
+                   policy::TransitionLog& transitions, rt::FixedRateLoop& loop,
+                   rt::VirtualClock& virt, int64_t period_ns) {
   RunResult res;
   rt::Watchdog watchdog([&] { return loop.completed_cycles(); });
   std::signal(SIGINT, on_signal);
@@ -337,6 +349,7 @@ RunResult run_loop(const PoisedConfig& cfg, const RunOptions& o, Robot& robot, r
   watchdog.start();
 
   std::atomic<bool> rt_started{false};  // res.status is set: tell the log and telemetry
+  std::atomic<bool> rt_done{false};
   const auto wall_start = std::chrono::steady_clock::now();
   std::thread rt_thread([&] {
     res.status = rt::apply_rt_config(cfg.rt);
@@ -355,6 +368,7 @@ RunResult run_loop(const PoisedConfig& cfg, const RunOptions& o, Robot& robot, r
       overruns_seen = loop.stats().overruns;
       pipeline.step(c, overran, rec);
       events.record(rec.est, rec.t_ns);
+      transitions.record(rec.pol);
       if (robot.faulty) robot.faulty->observe(rec.t_ns, rec.safe_reasons, rec.health, overran);
       if (replay) {
         const rt::CycleRecord& want = replay->current();
@@ -391,11 +405,45 @@ RunResult run_loop(const PoisedConfig& cfg, const RunOptions& o, Robot& robot, r
       return !g_stop.load(std::memory_order_relaxed);
     });
     res.allocations = scope.allocations();
+    rt_done.store(true, std::memory_order_release);
   });
   // Off the RT thread: say once how the loop runs, in the log and in telemetry.
   while (!rt_started.load(std::memory_order_acquire)) std::this_thread::yield();
   if (res.status.degraded) std::fprintf(stderr, "poised: %s\n", res.status.message.c_str());
-  if (out.publisher) out.publisher->set_status(telemetry_status(res.status, cfg.rate_hz));
+  TelemetryStatus ts = telemetry_status(res.status, cfg.rate_hz);
+  if (out.publisher) out.publisher->set_status(ts);
+  // While the loop runs, this thread watches the link: one line of health at start and
+  // whenever it changes, and the link counters in the telemetry status, from the counters
+  // the drivers publish lock-free (the RT thread is never asked for anything).
+  {
+#ifdef POISE_HAVE_HW
+    std::unique_ptr<hw::LinkHealthMonitor> health;
+    if (robot.hw) health = std::make_unique<hw::LinkHealthMonitor>(*robot.hw);
+#endif
+    std::vector<LinkCounter> counters;
+    const auto poll_period = std::chrono::milliseconds(500);
+    auto next_poll = std::chrono::steady_clock::now() + poll_period;
+    while (!rt_done.load(std::memory_order_acquire)) {
+      if (std::chrono::steady_clock::now() >= next_poll) {
+        next_poll += poll_period;
+        std::string health_text;
+#ifdef POISE_HAVE_HW
+        if (health) {
+          std::string line;
+          if (health->poll(line)) std::fprintf(stderr, "poised: %s\n", line.c_str());
+          health_text = health->state();
+        }
+#endif
+        counters.clear();
+        if (robot.owner) robot.owner->link_counters(counters);
+        if (out.publisher && !counters.empty()) {
+          set_link_status(ts, counters, health_text);
+          out.publisher->set_status(ts);
+        }
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
   rt_thread.join();
   res.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -405,8 +453,10 @@ RunResult run_loop(const PoisedConfig& cfg, const RunOptions& o, Robot& robot, r
 
 // Step 7: the report, and the exit code: 1 for every runtime failure, each said on stderr.
 int report_run(const PoisedConfig& cfg, const RunOptions& o, Robot& robot,
-               const rt::Pipeline& pipeline, const PushEventLog& events, Outputs& out,
-               const rt::FixedRateLoop& loop, const RunResult& res, bool record_ok) {
+               const rt::Pipeline& pipeline, const PushEventLog& events,
+               const policy::TransitionLog& transitions, Outputs& out,
+               const rt::FixedRateLoop& loop, const RunResult& res, bool record_ok,
+               const std::vector<LinkCounter>& final_counters) {
   nlohmann::json report;
   report["driver"] = o.driver;
   report["config"] = cfg.file;
@@ -423,6 +473,16 @@ int report_run(const PoisedConfig& cfg, const RunOptions& o, Robot& robot,
                        {"rate_clamps", pipeline.limiter().stats().rate_clamps},
                        {"non_finite", pipeline.limiter().stats().non_finite}};
   report["wall_s"] = res.wall_s;
+  nlohmann::json tj = nlohmann::json::array();
+  for (std::size_t i = 0; i < transitions.size(); ++i) {
+    const policy::TransitionEntry& e = transitions[i];
+    tj.push_back({{"t_s", static_cast<double>(e.t_ns) * 1e-9},
+                  {"from", to_string(e.from)},
+                  {"to", to_string(e.to)},
+                  {"reason", to_string(e.reason)}});
+  }
+  report["policy_transitions"] = tj;
+  report["policy_transitions_dropped"] = transitions.dropped();
   std::vector<TruePush> truth;
   int exit_code = kExitOk;
 #ifdef POISE_HAVE_SIM
@@ -490,6 +550,7 @@ int report_run(const PoisedConfig& cfg, const RunOptions& o, Robot& robot,
       exit_code = kExitRuntime;
     }
   }
+  if (!final_counters.empty()) report["link"] = link_report(final_counters);
   if (out.publisher) {
     const auto st = out.publisher->stats();
     report["telemetry"] = {{"records_dropped", out.tel_records.dropped()},
@@ -542,16 +603,21 @@ int main(int argc, char** argv) {
     if (cfg.rt.cpu >= 0) rt::keep_off_cpu(cfg.rt.cpu);
     const std::unique_ptr<Outputs> outputs = open_outputs(cfg, opts, *model, robot.seed);
     const auto events = std::make_unique<PushEventLog>();
+    const auto transitions = std::make_unique<policy::TransitionLog>();  // for the report
 
     const auto period_ns = static_cast<int64_t>(1e9 / cfg.rate_hz + 0.5);
     rt::FixedRateLoop loop(clock, period_ns);
 
     const RunResult result =
-        run_loop(cfg, opts, robot, pipeline, *outputs, *events, loop, virt, period_ns);
+        run_loop(cfg, opts, robot, pipeline, *outputs, *events, *transitions, loop, virt,
+                 period_ns);
     if (outputs->publisher) outputs->publisher->stop();
     const bool record_ok = outputs->recorder ? outputs->recorder->stop() : true;
+    std::vector<LinkCounter> final_counters;  // before deactivate: "connected" still says so
+    if (robot.owner) robot.owner->link_counters(final_counters);
     robot.io->deactivate();
-    return report_run(cfg, opts, robot, pipeline, *events, *outputs, loop, result, record_ok);
+    return report_run(cfg, opts, robot, pipeline, *events, *transitions, *outputs, loop, result,
+                      record_ok, final_counters);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "poised: %s\n", e.what());
     return kExitBadInput;

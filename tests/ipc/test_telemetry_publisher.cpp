@@ -215,7 +215,7 @@ TEST(TelemetryPublisher, late_joining_subscriber_gets_latest_events_and_status) 
   EXPECT_EQ(message, "running without real-time privileges");
   // The policy's own table, in BalanceState order.
   EXPECT_EQ(names, (std::vector<std::string>{"standing", "countering", "holding", "returning",
-                                             "safe"}));
+                                             "safe", "stepping", "landing"}));
   // The decoded handlers see the same samples as values.
   ASSERT_EQ(decoded.size(), 4u);
   for (std::size_t i = 0; i < 4; ++i) {

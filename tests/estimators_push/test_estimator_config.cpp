@@ -1,5 +1,3 @@
-#include "estimators/push/estimator_config.hpp"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -10,6 +8,7 @@
 
 #include <stdlib.h>
 
+#include "estimators/push/estimator_config.hpp"
 #include "rt/config_error.hpp"
 
 namespace poise::est {

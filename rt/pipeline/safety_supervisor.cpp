@@ -1,8 +1,33 @@
 #include "rt/pipeline/safety_supervisor.hpp"
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 namespace poise::rt {
+
+std::vector<std::string> safe_reason_names(uint32_t r) {
+  std::vector<std::string> out;
+  if (r & kSafeEstimateUnsafe) out.emplace_back("estimate_unsafe");
+  if (r & kSafePolicyNonFinite) out.emplace_back("policy_non_finite");
+  if (r & kSafeOverruns) out.emplace_back("overruns");
+  if (r & kSafeFallen) out.emplace_back("fallen");
+  if (r & kSafeDriverFault) out.emplace_back("driver_fault");
+  if (r & kSafeSensorFrozen) out.emplace_back("sensor_frozen");
+  if (r & kSafeServoLimp) out.emplace_back("servo_limp");
+  return out;
+}
+
+std::vector<std::string> health_names(uint32_t h) {
+  std::vector<std::string> out;
+  if (h & kHealthCurrentFrozen) out.emplace_back("current_frozen");
+  if (h & kHealthImuFrozen) out.emplace_back("imu_frozen");
+  if (h & kHealthServoLimp) out.emplace_back("servo_limp");
+  if (h & kHealthJointsNonFinite) out.emplace_back("joints_non_finite");
+  if (h & kHealthJointsUnusable) out.emplace_back("joints_unusable");
+  return out;
+}
+
 
 uint32_t SafetySupervisor::step(int64_t t_ns, const Estimate& est, const PolicyOutput& pol,
                                 bool overran, bool driver_fault, uint32_t health) {

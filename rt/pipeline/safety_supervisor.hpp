@@ -7,6 +7,8 @@
 // cannot toggle the robot between poses. RT-safe.
 
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "estimators/push/estimate.hpp"
 #include "policy/balance/policy_output.hpp"
@@ -28,6 +30,11 @@ struct SafetyConfig {
   int max_consecutive_overruns = 5;
   double recover_hold_s = 0.5;  // reasons absent this long before leaving safe mode
 };
+
+// The reasons' and SensorHealth's bits by name ("estimate_unsafe", "current_frozen", ...), for
+// reports. Not RT.
+std::vector<std::string> safe_reason_names(uint32_t reasons);
+std::vector<std::string> health_names(uint32_t health);
 
 class SafetySupervisor final {
  public:

@@ -20,28 +20,6 @@ const char* magnitude_name(MagnitudeClass m) {
   }
 }
 
-std::vector<std::string> safe_reason_names(uint32_t r) {
-  std::vector<std::string> out;
-  if (r & rt::kSafeEstimateUnsafe) out.emplace_back("estimate_unsafe");
-  if (r & rt::kSafePolicyNonFinite) out.emplace_back("policy_non_finite");
-  if (r & rt::kSafeOverruns) out.emplace_back("overruns");
-  if (r & rt::kSafeFallen) out.emplace_back("fallen");
-  if (r & rt::kSafeDriverFault) out.emplace_back("driver_fault");
-  if (r & rt::kSafeSensorFrozen) out.emplace_back("sensor_frozen");
-  if (r & rt::kSafeServoLimp) out.emplace_back("servo_limp");
-  return out;
-}
-
-std::vector<std::string> health_names(uint32_t h) {
-  std::vector<std::string> out;
-  if (h & rt::kHealthCurrentFrozen) out.emplace_back("current_frozen");
-  if (h & rt::kHealthImuFrozen) out.emplace_back("imu_frozen");
-  if (h & rt::kHealthServoLimp) out.emplace_back("servo_limp");
-  if (h & rt::kHealthJointsNonFinite) out.emplace_back("joints_non_finite");
-  if (h & rt::kHealthJointsUnusable) out.emplace_back("joints_unusable");
-  return out;
-}
-
 void add_faults_report(nlohmann::json& report, const faults::FaultyRobot& faulty,
                        double fallen_t_s) {
   nlohmann::json list = nlohmann::json::array();

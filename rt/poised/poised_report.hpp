@@ -25,8 +25,8 @@ class FaultyRobot;
 
 const char* region_name(PushRegion r);
 const char* magnitude_name(MagnitudeClass m);
-std::vector<std::string> safe_reason_names(uint32_t reasons);
-std::vector<std::string> health_names(uint32_t health);  // rt::HealthBits
+using rt::health_names;
+using rt::safe_reason_names;
 
 // faults: for each injected fault, when it started and ended (s from the run's start),
 // detected_after_ms, the safe-mode reasons and health bits it caused, whether and when safe

@@ -3,11 +3,13 @@
 if(POISE_WITH_SIM AND TARGET poise::sim AND TARGET poise::est_push)
   find_package(nlohmann_json REQUIRED)
   add_library(poise_campaign STATIC campaign_config.cpp campaign_report.cpp campaign_runner.cpp
-              controllers.cpp impulse_sweep.cpp svg_plot.cpp training.cpp trial.cpp)
+              controllers.cpp fault_campaign.cpp impulse_sweep.cpp svg_plot.cpp training.cpp
+              trial.cpp)
   add_library(poise::campaign ALIAS poise_campaign)
   target_include_directories(poise_campaign PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(poise_campaign PUBLIC poise::est_push poise::sim poise::policy poise::rt_tools
-                        nlohmann_json::nlohmann_json Threads::Threads PRIVATE poise::yaml_fields
+                        nlohmann_json::nlohmann_json Threads::Threads poise::faults poise_poised_setup
+                        PRIVATE poise::yaml_fields
                         poise::warnings)
   add_executable(poise-campaign main.cpp)
   target_link_libraries(poise-campaign PRIVATE poise_campaign poise::warnings)

@@ -67,7 +67,15 @@ std::string usage() {
          "  --settle-s overrides the sim's standing time before t = 0; --trained evaluates that\n"
          "  trained file instead of the estimator YAML's; --magnitude-controllers: whose trials "
          "fit\n"
-         "  the magnitude regression (default: every controller's).\n";
+         "  the magnitude regression (default: every controller's).\n"
+         "\n"
+         "       poise-campaign --faults standard|SPEC[;SPEC...] --json OUT [--poised FILE]\n"
+         "                      [--seeds N] [--seed N] [--controllers NAME] [--threads N]\n"
+         "  Every fault (poised --fault's WHAT:KIND@T[+DUR], T from the scenario's reference)\n"
+         "  standing and 50 ms after a medium chest push, on --seeds seeds, against the same\n"
+         "  trials without it, through poised's pipeline (--poised, default\n"
+         "  config/tigerbot.yaml): detection time, falls, commands outside the limits,\n"
+         "  recovery (docs/faults.md).\n";
 }
 
 CampaignConfig load_campaign_config(int argc, char** argv) {

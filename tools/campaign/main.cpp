@@ -15,6 +15,9 @@
 #include "tools/campaign/campaign_report.hpp"
 #include "tools/campaign/campaign_runner.hpp"
 #include "tools/campaign/controllers.hpp"
+#include "tools/campaign/fault_campaign.hpp"
+#include "rt/cli_args.hpp"
+#include <sstream>
 #include "tools/campaign/impulse_sweep.hpp"
 #include "tools/campaign/svg_plot.hpp"
 #include "tools/campaign/training.hpp"
@@ -23,6 +26,46 @@ namespace {
 
 constexpr double kThresholdMargin = 1.3;  // both detectors: threshold = 1.3 × quiet peak
 
+int run_faults(int argc, char** argv) {
+  using namespace poise;
+  const CliArgs args(argc, argv,
+                     {"--faults", "--poised", "--controllers", "--seeds", "--seed", "--threads",
+                      "--json"},
+                     {"--no-progress"});
+  campaign::FaultCampaignConfig fc;
+  fc.poised_yaml = args.str("--poised", "config/tigerbot.yaml");
+  fc.controller = args.str("--controllers", "");
+  const std::string list = args.required("--faults");
+  if (list == "standard") {
+    fc.faults = campaign::standard_faults();
+  } else {
+    std::stringstream ss(list);
+    std::string item;
+    while (std::getline(ss, item, ';'))
+      if (!item.empty()) fc.faults.push_back(item);
+  }
+  if (fc.faults.empty()) throw ConfigError("command line", "--faults", "no fault given");
+  fc.seeds = static_cast<int>(args.integer("--seeds", 3, 1, 1000));
+  fc.seed = static_cast<uint64_t>(args.integer("--seed", 1, 0, 1'000'000'000));
+  fc.threads = static_cast<int>(args.integer("--threads", 0, 0, 256));
+  fc.progress = !args.has("--no-progress");
+  const std::string json_out = args.required("--json");
+  const std::vector<campaign::FaultTrial> trials = campaign::run_fault_campaign(fc);
+  const nlohmann::json summary = campaign::fault_summary(fc, trials);
+  std::cout << campaign::fault_summary_text(summary);
+  nlohmann::json out;
+  out["config"] = {{"poised", fc.poised_yaml}, {"controller", fc.controller}, {"seeds", fc.seeds},
+                   {"seed", fc.seed}, {"t_ref_s", fc.t_ref_s}, {"push", fc.push},
+                   {"push_lead_s", fc.push_lead_s}, {"faults", fc.faults}};
+  out["summary"] = summary;
+  out["trials"] = nlohmann::json::array();
+  for (const campaign::FaultTrial& t : trials) out["trials"].push_back(campaign::fault_trial_row(t));
+  std::ofstream f(json_out);
+  if (!f) throw ConfigError(json_out, "--json", "cannot write");
+  f << out.dump(1) << "\n";
+  return kExitOk;
+}
+
 int run(int argc, char** argv) {
   using namespace poise;
   for (int i = 1; i < argc; ++i)
@@ -30,6 +73,9 @@ int run(int argc, char** argv) {
       std::cout << campaign::usage();
       return kExitOk;
     }
+  // --faults: the fault campaign (fault_campaign.hpp), on poised's own pipeline.
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--faults") return run_faults(argc, argv);
   campaign::CampaignConfig cfg = campaign::load_campaign_config(argc, argv);
   campaign::TrialContext ctx;
   ctx.sim = sim::load_sim_config(cfg.sim_yaml);

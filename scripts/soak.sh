@@ -1,0 +1,140 @@
+#!/usr/bin/env bash
+# scripts/soak.sh MINUTES [OUT_DIR]: poised in real time at 1 kHz on the simulated robot, with
+# telemetry and --record, for MINUTES minutes. A witness poise-monitor stays subscribed the
+# whole time and logs the loop's timing (overruns) to CSV; a second monitor is killed (SIGKILL)
+# and restarted every 10 s; poised's RSS and open file descriptors are sampled every second.
+# Then it checks: RSS within 1 MiB after warm-up, open descriptors constant, 0 ring drops
+# (telemetry and recording), overruns per second no higher in the seconds around a monitor's
+# kill than away from them. Prints one JSON summary and exits 1 if a check fails.
+# Needs build/bin/poised and build/bin/poise-monitor (scripts/test.sh builds them).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+minutes=${1:?usage: scripts/soak.sh MINUTES [OUT_DIR]}
+out=${2:-build/soak}
+mkdir -p "$out"
+exec python3 - "$minutes" "$out" <<'PY'
+import csv, json, os, signal, subprocess, sys, time
+
+minutes, out = float(sys.argv[1]), sys.argv[2]
+duration_s = max(20.0, minutes * 60.0)
+warmup_s = 10.0
+poised_cmd = ["build/bin/poised", "--config", "config/tigerbot.yaml", "--driver", "sim",
+              "--rate", "1000", "--duration", f"{duration_s:g}",
+              "--record", os.path.join(out, "soak.rec"), "--report", os.path.join(out, "soak.json")]
+mon = "build/bin/poise-monitor"
+mono = lambda: time.clock_gettime_ns(time.CLOCK_MONOTONIC)
+
+logs = []
+def spawn(cmd, name):
+    f = open(os.path.join(out, name + ".log"), "w")
+    logs.append(f)
+    return subprocess.Popen(cmd, stdout=f, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+
+poised = spawn(poised_cmd, "poised")
+witness = spawn([mon, "--plain", "--topics", "timing", "--csv", os.path.join(out, "witness.csv"),
+                 "--duration", f"{duration_s + 60:g}", "--until-publisher-stops"], "witness")
+victim, kills, samples = None, [], []
+loop_started = None
+try:
+    next_sample = time.monotonic()
+    next_kill = None
+    while poised.poll() is None:
+        now = time.monotonic()
+        if now >= next_sample:
+            next_sample += 1.0
+            try:
+                with open(f"/proc/{poised.pid}/status") as f:
+                    rss = next(int(l.split()[1]) for l in f if l.startswith("VmRSS:"))
+                fds = len(os.listdir(f"/proc/{poised.pid}/fd"))
+                samples.append((mono(), rss, fds))
+            except (FileNotFoundError, ProcessLookupError, StopIteration):
+                pass
+        # The loop has started once the recording grows past its header.
+        rec = os.path.join(out, "soak.rec")
+        if loop_started is None and os.path.exists(rec) and os.path.getsize(rec) > 4096:
+            loop_started = mono()
+            next_kill = now + 10.0
+            victim = spawn([mon, "--plain", "--duration", f"{duration_s + 60:g}"], "victim")
+        if next_kill is not None and now >= next_kill:
+            next_kill += 10.0
+            victim.send_signal(signal.SIGKILL)
+            victim.wait()
+            kills.append(mono())
+            victim = spawn([mon, "--plain", "--duration", f"{duration_s + 60:g}"], "victim")
+        time.sleep(0.05)
+finally:
+    for p in (victim, witness):
+        if p is not None and p.poll() is None:
+            p.send_signal(signal.SIGINT)
+            try:
+                p.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait()
+    if poised.poll() is None:
+        poised.kill()
+        poised.wait()
+    for f in logs:
+        f.close()
+
+report = json.load(open(os.path.join(out, "soak.json")))
+# Overruns per second from the witness's log of the loop's own counter.
+per_s = {}
+with open(os.path.join(out, "witness.csv")) as f:
+    for row in csv.DictReader(f):
+        if row.get("overruns", "") == "":
+            continue
+        s = int(row["t_ns"]) // 1_000_000_000
+        per_s[s] = max(per_s.get(s, 0), int(row["overruns"]))
+secs = sorted(per_s)
+rate = {s: per_s[s] - per_s[p] for p, s in zip(secs, secs[1:]) if s == p + 1}
+near = {k // 1_000_000_000 + d for k in kills for d in (-1, 0, 1)}
+near_r = [v for s, v in rate.items() if s in near]
+away_r = [v for s, v in rate.items() if s not in near]
+mean = lambda v: sum(v) / len(v) if v else 0.0
+warm = [x for x in samples if loop_started and x[0] >= loop_started + warmup_s * 1e9]
+rss = [x[1] for x in warm]
+fds = [x[2] for x in warm]
+summary = {
+    "minutes": duration_s / 60.0,
+    "exit_code": poised.returncode,
+    "cycles": report["cycles"],
+    "monitor_kills": len(kills),
+    "rss_kib_after_warmup": {"min": min(rss), "max": max(rss)} if rss else None,
+    "rss_growth_kib": (max(rss) - min(rss)) if rss else None,
+    "fds_after_warmup": sorted(set(fds)),
+    "telemetry_records_dropped": report.get("telemetry", {}).get("records_dropped"),
+    "telemetry_events_dropped": report.get("telemetry", {}).get("events_dropped"),
+    "record_dropped": report.get("record", {}).get("dropped"),
+    "record_write_errors": report.get("record", {}).get("write_errors"),
+    "overruns": report["overruns"],
+    "overruns_per_s_near_kills": mean(near_r),
+    "overruns_per_s_away": mean(away_r),
+    "seconds_near_kills": len(near_r),
+    "seconds_away": len(away_r),
+    "heap_allocations_in_loop": report["heap_allocations_in_loop"],
+}
+checks = {
+    "exit 0": poised.returncode == 0,
+    "RSS within 1 MiB after warm-up": bool(rss) and max(rss) - min(rss) <= 1024,
+    "open descriptors constant": len(set(fds)) == 1,
+    "0 ring drops": summary["telemetry_records_dropped"] == 0 and summary["record_dropped"] == 0
+                    and summary["telemetry_events_dropped"] == 0,
+    # Overruns on this VM come from the hypervisor, a few a second at random: "no higher" is
+    # taken as within two standard errors (Poisson) of the rate away from the kills.
+    "overruns/s near a kill no higher than away": bool(near_r) and mean(near_r) <=
+        mean(away_r) + 2.0 * (max(mean(away_r), 1.0 / len(near_r)) / len(near_r)) ** 0.5,
+    "witness saw the loop": len(rate) > duration_s / 2,
+}
+summary["checks"] = checks
+print(json.dumps(summary, indent=1))
+with open(os.path.join(out, "soak-summary.json"), "w") as f:
+    json.dump(summary, f, indent=1)
+summary["overrun_limit_near_kills"] = mean(away_r) + 2.0 * (
+    max(mean(away_r), 1.0 / max(1, len(near_r))) / max(1, len(near_r))) ** 0.5
+if not all(checks.values()):
+    print("soak: failed: " + ", ".join(k for k, v in checks.items() if not v), file=sys.stderr)
+    sys.exit(1)
+os.remove(os.path.join(out, "soak.rec"))  # about 110 MB a minute; the report keeps its counts
+print("soak: all checks passed")
+PY

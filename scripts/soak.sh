@@ -21,7 +21,9 @@ warmup_s = 10.0
 poised_cmd = ["build/bin/poised", "--config", "config/tigerbot.yaml", "--driver", "sim",
               "--rate", "1000", "--duration", f"{duration_s:g}",
               "--record", os.path.join(out, "soak.rec"), "--report", os.path.join(out, "soak.json")]
+# The monitors join poised's DDS domain over the shipped loopback-only configuration.
 mon = "build/bin/poise-monitor"
+dds = ["--dds-config", "config/dds/loopback.xml"]
 mono = lambda: time.clock_gettime_ns(time.CLOCK_MONOTONIC)
 
 logs = []
@@ -31,7 +33,7 @@ def spawn(cmd, name):
     return subprocess.Popen(cmd, stdout=f, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
 
 poised = spawn(poised_cmd, "poised")
-witness = spawn([mon, "--plain", "--topics", "timing", "--csv", os.path.join(out, "witness.csv"),
+witness = spawn([mon, *dds, "--plain", "--topics", "timing", "--csv", os.path.join(out, "witness.csv"),
                  "--duration", f"{duration_s + 60:g}", "--until-publisher-stops"], "witness")
 victim, kills, samples = None, [], []
 loop_started = None
@@ -54,13 +56,13 @@ try:
         if loop_started is None and os.path.exists(rec) and os.path.getsize(rec) > 4096:
             loop_started = mono()
             next_kill = now + 10.0
-            victim = spawn([mon, "--plain", "--duration", f"{duration_s + 60:g}"], "victim")
+            victim = spawn([mon, *dds, "--plain", "--duration", f"{duration_s + 60:g}"], "victim")
         if next_kill is not None and now >= next_kill:
             next_kill += 10.0
             victim.send_signal(signal.SIGKILL)
             victim.wait()
             kills.append(mono())
-            victim = spawn([mon, "--plain", "--duration", f"{duration_s + 60:g}"], "victim")
+            victim = spawn([mon, *dds, "--plain", "--duration", f"{duration_s + 60:g}"], "victim")
         time.sleep(0.05)
 finally:
     for p in (victim, witness):
@@ -77,6 +79,13 @@ finally:
     for f in logs:
         f.close()
 
+with open(os.path.join(out, "samples.csv"), "w") as f:
+    f.write("t_s,rss_kib,fds\n")
+    for t, r, d in samples:
+        f.write(f"{(t - (loop_started or t)) * 1e-9:.1f},{r},{d}\n")
+with open(os.path.join(out, "kills.txt"), "w") as f:
+    for k in kills:
+        f.write(f"{(k - loop_started) * 1e-9:.1f}\n")
 report = json.load(open(os.path.join(out, "soak.json")))
 # Overruns per second from the witness's log of the loop's own counter.
 per_s = {}

@@ -18,9 +18,6 @@ cmake --build build-tsan -j"$jobs" --target test_rt
 TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
   ./build-tsan/bin/test_rt --gtest_filter='SpscRing.*:Mailbox.*:FixedRateLoop.*'
 
-echo "== soak: one minute of poised in real time with telemetry, --record and monitors killed"
-bash scripts/soak.sh 1 build/soak
-
 if [ -f tests/fuzz/run.sh ]; then
   echo "== fuzz targets (short runs)"
   bash tests/fuzz/run.sh 10

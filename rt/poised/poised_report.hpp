@@ -23,8 +23,6 @@ namespace faults {
 class FaultyRobot;
 }
 
-const char* region_name(PushRegion r);
-const char* magnitude_name(MagnitudeClass m);
 using rt::health_names;
 using rt::safe_reason_names;
 

@@ -9,7 +9,7 @@ if(POISE_WITH_SIM AND TARGET poise::sim AND TARGET poise::est_push)
   target_include_directories(poise_campaign PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(poise_campaign PUBLIC poise::est_push poise::sim poise::policy poise::rt_tools
                         nlohmann_json::nlohmann_json Threads::Threads poise::faults poise_poised_setup
-                        PRIVATE poise::yaml_fields
+                        PRIVATE poise::yaml_fields poise_svg
                         poise::warnings)
   add_executable(poise-campaign main.cpp)
   target_link_libraries(poise-campaign PRIVATE poise_campaign poise::warnings)

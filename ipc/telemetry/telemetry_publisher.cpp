@@ -273,6 +273,15 @@ struct TelemetryPublisher::Impl {
     s.region_names = region_names.view(region_names.ptrs.size());
     s.magnitude_names = magnitude_names.view(magnitude_names.ptrs.size());
     s.push_height_names = height_names.view(height_names.ptrs.size());
+    s.link_health = status.link_health.data();
+    link_names.assign(status.link_counter_names);
+    s.link_counter_names = link_names.view(link_names.ptrs.size());
+    s.link_counter_values._length =
+        static_cast<uint32_t>(std::min(status.link_counter_values.size(), link_names.ptrs.size()));
+    s.link_counter_values._maximum = s.link_counter_values._length;
+    s.link_counter_values._buffer =
+        status.link_counter_values.empty() ? nullptr : status.link_counter_values.data();
+    s.link_counter_values._release = false;
     s.records_popped = records_popped.load(std::memory_order_relaxed);
     s.ring_drops = records.dropped();
     s.event_drops = events.dropped();
@@ -306,7 +315,7 @@ struct TelemetryPublisher::Impl {
   poise_telemetry_Timing timing{};
   poise_telemetry_Event event{};
   StringSeq ros_names, joint_names, joint_labels, channel_names;
-  StringSeq state_names, reason_names, region_names, magnitude_names, height_names;
+  StringSeq state_names, reason_names, region_names, magnitude_names, height_names, link_names;
   std::vector<double> ros_position, ros_effort;
   std::string ros_frame_id, ros_empty_frame_id;
   int64_t mono_to_wall_ns = 0;

@@ -11,6 +11,7 @@
 // Both go out on poise/status, together with the names of the estimator's and the policy's
 // codes (estimators/push/estimate_names.hpp, policy/balance/policy_names.hpp).
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,11 @@ struct TelemetryStatus {
   bool mlocked = false;
   double rate_hz = 0.0;
   std::string message;  // e.g. "running without real-time privileges"
+  // The hardware driver's link (drivers/hw/link_health.hpp), refreshed every 0.5 s while the
+  // loop runs; empty for drivers without a wire (simulator, replay).
+  std::string link_health;                      // e.g. "current_board up rejecting; imu fresh"
+  std::vector<std::string> link_counter_names;  // "device.counter", e.g. current_board.crc_errors
+  std::vector<uint64_t> link_counter_values;    // same order
 };
 
 }  // namespace poise

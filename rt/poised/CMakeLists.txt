@@ -16,7 +16,7 @@ target_include_directories(poise_telemetry_fill PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(poise_telemetry_fill PUBLIC poise::rt poise::pipeline poise_telemetry_types
   PRIVATE poise::warnings)
 
-add_executable(poised poised_main.cpp poised_report.cpp)
+add_executable(poised poised_main.cpp poised_report.cpp link_report.cpp)
 target_link_libraries(poised PRIVATE poise_poised_setup poise_telemetry_fill poise::pipeline
   poise::rt_tools poise::replay poise::faults poise::alloc_counter poise::yaml_fields
   poise::warnings)

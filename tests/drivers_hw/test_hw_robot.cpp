@@ -1,8 +1,6 @@
 // HwRobot: configuration (good and bad fields), and the whole robot over pseudo-terminals:
 // current board + serial IMU + SSC-32, and a Dynamixel bus; staleness, absence, device loss,
 // and that read()/write() allocate nothing.
-#include "drivers/hw/hw_robot.hpp"
-
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -10,7 +8,9 @@
 #include <fstream>
 #include <string>
 
+#include "drivers/hw/hw_robot.hpp"
 #include "drivers/hw/hw_robot_config.hpp"
+#include "drivers/hw/link_health.hpp"
 #include "drivers/serial/monotonic_clock.hpp"
 #include "rt/alloc_counter.hpp"
 #include "rt/config_error.hpp"
@@ -72,7 +72,7 @@ hw:
       - {joint: 3, channel: 2}
 )";
 
-TEST(HwRobotConfig, ParsesDevicesRatesAgesAndCalibration) {
+TEST(HwRobotConfig, parses_devices_rates_ages_and_calibration) {
   const HwRobotConfig c = load(kGood);
   EXPECT_TRUE(c.board_enabled);
   EXPECT_EQ(c.board_link.path, "/dev/ttyACM0");
@@ -90,7 +90,7 @@ TEST(HwRobotConfig, ParsesDevicesRatesAgesAndCalibration) {
   EXPECT_EQ(c.ssc32.channels[1].joint, 3);
 }
 
-TEST(HwRobotConfig, TakesSsc32CalibrationFromTheRobotDescription) {
+TEST(HwRobotConfig, takes_ssc32_calibration_from_the_robot_description) {
   const std::string robot = std::string(POISE_SOURCE_DIR) + "/config/robots/tigerbot/tigerbot.yaml";
   const HwRobotConfig c =
       load("hw:\n  robot: " + robot + "\n  servos: {kind: ssc32, device: /dev/ttyUSB0}\n");
@@ -101,7 +101,7 @@ TEST(HwRobotConfig, TakesSsc32CalibrationFromTheRobotDescription) {
   EXPECT_EQ(c.ssc32.held.size(), 10u);
 }
 
-TEST(HwRobotConfig, DynamixelJoints) {
+TEST(HwRobotConfig, dynamixel_joints) {
   const HwRobotConfig c = load(R"(
 servos:
   kind: dynamixel
@@ -117,7 +117,7 @@ servos:
   EXPECT_EQ(c.joints_max_age_ns, 15'000'000);
 }
 
-TEST(HwRobotConfig, EveryBadFieldIsAConfigErrorNamingIt) {
+TEST(HwRobotConfig, every_bad_field_is_a_config_error_naming_it) {
   expect_bad("hw:\n  current_board: {device: /dev/x, baud: 12345}\n", "hw.current_board.baud");
   expect_bad("hw:\n  current_board: {device: /dev/x, protocol: morse}\n",
              "hw.current_board.protocol");
@@ -144,7 +144,7 @@ TEST(HwRobotConfig, EveryBadFieldIsAConfigErrorNamingIt) {
   expect_bad("hw: [1, 2]\n", "hw");
 }
 
-TEST(HwRobotConfig, Ssc32RateThatOverrunsTheLineIsRejected) {
+TEST(HwRobotConfig, ssc32_rate_that_overruns_the_line_is_rejected) {
   std::string joints;
   for (int i = 0; i < 13; ++i)
     joints += "{joint: " + std::to_string(i) + ", channel: " + std::to_string(16 + i) + "}, ";
@@ -159,7 +159,7 @@ TEST(HwRobotConfig, Ssc32RateThatOverrunsTheLineIsRejected) {
            "]}\n"));
 }
 
-TEST(HwRobotConfig, UnreadableFileIsAConfigError) {
+TEST(HwRobotConfig, unreadable_file_is_a_config_error) {
   EXPECT_THROW(load_hw_robot_config("/nonexistent/hw.yaml"), ConfigError);
 }
 
@@ -202,7 +202,7 @@ class HwRobotPty : public ::testing::Test {
   dev::Ssc32Emu servo_emu_;
 };
 
-TEST_F(HwRobotPty, ReadsFreshSamplesAndWritesServosWithoutAllocating) {
+TEST_F(HwRobotPty, reads_fresh_samples_and_writes_servos_without_allocating) {
   ASSERT_TRUE(rt::alloc_counting_active());
   HwRobot robot(config());
   robot.activate();
@@ -237,7 +237,7 @@ TEST_F(HwRobotPty, ReadsFreshSamplesAndWritesServosWithoutAllocating) {
   robot.deactivate();
 }
 
-TEST_F(HwRobotPty, SilentBoardGoesStaleThenRecovers) {
+TEST_F(HwRobotPty, silent_board_goes_stale_then_recovers) {
   HwRobot robot(config());
   robot.activate();
   SensorFrame f;
@@ -249,11 +249,57 @@ TEST_F(HwRobotPty, SilentBoardGoesStaleThenRecovers) {
   }));
   EXPECT_EQ(f.current.counts[2], 300);   // the last value, marked stale
   EXPECT_EQ(f.fault, kDriverFaultNone);  // still plugged in
+  EXPECT_GE(robot.sample_stats().current_stale, 1u);
+  EXPECT_GE(robot.sample_stats().imu_stale, 1u);
+  EXPECT_EQ(robot.sample_stats().board_lost, 0u);
   board_emu_.set_silent(false);
   ASSERT_TRUE(read_until_fresh(robot, f));
 }
 
-TEST_F(HwRobotPty, StalenessFollowsTheLoopTimeGiven) {
+TEST_F(HwRobotPty, link_health_line_changes_with_the_link_and_counters_reach_the_list) {
+  HwRobot robot(config());
+  robot.activate();
+  SensorFrame f;
+  ASSERT_TRUE(test::wait_until([&] {
+    robot.read(monotonic_ns(), f);
+    return f.current.flags == 0 && f.imu.flags == 0;
+  }));
+  LinkHealthMonitor health(robot);
+  robot.read(monotonic_ns(), f);
+  std::string line;
+  EXPECT_TRUE(health.poll(line));  // the first poll always says
+  EXPECT_EQ(health.state(), "current_board up; imu fresh; ssc32 up") << line;
+  robot.read(monotonic_ns(), f);
+  EXPECT_FALSE(health.poll(line)) << line;  // nothing changed
+  // A frame with a wrong CRC is rejected, and the line says so: sync, type, sequence,
+  // 11 channels, their counts, then a CRC of zero (not the frame's).
+  std::vector<uint8_t> bad = {0xA5, 0x5A, 0x01, 0x00, 0x00, 0x0B};
+  for (int i = 0; i < 22; ++i) bad.push_back(0x01);
+  bad.push_back(0x00);
+  bad.push_back(0x00);
+  board_emu_.send_raw(bad);
+  ASSERT_TRUE(test::wait_until([&] { return rejected_frames(robot.current_board()->stats()) > 0; }))
+      << "no frame rejected";
+  EXPECT_TRUE(health.poll(line));
+  EXPECT_NE(health.state().find("current_board up rejecting"), std::string::npos) << line;
+  std::vector<LinkCounter> counters;
+  robot.link_counters(counters);
+  uint64_t rejected = 0, frames = 0;
+  for (const LinkCounter& c : counters) {
+    if (c.device == "current_board" && c.name == "rejected") rejected = c.value;
+    if (c.device == "current_board" && c.name == "frames") frames = c.value;
+  }
+  EXPECT_EQ(rejected, rejected_frames(robot.current_board()->stats()));
+  EXPECT_GT(frames, 0u);
+  // Unplugged: the line says the board is down.
+  board_emu_.stop();
+  board_pty_.close_master();
+  ASSERT_TRUE(test::wait_until([&] { return !robot.board_link()->connected(); }));
+  EXPECT_TRUE(health.poll(line));
+  EXPECT_EQ(health.state().rfind("current_board down", 0), 0u) << line;
+}
+
+TEST_F(HwRobotPty, staleness_follows_the_loop_time_given) {
   HwRobot robot(config());
   robot.activate();
   SensorFrame f;
@@ -264,7 +310,7 @@ TEST_F(HwRobotPty, StalenessFollowsTheLoopTimeGiven) {
   EXPECT_NE(f.current.flags & kSampleStale, 0u);
 }
 
-TEST_F(HwRobotPty, UnpluggedBoardIsStaleThenADeviceLostFault) {
+TEST_F(HwRobotPty, unplugged_board_is_stale_then_a_device_lost_fault) {
   HwRobot robot(config());
   robot.activate();
   SensorFrame f;
@@ -277,9 +323,11 @@ TEST_F(HwRobotPty, UnpluggedBoardIsStaleThenADeviceLostFault) {
   }));
   EXPECT_NE(f.current.flags & kSampleStale, 0u);
   EXPECT_EQ(robot.board_link()->stats().disconnects, 1u);
+  EXPECT_EQ(robot.sample_stats().board_lost, 1u);
+  EXPECT_EQ(robot.sample_stats().board_back, 0u);
 }
 
-TEST(HwRobotMissing, NoDataEverIsMissingNotStale) {
+TEST(HwRobotMissing, no_data_ever_is_missing_not_stale) {
   dev::PtyPair pty;  // a board that never says anything
   HwRobotConfig c;
   c.board_enabled = true;
@@ -293,9 +341,11 @@ TEST(HwRobotMissing, NoDataEverIsMissingNotStale) {
   EXPECT_EQ(f.current.flags, kSampleMissing);
   EXPECT_EQ(f.imu.flags, kSampleMissing);
   EXPECT_EQ(f.joints.flags, kSampleMissing);
+  EXPECT_EQ(robot.sample_stats().current_missing, 1u);
+  EXPECT_EQ(robot.sample_stats().imu_missing, 1u);
 }
 
-TEST(HwRobotDynamixel, JointFeedbackFlowsAndGoesStaleWhenTheBusDies) {
+TEST(HwRobotDynamixel, joint_feedback_flows_and_goes_stale_when_the_bus_dies) {
   dev::PtyPair pty;
   auto emu = std::make_unique<dev::DxlEmu>(pty.master(), std::vector<uint8_t>{1, 2});
   emu->set_follow_goal(false);
@@ -334,7 +384,7 @@ TEST(HwRobotDynamixel, JointFeedbackFlowsAndGoesStaleWhenTheBusDies) {
 namespace poise::hw {
 namespace {
 
-TEST(HwRobotConfig, ShippedTigerbotConfigsLoad) {
+TEST(HwRobotConfig, shipped_tigerbot_configs_load) {
   for (const char* f : {"/config/hw/tigerbot_hw.yaml", "/config/hw/tigerbot_emu_hw.yaml"}) {
     const HwRobotConfig c = load_hw_robot_config(std::string(POISE_SOURCE_DIR) + f);
     EXPECT_TRUE(c.board_enabled) << f;

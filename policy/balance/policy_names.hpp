@@ -21,6 +21,10 @@ inline constexpr const char* to_string(BalanceState s) {
       return "returning";
     case BalanceState::kSafe:
       return "safe";
+    case BalanceState::kStepping:
+      return "stepping";
+    case BalanceState::kLanding:
+      return "landing";
   }
   return "invalid";
 }
@@ -45,6 +49,14 @@ inline constexpr const char* to_string(TransitionReason r) {
       return "estimate_recovered";
     case TransitionReason::kFallen:
       return "fallen";
+    case TransitionReason::kCaptureOutside:
+      return "capture_outside";
+    case TransitionReason::kFootPlaced:
+      return "foot_placed";
+    case TransitionReason::kLandedStill:
+      return "landed_still";
+    case TransitionReason::kLandedTimeout:
+      return "landed_timeout";
   }
   return "invalid";
 }
@@ -62,10 +74,10 @@ inline constexpr const char* to_string(PushHeight h) {
 }
 
 // How many codes each enum has: the name tables above end there.
-inline constexpr int kBalanceStateCount = 5;
+inline constexpr int kBalanceStateCount = 7;
 static_assert(std::string_view(to_string(BalanceState{kBalanceStateCount - 1})) != "invalid");
 static_assert(std::string_view(to_string(BalanceState{kBalanceStateCount})) == "invalid");
-inline constexpr int kTransitionReasonCount = 9;
+inline constexpr int kTransitionReasonCount = 13;
 static_assert(std::string_view(to_string(TransitionReason{kTransitionReasonCount - 1})) !=
               "invalid");
 static_assert(std::string_view(to_string(TransitionReason{kTransitionReasonCount})) == "invalid");

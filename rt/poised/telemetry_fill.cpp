@@ -1,5 +1,7 @@
 #include "rt/poised/telemetry_fill.hpp"
 
+#include "policy/balance/policy_names.hpp"
+
 #include <algorithm>
 
 namespace poise {
@@ -114,7 +116,7 @@ int TelemetryFill::events(const rt::CycleRecord& rec, std::array<TelemetryEvent,
     ev.from_state = static_cast<int32_t>(rec.pol.prev_state);
     ev.to_state = static_cast<int32_t>(rec.pol.state);
     ev.reason = static_cast<uint8_t>(rec.pol.reason);
-    ev.set_text("policy transition");
+    ev.set_text(to_string(rec.pol.reason));  // the reason by name
   }
   return n;
 }

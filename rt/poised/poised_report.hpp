@@ -24,9 +24,9 @@ namespace faults {
 class FaultyRobot;
 }
 
-std::vector<std::string> safe_reason_names(uint32_t reasons);
+using rt::health_names;
+using rt::safe_reason_names;
 std::vector<std::string> driver_fault_names(uint32_t faults);  // DriverFault bits
-std::vector<std::string> health_names(uint32_t health);  // rt::HealthBits
 
 // faults: for each injected fault, when it started and ended (s from the run's start),
 // detected_after_ms, the safe-mode reasons and health bits it caused, whether and when safe

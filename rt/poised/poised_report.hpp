@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "estimators/push/estimate.hpp"
+#include "rt/pipeline/safety_supervisor.hpp"
 #include "rt/poised/push_event_log.hpp"
 
 namespace poise {

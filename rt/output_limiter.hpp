@@ -1,6 +1,9 @@
 #pragma once
-// The last word on every servo command: within the joint limits, and no joint faster than
-// its rate limit, whatever the stages before it computed (NaN included). RT-safe.
+// The last word on every servo command, and the one place the joint limits are enforced:
+// within the joint limits, and no joint faster than its rate limit, whatever the stages before
+// it computed (NaN included: the previous command is held, as the servo drivers hold their last
+// pulse). The limits are the robot model's (RobotModel::joints: the URDF's within the servo's
+// reach); the drivers only count what would have been out of range, they do not limit. RT-safe.
 
 #include <array>
 #include <cstdint>

@@ -2,7 +2,6 @@
 # (the simulated TigerBot over pseudo-terminals; docs/hardware.md). Point `hw:` at this file
 # to run `poised --driver hw` against the emulator unchanged.
 
-robot: ../robots/tigerbot/tigerbot.yaml
 device_lost_after_ms: 1000
 
 current_board:

@@ -1,9 +1,9 @@
 # TigerBot's hardware for `poised --driver hw` (drivers/hw, docs/hardware.md). Loaded by
-# poise::hw::load_hw_robot_config(); every field is checked, a bad one exits with code 2.
-# Paths are relative to this file.
+# poise::hw::load_hw_robot_config(); every field is checked (an unknown key too), a bad one
+# exits with code 2. The SSC-32's channels, signs, offsets, pulse scale and held servos are the
+# robot description's (poised's robot:, config/robots/tigerbot/tigerbot.yaml), not set here.
 
-robot: ../robots/tigerbot/tigerbot.yaml   # SSC-32 channels, signs, offsets, held servos
-device_lost_after_ms: 1000                # a board gone this long: kDriverFaultDeviceLost
+device_lost_after_ms: 1000      # a board gone this long: kDriverFaultDeviceLost
 
 current_board:                  # Arduino Mega 2560, drivers/firmware
   device: /dev/serial/by-id/usb-Arduino__www.arduino.cc__Mega_2560-if00

@@ -23,9 +23,8 @@ double ticks_to_rad(const DxlJoint& j, int32_t ticks) {
 }
 
 int32_t rad_to_ticks(const DxlJoint& j, double q_rad, bool& clamped) {
-  double q = std::isfinite(q_rad) ? q_rad : 0.0;
-  const double qc = std::clamp(q, j.q_min_rad, j.q_max_rad);
-  clamped = !std::isfinite(q_rad) || qc != q;
+  const double qc = std::clamp(q_rad, j.q_min_rad, j.q_max_rad);
+  clamped = qc != q_rad;
   return j.zero_ticks + static_cast<int32_t>(std::lround(j.direction * qc * dxl::kTicksPerTurn /
                                                          (2.0 * std::numbers::pi)));
 }
@@ -35,7 +34,9 @@ DxlBus::DxlBus(DxlConfig config)
       ids_(config_.joints.size()),
       tx_(dxl::kMaxPacketBytes + 8 * config_.joints.size() + 64),
       goal_data_(4 * config_.joints.size()),
-      answered_(config_.joints.size()) {
+      answered_(config_.joints.size()),
+      goal_ticks_(config_.joints.size(), 0),
+      have_goal_(config_.joints.size(), false) {
   for (std::size_t i = 0; i < ids_.size(); ++i) ids_[i] = config_.joints[i].id;
   fb_.flags = kSampleMissing;
 }
@@ -98,6 +99,10 @@ void DxlBus::on_bytes(const uint8_t* data, std::size_t n, int64_t t_rx_ns) {
     const DxlJoint& j = config_.joints[k];
     const DxlPresent pr = decode_present(p.data());
     fb_.q_rad[j.joint] = ticks_to_rad(j, pr.position_ticks);
+    if (!have_goal_[k]) {  // no goal yet: a NaN goal holds the servo where it is
+      goal_ticks_[k] = pr.position_ticks;
+      have_goal_[k] = true;
+    }
     fb_.current_A[j.joint] = j.direction * pr.current_raw * j.current_A_per_lsb;
     answered_[k] = true;
     ++n_answered_;
@@ -116,16 +121,27 @@ int64_t DxlBus::on_tick(SerialLink& link, int64_t now_ns) {
     if (next_cycle_ns_ < now_ns) next_cycle_ns_ = now_ns + period_ns;
     if (commands_.read(cmd_)) {
       std::size_t n = 0;
-      for (const DxlJoint& j : config_.joints) {
-        bool clamped = false;
-        const double q = j.joint < cmd_.n_joints ? cmd_.q_rad[j.joint] : 0.0;
-        const auto t = static_cast<uint32_t>(rad_to_ticks(j, q, clamped));
-        if (clamped) ++local_.clamped;
+      bool complete = true;  // a goal for every servo (the sync write sets them all)
+      for (std::size_t k = 0; k < config_.joints.size(); ++k) {
+        const DxlJoint& j = config_.joints[k];
+        const double q = j.joint < cmd_.n_joints ? cmd_.q_rad[j.joint] : std::nan("");
+        if (std::isfinite(q)) {
+          bool clamped = false;
+          goal_ticks_[k] = rad_to_ticks(j, q, clamped);
+          have_goal_[k] = true;
+          if (clamped) ++local_.clamped;
+        } else {
+          ++local_.held;
+          complete = complete && have_goal_[k];
+        }
+        const auto t = static_cast<uint32_t>(goal_ticks_[k]);
         for (int b = 0; b < 4; ++b) goal_data_[4 * n + b] = static_cast<uint8_t>(t >> (8 * b));
         ++n;
       }
-      const std::size_t len = dxl::build_sync_write(tx_.data(), tx_.size(), dxl::kAddrGoalPosition,
-                                                    4, ids_.data(), goal_data_.data(), n);
+      const std::size_t len =
+          complete ? dxl::build_sync_write(tx_.data(), tx_.size(), dxl::kAddrGoalPosition, 4,
+                                           ids_.data(), goal_data_.data(), n)
+                   : 0;
       if (len > 0 && link.write(tx_.data(), len)) ++local_.goal_writes;
     }
     const std::size_t len = dxl::build_sync_read(tx_.data(), tx_.size(), kDxlReadAddr, kDxlReadLen,

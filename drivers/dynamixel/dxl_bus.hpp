@@ -38,7 +38,12 @@ struct DxlStats {
   uint64_t cycles = 0;         // sync reads sent
   uint64_t feedback_ok = 0;    // cycles where every servo answered
   uint64_t goal_writes = 0;    // sync writes of goal position sent
-  uint64_t clamped = 0;        // goal angles clamped to the joint limits
+  // Goal angles clamped to the joint limits (the description's, which the pipeline's output
+  // limiter applies first: not 0 means a broken invariant).
+  uint64_t clamped = 0;
+  // NaN (or absent) goal angles: the last goal held, as every servo driver does (drivers/io/
+  // servo_pulse.hpp says why); before any goal, the present position.
+  uint64_t held = 0;
   uint64_t timeouts = 0;       // cycles where some servo did not answer in time
   uint64_t status_errors = 0;  // status packets with a non-zero error byte
   uint64_t unexpected = 0;     // packets from an unknown ID, duplicates, wrong length/type
@@ -59,6 +64,7 @@ inline constexpr uint16_t kDxlReadAddr = dxl::kAddrPresentCurrent;
 inline constexpr uint16_t kDxlReadLen = 10;
 DxlPresent decode_present(const uint8_t* data);
 double ticks_to_rad(const DxlJoint& j, int32_t ticks);
+// q_rad finite (a NaN is the caller's to hold).
 int32_t rad_to_ticks(const DxlJoint& j, double q_rad, bool& clamped);
 
 class DxlBus final : public SerialDevice {
@@ -81,6 +87,8 @@ class DxlBus final : public SerialDevice {
   DxlConfig config_;
   std::vector<uint8_t> ids_, tx_, goal_data_;
   std::vector<bool> answered_;
+  std::vector<int32_t> goal_ticks_;  // per servo: the last goal written, else the present
+  std::vector<bool> have_goal_;      // position once read; false: nothing to hold yet
   rt::Mailbox<JointCommand> commands_;
   rt::Mailbox<JointFeedback> feedback_;
   JointCommand cmd_;

@@ -4,7 +4,7 @@ add_library(poise::hw_robot ALIAS poise_hw_robot)
 target_include_directories(poise_hw_robot PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(poise_hw_robot
   PUBLIC poise::current_board poise::imu poise::ssc32 poise::dynamixel poise::serial
-         poise::driver_io poise::rt
+         poise::driver_io poise::rt poise::model
   PRIVATE poise::yaml_fields poise::warnings)
 
 if(POISE_WITH_BENCH)

@@ -3,12 +3,12 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <filesystem>
 #include <numbers>
 #include <set>
 #include <sstream>
 
 #include "drivers/ssc32/ssc32_command.hpp"
+#include "estimators/model/robot_model.hpp"
 #include "rt/config_error.hpp"
 #include "rt/yaml_fields.hpp"
 
@@ -31,79 +31,42 @@ SerialLinkConfig link_fields(const Fields& f, int default_baud) {
   return l;
 }
 
-// SSC-32 channels from the robot description's YAML (config/robots/*/<robot>.yaml).
-void ssc32_from_robot(const std::string& robot_path, Ssc32Config& out) {
-  const Fields root = Fields::load(robot_path);
-  const Fields servo = root.at("servo");
-  const double neutral = servo.number("neutral_us", 500, 2500, 1500);
-  const double scale = servo.number("us_per_rad", 1, 10000, 2000.0 / std::numbers::pi);
-  const Fields joints = root.list("joints");
-  for (std::size_t i = 0; i < joints.size(); ++i) {
-    const Fields j = joints[i];
-    Ssc32Channel c;
-    c.joint = static_cast<int>(i);
-    c.channel = j.integer("servo_channel", 0, kSsc32Channels - 1, 0);
-    c.direction = j.integer("sign", -1, 1, 1);
-    if (c.direction == 0) j.fail("sign", "must be +1 or -1");
-    const double offset = j.number("offset_rad", -std::numbers::pi, std::numbers::pi, 0.0);
-    // pulse = neutral + sign·scale·(q − offset), written as centre + sign·scale·q.
-    c.centre_us = neutral - c.direction * scale * offset;
-    c.us_per_rad = scale;
-    c.q_min_rad =
-        j.number("min_rad", -2 * std::numbers::pi, 2 * std::numbers::pi, -std::numbers::pi / 2);
-    c.q_max_rad =
-        j.number("max_rad", -2 * std::numbers::pi, 2 * std::numbers::pi, std::numbers::pi / 2);
-    out.channels.push_back(c);
+// The SSC-32's channels: every joint of the description on its servo channel, through the
+// one pulse mapping (RobotModel::servo_map), and the held servos.
+void ssc32_from_robot(const model::RobotModel& robot, const Fields& servos, Ssc32Config& out) {
+  if (robot.servo.min_us < kSsc32MinPulseUs || robot.servo.max_us > kSsc32MaxPulseUs) {
+    throw ConfigError(robot.yaml_path, "servo", "min_us..max_us must lie within the SSC-32's " +
+                                                    std::to_string(kSsc32MinPulseUs) + ".." +
+                                                    std::to_string(kSsc32MaxPulseUs) + " us");
   }
-  const Fields held = root.at("held_servos");
-  if (held.node().IsSequence()) {
-    for (std::size_t i = 0; i < held.size(); ++i) {
-      const Fields h = held[i];
-      out.held.push_back({h.integer("servo_channel", 0, kSsc32Channels - 1, 0),
-                          h.integer("pulse_us", kSsc32MinPulseUs, kSsc32MaxPulseUs, 1500)});
-    }
+  for (int j = 0; j < robot.nq(); ++j) {
+    out.channels.push_back(
+        {j, robot.joints[static_cast<size_t>(j)].servo_channel, robot.servo_map(j)});
   }
+  for (const model::HeldServo& h : robot.held_servos) {
+    out.held.push_back({h.servo_channel, h.pulse_us});
+  }
+  if (out.channels.empty()) servos.fail("kind", "ssc32: the robot description has no joints");
 }
 
-void ssc32_from_list(const Fields& servos, Ssc32Config& out) {
-  const Fields joints = servos.at("joints");
-  if (!joints.node().IsSequence() || joints.size() == 0) {
-    servos.fail("joints", "a non-empty list is needed when no robot file is given");
-  }
-  for (std::size_t i = 0; i < joints.size(); ++i) {
-    const Fields j = joints[i];
-    Ssc32Channel c;
-    c.joint = j.integer("joint", 0, kMaxJoints - 1, 0);
-    c.channel = j.integer("channel", 0, kSsc32Channels - 1, 0);
-    c.centre_us = j.number("centre_us", kSsc32MinPulseUs, kSsc32MaxPulseUs, 1500);
-    c.direction = j.integer("direction", -1, 1, 1);
-    if (c.direction == 0) j.fail("direction", "must be +1 or -1");
-    c.us_per_rad = j.number("us_per_rad", 1, 10000, 2000.0 / std::numbers::pi);
-    c.q_min_rad =
-        j.number("min_rad", -2 * std::numbers::pi, 2 * std::numbers::pi, -std::numbers::pi / 2);
-    c.q_max_rad =
-        j.number("max_rad", -2 * std::numbers::pi, 2 * std::numbers::pi, std::numbers::pi / 2);
-    if (c.q_min_rad >= c.q_max_rad) j.fail("min_rad", "must be below max_rad");
-    out.channels.push_back(c);
-  }
-}
-
-void dxl_from_list(const Fields& servos, DxlConfig& out) {
+void dxl_from_list(const Fields& servos, const model::RobotModel& robot, DxlConfig& out) {
   const Fields joints = servos.at("joints");
   if (!joints.node().IsSequence() || joints.size() == 0)
     servos.fail("joints", "a non-empty list is needed");
   for (std::size_t i = 0; i < joints.size(); ++i) {
     const Fields j = joints[i];
+    j.known({"joint", "id", "zero_ticks", "direction", "current_A_per_lsb"});
     DxlJoint d;
-    d.joint = j.integer("joint", 0, kMaxJoints - 1, 0);
+    d.joint = j.integer("joint", 0, robot.nq() - 1, 0);
     d.id = static_cast<uint8_t>(j.integer("id", 0, 252, 1));
     d.zero_ticks = j.integer("zero_ticks", -1'000'000, 1'000'000, 2048);
     d.direction = j.integer("direction", -1, 1, 1);
     if (d.direction == 0) j.fail("direction", "must be +1 or -1");
     d.current_A_per_lsb = j.number("current_A_per_lsb", 1e-6, 1.0, 0.00269);
-    d.q_min_rad = j.number("min_rad", -100, 100, -3.0);
-    d.q_max_rad = j.number("max_rad", -100, 100, 3.0);
-    if (d.q_min_rad >= d.q_max_rad) j.fail("min_rad", "must be below max_rad");
+    // The description's limits, the ones the output limiter applies: the driver's clamp is a
+    // guard that never acts on a limited command.
+    d.q_min_rad = robot.joints[static_cast<size_t>(d.joint)].lower_rad;
+    d.q_max_rad = robot.joints[static_cast<size_t>(d.joint)].upper_rad;
     out.joints.push_back(d);
   }
 }
@@ -111,20 +74,31 @@ void dxl_from_list(const Fields& servos, DxlConfig& out) {
 }  // namespace
 
 HwRobotConfig parse_hw_robot_config(const YAML::Node& node, const std::string& file,
-                                    const std::string& base_dir) {
+                                    const model::RobotModel& robot) {
   const Fields top(node, file, "hw");
   if (!node.IsDefined() || !node.IsMap()) top.fail("", "missing or not a mapping");
+  if (top.has("robot")) {
+    top.fail("robot", "the robot description is the one the program loaded (poised's robot:); "
+                      "remove this key");
+  }
+  top.known({"device_lost_after_ms", "current_board", "imu", "servos"});
   HwRobotConfig cfg;
   cfg.device_lost_after_ns = ms_field(top, "device_lost_after_ms", 1000);
 
   const Fields board = top.at("current_board");
+  board.known({"enabled", "device", "baud", "protocol", "channels", "poll_hz", "max_age_ms"});
   if (top.has("current_board") && board.get<bool>("enabled", true)) {
     cfg.board_enabled = true;
     cfg.board_link = link_fields(board, 115200);
     const std::string proto = board.choice("protocol", {"framed", "legacy"}, "framed");
     cfg.board.protocol =
         proto == "legacy" ? BoardProtocolKind::kLegacy : BoardProtocolKind::kFramed;
-    cfg.board.n_channels = board.integer("channels", 1, kMaxCurrentChannels, 11);
+    const int sensed = static_cast<int>(robot.current_channels.size());
+    cfg.board.n_channels = board.integer("channels", 1, kMaxCurrentChannels, sensed);
+    if (cfg.board.n_channels != sensed) {
+      board.fail("channels", "the robot description senses " + std::to_string(sensed) +
+                                 " channels (" + robot.yaml_path + ", current_sense.channels)");
+    }
     cfg.board.poll_hz = board.number("poll_hz", 1, 1000, 100);
     cfg.current_max_age_ns = ms_field(board, "max_age_ms", 50);
     // A legacy reply must fit the poll period on the line (10 bits a byte).
@@ -138,6 +112,7 @@ HwRobotConfig parse_hw_robot_config(const YAML::Node& node, const std::string& f
   }
 
   const Fields imu = top.at("imu");
+  imu.known({"source", "device", "gyro_address", "accel_address", "rate_hz", "max_age_ms"});
   const std::string src = imu.choice("source", {"none", "serial", "i2c"}, "none");
   cfg.imu_max_age_ns = ms_field(imu, "max_age_ms", 25);
   if (src == "serial") {
@@ -164,26 +139,17 @@ HwRobotConfig parse_hw_robot_config(const YAML::Node& node, const std::string& f
   const Fields servos = top.at("servos");
   const std::string kind = servos.choice("kind", {"none", "ssc32", "dynamixel"}, "none");
   if (kind == "ssc32") {
+    servos.known({"kind", "device", "baud", "rate_hz", "query_every"});
+  } else {
+    servos.known({"kind", "device", "baud", "rate_hz", "reply_timeout_ms", "torque_on_open",
+                  "max_age_ms", "joints"});
+  }
+  if (kind == "ssc32") {
     cfg.servo_kind = ServoKind::kSsc32;
     cfg.servo_link = link_fields(servos, 115200);
     cfg.ssc32.rate_hz = servos.number("rate_hz", 1, 500, 50);
     cfg.ssc32.query_every = servos.integer("query_every", 0, 100000, 10);
-    if (top.has("robot")) {
-      std::filesystem::path p = top.get<std::string>("robot", "");
-      if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
-      ssc32_from_robot(p.string(), cfg.ssc32);
-    } else {
-      ssc32_from_list(servos, cfg.ssc32);
-    }
-    std::set<int> used;
-    for (const Ssc32Channel& c : cfg.ssc32.channels) {
-      if (!used.insert(c.channel).second)
-        servos.fail("joints", "channel " + std::to_string(c.channel) + " used twice");
-    }
-    for (const Ssc32Held& h : cfg.ssc32.held) {
-      if (!used.insert(h.channel).second)
-        servos.fail("joints", "held channel " + std::to_string(h.channel) + " is also driven");
-    }
+    ssc32_from_robot(robot, servos, cfg.ssc32);  // channels unique: checked by the model
     // The move every period must fit the line with a margin for the QP queries.
     std::vector<int> ch;
     for (const Ssc32Channel& c : cfg.ssc32.channels) ch.push_back(c.channel);
@@ -204,7 +170,7 @@ HwRobotConfig parse_hw_robot_config(const YAML::Node& node, const std::string& f
     cfg.dxl.reply_timeout_ms = servos.integer("reply_timeout_ms", 1, 1000, 8);
     cfg.dxl.torque_on_open = servos.get<bool>("torque_on_open", true);
     cfg.joints_max_age_ns = ms_field(servos, "max_age_ms", 30);
-    dxl_from_list(servos, cfg.dxl);
+    dxl_from_list(servos, robot, cfg.dxl);
     std::set<int> ids;
     for (const DxlJoint& j : cfg.dxl.joints) {
       if (!ids.insert(j.id).second)
@@ -214,11 +180,10 @@ HwRobotConfig parse_hw_robot_config(const YAML::Node& node, const std::string& f
   return cfg;
 }
 
-HwRobotConfig load_hw_robot_config(const std::string& path) {
+HwRobotConfig load_hw_robot_config(const std::string& path, const model::RobotModel& robot) {
   const YAML::Node root = yaml::load_file(path);
-  const std::string dir = std::filesystem::path(path).parent_path().string();
   const YAML::Node hw = root.IsMap() && root["hw"] ? root["hw"] : root;
-  return parse_hw_robot_config(hw, path, dir.empty() ? "." : dir);
+  return parse_hw_robot_config(hw, path, robot);
 }
 
 }  // namespace poise::hw

@@ -3,17 +3,21 @@
 // old a sample may be before it counts as stale. Parsed and validated once at start-up;
 // every bad field is a ConfigError naming the file, the field and what is wrong.
 //
+// The robot itself (joints, servo channels and calibration, held servos, current channels,
+// joint limits) is not in this file: it is the RobotModel the program loaded (the one robot
+// description), handed in, as ros2_control hands each component its HardwareInfo. The SSC-32
+// drives every joint of the description on its servo channel; Dynamixel joints name theirs.
+// Unknown keys are rejected (a typo must not keep a default).
+//
 // YAML (all under a top-level `hw:` key, or at the top level of a file of its own):
 //
 //   hw:
-//     robot: ../robots/tigerbot/tigerbot.yaml  # optional: SSC-32 channels, signs, offsets,
-//                                              # pulse scale and held servos from the robot
 //     device_lost_after_ms: 1000   # a serial device down this long: kDriverFaultDeviceLost
 //     current_board:               # omit (or enabled: false) for no current sensing
 //       device: /dev/ttyACM0
 //       baud: 115200
 //       protocol: framed           # framed | legacy
-//       channels: 11
+//       channels: 11               # must be the description's current channels (default)
 //       poll_hz: 100               # legacy only
 //       max_age_ms: 50
 //     imu:
@@ -30,11 +34,8 @@
 //       rate_hz: 50
 //       query_every: 10            # ssc32: QP liveness query every N moves (0: never)
 //       max_age_ms: 30             # dynamixel: joint feedback age limit
-//       joints:                    # ssc32 without `robot:`, or dynamixel:
-//         - {joint: 0, channel: 18, centre_us: 1500, direction: 1, us_per_rad: 636.62,
-//            min_rad: -1.5, max_rad: 1.5}
-//         - {joint: 0, id: 1, zero_ticks: 2048, direction: 1, current_A_per_lsb: 0.00269,
-//            min_rad: -3, max_rad: 3}                                     # dynamixel form
+//       joints:                    # dynamixel only (limits: the description's)
+//         - {joint: 0, id: 1, zero_ticks: 2048, direction: 1, current_A_per_lsb: 0.00269}
 
 #include <cstdint>
 #include <string>
@@ -48,6 +49,10 @@
 namespace YAML {
 class Node;
 }
+
+namespace poise::model {
+struct RobotModel;
+}  // namespace poise::model
 
 namespace poise::hw {
 
@@ -73,10 +78,11 @@ struct HwRobotConfig {
   int64_t joints_max_age_ns = 30'000'000;
 };
 
-// Not RT-safe. Throw ConfigError.
-HwRobotConfig load_hw_robot_config(const std::string& path);
-// node: the `hw:` mapping; file: for messages; base_dir: where relative `robot:` paths start.
+// Not RT-safe. Throw ConfigError. robot: the loaded description the drivers take their views
+// from (it must outlive nothing: the views are copied).
+HwRobotConfig load_hw_robot_config(const std::string& path, const model::RobotModel& robot);
+// node: the `hw:` mapping; file: for messages.
 HwRobotConfig parse_hw_robot_config(const YAML::Node& node, const std::string& file,
-                                    const std::string& base_dir);
+                                    const model::RobotModel& robot);
 
 }  // namespace poise::hw

@@ -25,11 +25,9 @@ RobotYaml robot_yaml_from_model(const model::RobotModel& m) {
 
   r.neutral_us = m.servo.neutral_us;
   r.us_per_rad = m.servo.us_per_rad;
-  r.min_us = m.servo.min_us;
-  r.max_us = m.servo.max_us;
-  for (const model::Joint& mj : m.joints) {
-    r.joints.push_back(
-        {mj.name, mj.short_name, mj.servo_channel, static_cast<double>(mj.sign), mj.offset_rad});
+  for (int j = 0; j < m.nq(); ++j) {
+    const model::Joint& mj = m.joints[static_cast<size_t>(j)];
+    r.joints.push_back({mj.name, mj.short_name, mj.servo_channel, m.servo_map(j)});
   }
 
   const model::CurrentSenseCalibration& cs = m.current_sense;
@@ -40,18 +38,8 @@ RobotYaml robot_yaml_from_model(const model::RobotModel& m) {
   r.filter_tau_s = cs.filter_tau_s;
   r.torque_constant_Nm_per_A = cs.torque_constant_Nm_per_A;
   r.idle_A = cs.idle_A;
-  // The simulated board sends channels 0 .. n-1, each once (the model checks they are unique).
-  const int n = static_cast<int>(m.current_channels.size());
-  if (n == 0) throw ConfigError(m.yaml_path, "current_sense.channels", "must not be empty");
-  r.channel_joint.assign(m.current_channels.size(), -1);
-  for (size_t k = 0; k < m.current_channels.size(); ++k) {
-    const model::CurrentChannel& c = m.current_channels[k];
-    if (c.channel < 0 || c.channel >= n) {
-      throw ConfigError(m.yaml_path, "current_sense.channels[" + std::to_string(k) + "].channel",
-                        "must be in 0.." + std::to_string(n - 1));
-    }
-    r.channel_joint[static_cast<size_t>(c.channel)] = c.joint;
-  }
+  // The simulated board sends the channels in the model's order (0 .. n-1, checked there).
+  for (const model::CurrentChannel& c : m.current_channels) r.channel_joint.push_back(c.joint);
   r.standing_q_rad = m.standing();
   return r;
 }

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "drivers/io/servo_pulse.hpp"
+
 namespace poise::model {
 struct RobotModel;
 }  // namespace poise::model
@@ -18,19 +20,19 @@ struct RobotJointYaml {
   std::string name;
   std::string short_name;
   int servo_channel = 0;
-  double sign = 1.0;  // pulse = neutral + sign * us_per_rad * (q - offset)
-  double offset_rad = 0.0;
+  ServoPulseMap pulse;  // RobotModel::servo_map: calibration, sign and offset
 };
 
 struct RobotYaml {
   std::string file;       // the YAML's path, for messages
   std::string urdf_path;  // resolved against the YAML's folder
   std::string root_link, imu_link, left_foot, right_foot;
-  double neutral_us = 1500.0, us_per_rad = 636.62, min_us = 500.0, max_us = 2500.0;
+  double neutral_us = 1500.0, us_per_rad = 636.62;  // the servos' nominal pulse scale
   std::vector<RobotJointYaml> joints;  // the description's joint order
   // Current sensing: channel k measures joints[channel_joint[k]].
   std::vector<int> channel_joint;
-  double adc_bits = 10, vref_V = 5.0, gain_V_per_V = 20.0, shunt_ohm = 0.08;
+  int adc_bits = 10;
+  double vref_V = 5.0, gain_V_per_V = 20.0, shunt_ohm = 0.08;
   double filter_tau_s = 0.047, torque_constant_Nm_per_A = 0.69, idle_A = 0.005;
   std::vector<double> standing_q_rad;  // joints' order; joints not named in the pose are 0
 

@@ -33,6 +33,7 @@ std::array<double, 3> vec3(const Fields& n, const char* key) {
 
 void load_axis(const Fields& n, ImuAxisParams& a) {
   if (!n.defined()) return;
+  n.known({"lsb", "range", "noise_sigma", "bias_sigma", "scale_sigma", "bandwidth_hz"});
   n.opt("lsb", a.lsb);
   n.opt("range", a.range);
   n.opt("noise_sigma", a.noise_sigma);
@@ -48,6 +49,7 @@ void load_axis(const Fields& n, ImuAxisParams& a) {
 
 PushPreset load_preset(const Fields& n) {
   if (!n.defined()) n.fail("", "is missing");
+  n.known({"sagittal_Nm", "coronal_Nm", "duration_s"});
   PushPreset p;
   p.sagittal_Nm = n.positive("sagittal_Nm");
   p.coronal_Nm = n.positive("coronal_Nm");
@@ -64,6 +66,9 @@ void require_positive(const Fields& n, const char* key, double v) {
 
 SimConfig load_sim_config(const std::string& path) {
   const Fields root = Fields::load(path);
+  // A typo must not silently keep a default: every section names its keys.
+  root.known({"robot", "mode", "seed", "settle_s", "realtime_max_catchup_s", "physics", "servo",
+              "current", "sensing_chain", "imu", "ground_truth", "pushes"});
   SimConfig c;
   c.file = path;
   c.robot = load_robot_yaml(root.file_path("robot"));
@@ -79,6 +84,8 @@ SimConfig load_sim_config(const std::string& path) {
 
   if (const Fields n = root.at("physics"); n.defined()) {
     SimPhysics& p = c.physics;
+    n.known({"timestep_s", "servo_substeps", "foot_friction", "contact_solref",
+             "joint_armature_kgm2", "joint_frictionloss_Nm", "joint_damping_Nms"});
     n.opt("timestep_s", p.timestep_s);
     n.opt("servo_substeps", p.servo_substeps);
     n.opt("foot_friction", p.foot_friction);
@@ -103,6 +110,9 @@ SimConfig load_sim_config(const std::string& path) {
   c.servo.neutral_us = r.neutral_us;
   c.servo.us_per_rad = r.us_per_rad;
   const Fields sv = root.at("servo");
+  sv.known({"stall_torque_Nm", "noload_speed_radps", "full_duty_error_rad", "deadband_us",
+            "derivative_s", "backlash_rad", "gear_friction_Nm", "friction_speed_radps",
+            "rotor_inertia_kgm2"});
   sv.opt("stall_torque_Nm", c.servo.stall_torque_Nm);
   sv.opt("noload_speed_radps", c.servo.noload_speed_radps);
   sv.opt("full_duty_error_rad", c.servo.full_duty_error_rad);
@@ -127,21 +137,21 @@ SimConfig load_sim_config(const std::string& path) {
   c.current.idle_A = r.idle_A;
   c.current.torque_constant_Nm_per_A = r.torque_constant_Nm_per_A;
   const Fields cur = root.at("current");
+  cur.known({"noload_A", "noload_full_speed_radps"});
   cur.opt("noload_A", c.current.noload_A);
   cur.opt("noload_full_speed_radps", c.current.noload_full_speed_radps);
-  if (!(c.current.torque_constant_Nm_per_A > 0)) {
-    throw ConfigError(r.file, "current_sense.torque_constant_Nm_per_A", "must be positive");
-  }
   require_positive(cur, "noload_full_speed_radps", c.current.noload_full_speed_radps);
 
   SensingChainParams& ch = c.chain;
   ch.shunt_ohm = r.shunt_ohm;
   ch.gain_V_per_V = r.gain_V_per_V;
   ch.adc_vref_V = r.vref_V;
-  ch.adc_bits = static_cast<int>(r.adc_bits);
+  ch.adc_bits = r.adc_bits;
   ch.filter_R_ohm = 1000.0;
   ch.filter_C_F = r.filter_tau_s / ch.filter_R_ohm;
   const Fields sc = root.at("sensing_chain");
+  sc.known({"filter_R_ohm", "filter_C_F", "adc_noise_V", "pwm_hz", "full_duty_A", "min_duty",
+            "amp_vmax_V", "adc_oversample"});
   sc.opt("filter_R_ohm", ch.filter_R_ohm);
   sc.opt("filter_C_F", ch.filter_C_F);
   sc.opt("adc_noise_V", ch.adc_noise_V);
@@ -157,18 +167,14 @@ SimConfig load_sim_config(const std::string& path) {
   require_positive(sc, "amp_vmax_V", ch.amp_vmax_V);
   if (!(ch.min_duty > 0 && ch.min_duty <= 1)) sc.fail("min_duty", "must be in (0, 1]");
   if (ch.adc_noise_V < 0) sc.fail("adc_noise_V", "must be >= 0");
-  if (ch.adc_bits < 1 || ch.adc_bits > 16) {
-    throw ConfigError(r.file, "current_sense.adc_bits", "must be in 1..16");
-  }
-  if (r.channel_joint.size() > 16) {
-    throw ConfigError(r.file, "current_sense.channels", "at most 16 channels");
-  }
 
   const Fields imu = root.at("imu");
+  imu.known({"gyro", "accel"});
   load_axis(imu.at("gyro"), c.imu.gyro);
   load_axis(imu.at("accel"), c.imu.accel);
 
   if (const Fields n = root.at("ground_truth"); n.defined()) {
+    n.known({"fall_tilt_deg", "fall_height_frac", "unstable_speed"});
     n.opt("fall_tilt_deg", c.fall_tilt_deg);
     n.opt("fall_height_frac", c.fall_height_frac);
     n.opt("unstable_speed", c.unstable_speed);
@@ -177,11 +183,13 @@ SimConfig load_sim_config(const std::string& path) {
   }
 
   const Fields pushes = root.map("pushes");
+  pushes.known({"duration_s", "shape", "presets", "regions"});
   pushes.opt("duration_s", c.push_duration_s);
   require_positive(pushes, "duration_s", c.push_duration_s);
   const std::string shape = pushes.choice("shape", {"halfsine", "rect"}, "halfsine");
   c.push_shape = shape == "rect" ? PushShape::kRect : PushShape::kHalfSine;
   const Fields presets = pushes.map("presets");
+  presets.known({"soft", "medium"});
   c.soft = load_preset(presets.at("soft"));
   c.medium = load_preset(presets.at("medium"));
 
@@ -192,6 +200,7 @@ SimConfig load_sim_config(const std::string& path) {
     }
     if (idx == 0) n.fail("", "is not a region (R1 .. R10)");
     PushRegionDef& d = c.regions[idx - 1];
+    n.known({"plane", "from", "body", "point", "left", "right"});
     d.defined = true;
     d.sagittal = n.choice("plane", {"sagittal", "coronal"}) == "sagittal";
     if (!n.has("from")) n.fail("from", "is missing");
@@ -201,6 +210,7 @@ SimConfig load_sim_config(const std::string& path) {
       for (const char* side : {"left", "right"}) {
         if (!n.has(side)) n.fail(side, "is missing (a sided region needs left and right)");
         const Fields s = n.at(side);
+        s.known({"body", "point"});
         const auto body = s.get<std::string>("body");
         const auto p = vec3(s, "point");
         if (std::string(side) == "left") {

@@ -28,34 +28,45 @@ std::string direction_name(double from_deg) {
 
 }  // namespace
 
+void MjModelDeleter::operator()(mjModel_* m) const { mj_deleteModel(m); }
+void MjDataDeleter::operator()(mjData_* d) const { mj_deleteData(d); }
+
+int sensor_adr(const mjModel_* m, const char* name, const std::string& file) {
+  const int id = mj_name2id(m, mjOBJ_SENSOR, name);
+  if (id < 0) {
+    throw ConfigError(file, "(model)", std::string("the MuJoCo model has no sensor ") + name);
+  }
+  return m->sensor_adr[id];
+}
+
 SimRobot::SimRobot(const SimConfig& cfg) : cfg_(cfg) {
   SimMjcf built = build_sim_model(cfg_);
-  m_ = built.model;
+  m_.reset(built.model);
   mjcf_ = std::move(built.xml);
-  d_ = mj_makeData(m_);
-  if (!d_) {
-    mj_deleteModel(m_);
-    throw ConfigError(cfg_.file, "(model)", "MuJoCo cannot allocate its data");
-  }
+  d_.reset(mj_makeData(m_.get()));
+  if (!d_) throw ConfigError(cfg_.file, "(model)", "MuJoCo cannot allocate its data");
+  const mjModel* m = m_.get();
   const RobotYaml& r = cfg_.robot;
   for (const RobotJointYaml& jy : r.joints) {
-    const int jid = mj_name2id(m_, mjOBJ_JOINT, jy.name.c_str());
-    if (jid < 0 || m_->jnt_type[jid] != mjJNT_HINGE) {
+    const int jid = mj_name2id(m, mjOBJ_JOINT, jy.name.c_str());
+    if (jid < 0 || m->jnt_type[jid] != mjJNT_HINGE) {
       throw ConfigError(r.file, "joints", jy.name + " is not a revolute joint of the URDF");
     }
     Joint j;
-    j.qpos_adr = m_->jnt_qposadr[jid];
-    j.dof_adr = m_->jnt_dofadr[jid];
-    j.sign = jy.sign;
-    j.offset_rad = jy.offset_rad;
+    j.qpos_adr = m->jnt_qposadr[jid];
+    j.dof_adr = m->jnt_dofadr[jid];
+    j.sign = jy.pulse.sign;
+    j.offset_rad = jy.pulse.offset_rad;
+    j.map = jy.pulse;
     joints_.push_back(j);
   }
   for (int jn : r.channel_joint) channels_.push_back(Channel{jn, {}});
-  const int gyro = mj_name2id(m_, mjOBJ_SENSOR, kImuGyro);
-  const int accel = mj_name2id(m_, mjOBJ_SENSOR, kImuAccel);
-  gyro_adr_ = m_->sensor_adr[gyro];
-  accel_adr_ = m_->sensor_adr[accel];
-  root_body_ = mj_name2id(m_, mjOBJ_BODY, r.root_link.c_str());
+  gyro_adr_ = sensor_adr(m, kImuGyro, cfg_.file);
+  accel_adr_ = sensor_adr(m, kImuAccel, cfg_.file);
+  root_body_ = mj_name2id(m, mjOBJ_BODY, r.root_link.c_str());
+  if (root_body_ < 0) {
+    throw ConfigError(r.file, "root_link", r.root_link + " is not a body of the MuJoCo model");
+  }
   step_ns_ = static_cast<int64_t>(std::llround(cfg_.physics.timestep_s * 1e9));
   pushes_.reserve(64);
   log_.reserve(64);
@@ -79,9 +90,9 @@ SimRobot::SimRobot(const SimConfig& cfg) : cfg_(cfg) {
   truth_.max_tilt_deg = truth_.tilt_deg;
   standing_height_m_ = truth_.root_height_m;
 
-  snapshot_d_ = mj_makeData(m_);
+  snapshot_d_.reset(mj_makeData(m));
   if (!snapshot_d_) throw ConfigError(cfg_.file, "(model)", "MuJoCo cannot allocate its data");
-  mj_copyData(snapshot_d_, m_, d_);
+  mj_copyData(snapshot_d_.get(), m, d_.get());
   snapshot_joints_ = joints_;
   snapshot_channels_ = channels_;
   snapshot_truth_ = truth_;
@@ -105,7 +116,7 @@ void SimRobot::apply_seed(uint64_t seed) {
 }
 
 void SimRobot::reset(uint64_t seed) {
-  mj_copyData(d_, m_, snapshot_d_);
+  mj_copyData(d_.get(), m_.get(), snapshot_d_.get());
   joints_ = snapshot_joints_;
   channels_ = snapshot_channels_;
   truth_ = snapshot_truth_;
@@ -118,33 +129,31 @@ void SimRobot::reset(uint64_t seed) {
   have_t0_ = false;
   slip_ns_ = 0;
   seq_ = 0;
+  pulse_stats_ = SimPulseStats{};
   apply_seed(seed);
 }
 
-SimRobot::~SimRobot() {
-  if (snapshot_d_) mj_deleteData(snapshot_d_);
-  mj_deleteData(d_);
-  mj_deleteModel(m_);
-}
+SimRobot::~SimRobot() = default;
 
 void SimRobot::place_standing() {
-  mj_resetData(m_, d_);
+  mjModel* m = m_.get();
+  mjData* d = d_.get();
+  mj_resetData(m, d);
   const RobotYaml& r = cfg_.robot;
   for (size_t i = 0; i < joints_.size(); ++i) {
     Joint& j = joints_[i];
     const double q = r.standing_q_rad[i];
-    d_->qpos[j.qpos_adr] = q;
-    j.pulse_us = std::clamp(std::round(r.neutral_us + j.sign * r.us_per_rad * (q - j.offset_rad)),
-                            r.min_us, r.max_us);
+    d->qpos[j.qpos_adr] = q;
+    j.pulse_us = servo_pulse_us(j.map, q, static_cast<int>(j.map.neutral_us)).us;
   }
   // Root: level, at the origin, lowered until the lowest sole corner touches the floor.
-  const int root_q = m_->jnt_qposadr[mj_name2id(m_, mjOBJ_JOINT, kRootJoint)];
+  const int root_q = m_->jnt_qposadr[mj_name2id(m_.get(), mjOBJ_JOINT, kRootJoint)];
   d_->qpos[root_q + 0] = 0.0;
   d_->qpos[root_q + 1] = 0.0;
   d_->qpos[root_q + 2] = 0.0;
   d_->qpos[root_q + 3] = 1.0;
   d_->qpos[root_q + 4] = d_->qpos[root_q + 5] = d_->qpos[root_q + 6] = 0.0;
-  mj_kinematics(m_, d_);
+  mj_kinematics(m_.get(), d_.get());
   double lowest = 1e9;
   for (int g = 0; g < m_->ngeom; ++g) {
     if (m_->geom_bodyid[g] == 0 || m_->geom_type[g] != mjGEOM_BOX) continue;
@@ -154,7 +163,7 @@ void SimRobot::place_standing() {
     lowest = std::min(lowest, d_->geom_xpos[3 * g + 2] - half_z);
   }
   d_->qpos[root_q + 2] = -lowest;
-  mj_forward(m_, d_);
+  mj_forward(m_.get(), d_.get());
 }
 
 void SimRobot::schedule_push(const PushSpec& spec) {
@@ -170,8 +179,8 @@ void SimRobot::schedule_push(const PushSpec& spec) {
   // A sided region lands on the side the push comes from (left for a purely sagittal one).
   const bool right = def.sided && std::sin(a) < -1e-9;
   const std::string& body = right ? def.body_right : def.body_left;
-  p.body = mj_name2id(m_, mjOBJ_BODY, body.c_str());
-  p.site = mj_name2id(m_, mjOBJ_SITE, push_site_name(spec.region, right).c_str());
+  p.body = mj_name2id(m_.get(), mjOBJ_BODY, body.c_str());
+  p.site = mj_name2id(m_.get(), mjOBJ_SITE, push_site_name(spec.region, right).c_str());
   double dur_s = cfg_.push_duration_s;
   switch (spec.kind) {
     case PushMagnitude::kPreset: {
@@ -274,7 +283,7 @@ void SimRobot::step_physics() {
           supply_current_A(cfg_.current, j.servo.motor_torque_Nm, j.servo.motor_speed_radps);
       j.i_accum_A += j.i_supply_A;
     }
-    mj_step(m_, d_);
+    mj_step(m_.get(), d_.get());
     check_fault();
     if (fault_.active) return;
   }
@@ -300,7 +309,7 @@ void SimRobot::set_fault(const char* what, int dof, double value) {
   const char* part = "";
   if (dof >= 0 && dof < m_->nv) {
     const int jnt = m_->dof_jntid[dof];
-    const char* n = mj_id2name(m_, mjOBJ_JOINT, jnt);
+    const char* n = mj_id2name(m_.get(), mjOBJ_JOINT, jnt);
     if (n) jname = n;
     if (m_->jnt_type[jnt] == mjJNT_FREE) {
       static constexpr const char* kParts[6] = {" (base vx)", " (base vy)", " (base vz)",
@@ -404,14 +413,13 @@ void SimRobot::read(int64_t t_ns, SensorFrame& out) {
 }
 
 void SimRobot::write(int64_t /*t_ns*/, const JointCommand& cmd) {
-  const RobotYaml& r = cfg_.robot;
   const size_t n = std::min<size_t>(cmd.n_joints, joints_.size());
   for (size_t i = 0; i < n; ++i) {
-    const double q = cmd.q_rad[i];
-    if (!std::isfinite(q)) continue;  // the pipeline's limits never send this; keep the last
     Joint& j = joints_[i];
-    j.pulse_us = std::clamp(std::round(r.neutral_us + j.sign * r.us_per_rad * (q - j.offset_rad)),
-                            r.min_us, r.max_us);
+    const ServoPulse p = servo_pulse_us(j.map, cmd.q_rad[i], static_cast<int>(j.pulse_us));
+    pulse_stats_.clamped += p.clamped ? 1 : 0;
+    pulse_stats_.held += p.held ? 1 : 0;
+    j.pulse_us = p.us;
   }
 }
 

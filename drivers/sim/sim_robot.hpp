@@ -19,10 +19,12 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "drivers/io/robot_io.hpp"
+#include "drivers/io/servo_pulse.hpp"
 #include "drivers/sim/imu_model.hpp"
 #include "drivers/sim/push_spec.hpp"
 #include "drivers/sim/rs1270_servo.hpp"
@@ -34,6 +36,27 @@ struct mjModel_;
 struct mjData_;
 
 namespace poise::sim {
+
+// Owners of MuJoCo's model and data (mj_deleteModel, mj_deleteData), so that nothing leaks
+// when SimRobot's constructor throws half-way.
+struct MjModelDeleter {
+  void operator()(mjModel_* m) const;
+};
+struct MjDataDeleter {
+  void operator()(mjData_* d) const;
+};
+using MjModelPtr = std::unique_ptr<mjModel_, MjModelDeleter>;
+using MjDataPtr = std::unique_ptr<mjData_, MjDataDeleter>;
+
+// Where sensor `name`'s values start in mjData::sensordata. Throws ConfigError(file, "(model)",
+// ...) when the model has no such sensor. Not RT-safe.
+int sensor_adr(const mjModel_* m, const char* name, const std::string& file);
+
+// Pulses the simulated servos were commanded (the SSC-32 driver counts the same).
+struct SimPulseStats {
+  uint64_t clamped = 0;  // an angle beyond the servo's pulse range (the limiter never sends one)
+  uint64_t held = 0;     // a NaN angle: the last pulse held
+};
 
 // A numerical blow-up, as a value: once active, the physics stops and every frame is flagged
 // kSampleCorrupt.
@@ -77,12 +100,14 @@ class SimRobot final : public RobotIo {
   explicit SimRobot(const SimConfig& cfg);
   ~SimRobot() override;
   SimRobot(const SimRobot&) = delete;
+  const SimPulseStats& pulse_stats() const { return pulse_stats_; }
   SimRobot& operator=(const SimRobot&) = delete;
 
   // RT-safe, allocation-free. Advances the physics to t_ns (lockstep) and samples every sensor.
   void read(int64_t t_ns, SensorFrame& out) override;
-  // RT-safe, allocation-free. Angles to SSC-32 pulse widths (the robot YAML's calibration,
-  // rounded to 1 us, clamped to the pulse range); the servos follow from the next step.
+  // RT-safe, allocation-free. Angles to SSC-32 pulse widths through the one mapping
+  // (servo_pulse_us: the robot YAML's calibration, rounded to 1 us, a NaN holds the last
+  // pulse); the servos follow from the next step.
   void write(int64_t t_ns, const JointCommand& cmd) override;
 
   // Not RT-safe. Back to the settled standing robot of construction, with a new seed: no
@@ -113,13 +138,14 @@ class SimRobot final : public RobotIo {
   double joint_torque_Nm(int j) const { return joints_[j].tau_joint_Nm; }
   double joint_supply_A(int j) const { return joints_[j].i_supply_A; }
   double joint_pulse_us(int j) const { return joints_[j].pulse_us; }
-  const mjModel_* model() const { return m_; }
-  const mjData_* data() const { return d_; }
+  const mjModel_* model() const { return m_.get(); }
+  const mjData_* data() const { return d_.get(); }
 
  private:
   struct Joint {
     int qpos_adr = 0, dof_adr = 0;
     double sign = 1.0, offset_rad = 0.0;
+    ServoPulseMap map;
     double pulse_us = 1500.0;
     Rs1270State servo{};
     double tau_joint_Nm = 0.0;
@@ -154,8 +180,8 @@ class SimRobot final : public RobotIo {
 
   SimConfig cfg_;
   std::string mjcf_;
-  mjModel_* m_ = nullptr;
-  mjData_* d_ = nullptr;
+  MjModelPtr m_;
+  MjDataPtr d_;
   std::vector<Joint> joints_;
   std::vector<Channel> channels_;
   std::vector<Push> pushes_;
@@ -174,8 +200,9 @@ class SimRobot final : public RobotIo {
   std::array<int, 3> warn_seen_{};
   SimFault fault_;
   SimGroundTruth truth_;
+  SimPulseStats pulse_stats_;
   // The settled robot, for reset().
-  mjData_* snapshot_d_ = nullptr;
+  MjDataPtr snapshot_d_;
   std::vector<Joint> snapshot_joints_;
   std::vector<Channel> snapshot_channels_;
   SimGroundTruth snapshot_truth_;

@@ -12,6 +12,7 @@ Ssc32::Ssc32(Ssc32Config config)
     : config_(std::move(config)),
       ch_(config_.channels.size() + config_.held.size()),
       pw_(config_.channels.size() + config_.held.size()),
+      last_us_(config_.channels.size(), 0),
       text_(16 * (config_.channels.size() + config_.held.size()) + 16) {
 }
 
@@ -52,13 +53,17 @@ int64_t Ssc32::on_tick(SerialLink& link, int64_t now_ns) {
     commands_.read(cmd_);
     if (commands_.has_value() && !ch_.empty()) {
       int n = 0;
-      for (const Ssc32Channel& c : config_.channels) {
+      for (std::size_t i = 0; i < config_.channels.size(); ++i) {
+        const Ssc32Channel& c = config_.channels[i];
         if (c.joint >= cmd_.n_joints) {
           ++local_.missing_joint;
           continue;
         }
-        const PulseWidth p = pulse_width_us(c, cmd_.q_rad[c.joint]);
+        const ServoPulse p = servo_pulse_us(c.map, cmd_.q_rad[c.joint], last_us_[i]);
         if (p.clamped) ++local_.clamped;
+        if (p.held) ++local_.held;
+        if (p.us <= 0) continue;  // NaN before any pulse: nothing to hold, the channel waits
+        last_us_[i] = p.us;
         ch_[n] = c.channel;
         pw_[n] = p.us;
         ++n;

@@ -1,7 +1,8 @@
 #pragma once
 // The Lynxmotion SSC-32 servo controller on a serial line. The RT thread publishes its
 // JointCommand into commands(); this driver's IO thread takes the latest one at a fixed
-// rate, turns it into pulse widths (calibrated and clamped) and sends one group move whose
+// rate, turns it into pulse widths (servo_pulse_us: the description's calibration; a NaN holds
+// the channel's last pulse, as the simulated servos do) and sends one group move whose
 // time equals the command period, so the SSC-32 interpolates smoothly between commands.
 // Every query_every moves it also asks the pulse widths back ("QP"): the SSC-32 sends
 // nothing unasked, so this is the only way to notice a dead or unplugged controller.
@@ -36,7 +37,11 @@ struct Ssc32Config {
 
 struct Ssc32Stats {
   uint64_t moves_sent = 0;
-  uint64_t clamped = 0;        // channel values clamped to joint or pulse limits
+  // Channel values beyond the servo's pulse range. The pipeline's output limiter keeps every
+  // command within the model's joint limits, which the pulse range covers: not 0 means a
+  // broken invariant (the driver does not limit joints; it clamps only to what it can send).
+  uint64_t clamped = 0;
+  uint64_t held = 0;           // NaN channel values: the last pulse held (or none sent yet)
   uint64_t missing_joint = 0;  // a calibrated joint absent from the command
   uint64_t queries_sent = 0;
   uint64_t replies_ok = 0;
@@ -65,6 +70,7 @@ class Ssc32 final : public SerialDevice {
 
   Ssc32Config config_;
   std::vector<int> ch_, pw_;  // sized once
+  std::vector<int> last_us_;  // per calibrated channel, the last pulse sent; 0: none yet
   std::vector<char> text_;
   rt::Mailbox<JointCommand> commands_;
   JointCommand cmd_;

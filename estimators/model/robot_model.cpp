@@ -8,8 +8,10 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <numbers>
 #include <set>
 
+#include "drivers/io/sensor_frame.hpp"
 #include "rt/config_error.hpp"
 #include "rt/yaml_fields.hpp"
 
@@ -83,6 +85,24 @@ bool near(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 
 }  // namespace
 
+const char* leg_joint_name(int leg_joint) {
+  static constexpr std::array<const char*, kLegJoints> kNames = {
+      "hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll"};
+  return leg_joint >= 0 && leg_joint < kLegJoints ? kNames[static_cast<size_t>(leg_joint)] : "?";
+}
+
+ServoPulseMap RobotModel::servo_map(int j) const {
+  const Joint& J = joints[static_cast<size_t>(j)];
+  ServoPulseMap s;
+  s.neutral_us = servo.neutral_us;
+  s.us_per_rad = servo.us_per_rad;
+  s.min_us = servo.min_us;
+  s.max_us = servo.max_us;
+  s.sign = J.sign;
+  s.offset_rad = J.offset_rad;
+  return s;
+}
+
 int RobotModel::joint_index(std::string_view name) const {
   for (size_t i = 0; i < joints.size(); ++i) {
     if (joints[i].name == name) return static_cast<int>(i);
@@ -118,6 +138,8 @@ RobotModel load_robot_model(const std::string& yaml_path) {
   // ---- YAML ----
   const yaml::Fields root = yaml::Fields::load(yaml_path);
   if (!root.node().IsMap()) root.fail("document", "must be a mapping");
+  root.known({"robot", "urdf", "root_link", "imu_link", "feet", "servo", "joints", "held_servos",
+              "current_sense", "poses"});
   m.robot_name = root.get<std::string>("robot", "");
   const auto urdf_rel = root.get<std::string>("urdf");
   const fs::path urdf_path = fs::path(urdf_rel).is_absolute()
@@ -232,13 +254,17 @@ RobotModel load_robot_model(const std::string& yaml_path) {
   m.height_m = zmax > zmin ? zmax - zmin : 0.0;
 
   // ---- joints (YAML order) ----
-  const yaml::Fields jn = root.list("joints");
+  const yaml::Fields jn = root.list("joints", 1);
+  if (jn.size() > static_cast<size_t>(kMaxJoints)) {
+    jn.fail("", "at most " + std::to_string(kMaxJoints) + " joints");
+  }
   std::set<std::string> seen, seen_short;
   for (size_t k = 0; k < jn.size(); ++k) {
     Joint j;
     j.name = jn[k].get<std::string>("name");
     const std::string wj = "joints." + j.name;
     const yaml::Fields jf(jn[k].node(), yaml_path, wj);  // named by the joint from here on
+    jf.known({"name", "short", "servo_channel", "sign", "offset_rad"});
     const urdf::JointConstSharedPtr uj = u->getJoint(j.name);
     if (!uj) throw ConfigError(yaml_path, wj, "unknown joint: not in " + uf);
     if (uj->type == urdf::Joint::FIXED) {
@@ -255,11 +281,11 @@ RobotModel load_robot_model(const std::string& yaml_path) {
     }
     j.sign = jf.get<int>("sign");
     if (j.sign != 1 && j.sign != -1) throw ConfigError(yaml_path, wj + ".sign", "must be 1 or -1");
-    j.offset_rad = jf.get<double>("offset_rad");
+    j.offset_rad = jf.number("offset_rad", -std::numbers::pi, std::numbers::pi);
     j.link = m.link_index(uj->child_link_name);
     if (uj->limits) {
-      j.lower_rad = uj->limits->lower;
-      j.upper_rad = uj->limits->upper;
+      j.lower_rad = j.urdf_lower_rad = uj->limits->lower;
+      j.upper_rad = j.urdf_upper_rad = uj->limits->upper;
       j.effort_Nm = uj->limits->effort;
       j.velocity_rad_s = uj->limits->velocity;
     }
@@ -280,9 +306,8 @@ RobotModel load_robot_model(const std::string& yaml_path) {
 
   // ---- legs ----
   const yaml::Fields feet = root.map("feet");
+  feet.known({"left", "right"});
   const std::array<const char*, 2> side = {"left", "right"};
-  static constexpr std::array<const char*, 6> kRole = {"hip yaw", "hip roll",    "hip pitch",
-                                                       "knee",    "ankle pitch", "ankle roll"};
   const std::array<Eigen::Vector3d, 6> kAxis = {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX(),
                                                 Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitY(),
                                                 Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitX()};
@@ -316,13 +341,15 @@ RobotModel load_robot_model(const std::string& yaml_path) {
       leg.link[k] = chain[k];
       leg.q[k] = l.q;
       m.joints[static_cast<size_t>(l.q)].leg = s;
+      m.joints[static_cast<size_t>(l.q)].leg_joint = static_cast<int>(k);
       const std::string wj = "joint " + l.joint_name;
       if (!X.R.isIdentity(kGeomTol)) {
         throw ConfigError(uf, wj, "leg joint frames must be aligned with the root frame at zero");
       }
       if (!near(l.axis_J, kAxis[k])) {
         throw ConfigError(uf, wj + " axis",
-                          std::string("the ") + kRole[k] + " joint must turn about " +
+                          std::string("the ") + leg_joint_name(static_cast<int>(k)) +
+                              " joint must turn about " +
                               fmt_vec(kAxis[k]) + " (closed-form leg IK), got " +
                               fmt_vec(l.axis_J));
       }
@@ -371,32 +398,82 @@ RobotModel load_robot_model(const std::string& yaml_path) {
     if (m.imu_link < 0) throw ConfigError(yaml_path, "imu_link", "unknown link " + name);
   }
 
-  // ---- servo pulse mapping ----
+  // ---- servo pulse mapping, and each joint's limits within the servo's reach ----
   const yaml::Fields sv = root.map("servo");
-  m.servo.neutral_us = sv.get<double>("neutral_us");
-  m.servo.us_per_rad = sv.positive("us_per_rad");
-  m.servo.min_us = sv.get<double>("min_us");
-  m.servo.max_us = sv.get<double>("max_us");
+  sv.known({"neutral_us", "us_per_rad", "min_us", "max_us"});
+  // Whole microseconds: the SSC-32 takes integer pulses, and the range is compared with them.
+  m.servo.min_us = sv.integer("min_us", 1, 100000);
+  m.servo.max_us = sv.integer("max_us", 1, 100000);
+  if (!(m.servo.min_us < m.servo.max_us)) sv.fail("max_us", "must exceed min_us");
+  m.servo.neutral_us = sv.number("neutral_us", m.servo.min_us, m.servo.max_us);
+  m.servo.us_per_rad = sv.number("us_per_rad", 1, 1e5);
+  std::set<int> servo_channels;
+  for (size_t k = 0; k < m.joints.size(); ++k) {
+    Joint& j = m.joints[k];
+    if (!servo_channels.insert(j.servo_channel).second) {
+      throw ConfigError(yaml_path, "joints." + j.name + ".servo_channel",
+                        "channel " + std::to_string(j.servo_channel) + " used twice");
+    }
+    // The angles the pulse range reaches, one at each end (which end depends on the sign).
+    const ServoPulseMap map = m.servo_map(static_cast<int>(k));
+    const double a = servo_angle_rad(map, m.servo.min_us), b = servo_angle_rad(map, m.servo.max_us);
+    j.lower_rad = std::max(j.urdf_lower_rad, std::min(a, b));
+    j.upper_rad = std::min(j.urdf_upper_rad, std::max(a, b));
+    if (!(j.lower_rad < j.upper_rad)) {
+      throw ConfigError(yaml_path, "joints." + j.name + ".offset_rad",
+                        "the servo's pulse range reaches " + yaml::fmt(std::min(a, b)) + ".." +
+                            yaml::fmt(std::max(a, b)) + " rad, outside the URDF's limits " +
+                            yaml::fmt(j.urdf_lower_rad) + ".." + yaml::fmt(j.urdf_upper_rad));
+    }
+  }
+
+  // ---- held servos ----
+  if (root.has("held_servos")) {
+    const yaml::Fields held = root.list("held_servos");
+    for (size_t k = 0; k < held.size(); ++k) {
+      held[k].known({"name", "servo_channel", "pulse_us"});
+      HeldServo h;
+      h.name = held[k].get<std::string>("name");
+      h.servo_channel = held[k].integer("servo_channel", 0, 31);
+      h.pulse_us = held[k].integer("pulse_us", static_cast<int>(m.servo.min_us),
+                                   static_cast<int>(m.servo.max_us));
+      if (!servo_channels.insert(h.servo_channel).second) {
+        held[k].fail("servo_channel", "channel " + std::to_string(h.servo_channel) +
+                                          " is used twice (by a joint or another held servo)");
+      }
+      m.held_servos.push_back(std::move(h));
+    }
+  }
 
   // ---- current-sense chain and channel map ----
   const yaml::Fields cs = root.map("current_sense");
+  cs.known({"adc_bits", "vref_V", "gain_V_per_V", "shunt_ohm", "filter_tau_s",
+            "torque_constant_Nm_per_A", "idle_A", "channels"});
   CurrentSenseCalibration& cal = m.current_sense;
-  cal.adc_bits = cs.integer("adc_bits", 1, 16);
-  cal.vref_V = cs.get<double>("vref_V");
-  cal.gain_V_per_V = cs.get<double>("gain_V_per_V");
-  cal.shunt_ohm = cs.get<double>("shunt_ohm");
-  cal.filter_tau_s = cs.get<double>("filter_tau_s");
-  cal.torque_constant_Nm_per_A = cs.get<double>("torque_constant_Nm_per_A");
-  cal.idle_A = cs.get<double>("idle_A");
-  const yaml::Fields ch = cs.list("channels");
-  std::set<int> seen_ch;
+  cal.adc_bits = cs.integer("adc_bits", 8, 16);
+  cal.vref_V = cs.number("vref_V", 0.5, 50);
+  cal.gain_V_per_V = cs.number("gain_V_per_V", 0.1, 1e4);
+  cal.shunt_ohm = cs.number("shunt_ohm", 1e-4, 10);
+  cal.filter_tau_s = cs.number("filter_tau_s", 0, 10);
+  cal.torque_constant_Nm_per_A = cs.number("torque_constant_Nm_per_A", 1e-3, 100);
+  cal.idle_A = cs.number("idle_A", 0, 10);
+  const yaml::Fields ch = cs.list("channels", 1);
+  if (ch.size() > static_cast<size_t>(kMaxCurrentChannels)) {
+    ch.fail("", "at most " + std::to_string(kMaxCurrentChannels) + " channels");
+  }
+  std::set<int> sensed;
   for (size_t k = 0; k < ch.size(); ++k) {
+    ch[k].known({"channel", "joint"});
     CurrentChannel c;
-    c.channel = ch[k].get<int>("channel");
+    // The board sends the channels in this order; each entry names its place, as a check.
+    c.channel = ch[k].integer("channel", 0, kMaxCurrentChannels - 1);
+    if (c.channel != static_cast<int>(k)) {
+      ch[k].fail("channel", "channels must be listed in order 0, 1, ... (the board's frame order)");
+    }
     const auto name = ch[k].get<std::string>("joint");
     c.joint = m.joint_index(name);
     if (c.joint < 0) ch[k].fail("joint", "unknown joint " + name);
-    if (!seen_ch.insert(c.channel).second) ch[k].fail("channel", "channel used twice");
+    if (!sensed.insert(c.joint).second) ch[k].fail("joint", name + " is sensed twice");
     m.current_channels.push_back(c);
   }
 
@@ -409,7 +486,10 @@ RobotModel load_robot_model(const std::string& yaml_path) {
       if (j < 0) angle.fail("", "unknown joint");
       const double v = angle.value<double>();
       const Joint& J = m.joints[static_cast<size_t>(j)];
-      if (v < J.lower_rad || v > J.upper_rad) angle.fail("", "outside the joint's URDF limits");
+      if (v < J.lower_rad || v > J.upper_rad) {
+        angle.fail("", "outside the joint's limits " + yaml::fmt(J.lower_rad) + ".." +
+                           yaml::fmt(J.upper_rad) + " rad (the URDF's within the servo's reach)");
+      }
       q[static_cast<size_t>(j)] = v;
     });
     m.poses[pname] = std::move(q);

@@ -3,9 +3,18 @@
 // (load_robot_model), then constant. Everything that runs per cycle takes `const RobotModel&`
 // and a RobotData (robot_data.hpp) sized from it.
 //
+// This is the one reader of the robot description: the simulator, the hardware drivers, the
+// estimator, the policy and the tools each take their view of the robot from a RobotModel
+// (robot_yaml_from_model, ssc32_config_from_model, policy_joints, the estimator config's robot
+// part), so none can read the files by other rules.
+//
 // Joint order: the order of the YAML's `joints:` list (for TigerBot: left leg hip yaw → ankle
 // roll, right leg likewise, waist yaw). Every vector of joint values (q_rad, tau_Nm, ...) is
 // in this order; look indices up by name with joint_index() once, at start-up.
+//
+// Joint limits: one per joint, Joint::lower_rad..upper_rad: the URDF's limits within the angles
+// the servo's pulse range reaches (derived at load). Every stage limits to it; the pipeline's
+// output limiter applies it last, so no driver ever has to clamp an angle.
 
 #include <array>
 #include <map>
@@ -13,6 +22,7 @@
 #include <string_view>
 #include <vector>
 
+#include "drivers/io/servo_pulse.hpp"
 #include "estimators/model/dh_table.hpp"
 #include "estimators/model/pose.hpp"
 
@@ -20,7 +30,12 @@ namespace poise::model {
 
 inline constexpr int kLeft = 0;
 inline constexpr int kRight = 1;
-inline constexpr int kLegJoints = 6;  // hip yaw, hip roll, hip pitch, knee, ankle pitch, ankle roll
+// The six joints of a leg, hip to foot: the one leg-joint ordering (Leg::q, the policy's leg
+// slots, the estimator's channel roles all index by it).
+enum LegJoint : int { kHipYaw = 0, kHipRoll, kHipPitch, kKnee, kAnklePitch, kAnkleRoll };
+inline constexpr int kLegJoints = 6;
+// "hip_yaw", "hip_roll", ... (l_/r_ + this is TigerBot's URDF joint name).
+const char* leg_joint_name(int leg_joint);
 
 using LegAngles = std::array<double, kLegJoints>;
 
@@ -47,12 +62,24 @@ struct Joint {
   std::string name;        // URDF name
   std::string short_name;  // thesis/SPEC name: LLR, LAR, LH, LK, LAL, ...
   int link = -1;           // the URDF child link it moves
+  // The joint's limits: the URDF's, within the angles the servo's pulse range [servo.min_us,
+  // servo.max_us] reaches at this joint's sign and offset. TigerBot's knee: URDF -0.1..2.2 rad,
+  // but the servo's 180 degrees about its neutral reach 1.5708 rad at offset 0, so -0.1..1.5708.
   double lower_rad = 0.0, upper_rad = 0.0;
+  double urdf_lower_rad = 0.0, urdf_upper_rad = 0.0;  // the URDF's, for reports
   double effort_Nm = 0.0, velocity_rad_s = 0.0;
   int servo_channel = -1;   // SSC-32 channel
   int sign = 1;             // servo direction relative to the URDF angle
   double offset_rad = 0.0;  // servo calibration offset
   int leg = -1;             // kLeft, kRight, or -1 (waist)
+  int leg_joint = -1;       // LegJoint within its leg, -1 (waist)
+};
+
+// A servo the controller does not move but holds at a fixed pulse (arms, neck).
+struct HeldServo {
+  std::string name;
+  int servo_channel = 0;
+  int pulse_us = 1500;
 };
 
 // One 6-DOF leg with the structure Ali et al.'s closed-form IK needs: the three hip axes (z, x,
@@ -72,8 +99,8 @@ struct Leg {
 };
 
 struct CurrentChannel {
-  int channel = 0;
-  int joint = -1;  // index into joints
+  int channel = 0;  // = its place in current_channels (the board's frame order)
+  int joint = -1;   // index into joints
 };
 
 // The servos' pulse mapping, the same for every joint (robot YAML `servo:`):
@@ -101,6 +128,7 @@ struct RobotModel {
   std::string robot_name;
   std::vector<Link> links;    // topological: a parent comes before its children; 0 = root
   std::vector<Joint> joints;  // the q order
+  std::vector<HeldServo> held_servos;
   std::array<Leg, 2> legs;    // kLeft, kRight
   int imu_link = -1;
   double mass_kg = 0.0;
@@ -118,6 +146,9 @@ struct RobotModel {
   // The named pose's q vector; throws ConfigError if the YAML has no such pose.
   const std::vector<double>& pose(const std::string& name) const;
   const std::vector<double>& standing() const { return pose("standing"); }
+  // Joint j's angle ↔ pulse mapping (servo calibration, sign, offset). The SSC-32 driver and
+  // the simulated servos both pulse through it.
+  ServoPulseMap servo_map(int j) const;
 };
 
 // Reads the YAML at yaml_path and the URDF it names (relative to the YAML's folder), validates

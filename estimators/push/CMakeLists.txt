@@ -6,7 +6,7 @@ add_library(poise_est_push_config STATIC estimator_config.cpp lda_classifier.cpp
             imu_only_detector.cpp)
 add_library(poise::est_push_config ALIAS poise_est_push_config)
 target_include_directories(poise_est_push_config PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(poise_est_push_config PUBLIC poise::est_current poise::driver_io poise::rt
+target_link_libraries(poise_est_push_config PUBLIC poise::est_current poise::driver_io poise::rt poise::model
                       Eigen3::Eigen PRIVATE poise::yaml_fields poise::warnings)
 
 if(TARGET poise::model)

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <map>
 
+#include "estimators/model/robot_model.hpp"
 #include "rt/config_error.hpp"
 #include "rt/yaml_fields.hpp"
 
@@ -20,55 +20,31 @@ using yaml::Fields;
 
 constexpr double kBig = 1e9;
 
-// Leg role of a joint's short name: 0 ankle pitch, 1 ankle roll, 2 knee, 3 hip pitch, 4 hip roll.
-bool leg_role(const std::string& short_name, int& leg, int& role) {
-  static const std::map<std::string, int> roles{
-      {"AL", 0}, {"AR", 1}, {"K", 2}, {"H", 3}, {"LR", 4}};
-  if (short_name.size() < 2 || (short_name[0] != 'L' && short_name[0] != 'R')) return false;
-  const auto it = roles.find(short_name.substr(1));
-  if (it == roles.end()) return false;
-  leg = short_name[0] == 'L' ? 0 : 1;
-  role = it->second;
-  return true;
-}
-
-void load_robot_part(const std::string& robot_path, EstimatorConfig& cfg) {
-  const Fields root = Fields::load(robot_path);
-  const Fields joints = root.list("joints");
-  std::map<std::string, std::pair<int, std::string>> by_name;  // name → (index, short)
-  for (std::size_t j = 0; j < joints.size(); ++j) {
-    by_name[joints[j].get<std::string>("name")] = {static_cast<int>(j),
-                                                   joints[j].get<std::string>("short")};
-  }
-  const Fields cs = root.map("current_sense");
+// The estimator's view of the robot model: the current channels' joints, their nominal
+// calibration, and each channel's role (the model's leg-joint ordering).
+void robot_part(const model::RobotModel& m, EstimatorConfig& cfg) {
+  const model::CurrentSenseCalibration& cs = m.current_sense;
   ChannelCalibration nominal;
-  nominal.adc_bits = cs.integer("adc_bits", 8, 16, 10);
-  nominal.vref_V = cs.number("vref_V", 0.5, 50);
-  nominal.gain_V_per_V = cs.number("gain_V_per_V", 0.1, 1e4);
-  nominal.shunt_ohm = cs.number("shunt_ohm", 1e-4, 10);
-  nominal.filter_tau_s = cs.number("filter_tau_s", 0, 10);
-  nominal.torque_constant_Nm_per_A = cs.number("torque_constant_Nm_per_A", 1e-3, 100);
-  nominal.idle_A = cs.number("idle_A", 0, 10);
-  const Fields ch = cs.list("channels", 1);
-  if (ch.size() > kMaxCurrentChannels)
-    ch.fail("", "must be a list of 1.." + std::to_string(kMaxCurrentChannels));
-  cfg.current.n_channels = static_cast<int>(ch.size());
+  nominal.adc_bits = cs.adc_bits;
+  nominal.vref_V = cs.vref_V;
+  nominal.gain_V_per_V = cs.gain_V_per_V;
+  nominal.shunt_ohm = cs.shunt_ohm;
+  nominal.filter_tau_s = cs.filter_tau_s;
+  nominal.torque_constant_Nm_per_A = cs.torque_constant_Nm_per_A;
+  nominal.idle_A = cs.idle_A;
+  // At most kMaxCurrentChannels, listed as 0, 1, ... (the board's order): checked by the model.
+  cfg.current.n_channels = static_cast<int>(m.current_channels.size());
   for (auto& row : cfg.leg_channel) row.fill(-1);
   cfg.waist_channel = -1;
-  for (std::size_t i = 0; i < ch.size(); ++i) {
-    const int c = ch[i].integer("channel", 0, kMaxCurrentChannels - 1);
-    if (c != static_cast<int>(i))
-      ch[i].fail("channel", "channels must be listed in order 0, 1, ...");
-    const auto joint = ch[i].get<std::string>("joint");
-    const auto it = by_name.find(joint);
-    if (it == by_name.end()) ch[i].fail("joint", "no joint named '" + joint + "'");
-    cfg.channel_joint[i] = it->second.first;
-    cfg.channel_short[i] = it->second.second;
-    cfg.current.cal[i] = nominal;
-    int leg = 0, role = 0;
-    if (leg_role(it->second.second, leg, role)) {
-      cfg.leg_channel[leg][role] = c;
-    } else if (joint.find("waist") != std::string::npos) {
+  for (int c = 0; c < cfg.current.n_channels; ++c) {
+    const int j = m.current_channels[static_cast<size_t>(c)].joint;
+    const model::Joint& J = m.joints[static_cast<size_t>(j)];
+    cfg.channel_joint[c] = j;
+    cfg.channel_short[c] = J.short_name;
+    cfg.current.cal[c] = nominal;
+    if (J.leg >= 0) {
+      cfg.leg_channel[J.leg][J.leg_joint] = c;
+    } else if (J.name.find("waist") != std::string::npos) {
       cfg.waist_channel = c;
     }
   }
@@ -97,7 +73,7 @@ EstimatorConfig load_estimator_config(const std::string& path, bool require_trai
   cfg.file = path;
   const Fields root = Fields::load(path);
   cfg.robot_yaml = root.file_path("robot");
-  load_robot_part(cfg.robot_yaml, cfg);
+  robot_part(model::load_robot_model(cfg.robot_yaml), cfg);
 
   const Fields cur = root.map("current");
   cfg.current.undo_filter_lag = cur.get<bool>("undo_filter_lag");

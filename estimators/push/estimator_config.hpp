@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "drivers/io/sensor_frame.hpp"
+#include "estimators/model/robot_model.hpp"
 #include "estimators/current/current_converter.hpp"
 #include "estimators/current/standing_baseline.hpp"
 
@@ -98,9 +99,10 @@ struct EstimatorConfig {
   // Planes (SPEC §5): which channels enter each plane's sum. Knees out of the sagittal sum by
   // default, as the thesis did (§13.2).
   uint32_t sagittal_mask = 0, coronal_mask = 0;
-  // Channels of each role, -1 when absent: [leg][joint] with joint 0 ankle pitch, 1 ankle roll,
-  // 2 knee, 3 hip pitch, 4 hip roll; and the waist.
-  std::array<std::array<int, 5>, 2> leg_channel{};
+  // The channel of each leg joint, -1 when it is not sensed: [leg][model::LegJoint] (the
+  // model's one leg-joint ordering; TigerBot senses every leg joint but the hip yaw); and the
+  // waist's.
+  std::array<std::array<int, model::kLegJoints>, 2> leg_channel{};
   int waist_channel = -1;
 
   // IMU: base-frame pitch and roll rates from the IMU's axes (rate = sign · gyro[axis]).

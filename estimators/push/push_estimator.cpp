@@ -75,7 +75,7 @@ void PushEstimator::init(const EstimatorConfig& cfg,
   // board (τ ≪ window) it is a step, and the fit a difference of means.
   ramp_roll_mask_ = 0;
   for (int leg = 0; leg < 2; ++leg)
-    for (int role : {1, 4})
+    for (int role : {model::kAnkleRoll, model::kHipRoll})
       if (cfg_.leg_channel[leg][role] >= 0) ramp_roll_mask_ |= 1u << cfg_.leg_channel[leg][role];
   for (int c = 0; c < cfg_.current.n_channels; ++c) {
     const double tau_s = cfg_.current.cal[c].filter_tau_s;
@@ -419,8 +419,10 @@ void PushEstimator::detect(int64_t t_ns, double dt_s, Estimate& out) {
       if (phase_ == Phase::kWindow) {
         double ank_sag = 0, ank_cor = 0;
         for (int leg = 0; leg < 2; ++leg) {
-          if (cfg_.leg_channel[leg][0] >= 0) ank_sag += ext_Nm_[cfg_.leg_channel[leg][0]];
-          if (cfg_.leg_channel[leg][1] >= 0) ank_cor += ext_Nm_[cfg_.leg_channel[leg][1]];
+          const int ap = cfg_.leg_channel[leg][model::kAnklePitch];
+          const int ar = cfg_.leg_channel[leg][model::kAnkleRoll];
+          if (ap >= 0) ank_sag += ext_Nm_[ap];
+          if (ar >= 0) ank_cor += ext_Nm_[ar];
         }
         double leg_sum = 0;
         for (int c = 0; c < n; ++c) {
@@ -481,11 +483,11 @@ void PushEstimator::classify(Estimate& out) {
   // joints stay quiet, and the body does not turn (SPEC §7, thesis §13.5.8).
   double roll_leg[2] = {0, 0}, sag_all = 0;
   for (int leg = 0; leg < 2; ++leg) {
-    for (int role : {1, 4}) {
+    for (int role : {model::kAnkleRoll, model::kHipRoll}) {
       const int c = cfg_.leg_channel[leg][role];
       if (c >= 0) roll_leg[leg] += feat_.peak_Nm[c];
     }
-    for (int role : {0, 2, 3}) {
+    for (int role : {model::kAnklePitch, model::kKnee, model::kHipPitch}) {
       const int c = cfg_.leg_channel[leg][role];
       if (c >= 0) sag_all += feat_.peak_Nm[c];
     }

@@ -5,9 +5,13 @@
 namespace poise::est {
 namespace {
 
-enum Role { kAnklePitch = 0, kAnkleRoll = 1, kKnee = 2, kHipPitch = 3, kHipRoll = 4 };
+using model::kAnklePitch;
+using model::kAnkleRoll;
+using model::kHipPitch;
+using model::kHipRoll;
+using model::kKnee;
 
-double peak(const EstimatorConfig& cfg, const PushFeatures& f, int leg, Role role) {
+double peak(const EstimatorConfig& cfg, const PushFeatures& f, int leg, model::LegJoint role) {
   const int c = cfg.leg_channel[leg][role];
   return c >= 0 ? f.peak_Nm[c] : 0.0;
 }

@@ -1,6 +1,4 @@
 # The balance policy: pose table, response laws, state machine, limiter, controllers.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(POLICY_URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 
 add_library(poise_policy STATIC
   balance_state_machine.cpp
@@ -21,7 +19,7 @@ add_library(poise::policy ALIAS poise_policy)
 target_include_directories(poise_policy PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(poise_policy
   PUBLIC poise::rt poise::model
-  PRIVATE poise::yaml_fields PkgConfig::POLICY_URDFDOM poise::warnings)
+  PRIVATE poise::yaml_fields poise::warnings)
 
 if(POISE_WITH_BENCH)
   target_sources(poise-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench_policy.cpp)

@@ -1,9 +1,11 @@
 #pragma once
-// The last guard before the servos: moves the previous command towards the desired one by at
-// most speed * dt per joint and keeps it inside the joint limits. Because the previous command
-// is inside the limits, the clamped result never moves further than the rate limit allows,
-// so both limits hold together whatever the desired vector is (NaN included: such a joint
-// holds its last command).
+// The policy's own trajectory shaping: moves the previous command towards the desired one by at
+// most speed * dt per joint (the policy's chosen speed, capped by the joint's) and keeps it a
+// margin inside the joint limits (the robot model's, through PolicyJoints). Because the previous
+// command is inside the limits, the clamped result never moves further than the rate limit
+// allows, so both hold together whatever the desired vector is (NaN included: such a joint holds
+// its last command). It is not the last guard: the pipeline's output limiter is, with the same
+// model limits and no margin, so this one's margin keeps the policy clear of it.
 
 #include "policy/balance/policy_config.hpp"
 #include "policy/balance/policy_joints.hpp"

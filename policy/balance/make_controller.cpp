@@ -25,8 +25,8 @@ std::unique_ptr<PolicyStage> make_controller(const std::string& name, const Poli
 PolicySetup load_policy_setup(const std::string& config_path) {
   PolicySetup s;
   s.cfg = load_policy_config(config_path);
-  s.joints = load_policy_joints(s.cfg.robot_yaml);
   const model::RobotModel robot = model::load_robot_model(s.cfg.robot_yaml);
+  s.joints = policy_joints(robot);
   s.table = load_pose_table(s.cfg.pose_table_yaml, s.joints, &robot);
   return s;
 }

@@ -1,30 +1,38 @@
 #pragma once
 // The joints as the policy sees them: names, limits, the standing pose and where each leg
-// joint sits in the description's joint order. Built once at start-up (load_policy_joints)
-// from the robot YAML and the URDF it names; constant afterwards. Kept separate from the full
-// robot model so that the policy's joint-space stages need nothing but this table.
+// joint sits in the description's joint order. A view of the robot model (policy_joints), so
+// that the policy's joint-space stages need nothing but this table and cannot read the robot
+// description by other rules; constant after start-up.
 
 #include <array>
 #include <string>
 #include <vector>
 
 #include "drivers/io/sensor_frame.hpp"
+#include "estimators/model/robot_model.hpp"
 
 namespace poise::policy {
 
 using JointVec = std::array<double, kMaxJoints>;
 
-inline constexpr int kLegLeft = 0;
-inline constexpr int kLegRight = 1;
-// Leg joint slots, hip to foot (the robot YAML's order).
-enum LegSlot : int { kHipYaw = 0, kHipRoll, kHipPitch, kKnee, kAnklePitch, kAnkleRoll, kLegSlots };
+inline constexpr int kLegLeft = model::kLeft;
+inline constexpr int kLegRight = model::kRight;
+// Leg joint slots, hip to foot: the model's one leg-joint ordering.
+using LegSlot = model::LegJoint;
+using model::kAnklePitch;
+using model::kAnkleRoll;
+using model::kHipPitch;
+using model::kHipRoll;
+using model::kHipYaw;
+using model::kKnee;
+inline constexpr int kLegSlots = model::kLegJoints;
 
 struct PolicyJoints {
   int nq = 0;
   std::vector<std::string> names;  // the description's joint order
-  JointVec lower_rad{}, upper_rad{};
-  JointVec velocity_radps{};  // the URDF's velocity limit (servo speed)
-  JointVec standing_rad{};    // the robot YAML's "standing" pose, within the limits
+  JointVec lower_rad{}, upper_rad{};  // the model's limits (the URDF's within the servo's reach)
+  JointVec velocity_radps{};          // the URDF's velocity limit (servo speed)
+  JointVec standing_rad{};            // the robot YAML's "standing" pose, within the limits
   std::array<std::array<int, kLegSlots>, 2> leg{};  // joint index per leg and slot
   int waist_yaw = -1;
   // Index of the mirrored joint (l_* <-> r_*, itself otherwise) and the sign a value takes
@@ -35,8 +43,10 @@ struct PolicyJoints {
   int index(const std::string& name) const;  // -1 if absent. Not RT.
 };
 
-// Reads the robot YAML (joint order, "standing" pose) and its URDF (limits). Throws
-// ConfigError naming the file and the field on anything missing or inconsistent. Not RT.
+// The policy's view of a loaded robot model. Throws ConfigError when a joint has no mirrored
+// twin or no velocity limit. Not RT.
+PolicyJoints policy_joints(const model::RobotModel& robot);
+// load_robot_model(robot_yaml_path), then policy_joints. Not RT.
 PolicyJoints load_policy_joints(const std::string& robot_yaml_path);
 
 }  // namespace poise::policy

@@ -15,8 +15,6 @@ namespace poise::policy {
 namespace {
 
 constexpr const char* kBinNames[kBins] = {"soft", "medium", "hard"};
-constexpr const char* kSlotNames[kLegSlots] = {"hip_yaw", "hip_roll",    "hip_pitch",
-                                               "knee",    "ankle_pitch", "ankle_roll"};
 
 // The groups as the YAML names them: the sagittal one-sided groups and the coronal groups
 // are written for the left side.
@@ -146,7 +144,7 @@ PoseTable load_pose_table(const std::string& path, const PolicyJoints& pj,
     e.at("both").each([&](const std::string& slot, const yaml::Fields& v) {
       int s = -1;
       for (int i = 0; i < kLegSlots; ++i)
-        if (slot == kSlotNames[i]) s = i;
+        if (slot == model::leg_joint_name(i)) s = i;
       if (s < 0) v.fail("", "not a leg joint slot");
       const double x = v.finite();
       // Through the mirror so that "both" means the symmetric motion of the two legs.

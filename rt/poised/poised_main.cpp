@@ -151,7 +151,7 @@ int main(int argc, char** argv) {
     } else if (driver == "hw") {
 #ifdef POISE_HAVE_HW
       if (cfg.hw.empty()) throw ConfigError(cfg.file, "hw", "is needed for --driver hw");
-      io_owner = std::make_unique<hw::HwRobot>(hw::load_hw_robot_config(cfg.hw));
+      io_owner = std::make_unique<hw::HwRobot>(hw::load_hw_robot_config(cfg.hw, *model));
 #else
       throw ConfigError("command line", "--driver", "hw: this build has no hardware drivers");
 #endif

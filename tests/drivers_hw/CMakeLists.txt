@@ -25,3 +25,13 @@ if(POISE_WITH_SIM AND TARGET poise-emu)
   add_dependencies(poise_drivers_hw_emu_tests poise-emu)
   gtest_discover_tests(poise_drivers_hw_emu_tests DISCOVERY_TIMEOUT 30)
 endif()
+
+# The simulated servos and the SSC-32 driver put the same pulse on every servo.
+if(POISE_WITH_SIM)
+  add_executable(poise_servo_pulse_tests servo_pulse_sim_vs_ssc32_test.cpp)
+  target_include_directories(poise_servo_pulse_tests PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(poise_servo_pulse_tests PRIVATE poise::hw_robot poise::sim poise::model
+                        poise::emu_devices GTest::gtest_main poise::warnings)
+  target_compile_definitions(poise_servo_pulse_tests PRIVATE POISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(poise_servo_pulse_tests DISCOVERY_TIMEOUT 30)
+endif()

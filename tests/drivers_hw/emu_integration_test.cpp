@@ -18,6 +18,7 @@
 #include "drivers/hw/hw_robot.hpp"
 #include "drivers/hw/hw_robot_config.hpp"
 #include "drivers/serial/monotonic_clock.hpp"
+#include "estimators/model/robot_model.hpp"
 #include "yaml-cpp/yaml.h"
 
 extern char** environ;
@@ -78,15 +79,16 @@ class EmuProcess {
 
 HwRobotConfig emu_config(const EmuProcess& emu, BoardProtocolKind protocol) {
   // The hw YAML a user would write, with the SSC-32 calibration from the robot description.
-  const std::string robot = std::string(POISE_SOURCE_DIR) + "/config/robots/tigerbot/tigerbot.yaml";
+  static const model::RobotModel robot = model::load_robot_model(
+      std::string(POISE_SOURCE_DIR) + "/config/robots/tigerbot/tigerbot.yaml");
   const std::string proto = protocol == BoardProtocolKind::kLegacy ? "legacy" : "framed";
   const std::string imu = protocol == BoardProtocolKind::kLegacy ? "none" : "serial";
   const YAML::Node node =
-      YAML::Load("robot: " + robot + "\n" + "current_board: {device: " + emu.path("current_board") +
+      YAML::Load(std::string("current_board: {device: ") + emu.path("current_board") +
                  ", protocol: " + proto + ", channels: 11, poll_hz: 100, max_age_ms: 50}\n" +
                  "imu: {source: " + imu + ", max_age_ms: 50}\n" +
                  "servos: {kind: ssc32, device: " + emu.path("ssc32") + ", rate_hz: 50}\n");
-  return parse_hw_robot_config(node, "emu_integration_test", ".");
+  return parse_hw_robot_config(node, "emu_integration_test", robot);
 }
 
 // Runs a 200 Hz loop for seconds, commanding the standing pose; returns fresh-cycle counts.

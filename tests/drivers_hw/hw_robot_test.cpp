@@ -12,6 +12,7 @@
 
 #include "drivers/hw/hw_robot_config.hpp"
 #include "drivers/serial/monotonic_clock.hpp"
+#include "estimators/model/robot_model.hpp"
 #include "rt/alloc_counter.hpp"
 #include "rt/config_error.hpp"
 #include "tests/drivers_hw/wait_until.hpp"
@@ -41,9 +42,15 @@ class TempYaml {
   std::string path_;
 };
 
+const model::RobotModel& tigerbot() {
+  static const model::RobotModel m = model::load_robot_model(
+      std::string(POISE_SOURCE_DIR) + "/config/robots/tigerbot/tigerbot.yaml");
+  return m;
+}
+
 HwRobotConfig load(const std::string& text) {
   TempYaml f(text);
-  return load_hw_robot_config(f.path());
+  return load_hw_robot_config(f.path(), tigerbot());
 }
 
 // Expects a ConfigError whose field is `field`.
@@ -66,10 +73,6 @@ hw:
     kind: ssc32
     device: /dev/ttyUSB0
     rate_hz: 50
-    joints:
-      - {joint: 0, channel: 18, centre_us: 1450, direction: -1, us_per_rad: 600,
-         min_rad: -1.0, max_rad: 1.2}
-      - {joint: 3, channel: 2}
 )";
 
 TEST(HwRobotConfig, ParsesDevicesRatesAgesAndCalibration) {
@@ -82,23 +85,27 @@ TEST(HwRobotConfig, ParsesDevicesRatesAgesAndCalibration) {
   EXPECT_EQ(c.imu_source, ImuSource::kSerial);
   EXPECT_EQ(c.imu_max_age_ns, 20'000'000);
   EXPECT_EQ(c.servo_kind, ServoKind::kSsc32);
-  ASSERT_EQ(c.ssc32.channels.size(), 2u);
-  EXPECT_EQ(c.ssc32.channels[0].channel, 18);
-  EXPECT_EQ(c.ssc32.channels[0].direction, -1);
-  EXPECT_DOUBLE_EQ(c.ssc32.channels[0].centre_us, 1450);
-  EXPECT_DOUBLE_EQ(c.ssc32.channels[0].q_max_rad, 1.2);
-  EXPECT_EQ(c.ssc32.channels[1].joint, 3);
+  EXPECT_EQ(c.ssc32.rate_hz, 50);
 }
 
 TEST(HwRobotConfig, TakesSsc32CalibrationFromTheRobotDescription) {
-  const std::string robot = std::string(POISE_SOURCE_DIR) + "/config/robots/tigerbot/tigerbot.yaml";
-  const HwRobotConfig c =
-      load("hw:\n  robot: " + robot + "\n  servos: {kind: ssc32, device: /dev/ttyUSB0}\n");
-  ASSERT_EQ(c.ssc32.channels.size(), 13u);       // TigerBot's 13 revolute joints
-  EXPECT_EQ(c.ssc32.channels[0].channel, 16);    // l_hip_yaw
-  EXPECT_EQ(c.ssc32.channels[8].direction, -1);  // r_hip_pitch is mirrored
-  EXPECT_NEAR(c.ssc32.channels[0].us_per_rad, 636.62, 1e-9);
+  const HwRobotConfig c = load("hw:\n  servos: {kind: ssc32, device: /dev/ttyUSB0}\n");
+  ASSERT_EQ(c.ssc32.channels.size(), 13u);          // TigerBot's 13 revolute joints
+  EXPECT_EQ(c.ssc32.channels[0].channel, 16);       // l_hip_yaw
+  EXPECT_EQ(c.ssc32.channels[8].map.sign, -1);      // r_hip_pitch is mirrored
+  EXPECT_NEAR(c.ssc32.channels[0].map.us_per_rad, 636.62, 1e-9);
   EXPECT_EQ(c.ssc32.held.size(), 10u);
+}
+
+TEST(HwRobotConfig, RobotKeyAndUnknownKeysAreRejected) {
+  // The description is the program's; a second one here could disagree with it.
+  expect_bad("hw:\n  robot: ../robots/tigerbot/tigerbot.yaml\n", "hw.robot");
+  expect_bad("hw:\n  device_lost_after: 1000\n", "hw.device_lost_after");
+  expect_bad("hw:\n  current_board: {device: /dev/x, chanels: 11}\n", "hw.current_board.chanels");
+  expect_bad("hw:\n  imu: {source: i2c, rate: 200}\n", "hw.imu.rate");
+  expect_bad("hw:\n  servos: {kind: ssc32, device: /dev/y, joints: []}\n", "hw.servos.joints");
+  expect_bad("hw:\n  servos: {kind: dynamixel, device: /dev/y, joints: [{id: 1, min_rad: 0}]}\n",
+             "hw.servos.joints[0].min_rad");
 }
 
 TEST(HwRobotConfig, DynamixelJoints) {
@@ -132,11 +139,10 @@ TEST(HwRobotConfig, EveryBadFieldIsAConfigErrorNamingIt) {
   expect_bad("hw:\n  imu: {source: i2c, gyro_address: 0x50}\n", "hw.imu.gyro_address");
   expect_bad("hw:\n  current_board: {device: /dev/x, protocol: legacy, poll_hz: 900}\n",
              "hw.current_board.poll_hz");
-  expect_bad("hw:\n  servos: {kind: ssc32, device: /dev/y, joints: [{channel: 1}, {channel: 1}]}\n",
-             "hw.servos.joints");
-  expect_bad("hw:\n  servos: {kind: ssc32, device: /dev/y, joints: [{channel: 40}]}\n",
-             "hw.servos.joints[0].channel");
-  expect_bad("hw:\n  servos: {kind: ssc32, device: /dev/y, joints: [{direction: 0}]}\n",
+  expect_bad("hw:\n  current_board: {device: /dev/x, channels: 9}\n", "hw.current_board.channels");
+  expect_bad("hw:\n  servos: {kind: dynamixel, device: /dev/y, joints: [{joint: 13, id: 1}]}\n",
+             "hw.servos.joints[0].joint");
+  expect_bad("hw:\n  servos: {kind: dynamixel, device: /dev/y, joints: [{direction: 0}]}\n",
              "hw.servos.joints[0].direction");
   expect_bad("hw:\n  servos: {kind: dynamixel, device: /dev/y, joints: [{id: 1}, {id: 1}]}\n",
              "hw.servos.joints");
@@ -145,22 +151,15 @@ TEST(HwRobotConfig, EveryBadFieldIsAConfigErrorNamingIt) {
 }
 
 TEST(HwRobotConfig, Ssc32RateThatOverrunsTheLineIsRejected) {
-  std::string joints;
-  for (int i = 0; i < 13; ++i)
-    joints += "{joint: " + std::to_string(i) + ", channel: " + std::to_string(16 + i) + "}, ";
-  joints.resize(joints.size() - 2);
-  // 13 two-digit channels: 108-byte moves, at most 106.7 Hz at 115200 baud.
-  EXPECT_NO_THROW(
-      load("servos: {kind: ssc32, device: /dev/y, rate_hz: 50, joints: [" + joints + "]}\n"));
-  expect_bad("servos: {kind: ssc32, device: /dev/y, rate_hz: 100, joints: [" + joints + "]}\n",
-             "hw.servos.rate_hz");
-  EXPECT_NO_THROW(
-      load("servos: {kind: ssc32, device: /dev/y, baud: 230400, rate_hz: 100, joints: [" + joints +
-           "]}\n"));
+  // TigerBot's 13 channels (6 of them two-digit) with the held servos in the first move: the
+  // line at 115200 baud fits at most about 106 Hz of moves; 80 % of that is the limit.
+  EXPECT_NO_THROW(load("servos: {kind: ssc32, device: /dev/y, rate_hz: 50}\n"));
+  expect_bad("servos: {kind: ssc32, device: /dev/y, rate_hz: 100}\n", "hw.servos.rate_hz");
+  EXPECT_NO_THROW(load("servos: {kind: ssc32, device: /dev/y, baud: 230400, rate_hz: 100}\n"));
 }
 
 TEST(HwRobotConfig, UnreadableFileIsAConfigError) {
-  EXPECT_THROW(load_hw_robot_config("/nonexistent/hw.yaml"), ConfigError);
+  EXPECT_THROW(load_hw_robot_config("/nonexistent/hw.yaml", tigerbot()), ConfigError);
 }
 
 // The whole robot: board (framed, with IMU frames) and SSC-32, each on its own pty.
@@ -336,7 +335,7 @@ namespace {
 
 TEST(HwRobotConfig, ShippedTigerbotConfigsLoad) {
   for (const char* f : {"/config/hw/tigerbot_hw.yaml", "/config/hw/tigerbot_emu_hw.yaml"}) {
-    const HwRobotConfig c = load_hw_robot_config(std::string(POISE_SOURCE_DIR) + f);
+    const HwRobotConfig c = load_hw_robot_config(std::string(POISE_SOURCE_DIR) + f, tigerbot());
     EXPECT_TRUE(c.board_enabled) << f;
     EXPECT_EQ(c.board.n_channels, 11) << f;
     EXPECT_EQ(c.servo_kind, ServoKind::kSsc32) << f;

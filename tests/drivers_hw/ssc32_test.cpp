@@ -7,6 +7,7 @@
 #include <numbers>
 #include <string>
 
+#include "drivers/io/servo_pulse.hpp"
 #include "drivers/ssc32/ssc32_calibration.hpp"
 #include "drivers/ssc32/ssc32_command.hpp"
 #include "drivers/ssc32/ssc32_reply_parser.hpp"
@@ -21,34 +22,33 @@ namespace dev = poise::emu;
 
 using std::numbers::pi;
 
-TEST(Ssc32Calibration, AppliesCentreDirectionAndScale) {
-  Ssc32Channel c;
-  c.centre_us = 1450;
-  c.direction = -1;
-  c.us_per_rad = 600;
-  EXPECT_EQ(pulse_width_us(c, 0.0).us, 1450);
-  EXPECT_EQ(pulse_width_us(c, 0.5).us, 1150);
-  EXPECT_EQ(pulse_width_us(c, -0.5).us, 1750);
-  EXPECT_FALSE(pulse_width_us(c, 0.5).clamped);
+TEST(ServoPulse, AppliesNeutralSignScaleAndOffset) {
+  ServoPulseMap m;
+  m.neutral_us = 1450;
+  m.sign = -1;
+  m.us_per_rad = 600;
+  EXPECT_EQ(servo_pulse_us(m, 0.0, 0).us, 1450);
+  EXPECT_EQ(servo_pulse_us(m, 0.5, 0).us, 1150);
+  EXPECT_EQ(servo_pulse_us(m, -0.5, 0).us, 1750);
+  EXPECT_FALSE(servo_pulse_us(m, 0.5, 0).clamped);
+  m.offset_rad = 0.5;  // the servo's neutral is at q = 0.5
+  EXPECT_EQ(servo_pulse_us(m, 0.5, 0).us, 1450);
+  EXPECT_NEAR(servo_angle_rad(m, 1150), 1.0, 1e-12);
 }
 
-TEST(Ssc32Calibration, ClampsToJointLimitsThenPulseRange) {
-  Ssc32Channel c;
-  c.q_min_rad = -0.2;
-  c.q_max_rad = 0.3;
-  c.us_per_rad = 1000;
-  const PulseWidth hi = pulse_width_us(c, 2.0);
-  EXPECT_EQ(hi.us, 1800);
-  EXPECT_TRUE(hi.clamped);
-  EXPECT_EQ(pulse_width_us(c, -1.0).us, 1300);
-  c.q_min_rad = -10;
-  c.q_max_rad = 10;
-  EXPECT_EQ(pulse_width_us(c, 5.0).us, 2500);
-  EXPECT_EQ(pulse_width_us(c, -5.0).us, 500);
-  EXPECT_TRUE(pulse_width_us(c, -5.0).clamped);
-  const PulseWidth nan = pulse_width_us(c, std::nan(""));
-  EXPECT_EQ(nan.us, 1500);
-  EXPECT_TRUE(nan.clamped);
+TEST(ServoPulse, ClampsOnlyToThePulseRangeAndANanHoldsTheLastPulse) {
+  ServoPulseMap m;
+  m.us_per_rad = 1000;
+  EXPECT_EQ(servo_pulse_us(m, 0.9, 0).us, 2400);  // no joint limits here: the limiter's job
+  EXPECT_FALSE(servo_pulse_us(m, 0.9, 0).clamped);
+  EXPECT_EQ(servo_pulse_us(m, 5.0, 0).us, 2500);
+  EXPECT_EQ(servo_pulse_us(m, -5.0, 0).us, 500);
+  EXPECT_TRUE(servo_pulse_us(m, -5.0, 0).clamped);
+  const ServoPulse nan = servo_pulse_us(m, std::nan(""), 1723);
+  EXPECT_EQ(nan.us, 1723);
+  EXPECT_TRUE(nan.held);
+  EXPECT_FALSE(nan.clamped);
+  EXPECT_EQ(servo_pulse_us(m, INFINITY, 1600).us, 1600);
 }
 
 TEST(Ssc32Command, FormatsGroupMoveWithTime) {
@@ -107,8 +107,8 @@ Ssc32Config two_channels() {
   Ssc32Channel b;
   b.joint = 2;
   b.channel = 17;
-  b.direction = -1;
-  b.centre_us = 1400;
+  b.map.sign = -1;
+  b.map.neutral_us = 1400;
   cfg.channels = {a, b};
   cfg.rate_hz = 100;
   cfg.query_every = 3;
@@ -159,6 +159,28 @@ TEST(Ssc32Pty, OutOfRangeCommandIsClampedAndCounted) {
   ASSERT_TRUE(test::wait_until([&] { return s.emu.pulse(4) == 2500; }));
   EXPECT_GT(s.servo.stats().clamped, 0u);
   EXPECT_EQ(s.emu.malformed(), 0u);
+}
+
+TEST(Ssc32Pty, NanHoldsTheLastPulseAndIsCounted) {
+  Ssc32OnPty s(two_channels());
+  JointCommand cmd;
+  cmd.n_joints = 3;
+  cmd.q_rad[0] = std::nan("");  // before any finite command: nothing to hold, nothing sent
+  s.servo.commands().publish(cmd);
+  ASSERT_TRUE(test::wait_until([&] { return s.servo.stats().held > 0 && s.emu.moves() > 0; }));
+  EXPECT_EQ(s.emu.target(4), 0);
+  EXPECT_EQ(s.emu.target(17), 1400);
+  cmd.q_rad[0] = 0.25 * pi;
+  s.servo.commands().publish(cmd);
+  ASSERT_TRUE(test::wait_until([&] { return s.emu.target(4) == 2000; }));
+  cmd.q_rad[0] = std::nan("");
+  const uint64_t held = s.servo.stats().held, moves = s.emu.moves();
+  s.servo.commands().publish(cmd);
+  ASSERT_TRUE(test::wait_until(
+      [&] { return s.servo.stats().held > held + 1 && s.emu.moves() > moves + 1; }));
+  EXPECT_EQ(s.emu.target(4), 2000);  // held, not the neutral 1500
+  EXPECT_EQ(s.emu.malformed(), 0u);
+  EXPECT_EQ(s.servo.stats().clamped, 0u);
 }
 
 TEST(Ssc32Pty, NoCommandMeansNoMoveAndSilentControllerTimesOut) {

@@ -26,14 +26,14 @@ TEST(RobotYaml, shipped_tigerbot_gives_the_simulator_its_joints_channels_and_cal
   EXPECT_EQ(r.right_foot, "r_foot");
   EXPECT_DOUBLE_EQ(r.neutral_us, 1500.0);
   EXPECT_DOUBLE_EQ(r.us_per_rad, 636.62);
-  EXPECT_DOUBLE_EQ(r.min_us, 500.0);
-  EXPECT_DOUBLE_EQ(r.max_us, 2500.0);
+  EXPECT_DOUBLE_EQ(r.joints[0].pulse.min_us, 500.0);
+  EXPECT_DOUBLE_EQ(r.joints[0].pulse.max_us, 2500.0);
   ASSERT_EQ(r.joints.size(), 13u);
   EXPECT_EQ(r.joints[0].name, "l_hip_yaw");
   EXPECT_EQ(r.joints[0].servo_channel, 16);
   EXPECT_EQ(r.joints[8].name, "r_hip_pitch");
   EXPECT_EQ(r.joints[8].short_name, "RH");
-  EXPECT_EQ(r.joints[8].sign, -1.0);
+  EXPECT_EQ(r.joints[8].pulse.sign, -1);
   EXPECT_EQ(r.joints[8].servo_channel, 2);
   EXPECT_EQ(r.joints[12].name, "waist_yaw");
   ASSERT_EQ(r.channel_joint.size(), 11u);

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +17,14 @@
 
 namespace poise::sim::test {
 namespace {
+
+// A one-body MJCF with no sensors, in the temp folder.
+std::string write_model_without_sensors() {
+  const auto p = std::filesystem::temp_directory_path() / "poise_no_sensors.xml";
+  std::ofstream(p) << "<mujoco><worldbody><body><freejoint/><geom size='0.1'/></body>"
+                      "</worldbody></mujoco>";
+  return p.string();
+}
 
 JointCommand standing_command(const SimRobot& robot) {
   JointCommand cmd;
@@ -83,7 +93,59 @@ TEST(SimRobot, write_sends_calibrated_pulses_clamped_to_the_servo_range) {
   cmd.q_rad[0] = 10.0;  // far beyond the pulse range
   robot.write(0, cmd);
   EXPECT_DOUBLE_EQ(robot.joint_pulse_us(knee), std::round(1500.0 - 636.62 * 0.6));
-  EXPECT_DOUBLE_EQ(robot.joint_pulse_us(0), r.max_us);
+  EXPECT_DOUBLE_EQ(robot.joint_pulse_us(0), r.joints[0].pulse.max_us);
+  EXPECT_EQ(robot.pulse_stats().clamped, 1u);
+  // A NaN holds the last pulse (as the SSC-32 driver does), counted.
+  cmd.q_rad[knee] = std::nan("");
+  robot.write(0, cmd);
+  EXPECT_DOUBLE_EQ(robot.joint_pulse_us(knee), std::round(1500.0 - 636.62 * 0.6));
+  EXPECT_EQ(robot.pulse_stats().held, 1u);
+}
+
+// MuJoCo's allocations outstanding (mju_malloc minus mju_free), counted through its hooks.
+std::atomic<long> g_mj_live{0};
+void* counting_malloc(size_t n) {
+  ++g_mj_live;
+  return std::aligned_alloc(64, (n + 63) / 64 * 64);
+}
+void counting_free(void* p) {
+  if (p) --g_mj_live;
+  std::free(p);
+}
+
+TEST(SimRobot, a_constructor_that_throws_frees_the_mujoco_model_and_data) {
+  SimConfig cfg = shipped_config();
+  cfg.settle_s = 0.05;
+  cfg.unstable_speed = 1e-9;  // any motion is a "blow-up": the settle throws after the model is built
+  mju_user_malloc = counting_malloc;
+  mju_user_free = counting_free;
+  const long before = g_mj_live.load();
+  bool threw = false;
+  try {
+    SimRobot robot(cfg);
+  } catch (const ConfigError& e) {
+    threw = true;
+    EXPECT_NE(std::string(e.what()).find("does not stand still"), std::string::npos) << e.what();
+  }
+  const long after = g_mj_live.load();
+  mju_user_malloc = nullptr;
+  mju_user_free = nullptr;
+  ASSERT_TRUE(threw);
+  EXPECT_EQ(after, before) << "MuJoCo blocks left allocated by a throwing constructor";
+}
+
+TEST(SimRobot, a_sensor_the_model_lacks_is_a_config_error) {
+  char err[256] = "";
+  mjModel* m = mj_loadXML(write_model_without_sensors().c_str(), nullptr, err, sizeof err);
+  ASSERT_NE(m, nullptr) << err;
+  MjModelPtr owner(m);
+  try {
+    sensor_adr(m, kImuGyro, "sim.yaml");
+    ADD_FAILURE() << "no error for a missing sensor";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.file(), "sim.yaml");
+    EXPECT_NE(e.reason().find(kImuGyro), std::string::npos) << e.what();
+  }
 }
 
 std::vector<SensorFrame> record(const SimConfig& cfg, const std::vector<std::string>& pushes,
@@ -342,6 +404,12 @@ TEST(SimConfigLoad, missing_file_and_bad_fields_are_config_errors) {
   expect_field("mode: lockstep", "mode: fast", "mode");
   expect_field("from: front}  # chest", "from: above}  # chest", "pushes.regions.R1.from");
   expect_field("backlash_rad: 0.0105", "backlash_rad: -1", "servo");
+  // Unknown keys: a typo must not silently keep the default.
+  expect_field("backlash_rad: 0.0105", "backlash: 0.0105", "servo.backlash");
+  expect_field("settle_s: 12.0", "settle: 12.0", "settle");
+  expect_field("timestep_s: 0.001", "time_step_s: 0.001", "physics.time_step_s");
+  expect_field("from: front}  # chest", "from: front, bodyy: x}  # chest",
+               "pushes.regions.R1.bodyy");
 }
 
 TEST(SimConfigLoad, region_on_a_body_the_urdf_lacks_is_a_config_error_naming_the_region) {

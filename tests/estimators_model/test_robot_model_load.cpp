@@ -212,5 +212,80 @@ TEST_F(BadDescription, pose_outside_limits_is_refused) {
   expect_error("tigerbot.yaml", "poses.standing.l_knee", "outside");
 }
 
+TEST_F(BadDescription, pose_beyond_the_servos_reach_is_refused_though_within_the_urdf) {
+  replace(yaml_, "    l_knee: 0.50", "    l_knee: 2.0");  // URDF to 2.2; the servo to 1.5708
+  expect_error("tigerbot.yaml", "poses.standing.l_knee", "servo");
+}
+
+TEST_F(BadDescription, unknown_keys_are_refused_naming_the_field) {
+  replace(yaml_, "imu_link: imu", "imu_link: imu\nimu_lnk: imu");
+  expect_error("tigerbot.yaml", "imu_lnk", "unknown");
+}
+
+TEST_F(BadDescription, unknown_key_in_a_joint_or_section_is_refused) {
+  replace(yaml_, "sign: -1, offset_rad: 0.0}", "sign: -1, ofset_rad: 0.3}");
+  expect_error("tigerbot.yaml", "joints.r_hip_pitch.ofset_rad", "unknown");
+}
+
+TEST_F(BadDescription, unknown_key_in_the_current_sense_block_is_refused) {
+  replace(yaml_, "  adc_bits: 10", "  adc_bit: 12\n  adc_bits: 10");
+  expect_error("tigerbot.yaml", "current_sense.adc_bit", "unknown");
+}
+
+TEST_F(BadDescription, current_sense_ranges_are_the_estimators) {
+  replace(yaml_, "  adc_bits: 10", "  adc_bits: 4");  // the estimator refused it; now all do
+  expect_error("tigerbot.yaml", "current_sense.adc_bits", "");
+}
+
+TEST_F(BadDescription, a_servo_channel_used_twice_is_refused) {
+  replace(yaml_, "servo_channel: 24, pulse_us", "servo_channel: 16, pulse_us");  // l_hip_yaw's
+  expect_error("tigerbot.yaml", "held_servos[0].servo_channel", "used twice");
+}
+
+TEST_F(BadDescription, current_channels_out_of_order_are_refused) {
+  replace(yaml_, "{channel: 10, joint: waist_yaw}", "{channel: 12, joint: waist_yaw}");
+  expect_error("tigerbot.yaml", "current_sense.channels[10].channel", "in order");
+}
+
+TEST(RobotModelLoad, joint_limits_are_the_urdfs_within_the_servos_reach) {
+  const RobotModel m = load_robot_model(test::tigerbot_yaml());
+  const Joint& knee = m.joints[static_cast<size_t>(m.joint_index("l_knee"))];
+  EXPECT_DOUBLE_EQ(knee.urdf_lower_rad, -0.1);
+  EXPECT_DOUBLE_EQ(knee.urdf_upper_rad, 2.2);
+  EXPECT_DOUBLE_EQ(knee.lower_rad, -0.1);
+  // 2500 us at 636.62 us/rad from the 1500 us neutral: the servo's half travel.
+  EXPECT_NEAR(knee.upper_rad, 1000.0 / 636.62, 1e-12);
+  const Joint& rknee = m.joints[static_cast<size_t>(m.joint_index("r_knee"))];  // sign -1
+  EXPECT_NEAR(rknee.upper_rad, 1000.0 / 636.62, 1e-12);
+  // A joint the servo covers keeps the URDF's limits.
+  const Joint& yaw = m.joints[static_cast<size_t>(m.joint_index("l_hip_yaw"))];
+  EXPECT_DOUBLE_EQ(yaw.lower_rad, -0.785);
+  EXPECT_DOUBLE_EQ(yaw.upper_rad, 0.785);
+  // Every joint's limits map inside the pulse range, without a clamp.
+  for (int j = 0; j < m.nq(); ++j) {
+    const ServoPulseMap map = m.servo_map(j);
+    for (double q : {m.joints[static_cast<size_t>(j)].lower_rad,
+                     m.joints[static_cast<size_t>(j)].upper_rad}) {
+      EXPECT_FALSE(servo_pulse_us(map, q, 0).clamped) << m.joints[static_cast<size_t>(j)].name;
+    }
+  }
+  ASSERT_EQ(m.held_servos.size(), 10u);
+  EXPECT_EQ(m.held_servos[0].servo_channel, 24);
+  EXPECT_EQ(m.held_servos[0].pulse_us, 1500);
+}
+
+TEST(RobotModelLoad, leg_joints_are_in_the_one_leg_ordering) {
+  const RobotModel m = load_robot_model(test::tigerbot_yaml());
+  for (int s : {kLeft, kRight}) {
+    for (int k = 0; k < kLegJoints; ++k) {
+      const Joint& J = m.joints[static_cast<size_t>(m.legs[static_cast<size_t>(s)].q[k])];
+      EXPECT_EQ(J.name, std::string(s == kLeft ? "l_" : "r_") + leg_joint_name(k));
+      EXPECT_EQ(J.leg, s);
+      EXPECT_EQ(J.leg_joint, k);
+    }
+  }
+  EXPECT_EQ(m.joints[static_cast<size_t>(m.joint_index("waist_yaw"))].leg_joint, -1);
+}
+
 }  // namespace
 }  // namespace poise::model

@@ -48,7 +48,9 @@ TEST(EstimatorConfig, loads_the_shipped_tigerbot_config_with_the_robot_channel_m
   EXPECT_EQ(cfg.channel_short[0], "LAL");
   EXPECT_EQ(cfg.channel_short[10], "WY");
   EXPECT_EQ(cfg.waist_channel, 10);
-  EXPECT_EQ(cfg.leg_channel[1][2], 7);  // RK
+  EXPECT_EQ(cfg.leg_channel[1][model::kKnee], 7);  // RK
+  EXPECT_EQ(cfg.leg_channel[0][model::kAnklePitch], 0);  // LAL
+  EXPECT_EQ(cfg.leg_channel[0][model::kHipYaw], -1);     // not sensed
   EXPECT_DOUBLE_EQ(cfg.current.cal[3].shunt_ohm, 0.08);
   EXPECT_DOUBLE_EQ(cfg.current.cal[3].filter_tau_s, 0.047);
   // Knees are not in the sagittal sum.

@@ -156,7 +156,7 @@ int run(int argc, char** argv) {
     for (int j = 0; j < robot.n_joints(); ++j) {
       const auto& jy = ry.joints[j];
       const int pw = ssc32.pulse(jy.servo_channel);
-      if (pw > 0) cmd.q_rad[j] = jy.offset_rad + (pw - ry.neutral_us) / (jy.sign * ry.us_per_rad);
+      if (pw > 0) cmd.q_rad[j] = servo_angle_rad(jy.pulse, pw);
     }
     cmd.t_ns = t;
     robot.write(t, cmd);

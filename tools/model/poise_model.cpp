@@ -78,6 +78,8 @@ int main(int argc, char** argv) {
                         {"short", j.short_name},
                         {"lower_rad", j.lower_rad},
                         {"upper_rad", j.upper_rad},
+                        {"urdf_lower_rad", j.urdf_lower_rad},
+                        {"urdf_upper_rad", j.urdf_upper_rad},
                         {"effort_Nm", j.effort_Nm},
                         {"velocity_rad_s", j.velocity_rad_s},
                         {"servo_channel", j.servo_channel}});

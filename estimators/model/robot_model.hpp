@@ -60,7 +60,7 @@ struct Link {
 
 struct Joint {
   std::string name;        // URDF name
-  std::string short_name;  // thesis/SPEC name: LLR, LAR, LH, LK, LAL, ...
+  std::string short_name;  // thesis name: LLR, LAR, LH, LK, LAL, ...
   int link = -1;           // the URDF child link it moves
   // The joint's limits: the URDF's, within the angles the servo's pulse range [servo.min_us,
   // servo.max_us] reaches at this joint's sign and offset. TigerBot's knee: URDF -0.1..2.2 rad,

@@ -5,13 +5,7 @@
 namespace poise::est {
 namespace {
 
-using model::kAnklePitch;
-using model::kAnkleRoll;
-using model::kHipPitch;
-using model::kHipRoll;
-using model::kKnee;
-
-double peak(const EstimatorConfig& cfg, const PushFeatures& f, int leg, model::LegJoint role) {
+double peak(const EstimatorConfig& cfg, const PushFeatures& f, int leg, LegRole role) {
   const int c = cfg.leg_channel[leg][role];
   return c >= 0 ? f.peak_Nm[c] : 0.0;
 }

@@ -42,11 +42,12 @@ rt::PipelineConfig make_pipeline_config(const PoisedConfig& cfg, const model::Ro
   return pc;
 }
 
-faults::FaultTiming fault_timing(const PoisedConfig& cfg, int current_max_counts) {
+faults::FaultTiming fault_timing(const PoisedConfig& cfg, const model::RobotModel& model,
+                                  int current_max_counts) {
   faults::FaultTiming ft;
 #ifdef POISE_HAVE_HW
   if (!cfg.hw.empty()) {
-    const hw::HwRobotConfig hc = hw::load_hw_robot_config(cfg.hw);
+    const hw::HwRobotConfig hc = hw::load_hw_robot_config(cfg.hw, model);
     ft.current_max_age_ns = hc.current_max_age_ns;
     ft.imu_max_age_ns = hc.imu_max_age_ns;
     ft.joints_max_age_ns = hc.joints_max_age_ns;
@@ -54,6 +55,7 @@ faults::FaultTiming fault_timing(const PoisedConfig& cfg, int current_max_counts
   }
 #else
   (void)cfg;
+  (void)model;
 #endif
   ft.current_max_counts = current_max_counts;
   return ft;

@@ -21,6 +21,7 @@ rt::PipelineConfig make_pipeline_config(const PoisedConfig& cfg, const model::Ro
 
 // The hw YAML's limits when the configuration names one (and this build has the hardware
 // drivers), else HwRobotConfig's defaults. current_max_counts: the ADC's full scale.
-faults::FaultTiming fault_timing(const PoisedConfig& cfg, int current_max_counts);
+faults::FaultTiming fault_timing(const PoisedConfig& cfg, const model::RobotModel& model,
+                                  int current_max_counts);
 
 }  // namespace poise

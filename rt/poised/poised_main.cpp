@@ -203,7 +203,7 @@ int main(int argc, char** argv) {
     // Faults sit between the simulated robot and the pipeline, where a real board's would.
     std::unique_ptr<faults::FaultyRobot> faulty;
     if (!fault_specs.empty()) {
-      const faults::FaultTiming ft = fault_timing(cfg, pc.channels.max_counts);
+      const faults::FaultTiming ft = fault_timing(cfg, *model, pc.channels.max_counts);
       LimpServos* limp = nullptr;
 #ifdef POISE_HAVE_SIM
       limp = simbot;

@@ -23,8 +23,6 @@ namespace faults {
 class FaultyRobot;
 }
 
-const char* region_name(PushRegion r);
-const char* magnitude_name(MagnitudeClass m);
 std::vector<std::string> safe_reason_names(uint32_t reasons);
 std::vector<std::string> health_names(uint32_t health);  // rt::HealthBits
 

@@ -1,7 +1,9 @@
 #pragma once
 // standing -> countering -> holding -> returning -> standing, and safe from anywhere
-// (docs/method.md §8.3, docs/architecture.md "Safety"). The response laws decide what the signals
-// mean; this class only orders the states and records why each transition happened. RT-safe.
+// (docs/method.md §8.3, docs/architecture.md "Safety"); with a capture step (capture_step.hpp):
+// any of the first four -> stepping -> landing -> returning. The response laws decide what the
+// signals mean; this class only orders the states and records why each transition happened.
+// RT-safe.
 
 #include <cstdint>
 
@@ -18,6 +20,8 @@ struct BalanceSignals {
   bool rising = false;     // the push is still growing
   bool release = false;    // the push is over and the body is still: go back
   bool at_stance = false;  // the command is back at the standing pose (approach done)
+  // The capture step (capture_step.hpp): started, foot placed, landed (still or timed out).
+  bool step = false, placed = false, landed = false, landed_timeout = false;
 };
 
 class BalanceStateMachine final {

@@ -25,10 +25,11 @@ __attribute__((noinline)) void prefault_stack(int kib) {
   constexpr int kMaxKib = 4096;
   if (kib <= 0) return;
   if (kib > kMaxKib) kib = kMaxKib;
-  unsigned char pages[kMaxKib * 1024];
+  // Only as deep as asked (a fixed kMaxKib array would need a 4 MiB stack whatever kib is).
+  auto* pages = static_cast<volatile unsigned char*>(__builtin_alloca(kib * 1024));
   for (int i = 0; i < kib * 1024; i += 4096) pages[i] = 0;
   // Keep the writes: the compiler may not prove the array dead.
-  asm volatile("" : : "r"(pages) : "memory");
+  asm volatile("" : : "r"(pages) : "memory");  // NOLINT
 }
 
 }  // namespace
@@ -77,6 +78,15 @@ void validate_rt_config(const RtConfig& c, const std::string& source) {
   if (c.prefault_stack_kib < 0 || c.prefault_stack_kib > 4096) {
     throw ConfigError(source, "prefault_stack_kib", "must be within 0..4096");
   }
+}
+
+bool set_default_thread_stack(std::size_t bytes) {
+  pthread_attr_t attr;
+  if (pthread_attr_init(&attr) != 0) return false;
+  const bool ok = pthread_attr_setstacksize(&attr, bytes) == 0 &&
+                  pthread_setattr_default_np(&attr) == 0;
+  pthread_attr_destroy(&attr);
+  return ok;
 }
 
 RtStatus apply_rt_config(const RtConfig& c) {

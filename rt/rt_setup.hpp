@@ -1,4 +1,5 @@
 #pragma once
+#include <cstddef>
 // Start-up of the real-time thread: memory locking, stack prefault, CPU pinning, SCHED_FIFO.
 //
 // Called on the RT thread itself, before its loop. A request the kernel cannot satisfy for
@@ -10,6 +11,14 @@
 #include <string>
 
 namespace poise::rt {
+
+// Every thread's stack, set as the process default before any thread starts (the RT thread,
+// the IO threads, telemetry's and Cyclone DDS's own). mlockall locks and populates each
+// thread's whole stack, and glibc's default (RLIMIT_STACK, 8 MiB) made twelve threads hold
+// 96 MiB locked; 512 KiB covers the RT thread's prefaulted 256 KiB twice over.
+inline constexpr std::size_t kThreadStackBytes = 512 * 1024;
+// Not RT-safe: call first in main, before any thread is created. False if refused.
+bool set_default_thread_stack(std::size_t bytes = kThreadStackBytes);
 
 struct RtConfig {
   int priority = 80;         // SCHED_FIFO priority, 1..99; 0 = stay on SCHED_OTHER

@@ -80,6 +80,8 @@ void on_signal(int) { g_stop.store(true, std::memory_order_relaxed); }
 
 int main(int argc, char** argv) {
   using namespace poise;
+  // Before any thread exists: small stacks, since mlockall locks each one whole.
+  if (!rt::set_default_thread_stack()) std::fprintf(stderr, "poised: cannot set thread stacks\n");
   try {
     CliArgs args(argc, argv,
                  {"--config", "--driver", "--rate", "--duration", "--cycles", "--seed", "--push",

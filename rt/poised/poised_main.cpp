@@ -16,7 +16,9 @@
 #include "estimators/model/robot_model.hpp"
 #include "estimators/push/imu_only_detector.hpp"
 #include "estimators/push/push_estimator.hpp"
+#include "policy/balance/policy_names.hpp"
 #include "policy/balance/make_controller.hpp"
+#include "policy/balance/transition_log.hpp"
 #include "rt/alloc_counter.hpp"
 #include "rt/cli_args.hpp"
 #include "rt/config_error.hpp"
@@ -58,7 +60,7 @@ and moves the legs into balancing poses, at a fixed rate on a real-time thread.
   --seed N             simulator noise seed (default: the sim configuration's)
   --push SPEC          simulated push REGION:MAGNITUDE@TIME, e.g. R1:medium@1.0, R9:2.5Nm@0.5
                        (repeatable; see docs/sim.md for from=, dur=, shape=)
-  --controller NAME    poise | thesis | passive | ankle | hip (default: the configuration's)
+  --controller NAME    poise | thesis | passive | ankle | hip | imu_step (default: the configuration's)
   --estimator KIND     current | imu (default: the configuration's)
   --report FILE.json   write the run's report here
   --record FILE        write every cycle's inputs and outputs here
@@ -203,7 +205,7 @@ int main(int argc, char** argv) {
     if (cfg.policy.empty()) throw ConfigError(cfg.file, "policy", "is missing");
     const policy::PolicySetup ps = policy::load_policy_setup(cfg.policy);
     std::unique_ptr<PolicyStage> controller =
-        policy::make_controller(cfg.controller, ps.joints, ps.table, ps.cfg);
+        policy::make_controller(cfg.controller, ps.joints, ps.table, ps.cfg, &*ps.robot);
 
     const rt::PipelineConfig pc = make_pipeline_config(cfg, *model, ecfg, ps.joints);
     rt::MonotonicClock mono;
@@ -289,6 +291,7 @@ int main(int argc, char** argv) {
     uint64_t replay_mismatches = 0;
     int64_t first_mismatch = -1;
     uint64_t telemetry_dropped_events = 0;
+    policy::TransitionLog transitions;  // the policy's state changes, for the report
     const auto wall_start = std::chrono::steady_clock::now();
 
     std::thread rt_thread([&] {
@@ -306,6 +309,7 @@ int main(int argc, char** argv) {
         const bool overran = loop.stats().overruns != overruns_seen;
         overruns_seen = loop.stats().overruns;
         pipeline.step(c, overran, rec);
+        transitions.record(rec.pol);
         if (faulty) faulty->observe(rec.t_ns, rec.safe_reasons, rec.health, overran);
         if (replay) {
           const rt::CycleRecord& want = replay->current();
@@ -417,6 +421,16 @@ int main(int argc, char** argv) {
                          {"rate_clamps", pipeline.limiter().stats().rate_clamps},
                          {"non_finite", pipeline.limiter().stats().non_finite}};
     report["wall_s"] = wall_s;
+    nlohmann::json tj = nlohmann::json::array();
+    for (std::size_t i = 0; i < transitions.size(); ++i) {
+      const policy::TransitionEntry& e = transitions[i];
+      tj.push_back({{"t_s", static_cast<double>(e.t_ns) * 1e-9},
+                    {"from", to_string(e.from)},
+                    {"to", to_string(e.to)},
+                    {"reason", to_string(e.reason)}});
+    }
+    report["policy_transitions"] = tj;
+    report["policy_transitions_dropped"] = transitions.dropped();
     std::vector<TruePush> truth;
     int exit_code = kExitOk;
 #ifdef POISE_HAVE_SIM

@@ -69,7 +69,15 @@ std::string usage() {
          "fit\n"
          "  the magnitude regression (default: every controller's); --after-push-s overrides how\n"
          "  long a pushed trial runs after its push starts (the extra events after a push are\n"
-         "  counted within it).\n";
+         "  counted within it).\n"
+         "\n"
+         "       poise-campaign --faults standard|SPEC[;SPEC...] --json OUT [--poised FILE]\n"
+         "                      [--seeds N] [--seed N] [--controllers NAME] [--threads N]\n"
+         "  Every fault (poised --fault's WHAT:KIND@T[+DUR], T from the scenario's reference)\n"
+         "  standing and 50 ms after a medium chest push, on --seeds seeds, against the same\n"
+         "  trials without it, through poised's pipeline (--poised, default\n"
+         "  config/tigerbot.yaml): detection time, falls, commands outside the limits,\n"
+         "  recovery (docs/faults.md).\n";
 }
 
 CampaignConfig load_campaign_config(int argc, char** argv) {

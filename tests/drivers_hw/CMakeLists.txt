@@ -32,7 +32,7 @@ endif()
 
 # The simulated servos and the SSC-32 driver put the same pulse on every servo.
 if(POISE_WITH_SIM)
-  add_executable(poise_servo_pulse_tests servo_pulse_sim_vs_ssc32_test.cpp)
+  add_executable(poise_servo_pulse_tests test_servo_pulse_sim_vs_ssc32.cpp)
   target_include_directories(poise_servo_pulse_tests PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(poise_servo_pulse_tests PRIVATE poise::hw_robot poise::sim poise::model
                         poise::emu_devices GTest::gtest_main poise::warnings)

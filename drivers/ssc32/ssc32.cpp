@@ -77,10 +77,12 @@ int64_t Ssc32::on_tick(SerialLink& link, int64_t now_ns) {
           ++local_.missing_joint;
           continue;
         }
-        const PulseWidth p = pulse_width_us(c, cmd_.q_rad[c.joint]);
+        const ServoPulse p = servo_pulse_us(c.map, cmd_.q_rad[c.joint], sent_us_[i]);
+        if (p.clamped) ++local_.clamped;
+        if (p.held) ++local_.held;
+        if (p.us <= 0) continue;  // NaN before any pulse: nothing to hold, the channel waits
         prev_us_[i] = sent_us_[i] < 0 ? p.us : sent_us_[i];
         sent_us_[i] = p.us;
-        if (p.clamped) ++local_.clamped;
         ch_[n] = c.channel;
         pw_[n] = p.us;
         ++n;

@@ -8,7 +8,7 @@ add_library(poise::est_push_config ALIAS poise_est_push_config)
 target_sources(poise_est_push_config PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}
   FILES push_features.hpp)
 target_link_libraries(poise_est_push_config PUBLIC poise::est_current poise::driver_io poise::rt
-                      poise::estimate
+                      poise::estimate poise::model
                       Eigen3::Eigen PRIVATE poise::yaml_fields poise::warnings)
 
 if(TARGET poise::model)

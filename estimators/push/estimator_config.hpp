@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "drivers/io/sensor_frame.hpp"
+#include "estimators/model/robot_model.hpp"
 #include "estimators/current/current_converter.hpp"
 #include "estimators/current/standing_baseline.hpp"
 
@@ -31,9 +32,15 @@ enum class ClassifierKind : uint8_t { kRules, kLda, kLogistic };
 enum class OnsetDetector : uint8_t { kLeadLag, kRampFit };
 inline constexpr int kMaxRampSamples = 128;  // window + reference, samples
 
-// What a leg's sensed joint does (EstimatorConfig::leg_channel's second index), from the joint's
-// short name (LAL ankle pitch, LAR ankle roll, LK knee, LH hip pitch, LLR hip roll; R… alike).
-enum LegRole : uint8_t { kAnklePitch = 0, kAnkleRoll, kKnee, kHipPitch, kHipRoll, kLegRoles };
+// What a leg's sensed joint does (EstimatorConfig::leg_channel's second index): the model's one
+// leg-joint ordering (model::LegJoint, hip yaw to ankle roll), so the estimator's channel roles,
+// the model's Leg::q and the policy's leg slots cannot disagree.
+using LegRole = model::LegJoint;
+using model::kAnklePitch;
+using model::kAnkleRoll;
+using model::kHipPitch;
+using model::kHipRoll;
+using model::kKnee;
 // The roll channels (coronal: judged against their own onset threshold, the foot-slip test) and
 // the pitch channels (sagittal).
 inline constexpr std::array<LegRole, 2> kRollRoles{kAnkleRoll, kHipRoll};
@@ -121,8 +128,10 @@ struct EstimatorConfig {
   // Planes (docs/method.md §5.2): which channels enter each plane's sum. Knees out of the sagittal
   // sum by default, as the thesis did (§13.2).
   uint32_t sagittal_mask = 0, coronal_mask = 0;
-  // The current channel of each leg joint, -1 when absent: [leg][LegRole]; and the waist's.
-  std::array<std::array<int, kLegRoles>, 2> leg_channel{};
+  // The channel of each leg joint, -1 when it is not sensed: [leg][model::LegJoint] (the
+  // model's one leg-joint ordering; TigerBot senses every leg joint but the hip yaw); and the
+  // waist's.
+  std::array<std::array<int, model::kLegJoints>, 2> leg_channel{};
   int waist_channel = -1;
 
   // IMU: base-frame pitch and roll rates from the IMU's axes (rate = sign · gyro[axis]).

@@ -1,6 +1,4 @@
 # The balance policy: pose table, response laws, state machine, limiter, controllers.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(POLICY_URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 
 add_library(poise_policy STATIC
   balance_state_machine.cpp
@@ -23,7 +21,7 @@ target_sources(poise_policy PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_D
   FILES imu_axes.hpp)
 target_link_libraries(poise_policy
   PUBLIC poise::rt poise::model poise::driver_io poise::estimate poise::policy_output
-  PRIVATE poise::yaml_fields PkgConfig::POLICY_URDFDOM poise::warnings)
+  PRIVATE poise::yaml_fields poise::warnings)
 
 if(POISE_WITH_BENCH)
   target_sources(poise-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench_policy.cpp)

@@ -153,8 +153,9 @@ struct Robot {
   uint64_t seed = 0;  // the simulator's noise seed (0 elsewhere)
 };
 
-// Step 2: open the robot. A replay sets the rate and the length of the run.
-Robot open_robot(PoisedConfig& cfg, RunOptions& o, const CliArgs& args) {
+// Step 2: open the robot the model describes. A replay sets the rate and the length of the run.
+Robot open_robot(PoisedConfig& cfg, RunOptions& o, const CliArgs& args,
+                 const model::RobotModel& model) {
   Robot r;
   if (o.driver == "replay") {
     r.replay = std::make_unique<ReplayRobot>(o.input_path);
@@ -189,7 +190,7 @@ Robot open_robot(PoisedConfig& cfg, RunOptions& o, const CliArgs& args) {
   } else {
 #ifdef POISE_HAVE_HW
     if (cfg.hw.empty()) throw ConfigError(cfg.file, "hw", "is needed for --driver hw");
-    auto h = std::make_unique<hw::HwRobot>(hw::load_hw_robot_config(cfg.hw));
+    auto h = std::make_unique<hw::HwRobot>(hw::load_hw_robot_config(cfg.hw, model));
     r.hw = h.get();
     r.owner = std::move(h);
 #else
@@ -243,7 +244,7 @@ void add_faults(const PoisedConfig& cfg, const RunOptions& o, const model::Robot
     specs.push_back(faults::parse_fault_spec(text, joint_names));
     if (o.cycles > 0) faults::check_fault_in_run(specs.back(), duration_s);
   }
-  const faults::FaultTiming ft = fault_timing(cfg, pc.channels.max_counts);
+  const faults::FaultTiming ft = fault_timing(cfg, model, pc.channels.max_counts);
   LimpServos* limp = nullptr;
 #ifdef POISE_HAVE_SIM
   limp = robot.sim;
@@ -573,6 +574,8 @@ int report_run(const PoisedConfig& cfg, const RunOptions& o, Robot& robot,
 
 // Start-up (everything that allocates), the loop, then the report.
 int main(int argc, char** argv) {
+  // Before any thread exists: small stacks, since mlockall locks each one whole.
+  if (!rt::set_default_thread_stack()) std::fprintf(stderr, "poised: cannot set thread stacks\n");
   try {
     const CliArgs args(argc, argv,
                        {.valued = {"--config", "--driver", "--rate", "--duration", "--cycles",
@@ -585,9 +588,9 @@ int main(int argc, char** argv) {
     }
     PoisedConfig cfg = load_poised_config(args.required("--config"));
     RunOptions opts = read_run_options(args, cfg);
-    Robot robot = open_robot(cfg, opts, args);
     const auto model =
         std::make_shared<const model::RobotModel>(model::load_robot_model(cfg.robot));
+    Robot robot = open_robot(cfg, opts, args, *model);
     Stages stages = make_stages(cfg, model);
     const rt::PipelineConfig pc = make_pipeline_config(cfg, *model, stages.ecfg,
                                                        stages.policy.joints);

@@ -76,7 +76,7 @@ std::string json(const char* name, const Percentiles& p) {
 }
 
 int run(int argc, char** argv) {
-  poise::CliArgs args(argc, argv, {"--firmware", "--seconds"}, {});
+  const poise::CliArgs args(argc, argv, {.valued = {"--firmware", "--seconds"}});
   if (args.help()) {
     std::fputs(kHelp, stdout);
     return poise::kExitOk;

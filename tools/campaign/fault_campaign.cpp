@@ -157,7 +157,7 @@ std::vector<FaultTrial> run_fault_campaign(const FaultCampaignConfig& cfg) {
   s.model = std::make_shared<const model::RobotModel>(model::load_robot_model(s.poised.robot));
   s.policy = policy::load_policy_setup(s.poised.policy);
   s.pipeline = make_pipeline_config(s.poised, *s.model, s.est, s.policy.joints);
-  s.timing = fault_timing(s.poised, s.pipeline.channels.max_counts);
+  s.timing = fault_timing(s.poised, *s.model, s.pipeline.channels.max_counts);
   s.controller = cfg.controller.empty() ? s.poised.controller : cfg.controller;
   for (const auto& j : s.model->joints) s.joint_names.push_back(j.short_name);
   policy::make_controller(s.controller, s.policy.joints, s.policy.table, s.policy.cfg);

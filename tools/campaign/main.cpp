@@ -29,9 +29,9 @@ constexpr double kThresholdMargin = 1.3;  // both detectors: threshold = 1.3 × 
 int run_faults(int argc, char** argv) {
   using namespace poise;
   const CliArgs args(argc, argv,
-                     {"--faults", "--poised", "--controllers", "--seeds", "--seed", "--threads",
-                      "--json"},
-                     {"--no-progress"});
+                     {.valued = {"--faults", "--poised", "--controllers", "--seeds", "--seed",
+                                 "--threads", "--json"},
+                      .switches = {"--no-progress"}});
   campaign::FaultCampaignConfig fc;
   fc.poised_yaml = args.str("--poised", "config/tigerbot.yaml");
   fc.controller = args.str("--controllers", "");

@@ -21,6 +21,8 @@ if(POISE_WITH_SIM)
     sim_robot.cpp)
   add_library(poise::sim ALIAS poise_sim)
   target_include_directories(poise_sim PUBLIC ${PROJECT_SOURCE_DIR})
+  target_sources(poise_sim PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}
+    FILES supply_current.hpp)
   target_link_libraries(poise_sim PUBLIC poise::driver_io poise::rt poise::model poise::sim_rng
                         mujoco::mujoco
                         poise::yaml_fields

@@ -29,5 +29,5 @@ endif()
 add_library(poise_estimate INTERFACE)
 add_library(poise::estimate ALIAS poise_estimate)
 target_sources(poise_estimate INTERFACE FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}
-  FILES estimate.hpp estimate_names.hpp estimator_stage.hpp)
+  FILES estimate.hpp estimate_names.hpp estimator_stage.hpp tilt_orientation.hpp)
 target_link_libraries(poise_estimate INTERFACE poise::driver_io)

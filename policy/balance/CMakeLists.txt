@@ -35,5 +35,5 @@ endif()
 add_library(poise_policy_output INTERFACE)
 add_library(poise::policy_output ALIAS poise_policy_output)
 target_sources(poise_policy_output INTERFACE FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}
-  FILES policy_names.hpp policy_output.hpp policy_stage.hpp)
+  FILES policy_names.hpp policy_output.hpp policy_stage.hpp transition_log.hpp)
 target_link_libraries(poise_policy_output INTERFACE poise::estimate poise::driver_io)

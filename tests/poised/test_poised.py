@@ -104,7 +104,7 @@ def replay_reproduces_recording(poised, config, tmp):
         check(needle in p.stderr, p.stderr)
 
 
-HEADER_BYTES = 248  # rt/recording_format.hpp: RecordingHeader
+HEADER_BYTES = 248  # rt/pipeline/recording_format.hpp: RecordingHeader
 
 
 def last_record_t_ns(path):

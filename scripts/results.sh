@@ -4,7 +4,7 @@
 #
 # usage: scripts/results.sh [--size default|small] [--build DIR] [--out FILE] [--work DIR]
 #
-#   --size default  the sizes docs/results.md states (about 25 min on a loaded 2-core machine)
+#   --size default  the sizes docs/results.md states (more than 48 min on a loaded 2-core machine)
 #   --size small    every step at a token size, to check the script itself (about 10 min);
 #                   the page then says so at the top
 #   --build DIR     a Release build directory (default build/); the needed targets are built

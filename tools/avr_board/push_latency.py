@@ -22,25 +22,8 @@ import sys
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-PATH_KEYS = ("robot", "sim", "hw", "estimator", "policy", "telemetry")
-
-
-def write_configs(tmp, link_dir):
-    """poised's configuration with absolute paths and hw: pointing at the emulator's links."""
-    hw_src = os.path.join(ROOT, "config/hw/tigerbot_emu_hw.yaml")
-    hw = open(hw_src).read().replace("/tmp/poise-emu/", link_dir + "/")
-    hw_path = os.path.join(tmp, "hw.yaml")
-    open(hw_path, "w").write(hw)
-    out = []
-    for line in open(os.path.join(ROOT, "config/tigerbot.yaml")):
-        m = re.match(r"^(\w+): (\S+)(.*)$", line)
-        if m and m.group(1) in PATH_KEYS:
-            path = hw_path if m.group(1) == "hw" else os.path.join(ROOT, "config", m.group(2))
-            line = f"{m.group(1)}: {path}{m.group(3)}\n"
-        out.append(line)
-    cfg = os.path.join(tmp, "poised.yaml")
-    open(cfg, "w").write("".join(out))
-    return cfg
+sys.path.insert(0, os.path.join(ROOT, "tools/emu"))
+from poised_on_emu import write_configs  # noqa: E402  poised's configuration on the emulator's links
 
 
 def trial(build, spec, push_t, firmware, seed, fifo):

@@ -29,8 +29,6 @@ def write_configs(tmp, link_dir):
     """poised's configuration with absolute paths and hw: pointing at the emulator's links."""
     hw_src = os.path.join(ROOT, "config/hw/tigerbot_emu_hw.yaml")
     hw = open(hw_src).read().replace("/tmp/poise-emu/", link_dir + "/")
-    hw = re.sub(r"^robot: (\S+)", lambda m: "robot: " + os.path.join(ROOT, "config/hw", m.group(1)),
-                hw, flags=re.M)
     hw_path = os.path.join(tmp, "hw.yaml")
     open(hw_path, "w").write(hw)
     out = []

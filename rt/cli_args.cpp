@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 
 #include "rt/config_error.hpp"
 
@@ -117,6 +118,18 @@ int64_t CliArgs::integer(const std::string& flag, int64_t fallback, int64_t lo,
                           std::to_string(hi) + "]");
   }
   return x;
+}
+
+int run_program(const char* program, int (*run)(int argc, char** argv), int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    return kExitRuntime;
+  }
 }
 
 }  // namespace poise

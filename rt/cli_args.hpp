@@ -47,4 +47,9 @@ class CliArgs final {
   std::vector<std::string> positionals_;
 };
 
+// A program's main(): runs `run` and turns what it throws into the documented exit codes, with
+// the program's name before the message on stderr: a ConfigError (bad command line or
+// configuration) is 2, any other exception 1. Start-up only.
+int run_program(const char* program, int (*run)(int argc, char** argv), int argc, char** argv);
+
 }  // namespace poise

@@ -153,14 +153,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const poise::ConfigError& e) {
-    std::fprintf(stderr, "poise-avr-timing: %s\n", e.what());
-    return poise::kExitBadInput;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "poise-avr-timing: %s\n", e.what());
-    return poise::kExitRuntime;
-  }
-}
+int main(int argc, char** argv) { return poise::run_program("poise-avr-timing", run, argc, argv); }

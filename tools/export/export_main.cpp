@@ -106,14 +106,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const poise::ConfigError& e) {
-    std::cerr << "poise-export: " << e.what() << "\n";
-    return poise::kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "poise-export: " << e.what() << "\n";
-    return poise::kExitRuntime;
-  }
-}
+int main(int argc, char** argv) { return poise::run_program("poise-export", run, argc, argv); }

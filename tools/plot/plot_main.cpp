@@ -191,14 +191,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const poise::ConfigError& e) {
-    std::cerr << "poise-plot: " << e.what() << "\n";
-    return poise::kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "poise-plot: " << e.what() << "\n";
-    return poise::kExitRuntime;
-  }
-}
+int main(int argc, char** argv) { return poise::run_program("poise-plot", run, argc, argv); }

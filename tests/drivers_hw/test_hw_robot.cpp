@@ -261,7 +261,8 @@ TEST_F(HwRobotPty, link_health_line_changes_with_the_link_and_counters_reach_the
   SensorFrame f;
   ASSERT_TRUE(test::wait_until([&] {
     robot.read(monotonic_ns(), f);
-    return f.current.flags == 0 && f.imu.flags == 0;
+    // The servo port opens on its own IO thread; fresh sensors say nothing about it.
+    return f.current.flags == 0 && f.imu.flags == 0 && robot.servo_link()->connected();
   }));
   LinkHealthMonitor health(robot);
   robot.read(monotonic_ns(), f);

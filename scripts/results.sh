@@ -3,32 +3,47 @@
 # on this machine and writes their tables, each with the machine, the load and the commit.
 #
 # usage: scripts/results.sh [--size default|small] [--build DIR] [--out FILE] [--work DIR]
+#                           [--only NAME,...] [--list]
 #
-#   --size default  the sizes docs/results.md states (more than 48 min on a loaded 2-core machine)
-#   --size small    every step at a token size, to check the script itself (about 10 min);
+#   --size default  the sizes docs/results.md states (goal: at most 30 min on the 2-core machine)
+#   --size small    every step at a token size, to check the script itself;
 #                   the page then says so at the top
 #   --build DIR     a Release build directory (default build/); the needed targets are built
 #   --out FILE      the page to write (default docs/results.md)
 #   --work DIR      keep every raw output there (default: a temporary directory, removed)
+#   --only NAMES    run only these steps (comma-separated, see --list), to check a step; the
+#                   page lists the others as not measured
+#   --list          print the steps' names and exit
 #
 # Needs root for SCHED_FIFO (cyclictest, poise-timing, the ring benchmark); without it those
 # steps run on the normal scheduler and the page says so. Exit 0 when every step ran, 1 when a
 # step failed (the page is still written, with the failure in place of the figure), 2 on a bad
 # argument.
+#
+# Adding a figure: one `step NAME "TITLE" -- COMMAND...` line below (its output to
+# "$WORK/NAME.log" or a file in $WORK; sizes beside the others), and one section in the page
+# part at the end that reads that output and calls stamp("NAME"). A single-threaded step may
+# run beside the next ones (step_beside ... wait_beside). The page's run-time table lists
+# every step by itself; keep a step's size to what its figure's confidence needs, and say the
+# count beside the figure.
 set -uo pipefail
 
-usage() { sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
 
 SIZE=default
 BUILD=build
 OUT=docs/results.md
 WORK=
+ONLY=
+LIST=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --size) SIZE="${2:-}"; shift 2 ;;
     --build) BUILD="${2:-}"; shift 2 ;;
     --out) OUT="${2:-}"; shift 2 ;;
     --work) WORK="${2:-}"; shift 2 ;;
+    --only) ONLY="${2:-}"; shift 2 ;;
+    --list) LIST=1; shift ;;
     --help|-h) usage; exit 0 ;;
     *) echo "results.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
@@ -37,6 +52,10 @@ case "$SIZE" in default|small) ;; *) echo "results.sh: --size: '$SIZE' is not de
 
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$ROOT"
+if [ "$LIST" = 1 ]; then
+  sed -n 's/^ *step\(_beside\)\{0,1\} \([a-z0-9_]*\) .*/\2/p' "$0" | awk '!seen[$0]++'
+  exit 0
+fi
 case "$BUILD" in /*) ;; *) BUILD="$ROOT/$BUILD" ;; esac
 case "$OUT" in /*) ;; *) OUT="$ROOT/$OUT" ;; esac
 if [ -z "$WORK" ]; then
@@ -45,16 +64,17 @@ if [ -z "$WORK" ]; then
 fi
 mkdir -p "$WORK"
 BIN="$BUILD/bin"
+THREADS=2   # the machine's cores: every multi-threaded step uses both
 
 # Sizes. default: what the page's figures are; small: a smoke test of this script.
 if [ "$SIZE" = default ]; then
-  TIMING_S=20; TIMING_ROUNDS=2; BENCH_MIN_TIME=0.2; RING_REPS=3
-  EST_TRIALS=100; EST_QUIET=3; FAST_TRIALS=100; BOUND_TRIALS=60
-  SWEEP_IT=5; LOW_TRIALS=60; GA_REPEAT=5; GA_POSE_SEEDS="3"; GA_POSE_THESIS=600
-  TEL_S=30; STANCE_ARGS=""; R1_EVALS=300; FUZZ_S=10; AVR_S=20; AVR_TRIALS=5
+  TIMING_S=15; TIMING_ROUNDS=2; BENCH_MIN_TIME=0.2; RING_REPS=3
+  EST_TRIALS=100; EST_QUIET=2; FAST_TRIALS=60; FAST_QUIET=1; BOUND_TRIALS=40
+  SWEEP_IT=5; LOW_TRIALS=40; GA_REPEAT=5; GA_POSE_SEEDS="3"; GA_POSE_THESIS=450
+  TEL_S=20; STANCE_ARGS=""; R1_EVALS=200; FUZZ_S=10; AVR_S=10; AVR_TRIALS=3
 else
   TIMING_S=3; TIMING_ROUNDS=1; BENCH_MIN_TIME=0.01; RING_REPS=1
-  EST_TRIALS=20; EST_QUIET=1; FAST_TRIALS=20; BOUND_TRIALS=20
+  EST_TRIALS=20; EST_QUIET=1; FAST_TRIALS=20; FAST_QUIET=1; BOUND_TRIALS=10
   SWEEP_IT=2; LOW_TRIALS=10; GA_REPEAT=2; GA_POSE_SEEDS="1"; GA_POSE_THESIS=150
   TEL_S=5; STANCE_ARGS="--quick"; R1_EVALS=60; FUZZ_S=3; AVR_S=3; AVR_TRIALS=1
 fi
@@ -67,27 +87,61 @@ STEPS="$WORK/steps.jsonl"
 : > "$STEPS"
 FAILED=0
 
+# The CPU time (user + system) of this shell's finished children, in seconds, in CPU_NOW.
+# (`times` runs in this shell: in a command substitution it would time the subshell.)
+children_cpu() {
+  times > "$WORK/.times"
+  CPU_NOW=$(tail -1 "$WORK/.times" | python3 -c 'import re,sys
+print(sum(float(m)*60+float(s) for m,s in re.findall(r"(\d+)m([\d.]+)s", sys.stdin.read())))')
+}
+
 # step NAME TITLE -- COMMAND...: runs COMMAND with stdout+stderr in $WORK/NAME.log, and records
-# its wall time, the load average before and after, and its exit status.
+# its wall time, its CPU time, the load average before and after, and its exit status. With
+# --only, a step not named there is recorded as not run.
 step() {
   local name="$1" title="$2"; shift 3
-  local l0 l1 s0 s1 rc
+  local l0 l1 s0 s1 c0 c1 rc
+  if [ -n "$ONLY" ] && [ "$name" != build ] && [[ ",$ONLY," != *",$name,"* ]]; then
+    python3 -c 'import json,sys; print(json.dumps({"name":sys.argv[1],"title":sys.argv[2],
+      "skipped":True}))' "$name" "$title" >> "$STEPS"
+    STEP_CMD=
+    return 0
+  fi
   l0=$(cut -d' ' -f1-3 /proc/loadavg)
   s0=$(date +%s.%N)
+  children_cpu; c0=$CPU_NOW
   echo "results.sh: $title ..." >&2
   "$@" > "$WORK/$name.log" 2>&1
   rc=$?
   s1=$(date +%s.%N)
+  children_cpu; c1=$CPU_NOW
   l1=$(cut -d' ' -f1-3 /proc/loadavg)
   [ $rc -eq 0 ] || { FAILED=1; echo "results.sh: $title: exit $rc (see $WORK/$name.log)" >&2; }
   python3 -c 'import json,sys; print(json.dumps({"name":sys.argv[1],"title":sys.argv[2],
     "cmd":sys.argv[3],"rc":int(sys.argv[4]),"wall_s":float(sys.argv[6])-float(sys.argv[5]),
-    "load_before":sys.argv[7],"load_after":sys.argv[8]}))' \
-    "$name" "$title" "${STEP_CMD:-$*}" "$rc" "$s0" "$s1" "$l0" "$l1" >> "$STEPS"
+    "cpu_s":float(sys.argv[10])-float(sys.argv[9]),"start":float(sys.argv[5]),
+    "end":float(sys.argv[6]),"load_before":sys.argv[7],"load_after":sys.argv[8]}))' \
+    "$name" "$title" "${STEP_CMD:-$*}" "$rc" "$s0" "$s1" "$l0" "$l1" "$c0" "$c1" >> "$STEPS"
   STEP_CMD=
+  return $rc
 }
 
-# --- build -----------------------------------------------------------------------------------
+# step_beside NAME TITLE -- COMMAND...: a step in the background, beside the steps that follow
+# up to `wait_beside`: for single-threaded steps, which leave a core to another. The page's
+# run-time table says which steps ran together.
+BESIDE=()
+step_beside() {
+  step "$@" &
+  BESIDE+=($!)
+  STEP_CMD=
+}
+wait_beside() {
+  local p
+  for p in "${BESIDE[@]}"; do wait "$p" || FAILED=1; done
+  BESIDE=()
+}
+
+# --- build: once, every program a step runs ---------------------------------------------------
 TARGETS="poised poise-bench poise-timing poise-model poise-campaign poise-stance poise-ga \
 poise-monitor poise-telemetry-demo poise-export"
 if [ ! -f "$BUILD/CMakeCache.txt" ]; then
@@ -97,6 +151,12 @@ fi
 if ! grep -q '^CMAKE_BUILD_TYPE:STRING=Release' "$BUILD/CMakeCache.txt"; then
   echo "results.sh: $BUILD is not a Release build" >&2; exit 2
 fi
+# The firmware image and the simavr tools exist only where gcc-avr and simavr are installed.
+HAVE_TARGETS=$(cmake --build "$BUILD" --target help 2> /dev/null)
+for t in poise-firmware poise-avr-timing poise-emu; do
+  if grep -q "^\.\.\. $t\$" <<< "$HAVE_TARGETS"; then TARGETS="$TARGETS $t"; fi
+done
+# shellcheck disable=SC2086
 step build "Release build of the measured programs" -- cmake --build "$BUILD" -j2 --target $TARGETS
 [ -x "$BIN/poise-bench" ] || { echo "results.sh: the build failed (see $WORK/build.log)" >&2; exit 1; }
 T_BUILT=$(date +%s)
@@ -128,60 +188,86 @@ step model "poise-model checks" -- "$BIN/poise-model" \
 # --- estimation --------------------------------------------------------------------------------
 step est "estimation campaign, thesis board, hold and poise" -- "$BIN/poise-campaign" \
   --config config/estimators/tigerbot_campaign.yaml --trials "$EST_TRIALS" \
-  --quiet-trials "$EST_QUIET" --seed 2 --controllers hold,poise --no-progress \
-  --json "$WORK/est.json"
+  --quiet-trials "$EST_QUIET" --seed 2 --controllers hold,poise --threads "$THREADS" \
+  --no-progress --json "$WORK/est.json"
 step fast "estimation campaign, fast board, hold" -- "$BIN/poise-campaign" \
   --config config/estimators/tigerbot_fastboard_campaign.yaml --trials "$FAST_TRIALS" \
-  --quiet-trials "$EST_QUIET" --seed 2 --no-progress --json "$WORK/fast.json"
-step series "estimation campaign with series, for the latency bound" -- "$BIN/poise-campaign" \
-  --config config/estimators/tigerbot_campaign.yaml --trials "$BOUND_TRIALS" --quiet-trials 0 \
-  --seed 2 --series --no-progress --json "$WORK/series.json"
-step bound47 "latency bound, the thesis's board and faster RCs" -- python3 \
+  --quiet-trials "$FAST_QUIET" --seed 2 --threads "$THREADS" --no-progress --json "$WORK/fast.json"
+# The bound's pushes: the first of the thesis board's (same seed), hold only (it does not answer
+# the push, so the currents are the push's alone); its series are about 2 MB a trial.
+step series "hold's supply currents of the same pushes, for the latency bound" -- \
+  "$BIN/poise-campaign" --config config/estimators/tigerbot_campaign.yaml \
+  --trials "$BOUND_TRIALS" --quiet-trials 0 --seed 2 --controllers hold --threads "$THREADS" \
+  --series --no-progress --json "$WORK/series.json"
+step_beside bound47 "latency bound, the thesis's board and faster RCs" -- python3 \
   tools/campaign/latency_bound.py "$WORK/series.json"
 step bound16 "latency bound, 16 conversions averaged" -- python3 \
   tools/campaign/latency_bound.py "$WORK/series.json" --sigma 0.145 --taus 1,0
+wait_beside
 
 # --- policy ------------------------------------------------------------------------------------
 step sweep "impulse sweep, R1, every controller" -- "$BIN/poise-campaign" \
   --config config/estimators/tigerbot_campaign.yaml --controllers poise,thesis,passive,ankle,hip \
-  --regions R1 --sweep impulse --sweep-iterations "$SWEEP_IT" --no-progress \
+  --regions R1 --sweep impulse --sweep-iterations "$SWEEP_IT" --threads "$THREADS" --no-progress \
   --json "$WORK/sweep.json"
 step low "hard low pushes, poise and hold" -- "$BIN/poise-campaign" \
   --config config/policy/hard_low_pushes_campaign.yaml --trials "$LOW_TRIALS" --quiet-trials 0 \
-  --seed 5 --regions R4,R5,R6,R7,R8 --magnitudes hard --controllers poise,hold --no-progress \
+  --seed 5 --regions R4,R5,R6,R7,R8 --magnitudes hard --controllers poise,hold \
+  --threads "$THREADS" --no-progress \
   --json "$WORK/low.json"
-for c in passive poise; do
-  step "demo_$c" "poised, chest push, $c" -- "$BIN/poised" --config config/tigerbot.yaml \
-    --driver sim --deterministic --duration 5 --push R1:medium@1.0 --controller "$c" \
-    --no-telemetry --report "$WORK/demo_$c.json"
-done
-step stance "poise-stance" -- "$BIN/poise-stance" --config config/policy/stance.yaml \
-  --json "$WORK/stance.json" $STANCE_ARGS
+demo() {
+  "$BIN/poised" --config config/tigerbot.yaml --driver sim --deterministic --duration 5 \
+    --push R1:medium@1.0 --controller "$1" --no-telemetry --report "$WORK/demo_$1.json"
+}
+STEP_CMD="$BIN/poised --config config/tigerbot.yaml --driver sim --deterministic --duration 5 --push R1:medium@1.0 --controller passive --no-telemetry --report demo_passive.json"
+step_beside demo_passive "poised, chest push, passive" -- demo passive
+STEP_CMD="$BIN/poised --config config/tigerbot.yaml --driver sim --deterministic --duration 5 --push R1:medium@1.0 --controller poise --no-telemetry --report demo_poise.json"
+step demo_poise "poised, chest push, poise" -- demo poise
+wait_beside
 
 # --- what a pose answer can do: R1, symmetric poses, 20 ms delay ------------------------------
 # tools/ga/r1_bound.yaml at its pushes (about 1.5x passive's), and a copy at about 2x.
 r1_bound() {
   local cfg="$1" out="$2"
-  "$BIN/poise-ga" poses --config "$cfg" --out "$out" --no-progress --evals "$R1_EVALS"
+  "$BIN/poise-ga" poses --config "$cfg" --out "$out" --no-progress --evals "$R1_EVALS" \
+    --threads "$THREADS"
 }
 sed -e "s|\.\./\.\./|$ROOT/|g" -e 's/R1:11Nm@/R1:15Nm@/' -e 's/R1:16.5Nm@/R1:22Nm@/' \
   tools/ga/r1_bound.yaml > "$WORK/r1_bound_2x.yaml"
-STEP_CMD="$BIN/poise-ga poses --config tools/ga/r1_bound.yaml --out r1.yaml --no-progress --evals $R1_EVALS"
+STEP_CMD="$BIN/poise-ga poses --config tools/ga/r1_bound.yaml --out r1.yaml --no-progress --evals $R1_EVALS --threads $THREADS"
 step r1 "pose bound, R1 about 1.5x passive" -- r1_bound tools/ga/r1_bound.yaml "$WORK/r1.yaml"
-STEP_CMD="$BIN/poise-ga poses --config r1_bound_2x.yaml --out r1_2x.yaml --no-progress --evals $R1_EVALS   # r1_bound.yaml with the pushes at 15 and 22 N·m"
+STEP_CMD="$BIN/poise-ga poses --config r1_bound_2x.yaml --out r1_2x.yaml --no-progress --evals $R1_EVALS --threads $THREADS   # r1_bound.yaml with the pushes at 15 and 22 N·m"
 step r1_2x "pose bound, R1 about 2x passive" -- r1_bound "$WORK/r1_bound_2x.yaml" "$WORK/r1_2x.yaml"
 
-# --- the pose optimiser ------------------------------------------------------------------------
+# --- the pose optimiser; poise-stance beside it (both single-threaded) --------------------------
+# shellcheck disable=SC2086
+step_beside stance "poise-stance" -- "$BIN/poise-stance" --config config/policy/stance.yaml \
+  --json "$WORK/stance.json" $STANCE_ARGS
 STEP_CMD="python3 tools/ga/measure_table.py build --evals 5000 --repeat $GA_REPEAT --variant \"thesis 1 %/bit:--mutation 0.01\""
 step ga_table "optimisers on the test functions" -- python3 tools/ga/measure_table.py "$BUILD" \
   --evals 5000 --repeat "$GA_REPEAT" --out "$WORK/ga_table" \
   --variant "thesis 1 %/bit:--mutation 0.01"
+wait_beside
+# --- fuzzing -----------------------------------------------------------------------------------
+# Its own clang build (build-fuzz/, kept between runs), through ccache where there is one; each
+# target single-threaded for a fixed time, beside the pose optimiser.
+if command -v clang++ > /dev/null; then
+  FUZZ_ENV=(POISE_FUZZ_BUILD="$ROOT/build-fuzz")
+  if command -v ccache > /dev/null; then
+    FUZZ_ENV+=(CMAKE_CXX_COMPILER_LAUNCHER=ccache CMAKE_C_COMPILER_LAUNCHER=ccache)
+  fi
+  STEP_CMD="bash tests/fuzz/run.sh $FUZZ_S"
+  step_beside fuzz "fuzzing the parsers (libFuzzer, ASan + UBSan)" -- env "${FUZZ_ENV[@]}" \
+    bash tests/fuzz/run.sh "$FUZZ_S"
+fi
+
 # shellcheck disable=SC2086
 STEP_CMD="python3 tools/ga/measure_poses.py build --cell chest_front_hard --seeds $GA_POSE_SEEDS --thesis-evals $GA_POSE_THESIS --variant \"cmaes l10 s50:--cmaes-population 10 --cmaes-initial-sample 50\" --out-dir ga_poses"
 step ga_poses "thesis GA against CMA-ES on chest_front_hard" -- python3 tools/ga/measure_poses.py \
   "$BUILD" --cell chest_front_hard --seeds $GA_POSE_SEEDS --thesis-evals "$GA_POSE_THESIS" \
   --variant "cmaes l10 s50:--cmaes-population 10 --cmaes-initial-sample 50" \
   --out-dir "$WORK/ga_poses"
+wait_beside
 
 # --- telemetry ---------------------------------------------------------------------------------
 # poised and poise-monitor as a user starts them: no flags, no environment (the DDS
@@ -217,23 +303,14 @@ $BIN/poise-export run.rec --mcap run.mcap
 NODE_PATH=/opt/poise-test-node/node_modules node tests/tools_export/read_mcap.js run.mcap"
 step mcap "a recording as MCAP, read by @mcap/core" -- mcap_export
 
-# --- firmware ----------------------------------------------------------------------------------
-firmware_size() {
-  cmake --build "$BUILD" -j2 --target poise-firmware > /dev/null || return 1
-  local elf
-  elf=$(find "$BUILD" -name 'poise-current-board.elf' | head -1)
-  [ -n "$elf" ] || return 1
-  avr-size -C --mcu=atmega2560 "$elf"
-}
-if command -v avr-g++ > /dev/null && command -v avr-size > /dev/null; then
-  STEP_CMD="cmake --build build --target poise-firmware && avr-size -C --mcu=atmega2560 build/firmware/poise-current-board.elf"
-  step firmware "current-board firmware size" -- firmware_size
+# --- firmware (built above, where gcc-avr is installed) --------------------------------------
+ELF="$BUILD/firmware/poise-current-board.elf"
+if [ -f "$ELF" ] && command -v avr-size > /dev/null; then
+  step firmware "current-board firmware size" -- avr-size -C --mcu=atmega2560 "$ELF"
 fi
 
 # --- the firmware image in simavr ---------------------------------------------------------------
-if [ -f tools/avr_board/push_latency.py ] && cmake --build "$BUILD" -j2 --target poise-avr-timing \
-    poise-emu > "$WORK/avr_build.log" 2>&1 && [ -x "$BIN/poise-avr-timing" ]; then
-  ELF=$(find "$BUILD" -name 'poise-current-board.elf' | head -1)
+if [ -f "$ELF" ] && [ -x "$BIN/poise-avr-timing" ] && [ -x "$BIN/poise-emu" ]; then
   step avr_timing "firmware image frame timing, normal scheduling" -- "$BIN/poise-avr-timing" \
     --firmware "$ELF" --seconds "$AVR_S"
   if chrt -f 70 true 2> /dev/null; then
@@ -244,12 +321,6 @@ if [ -f tools/avr_board/push_latency.py ] && cmake --build "$BUILD" -j2 --target
     tools/avr_board/push_latency.py --build "$BUILD" --trials "$AVR_TRIALS" --emu-fifo 70
 fi
 
-# --- fuzzing -----------------------------------------------------------------------------------
-if command -v clang++ > /dev/null; then
-  step fuzz "fuzzing the parsers (libFuzzer, ASan + UBSan)" -- env POISE_FUZZ_BUILD="$ROOT/build-fuzz" \
-    bash tests/fuzz/run.sh "$FUZZ_S"
-fi
-
 T1=$(date +%s)
 
 # --- the page ----------------------------------------------------------------------------------
@@ -257,10 +328,10 @@ python3 - "$WORK" "$OUT" "$SIZE" "$T0" "$T_BUILT" "$T1" <<'PY'
 import glob, json, os, re, subprocess, sys
 
 work, out, size, t0, t_built, t1 = sys.argv[1], sys.argv[2], sys.argv[3], *map(int, sys.argv[4:7])
-steps = {}
+steps, skipped = {}, {}  # the steps that ran; those --only left out
 for line in open(os.path.join(work, "steps.jsonl")):
     s = json.loads(line)
-    steps[s["name"]] = s
+    (skipped if s.get("skipped") else steps)[s["name"]] = s
 
 
 def sh(cmd):
@@ -305,8 +376,8 @@ def stamp(*names):
         if not s:
             continue
         status = "" if s["rc"] == 0 else f" — **failed, exit {s['rc']}**"
-        w(f"*{s['title']}: {s['wall_s']:.0f} s wall, load average {s['load_before']} → "
-          f"{s['load_after']}; {machine}; commit {commit}{dirty}{status}.*")
+        w(f"*{s['title']}: {s['wall_s']:.0f} s wall, {s['cpu_s']:.0f} s CPU, load average "
+          f"{s['load_before']} → {s['load_after']}; {machine}; commit {commit}{dirty}{status}.*")
         w("")
         w("```sh")
         cmd = s["cmd"].replace(os.getcwd() + "/", "").replace(work.rstrip("/") + "/", "")
@@ -355,13 +426,12 @@ w(f"- size: `--size {size}`" + ("" if size == "default" else
   " — **token sizes to check the script: these figures are not the project's**"))
 if not root:
     w("- not run as root: SCHED_FIFO was refused, the real-time figures are on the normal scheduler")
-planned = ["timing", "rings", "bench", "model", "est", "fast", "series", "bound47", "bound16",
-           "sweep", "low", "demo_passive", "demo_poise", "stance", "r1", "r1_2x", "ga_table",
-           "ga_poses", "telemetry", "firmware", "avr_timing", "push_latency", "fuzz"]
-missing = [n for n in planned if n not in steps]
-if missing:
-    w("- **not measured in this run** (stopped before these steps): " +
-      ", ".join(f"`{n}`" for n in missing))
+if steps:
+    loads = [float(v.split()[0]) for x in steps.values() for v in (x["load_before"], x["load_after"])]
+    w(f"- load average (1 min) at the steps' starts and ends: {min(loads):.1f} to "
+      f"{max(loads):.1f}, mean {sum(loads) / len(loads):.1f} (2 cores; see \"Run time\")")
+if skipped:
+    w("- **not measured in this run** (`--only`): " + ", ".join(f"`{n}`" for n in skipped))
 w("")
 
 # ---------------------------------------------------------------- real time
@@ -753,6 +823,25 @@ if "avr_timing" in steps or "push_latency" in steps:
             w("```")
             w("")
     stamp("avr_timing", "avr_timing_fifo", "push_latency")
+
+w("## Run time")
+w("")
+w("Every step of this run: its wall and CPU time (the step's processes, user + system) and the "
+  "1-minute load average at its start and end. A step's wall time over its CPU time is what "
+  "the machine's load and its real-time waits took.")
+w("")
+w("| step | wall (s) | CPU (s) | load average start → end | ran beside |")
+w("|---|---|---|---|---|")
+for n, x in steps.items():
+    beside = [m for m, y in steps.items() if m != n and "start" in x and "start" in y
+              and y["start"] < x["end"] - 1 and x["start"] < y["end"] - 1]
+    w(f"| `{n}` {x['title']} | {x['wall_s']:.0f} | {x['cpu_s']:.0f} | "
+      f"{x['load_before'].split()[0]} → {x['load_after'].split()[0]} | "
+      f"{', '.join(f'`{m}`' for m in beside)} |")
+for n, x in skipped.items():
+    w(f"| `{n}` {x['title']} | not run | | | |")
+w(f"| all (build included) | {t1 - t0} | {sum(x.get('cpu_s', 0) for x in steps.values()):.0f} | | |")
+w("")
 
 failed = [s["title"] for s in steps.values() if s["rc"] != 0]
 if failed:

@@ -17,6 +17,11 @@ false alarm in six such runs; z = 7.4 is the same for a GLR over the 10 channels
 amplitudes (chi-square, 10 degrees of freedom). docs/estimation.md, "The bound".
 
 usage: latency_bound.py SERIES.json [--sigma 0.58] [--taus 47,4.7,1,0] [--period-ms 1]
+                        [--controller NAME]
+
+The pushes are those of one controller (--controller, default the campaign's first), as a
+campaign of several controllers meets each push once per controller; run the bound on `hold`,
+which does not answer the push, so the currents are the push's alone.
 """
 import argparse
 import json
@@ -39,14 +44,17 @@ def main():
     ap.add_argument("--taus", default="47,4.7,1,0", help="RC constants to compare, ms")
     ap.add_argument("--period-ms", type=float, default=1.0, help="sample period, ms")
     ap.add_argument("--waist", type=int, default=10, help="channel left out (not a leg)")
+    ap.add_argument("--controller", help="whose trials (default: the campaign's first controller)")
     a = ap.parse_args()
-    trials = [t for t in json.load(open(a.series_json))["trials"]
-              if not t["quiet"] and "series" in t]
+    all_trials = json.load(open(a.series_json))["trials"]
+    controller = a.controller or (all_trials[0]["controller"] if all_trials else None)
+    trials = [t for t in all_trials
+              if not t["quiet"] and "series" in t and t["controller"] == controller]
     if not trials:
         raise SystemExit("no pushed trial with a series: run poise-campaign with --series")
     imu = [t["imu"]["latency_ms"] for t in trials if t["imu"]["detected"]]
-    print("%d pushes; IMU-only detector p50 %.1f p95 %.1f ms" %
-          (len(trials), pct(imu, 0.5), pct(imu, 0.95)))
+    print("%d pushes (controller %s); IMU-only detector p50 %.1f p95 %.1f ms" %
+          (len(trials), controller, pct(imu, 0.5), pct(imu, 0.95)))
     for tau in [float(x) for x in a.taus.split(",")]:
         alpha = math.exp(-a.period_ms / tau) if tau > 0 else 0.0
         first = {5.0: [], 7.4: []}

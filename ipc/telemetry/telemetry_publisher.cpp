@@ -113,6 +113,7 @@ struct TelemetryPublisher::Impl {
     region_names.assign(code_names<PushRegion>(kPushRegionCount));
     magnitude_names.assign(code_names<MagnitudeClass>(kMagnitudeClassCount));
     height_names.assign(code_names<PushHeight>(kPushHeightCount));
+    safe_names.assign(names.safe_reason_names);
     ros_position.assign(kMaxJoints, 0.0);
     ros_effort.assign(kMaxJoints, 0.0);
     ros_frame_id = c.ros2.imu_frame_id;
@@ -273,6 +274,7 @@ struct TelemetryPublisher::Impl {
     s.region_names = region_names.view(region_names.ptrs.size());
     s.magnitude_names = magnitude_names.view(magnitude_names.ptrs.size());
     s.push_height_names = height_names.view(height_names.ptrs.size());
+    s.safe_reason_names = safe_names.view(safe_names.ptrs.size());
     s.link_health = status.link_health.data();
     link_names.assign(status.link_counter_names);
     s.link_counter_names = link_names.view(link_names.ptrs.size());
@@ -315,7 +317,8 @@ struct TelemetryPublisher::Impl {
   poise_telemetry_Timing timing{};
   poise_telemetry_Event event{};
   StringSeq ros_names, joint_names, joint_labels, channel_names;
-  StringSeq state_names, reason_names, region_names, magnitude_names, height_names, link_names;
+  StringSeq state_names, reason_names, region_names, magnitude_names, height_names, safe_names,
+      link_names;
   std::vector<double> ros_position, ros_effort;
   std::string ros_frame_id, ros_empty_frame_id;
   int64_t mono_to_wall_ns = 0;

@@ -177,6 +177,7 @@ void read_sample(const poise_telemetry_Status& s, ReceivedStatus& out) {
   out.region_names = strings(s.region_names);
   out.magnitude_names = strings(s.magnitude_names);
   out.push_height_names = strings(s.push_height_names);
+  out.safe_reason_names = strings(s.safe_reason_names);
   out.link_health = s.link_health ? s.link_health : "";
   out.link_counter_names = strings(s.link_counter_names);
   out.link_counter_values.assign(s.link_counter_values._buffer,

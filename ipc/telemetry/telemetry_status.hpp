@@ -21,6 +21,9 @@ struct TelemetryNames {
   std::vector<std::string> joint_names;    // URDF joint names, description's joint order
   std::vector<std::string> joint_labels;   // short labels (LHY, ...), same order
   std::vector<std::string> channel_names;  // current-sense channel order
+  // The name of each bit of State.safe_mode_reasons, bit 0 first; the supervisor that sets
+  // them sits above ipc/, so its owner hands the table over.
+  std::vector<std::string> safe_reason_names;
 };
 
 struct TelemetryStatus {

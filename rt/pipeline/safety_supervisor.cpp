@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace poise::rt {
@@ -15,6 +16,17 @@ std::vector<std::string> safe_reason_names(uint32_t r) {
   if (r & kSafeDriverFault) out.emplace_back("driver_fault");
   if (r & kSafeSensorFrozen) out.emplace_back("sensor_frozen");
   if (r & kSafeServoLimp) out.emplace_back("servo_limp");
+  return out;
+}
+
+std::vector<std::string> safe_reason_bit_names() {
+  std::vector<std::string> out;
+  // The reasons are consecutive bits from bit 0: the first bit without a name ends the table.
+  for (uint32_t bit = 0; bit < 32; ++bit) {
+    std::vector<std::string> name = safe_reason_names(1u << bit);
+    if (name.empty()) break;
+    out.push_back(std::move(name.front()));
+  }
   return out;
 }
 

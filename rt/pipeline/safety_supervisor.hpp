@@ -34,6 +34,8 @@ struct SafetyConfig {
 // The reasons' and SensorHealth's bits by name ("estimate_unsafe", "current_frozen", ...), for
 // reports. Not RT.
 std::vector<std::string> safe_reason_names(uint32_t reasons);
+// The same names indexed by bit (bit 0 first), for the telemetry status's table. Not RT.
+std::vector<std::string> safe_reason_bit_names();
 std::vector<std::string> health_names(uint32_t health);
 
 class SafetySupervisor final {

@@ -27,6 +27,7 @@
 #include "rt/fixed_rate_loop.hpp"
 #include "rt/pipeline/pipeline.hpp"
 #include "rt/pipeline/recorder.hpp"
+#include "rt/pipeline/safety_supervisor.hpp"
 #include "rt/poised/link_report.hpp"
 #include "rt/poised/pipeline_setup.hpp"
 #include "rt/poised/poised_config.hpp"
@@ -278,6 +279,7 @@ std::unique_ptr<Outputs> open_outputs(const PoisedConfig& cfg, const RunOptions&
     for (const auto& c : model.current_channels) {
       names.channel_names.push_back(model.joints[c.joint].short_name);
     }
+    names.safe_reason_names = rt::safe_reason_bit_names();
     out->publisher = std::make_unique<TelemetryPublisher>(load_telemetry_config(cfg.telemetry),
                                                           names, out->tel_records,
                                                           out->tel_events);

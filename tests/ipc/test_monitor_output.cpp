@@ -132,6 +132,39 @@ TEST(MonitorView, labels_joints_channels_and_states_with_the_status_names) {
   EXPECT_NE(v.find("state  countering"), std::string::npos) << v;
   EXPECT_NE(v.find("R4 falling_backward+falling_left none"), std::string::npos) << v;
   EXPECT_NE(v.find("currents"), std::string::npos);
+  EXPECT_EQ(v.find("link "), std::string::npos);  // no wire, no link line
+}
+
+TEST(MonitorView, safe_mode_reasons_and_the_link_read_as_words) {
+  test::use_loopback();
+  SubscriberConfig sc;
+  sc.domain_id = test::test_domain();
+  sc.topics = {TopicId::kState};
+  TelemetrySubscriber sub(sc);
+  MonitorState s;
+  s.have_state = true;
+  s.state.safe_mode_reasons = (1u << 0) | (1u << 3) | (1u << 9);
+  s.status.emplace();
+  // A table as poised publishes it (rt::safe_reason_bit_names), bit 0 first.
+  s.status->safe_reason_names = {"estimate_unsafe", "policy_non_finite", "overruns", "fallen"};
+  s.status->link_health = "current_board up rejecting; imu fresh; ssc32 up";
+  s.status->link_counter_names = {"current_board.frames", "current_board.crc_errors",
+                                  "ssc32.reply_timeouts"};
+  s.status->link_counter_values = {1200, 3, 0};
+  const std::string v = render_monitor_view(s, sub, 1.0);
+  EXPECT_NE(v.find("safe mode ON (estimate_unsafe, fallen, bit9)"), std::string::npos) << v;
+  EXPECT_NE(v.find("link   current_board up rejecting; imu fresh; ssc32 up"), std::string::npos)
+      << v;
+  EXPECT_NE(v.find("current_board.frames 1200 current_board.crc_errors 3"), std::string::npos)
+      << v;
+  EXPECT_EQ(v.find("reply_timeouts"), std::string::npos) << v;  // a counter still at 0
+
+  TelemetryEvent e;
+  e.kind = TelemetryEventKind::kSafeModeEntered;
+  e.flags = 1u << 3;
+  EXPECT_NE(describe_event(e, s.status->safe_reason_names).find("(fallen)"), std::string::npos)
+      << describe_event(e, s.status->safe_reason_names);
+  EXPECT_NE(describe_event(e).find("(bit3)"), std::string::npos) << describe_event(e);
 }
 
 TEST(MonitorView, events_read_in_the_estimator_s_and_the_policy_s_words) {

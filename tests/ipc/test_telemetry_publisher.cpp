@@ -39,6 +39,7 @@ TelemetryNames demo_names() {
   for (int c = 0; c < demo::kDemoChannels; ++c) {
     n.channel_names.push_back(std::string("ch").append(std::to_string(c)));
   }
+  n.safe_reason_names = {"estimate_unsafe", "fallen"};
   return n;
 }
 
@@ -237,6 +238,7 @@ TEST(TelemetryPublisher, late_joining_subscriber_gets_latest_events_and_status) 
             (std::vector<std::string>{"none", "soft", "medium", "hard"}));
   EXPECT_EQ(decoded_status.push_height_names,
             (std::vector<std::string>{"unknown", "high", "low"}));
+  EXPECT_EQ(decoded_status.safe_reason_names, demo_names().safe_reason_names);
 }
 
 TEST(TelemetryPublisher, full_ring_counts_drops_and_publishes_the_count) {

@@ -5,9 +5,12 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "rt/alloc_counter.hpp"
 #include "rt/config_error.hpp"
+#include "rt/pipeline/safety_supervisor.hpp"
 
 namespace poise::rt {
 namespace {
@@ -142,6 +145,16 @@ TEST(Pipeline, driver_fault_is_recorded_with_its_time_and_holds_the_stance) {
 
 // Whatever the policy asks (random, huge, NaN, infinite), every command is inside the joint
 // range and within one rate step of the previous one.
+TEST(SafetySupervisor, the_bit_table_names_every_reason_in_bit_order) {
+  const std::vector<std::string> table = safe_reason_bit_names();
+  ASSERT_GE(table.size(), 7u);  // kSafeEstimateUnsafe .. kSafeServoLimp at least
+  for (std::size_t bit = 0; bit < table.size(); ++bit) {
+    EXPECT_EQ(safe_reason_names(1u << bit), std::vector<std::string>{table[bit]}) << bit;
+  }
+  EXPECT_EQ(table[3], "fallen");
+  EXPECT_TRUE(safe_reason_names(1u << table.size()).empty());  // the table ends at the last
+}
+
 TEST(OutputLimiter, never_leaves_joint_or_rate_limits_over_random_targets) {
   OutputLimiter lim;
   lim.init(config().limits, "test");

@@ -11,6 +11,8 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "ipc/telemetry/dds_error.hpp"
 #include "ipc/telemetry/telemetry_event.hpp"
@@ -83,7 +85,9 @@ int run(const poise::MonitorOptions& o) {
     state.on_event(e);
     // Events are rare and matter: in plain mode each gets its own line.
     if (o.plain || !isatty(STDOUT_FILENO)) {
-      std::printf("event %s\n", poise::describe_event(e).c_str());
+      static const std::vector<std::string> kNoNames;
+      const auto& names = state.status ? state.status->safe_reason_names : kNoNames;
+      std::printf("event %s\n", poise::describe_event(e, names).c_str());
     }
   };
   h.decoded_status = [&](const poise::ReceivedStatus& s) { state.on_status(s); };

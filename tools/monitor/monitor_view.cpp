@@ -31,7 +31,18 @@ double us(int64_t ns) { return static_cast<double>(ns) / 1e3; }
 
 }  // namespace
 
-std::string describe_event(const TelemetryEvent& e) {
+std::string bit_names(uint64_t bits, const std::vector<std::string>& names) {
+  std::string out;
+  for (unsigned bit = 0; bit < 64; ++bit) {
+    if (((bits >> bit) & 1u) == 0) continue;
+    if (!out.empty()) out += ", ";
+    out += bit < names.size() && !names[bit].empty() ? names[bit] : "bit" + std::to_string(bit);
+  }
+  return out.empty() ? "none" : out;
+}
+
+std::string describe_event(const TelemetryEvent& e,
+                           const std::vector<std::string>& safe_reason_names) {
   namespace tn = telemetry_names;
   std::string out;
   appendf(out, "cycle %-8llu %-18s", static_cast<unsigned long long>(e.cycle), to_string(e.kind));
@@ -46,6 +57,8 @@ std::string describe_event(const TelemetryEvent& e) {
               tn::reason(e.reason));
       break;
     case TelemetryEventKind::kSafeModeEntered:
+      appendf(out, " (%s)", bit_names(e.flags, safe_reason_names).c_str());
+      break;
     case TelemetryEventKind::kFault:
       appendf(out, " flags 0x%x", e.flags);
       break;
@@ -88,11 +101,32 @@ std::string render_monitor_view(const MonitorState& s, const TelemetrySubscriber
   if (s.have_state) {
     namespace tn = telemetry_names;
     const auto& t = s.state;
+    const std::string safe =
+        t.safe_mode_reasons == 0 ? "off"
+                                 : "ON (" + bit_names(t.safe_mode_reasons, st.safe_reason_names) + ")";
     appendf(out, "state  %s  pose %.2f  push %s%s %s %s  height %s  safe mode %s\n",
             tn::policy_state(t.policy_state), t.pose_progress, t.push_active ? "active " : "",
             tn::region(t.region), tn::direction(t.sagittal_dir, t.coronal_dir),
             tn::magnitude(t.magnitude), tn::push_height(t.push_height),
-            t.safe_mode_reasons == 0 ? "off" : "ON");
+            safe.c_str());
+  }
+  if (!st.link_health.empty()) {
+    // The link's state in words, then every counter that has moved: a clean link shows its
+    // frame and move counts, a bad one its rejects beside them.
+    appendf(out, "link   %s\n", st.link_health.c_str());
+    std::string line = "      ";
+    const std::size_t n = std::min(st.link_counter_names.size(), st.link_counter_values.size());
+    for (std::size_t i = 0; i < n; ++i) {
+      if (st.link_counter_values[i] == 0) continue;
+      std::string item = " " + st.link_counter_names[i] + " " +
+                         std::to_string(st.link_counter_values[i]);
+      if (line.size() + item.size() > 100) {
+        out += line + "\n";
+        line = "      ";
+      }
+      line += item;
+    }
+    if (line.size() > 6) out += line + "\n";
   }
   if (s.have_estimates) {
     const auto& e = s.estimates;
@@ -145,7 +179,9 @@ std::string render_monitor_view(const MonitorState& s, const TelemetrySubscriber
   }
   if (!s.events.empty()) {
     appendf(out, "events (%llu seen)\n", static_cast<unsigned long long>(s.events_seen));
-    for (const TelemetryEvent& e : s.events) out += "  " + describe_event(e) + "\n";
+    for (const TelemetryEvent& e : s.events) {
+      out += "  " + describe_event(e, st.safe_reason_names) + "\n";
+    }
   }
   out += render_monitor_summary(sub, s.status, elapsed_s);
   return out;

@@ -3,7 +3,9 @@
 // loop timing, recent events, losses. The caller decides how to put it on the screen.
 
 #include <optional>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "ipc/telemetry/telemetry_subscriber.hpp"
 #include "tools/monitor/monitor_state.hpp"
@@ -11,8 +13,15 @@
 namespace poise {
 
 // One event in words: kind, and for a classification region, direction, class and size; for
-// a policy transition the states and the reason. The live view and the plain log use it.
-std::string describe_event(const TelemetryEvent& e);
+// a policy transition the states and the reason; for safe mode the reasons, named from the
+// status's table (safe_reason_names; "bitN" for a bit it does not name, or before a status
+// has arrived). The live view and the plain log use it.
+std::string describe_event(const TelemetryEvent& e,
+                           const std::vector<std::string>& safe_reason_names = {});
+
+// The bits set in `bits`, by the names of `names` (bit 0 first), comma-separated; "none"
+// when no bit is set.
+std::string bit_names(uint64_t bits, const std::vector<std::string>& names);
 
 std::string render_monitor_view(const MonitorState& state, const TelemetrySubscriber& sub,
                                 double elapsed_s);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -41,8 +42,21 @@ TEST(Campaign, a_soft_chest_push_on_the_sim_is_detected_classified_and_its_direc
   s.duration_s = 0.1;
   s.t_push_s = 1.0;
   s.length_s = 2.0;
+  s.record = true;
   const TrialResult r = run_trial(ctx, s);
   ASSERT_FALSE(r.sim_fault) << r.fault_where;
+  // The recorded step trace, standing before the push: the soles 0.1 m apart on either side of
+  // the ground frame's origin, both on the floor, the centre of mass and its capture point over
+  // the soles (a still robot: the two agree).
+  ASSERT_FALSE(r.series.empty());
+  const SeriesPoint& p0 = r.series.front();
+  ASSERT_LT(p0.t_s, s.t_push_s);
+  EXPECT_EQ(p0.feet_on, 3u);
+  EXPECT_NEAR(p0.foot_y[0], 0.05, 0.01);
+  EXPECT_NEAR(p0.foot_y[1], -0.05, 0.01);
+  EXPECT_NEAR(p0.foot_z[0], 0.0, 0.005);
+  EXPECT_LT(std::abs(p0.com_x), 0.05);
+  EXPECT_NEAR(p0.true_cp_x, p0.com_x, 0.005);
   EXPECT_NEAR(r.true_Nm, 1.5, 1e-6);
   ASSERT_TRUE(r.current.detected);
   EXPECT_EQ(r.current.false_alarms, 0);
@@ -128,6 +142,8 @@ TEST(CampaignCli, bad_input_exits_2) {
                     " --json /dev/null --controllers hold --magnitude-controllers poise"),
             2);
   EXPECT_EQ(run_cli("--config " + kCampaignYaml), 2);  // nothing to write
+  EXPECT_EQ(run_cli("--config " + kCampaignYaml + " --step-figure /tmp --step-push R9:front:5"), 2);
+  EXPECT_EQ(run_cli("--config " + kCampaignYaml + " --step-figure /tmp --step-push R1:front"), 2);
   EXPECT_EQ(run_cli("--help"), 0);
 }
 

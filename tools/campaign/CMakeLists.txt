@@ -11,6 +11,9 @@ if(POISE_WITH_SIM AND TARGET poise::sim AND TARGET poise::est_push)
                         nlohmann_json::nlohmann_json Threads::Threads poise::faults poise_poised_setup
                         PRIVATE poise::yaml_fields poise_svg
                         poise::warnings)
-  add_executable(poise-campaign main.cpp)
-  target_link_libraries(poise-campaign PRIVATE poise_campaign poise::warnings)
+  add_executable(poise-campaign main.cpp step_figure.cpp)
+  # The step figure's frames: the pose optimiser's offscreen renderer and PNG writer.
+  find_package(mujoco REQUIRED)
+  target_link_libraries(poise-campaign PRIVATE poise_campaign poise_ga_poses poise_svg
+                        mujoco::mujoco poise::warnings)
 endif()

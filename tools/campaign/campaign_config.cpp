@@ -57,6 +57,7 @@ std::string usage() {
          "                      [--sweep impulse [--sweep-iterations N] [--sweep-max-Nm X]]\n"
          "                      [--policy FILE] [--series] [--settle-s S] [--trained FILE]\n"
          "                      [--magnitude-controllers hold,...] [--after-push-s S]\n"
+         "                      [--step-figure DIR --step-push R1:front:14 [--step-frame-s S]]\n"
          "  Runs seeded simulated pushes (trials spread round-robin over regions x magnitudes)\n"
          "  and quiet-standing trials; writes per-trial rows and summary tables to --json, SVG\n"
          "  plots of one trial per region to --plots, and with --train the classifier and\n"
@@ -69,7 +70,10 @@ std::string usage() {
          "fit\n"
          "  the magnitude regression (default: every controller's); --after-push-s overrides how\n"
          "  long a pushed trial runs after its push starts (the extra events after a push are\n"
-         "  counted within it).\n"
+         "  counted within it). --step-figure: one trial of the first --controllers entry,\n"
+         "  pushed as --step-push says (region, front|back|left|right, peak N·m; half-sine\n"
+         "  0.1 s at 1.5 s, the sweep's push), drawn as DIR/step_<push>.svg (capture point and\n"
+         "  soles against time) and DIR/step_<push>_NN.png frames every --step-frame-s (0.05).\n"
          "\n"
          "       poise-campaign --faults standard|SPEC[;SPEC...] --json OUT [--poised FILE]\n"
          "                      [--seeds N] [--seed N] [--controllers NAME] [--threads N]\n"
@@ -86,7 +90,7 @@ CampaignConfig load_campaign_config(int argc, char** argv) {
       {.valued = {"--config", "--json", "--trials", "--quiet-trials", "--seed", "--regions", "--magnitudes",
        "--controllers", "--threads", "--plots", "--train", "--sweep", "--sweep-iterations",
        "--sweep-max-Nm", "--policy", "--settle-s", "--trained", "--magnitude-controllers",
-       "--after-push-s"},
+       "--after-push-s", "--step-figure", "--step-push", "--step-frame-s"},
        .switches = {"--no-progress", "--fixed-points", "--series"}});
   CampaignConfig c;
   if (args.help()) {
@@ -181,7 +185,29 @@ CampaignConfig load_campaign_config(int argc, char** argv) {
     if (std::find(c.controllers.begin(), c.controllers.end(), mc) == c.controllers.end())
       throw ConfigError("command line", "--magnitude-controllers",
                         "'" + mc + "' is not one of --controllers");
-  if (c.json_out.empty() && c.train_out.empty() && c.plots_dir.empty())
+  c.step_figure_dir = args.str("--step-figure", "");
+  if (!c.step_figure_dir.empty()) {
+    const std::string push = args.required("--step-push");
+    char side[16] = {0};
+    int region = 0;
+    double Nm = 0;
+    if (std::sscanf(push.c_str(), "R%d:%15[a-z]:%lf", &region, side, &Nm) != 3 || region < 1 ||
+        region > 10 || !(Nm > 0 && Nm <= 200))
+      throw ConfigError("command line", "--step-push",
+                        "'" + push + "' is not REGION:DIRECTION:N·m, e.g. R1:front:14");
+    const std::string from = side;
+    const bool coronal = region == 9 || region == 10;
+    if (coronal ? (from != "left" && from != "right") : (from != "front" && from != "back"))
+      throw ConfigError("command line", "--step-push",
+                        "'" + from + "': R9 and R10 are pushed from the left or right, the others from "
+                        "the front or back");
+    c.step_region = region;
+    c.step_Nm = Nm;
+    c.step_from_deg = from == "front" ? 0 : from == "back" ? 180 : from == "left" ? 90 : 270;
+    c.step_frame_s = args.real("--step-frame-s", 0.05, 0.005, 1.0);
+  }
+  if (c.json_out.empty() && c.train_out.empty() && c.plots_dir.empty() &&
+      c.step_figure_dir.empty())
     throw ConfigError("command line", "--json",
                       "nothing to write: give --json, --plots or --train");
   return c;

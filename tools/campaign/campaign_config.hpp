@@ -60,6 +60,12 @@ struct CampaignConfig {
   double sweep_duration_s = 0.1;  // half-sine length of every sweep push
   double sweep_after_s = 3.0;     // the trial runs this long after the push starts
   double sweep_swing_deg = 1.0;   // a second swing beyond this (and 20 % of the first) counts
+  // --step-figure DIR --step-push R1:front:14 (step_figure.hpp): one trial of the first
+  // controller drawn as the capture point and the feet against time (SVG) and as PNG frames.
+  std::string step_figure_dir;
+  int step_region = 1;
+  double step_from_deg = 0, step_Nm = 0;
+  double step_frame_s = 0.05;  // --step-frame-s: one PNG frame every this long
 };
 
 // Reads the YAML, then applies the command line (argv). Throws ConfigError.

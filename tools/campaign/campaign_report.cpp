@@ -131,6 +131,15 @@ json trial_row(const TrialResult& r) {
       ser["imu_ratio"].push_back(p.imu_ratio);
       ser["pitch_rate"].push_back(p.pitch_rate);
       ser["roll_rate"].push_back(p.roll_rate);
+      ser["state"].push_back(p.state);
+      ser["sagittal_Nm"].push_back(p.sagittal_Nm);
+      ser["coronal_Nm"].push_back(p.coronal_Nm);
+      ser["cp_m"].push_back({p.cp_x, p.cp_y});
+      ser["true_cp_m"].push_back({p.true_cp_x, p.true_cp_y});
+      ser["com_m"].push_back({p.com_x, p.com_y});
+      ser["sole_l_m"].push_back({p.foot_x[0], p.foot_y[0], p.foot_z[0]});
+      ser["sole_r_m"].push_back({p.foot_x[1], p.foot_y[1], p.foot_z[1]});
+      ser["feet_on"].push_back(p.feet_on);
     }
   }
   j["wall_s"] = r.wall_s;

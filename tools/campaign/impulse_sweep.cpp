@@ -41,6 +41,7 @@ TrialSpec sweep_spec(const CampaignConfig& cfg, const SweepCell& c, double Nm, i
   s.t_push_s = cfg.push_t_max_s;
   s.length_s = cfg.push_t_max_s + cfg.sweep_after_s;
   s.controller = c.controller;
+  s.record = cfg.all_series;
   return s;
 }
 

@@ -19,6 +19,7 @@
 #include "rt/cli_args.hpp"
 #include <sstream>
 #include "tools/campaign/impulse_sweep.hpp"
+#include "tools/campaign/step_figure.hpp"
 #include "tools/campaign/svg_plot.hpp"
 #include "tools/campaign/training.hpp"
 
@@ -87,6 +88,16 @@ int run(int argc, char** argv) {
     campaign::make_controller(c, {ctx.est.robot_yaml, ctx.model->standing(), cfg.policy_yaml});
   }
   if (!cfg.plots_dir.empty()) std::filesystem::create_directories(cfg.plots_dir);
+
+  if (!cfg.step_figure_dir.empty()) {
+    const campaign::TrialResult r = campaign::write_step_figure(ctx);
+    std::printf("%s R%d %.2f N·m from %.0f°: %s, %d step(s), decision %.0f ms, touchdown %.0f ms "
+                "after the push's start, ends %s -> %s\n",
+                r.spec.controller.c_str(), r.spec.region, r.spec.magnitude_Nm, r.spec.from_deg,
+                r.fallen ? "fell" : "stood", r.steps, r.step_decision_ms, r.step_touchdown_ms,
+                r.returned_to_standing ? "standing" : "not standing", cfg.step_figure_dir.c_str());
+    return kExitOk;
+  }
 
   if (cfg.sweep == "impulse") {
     const std::vector<campaign::SweepCell> cells = campaign::run_impulse_sweep(ctx);

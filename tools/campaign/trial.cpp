@@ -11,6 +11,8 @@
 #include "drivers/sim/sim_robot.hpp"
 #include "estimators/push/imu_only_detector.hpp"
 #include "estimators/push/push_estimator.hpp"
+#include "policy/balance/imu_pd_controller.hpp"
+#include "policy/balance/pose_controller.hpp"
 #include "tools/campaign/controllers.hpp"
 
 namespace poise::campaign {
@@ -35,7 +37,7 @@ unsigned feet_on_floor(const mjModel* m, const mjData* d, const int foot_body[2]
 
 }  // namespace
 
-TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec) {
+TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const TrialHook& hook) {
   const auto wall0 = std::chrono::steady_clock::now();
   TrialResult res;
   res.spec = spec;
@@ -90,6 +92,21 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec) {
     return std::hypot(a[0] - b[0], a[1] - b[1]);
   };
   double apart0 = 0;
+  // The step trace (recorded trials): the controller's capture step, if it has one, and the
+  // ground frame of the standing robot (midway between the soles before the push).
+  const policy::CaptureStep* cstep = nullptr;
+  if (const auto* pc = dynamic_cast<const policy::PoseController*>(controller.get()))
+    cstep = pc->capture_step();
+  else if (const auto* ic = dynamic_cast<const policy::ImuPdController*>(controller.get()))
+    cstep = ic->capture_step();
+  auto sole_W = [&](int leg, double out[3]) {
+    const double* p = robot.data()->xpos + 3 * foot_body[leg];
+    const double* R = robot.data()->xmat + 9 * foot_body[leg];
+    const Eigen::Vector3d& s = ctx.model->legs[leg].p_F_sole;
+    for (int i = 0; i < 3; ++i) out[i] = p[i] + R[3 * i] * s.x() + R[3 * i + 1] * s.y() + R[3 * i + 2] * s.z();
+  };
+  double g0[3] = {0, 0, 0}, com_prev[3] = {0, 0, 0}, com_v[2] = {0, 0}, omega_true = 0;
+  bool com_seen = false;
   bool lifted = false;       // the stepping foot left the floor since
   // The base's tilt: horizontal components of its z axis in the world (rad, small angles).
   double pre_x = 0, pre_y = 0, peak_x = 0, peak_y = 0, peak = 0, opposite = 0, dev = 0;
@@ -102,6 +119,7 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec) {
       res.fault_where = robot.fault().where.data();
       break;
     }
+    if (hook) hook(static_cast<double>(t) * 1e-9, robot);
     {
       const double* qr = robot.data()->qpos + 3;  // the free root joint's quaternion (w, x, y, z)
       const double zx = 2 * (qr[1] * qr[3] + qr[0] * qr[2]),
@@ -235,6 +253,33 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec) {
         p.roll_rate = e_cur.roll_rate_radps;
         p.detection_Nm = estimator.detection_Nm();
         p.imu_ratio = imu_detector.ratio();
+        p.state = static_cast<int>(pout.state);
+        if (cstep) p.cp_x = cstep->last_cp().x_m, p.cp_y = cstep->last_cp().y_m;
+        const double* com = robot.data()->subtree_com;  // the world body's subtree: the robot
+        double sl[3], sr[3];
+        sole_W(0, sl), sole_W(1, sr);
+        if (t < push_ns) {
+          for (int i = 0; i < 3; ++i) g0[i] = 0.5 * (sl[i] + sr[i]);
+          omega_true = std::sqrt(9.81 / std::max(0.05, com[2] - g0[2]));
+        }
+        const double dt = 1.0 / ctx.campaign.rate_hz;
+        if (com_seen) {
+          // The COM's velocity, differenced and lightly smoothed (5 ms).
+          const double a = dt / (dt + 0.005);
+          for (int i = 0; i < 2; ++i) com_v[i] += a * ((com[i] - com_prev[i]) / dt - com_v[i]);
+        }
+        com_seen = true;
+        for (int i = 0; i < 3; ++i) com_prev[i] = com[i];
+        p.com_x = com[0] - g0[0], p.com_y = com[1] - g0[1];
+        p.true_cp_x = p.com_x + com_v[0] / omega_true;
+        p.true_cp_y = p.com_y + com_v[1] / omega_true;
+        const double* s2[2] = {sl, sr};
+        for (int leg = 0; leg < 2; ++leg) {
+          p.foot_x[leg] = s2[leg][0] - g0[0];
+          p.foot_y[leg] = s2[leg][1] - g0[1];
+          p.foot_z[leg] = s2[leg][2] - g0[2];
+        }
+        p.feet_on = feet_on_floor(mm, robot.data(), foot_body);
         res.series.push_back(std::move(p));
       }
     }

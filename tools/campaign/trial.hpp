@@ -5,11 +5,13 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "drivers/sim/sim_config.hpp"
+#include "drivers/sim/sim_robot.hpp"
 #include "estimators/model/robot_model.hpp"
 #include "estimators/push/estimator_config.hpp"
 #include "tools/campaign/campaign_config.hpp"
@@ -42,6 +44,14 @@ struct SeriesPoint {
   double pitch_rate = 0, roll_rate = 0;
   double detection_Nm = 0;  // the current detector's statistic (over its floor)
   double imu_ratio = 0;     // the IMU detector's statistic, in units of its threshold
+  // The capture step's view and the simulator's truth, in the ground frame of the standing robot
+  // (origin midway between the soles before the push, x forward, y left). Unit: [m].
+  int state = 0;                     // BalanceState
+  double cp_x = 0, cp_y = 0;         // the controller's capture point (0 without a step)
+  double true_cp_x = 0, true_cp_y = 0;  // the true centre of mass + its velocity / ω
+  double com_x = 0, com_y = 0;          // the true centre of mass over the floor
+  double foot_x[2] = {0, 0}, foot_y[2] = {0, 0}, foot_z[2] = {0, 0};  // sole centres, true
+  unsigned feet_on = 0;                 // bit 0 left, bit 1 right on the floor
 };
 
 struct DetectorOutcome {
@@ -110,8 +120,11 @@ struct TrialContext {
   CampaignConfig campaign;
 };
 
+// Called once a cycle with the simulator after its physics step (the step figure's frames).
+using TrialHook = std::function<void(double t_s, const sim::SimRobot& robot)>;
+
 // Not RT (allocates the simulator). Never throws for what happens in the trial (faults are in
 // the result); throws ConfigError only for an unusable spec.
-TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec);
+TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const TrialHook& hook = {});
 
 }  // namespace poise::campaign

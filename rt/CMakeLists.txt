@@ -1,7 +1,7 @@
 # The loop machinery: rings, mailbox, histograms, clocks, the fixed-rate loop, RT start-up.
 add_library(poise_rt STATIC rt_setup.cpp)
 add_library(poise::rt ALIAS poise_rt)
-target_sources(poise_rt PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR} FILES
+target_sources(poise_rt PRIVATE
   fixed_rate_loop.hpp latency_histogram.hpp loop_clock.hpp mailbox.hpp rt_setup.hpp
   spsc_ring.hpp)
 target_link_libraries(poise_rt PUBLIC poise::config_error Threads::Threads PRIVATE poise::warnings)
@@ -19,14 +19,12 @@ target_link_libraries(poise_rt_tools PUBLIC poise::rt nlohmann_json::nlohmann_js
 # itself (a static archive member that nothing references would be dropped).
 add_library(poise_alloc_counter OBJECT alloc_counter.cpp)
 add_library(poise::alloc_counter ALIAS poise_alloc_counter)
-target_include_directories(poise_alloc_counter PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(poise_alloc_counter PRIVATE poise::warnings)
 
 # The error every loader throws on bad input (file, field, reason): shared vocabulary.
 add_library(poise_config_error INTERFACE)
 add_library(poise::config_error ALIAS poise_config_error)
-target_sources(poise_config_error INTERFACE FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}
-  FILES config_error.hpp)
+target_sources(poise_config_error PRIVATE config_error.hpp)
 
 # Reading configuration YAML: typed, range-checked fields with the file and the dotted field
 # path in every ConfigError. Every loader reads through it (start-up only).

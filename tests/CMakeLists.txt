@@ -1,2 +1,1 @@
 poise_add_subdirs()
-include(${CMAKE_CURRENT_SOURCE_DIR}/layers.cmake)

@@ -35,8 +35,8 @@ class Target:
     def __init__(self, name, ttype, source_dir, binary_dir):
         self.name = name
         self.type = ttype
-        self.source_dir = os.path.abspath(source_dir)
-        self.binary_dir = os.path.abspath(binary_dir)
+        self.source_dir = os.path.realpath(source_dir)
+        self.binary_dir = os.path.realpath(binary_dir)
         self.sources = []
         self.headers = []          # header sets: the headers the target declares its own
         self.links = []            # LINK_LIBRARIES: what the target itself sees
@@ -65,7 +65,7 @@ def read_manifest(path):
                             continue  # $<TARGET_OBJECTS:...> and the like
                         if not os.path.isabs(s):
                             s = os.path.join(t.source_dir, s)
-                        getattr(t, parts[0]).append(os.path.abspath(s))
+                        getattr(t, parts[0]).append(os.path.realpath(s))
                 elif parts[0] == "links":
                     t.links = [x[len("link-only:"):] if x.startswith("link-only:") else x
                                for x in items]
@@ -176,8 +176,8 @@ def object_depfiles(build_dir):
 
 
 def check(targets, depfiles, source_dir, build_dir, base_dir_of):
-    source_dir = os.path.abspath(source_dir)
-    build_dir = os.path.abspath(build_dir)
+    source_dir = os.path.realpath(source_dir)
+    build_dir = os.path.realpath(build_dir)
     owners = Owners(targets)
     cache = {}
     includes_of = {}
@@ -202,7 +202,8 @@ def check(targets, depfiles, source_dir, build_dir, base_dir_of):
             continue
         vis = visible(targets, tname, cache)
         for depfile in sorted(files):
-            deps = [os.path.abspath(os.path.join(base_dir_of(depfile), d))
+            # Through the include roots' links to the files they stand for.
+            deps = [os.path.realpath(os.path.join(base_dir_of(depfile), d))
                     for d in read_depfile(depfile)]
             unit = deps[0] if deps else None  # the translation unit: compiled by tname
             if unit is None or not os.path.exists(unit):

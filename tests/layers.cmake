@@ -2,17 +2,7 @@
 # links (directly, or through their PUBLIC/INTERFACE links), as CMake propagates usage
 # requirements. This writes the build's targets, sources and links to a manifest at configure
 # time; tests/check_layers.py reads it with the compiler's dependency files after the build.
-# Included at the end of tests/CMakeLists.txt, once every target exists.
-
-function(poise_collect_targets dir out)
-  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
-  get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
-  foreach(sub IN LISTS subdirs)
-    poise_collect_targets(${sub} sub_targets)
-    list(APPEND targets ${sub_targets})
-  endforeach()
-  set(${out} ${targets} PARENT_SCOPE)
-endfunction()
+# Included last by the top-level CMakeLists.txt, once every target and its include root exist.
 
 # A link list with aliases resolved to real names; entries CMake marks $<LINK_ONLY:...> (a
 # static library's PRIVATE links) are prefixed "link-only:", as they carry no headers.
@@ -46,17 +36,12 @@ foreach(t IN LISTS poise_all_targets)
   get_target_property(bin_dir ${t} BINARY_DIR)
   get_target_property(sources ${t} SOURCES)
   get_target_property(iface_sources ${t} INTERFACE_SOURCES)
-  # Every header file set of the target (target_sources(... FILE_SET ... TYPE HEADERS)).
-  set(header_set "")
-  foreach(sets_prop HEADER_SETS INTERFACE_HEADER_SETS)
-    get_target_property(sets ${t} ${sets_prop})
-    foreach(set_name IN LISTS sets)
-      get_target_property(files ${t} HEADER_SET_${set_name})
-      if(files)
-        list(APPEND header_set ${files})
-      endif()
-    endforeach()
-  endforeach()
+  # The headers the target owns: its include root's and its header sets'
+  # (poise_stage_include_roots).
+  get_target_property(header_set ${t} POISE_HEADERS)
+  if(NOT header_set)
+    set(header_set "")
+  endif()
   get_target_property(links ${t} LINK_LIBRARIES)
   get_target_property(ilinks ${t} INTERFACE_LINK_LIBRARIES)
   foreach(v sources iface_sources links ilinks)
@@ -75,8 +60,8 @@ file(WRITE ${CMAKE_BINARY_DIR}/poise_layers_manifest.txt "${manifest}")
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME layers
-  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/check_layers.py
     --manifest ${CMAKE_BINARY_DIR}/poise_layers_manifest.txt
     --source-dir ${PROJECT_SOURCE_DIR} --build-dir ${CMAKE_BINARY_DIR})
 add_test(NAME layers_check_self_test
-  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_layers_test.py)
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/check_layers_test.py)

@@ -3,7 +3,6 @@
 # image itself is built only where Debian's gcc-avr is installed.
 add_library(poise_firmware_logic INTERFACE)
 add_library(poise::firmware_logic ALIAS poise_firmware_logic)
-target_include_directories(poise_firmware_logic INTERFACE ${PROJECT_SOURCE_DIR})
 
 find_program(POISE_AVR_GXX avr-g++)
 find_program(POISE_AVR_OBJCOPY avr-objcopy)
@@ -17,7 +16,7 @@ if(POISE_AVR_GXX AND POISE_AVR_OBJCOPY AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ma
     COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/firmware
     COMMAND ${POISE_AVR_GXX} -mmcu=atmega2560 -DF_CPU=16000000UL -std=gnu++11 -Os -Wall
             -Wextra -Werror -fno-exceptions -fno-rtti -ffunction-sections -fdata-sections
-            -Wl,--gc-sections -I${PROJECT_SOURCE_DIR}
+            -Wl,--gc-sections -I${POISE_INCLUDE_ROOT}/poise_firmware_logic
             ${CMAKE_CURRENT_SOURCE_DIR}/main_avr.cpp -o ${fw_elf}
     COMMAND ${POISE_AVR_OBJCOPY} -O ihex -R .eeprom ${fw_elf} ${fw_hex}
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/main_avr.cpp ${fw_headers}

@@ -1,7 +1,6 @@
 # HwRobot: the real robot behind RobotIo (current board, IMU, SSC-32 or Dynamixel), from YAML.
 add_library(poise_hw_robot STATIC hw_robot_config.cpp hw_robot.cpp link_health.cpp)
 add_library(poise::hw_robot ALIAS poise_hw_robot)
-target_include_directories(poise_hw_robot PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(poise_hw_robot
   PUBLIC poise::current_board poise::imu poise::ssc32 poise::dynamixel poise::serial
          poise::driver_io poise::rt poise::model

@@ -5,8 +5,7 @@
 # injector (drivers/faults), which every build has.
 add_library(poise_sim_rng INTERFACE)
 add_library(poise::sim_rng ALIAS poise_sim_rng)
-target_sources(poise_sim_rng INTERFACE FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}
-  FILES sim_rng.hpp)
+target_sources(poise_sim_rng PRIVATE sim_rng.hpp)
 
 if(POISE_WITH_SIM)
   find_package(mujoco REQUIRED)
@@ -20,9 +19,7 @@ if(POISE_WITH_SIM)
     sim_mjcf.cpp
     sim_robot.cpp)
   add_library(poise::sim ALIAS poise_sim)
-  target_include_directories(poise_sim PUBLIC ${PROJECT_SOURCE_DIR})
-  target_sources(poise_sim PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}
-    FILES supply_current.hpp)
+  target_sources(poise_sim PRIVATE supply_current.hpp)
   target_link_libraries(poise_sim PUBLIC poise::driver_io poise::rt poise::model poise::sim_rng
                         mujoco::mujoco
                         poise::yaml_fields

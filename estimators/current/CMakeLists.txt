@@ -2,5 +2,4 @@
 # calibration, saturation, the standing baseline (docs/estimation.md).
 add_library(poise_est_current STATIC current_converter.cpp standing_baseline.cpp)
 add_library(poise::est_current ALIAS poise_est_current)
-target_include_directories(poise_est_current PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(poise_est_current PUBLIC poise::driver_io PRIVATE poise::warnings)

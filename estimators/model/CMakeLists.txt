@@ -12,7 +12,6 @@ add_library(poise_model
   robot_model.cpp
 )
 add_library(poise::model ALIAS poise_model)
-target_include_directories(poise_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(poise_model
   PUBLIC Eigen3::Eigen poise::rt poise::driver_io
   PRIVATE PkgConfig::URDFDOM poise::yaml_fields poise::warnings)

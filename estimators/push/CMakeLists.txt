@@ -5,8 +5,7 @@ add_library(poise_est_push_config STATIC estimator_config.cpp lda_classifier.cpp
             logistic_training.cpp rule_classifier.cpp
             imu_only_detector.cpp)
 add_library(poise::est_push_config ALIAS poise_est_push_config)
-target_sources(poise_est_push_config PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}
-  FILES push_features.hpp)
+target_sources(poise_est_push_config PRIVATE push_features.hpp)
 target_link_libraries(poise_est_push_config PUBLIC poise::est_current poise::driver_io poise::rt
                       poise::estimate poise::model
                       Eigen3::Eigen PRIVATE poise::yaml_fields poise::warnings)
@@ -28,6 +27,5 @@ endif()
 # vocabulary, so the pipeline and the policy depend on these headers, not on the estimator.
 add_library(poise_estimate INTERFACE)
 add_library(poise::estimate ALIAS poise_estimate)
-target_sources(poise_estimate INTERFACE FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}
-  FILES estimate.hpp estimate_names.hpp estimator_stage.hpp tilt_orientation.hpp)
+target_sources(poise_estimate PRIVATE estimate.hpp estimate_names.hpp estimator_stage.hpp tilt_orientation.hpp)
 target_link_libraries(poise_estimate INTERFACE poise::driver_io)

@@ -22,8 +22,7 @@ target_link_libraries(poise_telemetry_types
 # The generated IDL headers are declared here, with the types, as this is the library that
 # passes their folder on (linking poise_telemetry_idl itself would compile its sources again).
 target_sources(poise_telemetry_types
-  PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}
-    FILES dds_error.hpp received_status.hpp telemetry_names.hpp telemetry_record.hpp
+  PRIVATE dds_error.hpp received_status.hpp telemetry_names.hpp telemetry_record.hpp
           telemetry_status.hpp
   PUBLIC FILE_SET idl_headers TYPE HEADERS BASE_DIRS ${CMAKE_CURRENT_BINARY_DIR}
     FILES ${CMAKE_CURRENT_BINARY_DIR}/poise_telemetry.h ${CMAKE_CURRENT_BINARY_DIR}/ros2_msgs.h)

@@ -17,8 +17,7 @@ add_library(poise_policy STATIC
   pose_table.cpp
   response_law.cpp)
 add_library(poise::policy ALIAS poise_policy)
-target_sources(poise_policy PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}
-  FILES imu_axes.hpp)
+target_sources(poise_policy PRIVATE imu_axes.hpp)
 target_link_libraries(poise_policy
   PUBLIC poise::rt poise::model poise::driver_io poise::estimate poise::policy_output
   PRIVATE poise::yaml_fields poise::warnings)
@@ -34,6 +33,5 @@ endif()
 # vocabulary, so the pipeline depends on these headers, not on the policy.
 add_library(poise_policy_output INTERFACE)
 add_library(poise::policy_output ALIAS poise_policy_output)
-target_sources(poise_policy_output INTERFACE FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}
-  FILES policy_names.hpp policy_output.hpp policy_stage.hpp transition_log.hpp)
+target_sources(poise_policy_output PRIVATE policy_names.hpp policy_output.hpp policy_stage.hpp transition_log.hpp)
 target_link_libraries(poise_policy_output INTERFACE poise::estimate poise::driver_io)

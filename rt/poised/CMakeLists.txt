@@ -12,12 +12,10 @@ endif()
 
 # The report's log of detected pushes, fed on the RT thread (a library of its own for its test).
 add_library(poise_push_event_log STATIC push_event_log.cpp)
-target_include_directories(poise_push_event_log PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(poise_push_event_log PUBLIC poise::estimate PRIVATE poise::warnings)
 
 # A cycle as telemetry sees it (records and events), shared with poise-export and poise-plot.
 add_library(poise_telemetry_fill STATIC telemetry_fill.cpp)
-target_include_directories(poise_telemetry_fill PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(poise_telemetry_fill PUBLIC poise::rt poise::pipeline poise_telemetry_types
   PRIVATE poise::warnings)
 

@@ -8,7 +8,6 @@ add_executable(poise_drivers_hw_tests
   test_dynamixel.cpp
   test_imu_i2c.cpp
   test_hw_robot.cpp)
-target_include_directories(poise_drivers_hw_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(poise_drivers_hw_tests PRIVATE
   poise::hw_robot poise::current_board poise::ssc32 poise::dynamixel poise::imu poise::serial poise::firmware_logic poise::alloc_counter
   poise::emu_devices GTest::gtest_main poise::warnings)
@@ -33,7 +32,6 @@ endif()
 # The simulated servos and the SSC-32 driver put the same pulse on every servo.
 if(POISE_WITH_SIM)
   add_executable(poise_servo_pulse_tests test_servo_pulse_sim_vs_ssc32.cpp)
-  target_include_directories(poise_servo_pulse_tests PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(poise_servo_pulse_tests PRIVATE poise::hw_robot poise::sim poise::model
                         poise::emu_devices GTest::gtest_main poise::warnings)
   target_compile_definitions(poise_servo_pulse_tests PRIVATE POISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -12,7 +12,6 @@ add_executable(test_ipc
   test_telemetry_cross_process.cpp
   test_telemetry_publisher.cpp
   test_telemetry_samples.cpp)
-target_include_directories(test_ipc PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(test_ipc PRIVATE ${_ipc_defs})
 target_link_libraries(test_ipc PRIVATE poise::telemetry poise::telemetry_sub poise_monitor_lib
   poise_telemetry_demo_record poise::alloc_counter GTest::gtest_main poise::warnings)
@@ -28,7 +27,6 @@ endif()
 # and the ROS 2 joint names.
 if(TARGET poised AND POISE_WITH_SIM)
   add_executable(test_ipc_poised test_poised_telemetry.cpp)
-  target_include_directories(test_ipc_poised PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(test_ipc_poised PRIVATE ${_ipc_defs}
     POISED_BIN="$<TARGET_FILE:poised>")
   target_link_libraries(test_ipc_poised PRIVATE poise::telemetry_sub GTest::gtest_main

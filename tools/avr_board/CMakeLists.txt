@@ -6,7 +6,6 @@ find_library(POISE_SIMAVR_LIB simavr)
 if(POISE_SIMAVR_INCLUDE AND POISE_SIMAVR_LIB AND TARGET poise-firmware)
   add_library(poise_avr_board STATIC avr_board.cpp)
   add_library(poise::avr_board ALIAS poise_avr_board)
-  target_include_directories(poise_avr_board PUBLIC ${PROJECT_SOURCE_DIR})
   target_include_directories(poise_avr_board SYSTEM PRIVATE ${POISE_SIMAVR_INCLUDE})
   target_link_libraries(poise_avr_board PUBLIC Threads::Threads
                         PRIVATE ${POISE_SIMAVR_LIB} poise::firmware_logic poise::warnings)

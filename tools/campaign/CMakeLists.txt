@@ -6,7 +6,6 @@ if(POISE_WITH_SIM AND TARGET poise::sim AND TARGET poise::est_push)
               controllers.cpp fault_campaign.cpp impulse_sweep.cpp svg_plot.cpp training.cpp
               trial.cpp)
   add_library(poise::campaign ALIAS poise_campaign)
-  target_include_directories(poise_campaign PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(poise_campaign PUBLIC poise::est_push poise::sim poise::policy poise::rt_tools
                         nlohmann_json::nlohmann_json Threads::Threads poise::faults poise_poised_setup
                         PRIVATE poise::yaml_fields poise_svg

@@ -3,7 +3,6 @@
 # simulated robot through them (only with POISE_WITH_SIM).
 add_library(poise_emu_devices INTERFACE)
 add_library(poise::emu_devices ALIAS poise_emu_devices)
-target_include_directories(poise_emu_devices INTERFACE ${PROJECT_SOURCE_DIR})
 target_link_libraries(poise_emu_devices INTERFACE poise::firmware_logic poise::dynamixel
                       Threads::Threads util)
 

@@ -19,8 +19,7 @@ add_library(poise_ga STATIC
   thesis_ga.cpp
   thread_evaluator.cpp)
 add_library(poise::ga ALIAS poise_ga)
-target_sources(poise_ga PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}
-  FILES batch_evaluator.hpp cli_number.hpp problem.hpp rng.hpp)
+target_sources(poise_ga PRIVATE batch_evaluator.hpp problem.hpp rng.hpp)
 target_link_libraries(poise_ga
   PUBLIC Eigen3::Eigen poise::rt
   PRIVATE Pagmo::pagmo TBB::tbb MPI::MPI_CXX nlohmann_json::nlohmann_json poise::rt_tools
@@ -42,7 +41,7 @@ if(TARGET poise_sim)
 endif()
 
 add_executable(poise-ga main.cpp)
-target_link_libraries(poise-ga PRIVATE poise_ga poise::warnings)
+target_link_libraries(poise-ga PRIVATE poise_ga poise::rt_tools poise::warnings)
 if(TARGET poise_sim)
   target_link_libraries(poise-ga PRIVATE poise_ga_poses)
   target_compile_definitions(poise-ga PRIVATE POISE_GA_WITH_POSES=1)

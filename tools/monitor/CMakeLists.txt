@@ -4,16 +4,14 @@ add_library(poise_monitor_lib STATIC
   cycle_csv_writer.cpp
   monitor_options.cpp
   monitor_view.cpp)
-target_sources(poise_monitor_lib PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}
-  FILES monitor_state.hpp)
+target_sources(poise_monitor_lib PRIVATE monitor_state.hpp)
 target_link_libraries(poise_monitor_lib PUBLIC poise::telemetry_sub
   PRIVATE poise::rt_tools poise::warnings)
 
 add_executable(poise-monitor monitor_main.cpp)
-target_link_libraries(poise-monitor PRIVATE poise_monitor_lib poise::warnings)
+target_link_libraries(poise-monitor PRIVATE poise_monitor_lib poise::rt_tools poise::warnings)
 
 add_library(poise_telemetry_demo_record STATIC demo_record.cpp)
-target_include_directories(poise_telemetry_demo_record PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(poise_telemetry_demo_record PUBLIC poise_telemetry_types
   PRIVATE poise::warnings)
 

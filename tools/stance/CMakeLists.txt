@@ -2,7 +2,6 @@
 if(POISE_WITH_SIM)
   find_package(nlohmann_json 3 REQUIRED)
   add_library(poise_stance STATIC stance_search.cpp)
-  target_include_directories(poise_stance PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(poise_stance PUBLIC poise::sim poise::policy
                         PRIVATE poise::yaml_fields poise::warnings)
   add_executable(poise-stance main.cpp)

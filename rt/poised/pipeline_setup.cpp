@@ -6,6 +6,17 @@
 
 namespace poise {
 
+rt::JointLimits joint_limits(const model::RobotModel& model) {
+  rt::JointLimits limits;
+  limits.n_joints = static_cast<uint16_t>(model.nq());
+  for (int j = 0; j < model.nq(); ++j) {
+    limits.q_min_rad[j] = model.joints[j].lower_rad;
+    limits.q_max_rad[j] = model.joints[j].upper_rad;
+    limits.v_max_radps[j] = model.joints[j].velocity_rad_s;
+  }
+  return limits;
+}
+
 rt::PipelineConfig make_pipeline_config(const PoisedConfig& cfg, const model::RobotModel& model,
                                         const est::EstimatorConfig& ecfg,
                                         const policy::PolicyJoints& joints) {
@@ -13,14 +24,9 @@ rt::PipelineConfig make_pipeline_config(const PoisedConfig& cfg, const model::Ro
   pc.rate_hz = cfg.rate_hz;
   pc.safety = cfg.safety;
   pc.health = cfg.health;
-  pc.limits.n_joints = static_cast<uint16_t>(model.nq());
+  pc.limits = joint_limits(model);
   const auto& standing = model.standing();
-  for (int j = 0; j < model.nq(); ++j) {
-    pc.limits.q_min_rad[j] = model.joints[j].lower_rad;
-    pc.limits.q_max_rad[j] = model.joints[j].upper_rad;
-    pc.limits.v_max_radps[j] = model.joints[j].velocity_rad_s;
-    pc.safe_stance_rad[j] = standing[j];
-  }
+  for (int j = 0; j < model.nq(); ++j) pc.safe_stance_rad[j] = standing[j];
   pc.channels.n_channels = ecfg.current.n_channels;
   for (int c = 0; c < ecfg.current.n_channels; ++c) {
     // The count the ADC shows for the servo's idle draw (ChannelCalibration::amps inverted).

@@ -15,6 +15,10 @@
 
 namespace poise {
 
+// The output limiter's limits: the robot model's joints (the URDF's within the servo's reach) and
+// velocity limits. poised's pipeline and poise-campaign's trials limit with these.
+rt::JointLimits joint_limits(const model::RobotModel& model);
+
 rt::PipelineConfig make_pipeline_config(const PoisedConfig& cfg, const model::RobotModel& model,
                                         const est::EstimatorConfig& ecfg,
                                         const policy::PolicyJoints& joints);

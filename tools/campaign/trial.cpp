@@ -13,6 +13,8 @@
 #include "estimators/push/push_estimator.hpp"
 #include "policy/balance/imu_pd_controller.hpp"
 #include "policy/balance/pose_controller.hpp"
+#include "rt/pipeline/output_limiter.hpp"
+#include "rt/poised/pipeline_setup.hpp"
 #include "tools/campaign/controllers.hpp"
 
 namespace poise::campaign {
@@ -61,6 +63,10 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
   imu_detector.init(ctx.est);
   ControllerContext cc{ctx.est.robot_yaml, ctx.model->standing(), ctx.campaign.policy_yaml};
   std::unique_ptr<PolicyStage> controller = make_controller(spec.controller, cc);
+  // Every command through the limiter poised's pipeline ends with, at the same limits, so a
+  // trial moves the joints as poised would.
+  rt::OutputLimiter limiter;
+  limiter.init(joint_limits(*ctx.model), ctx.est.robot_yaml);
 
   const auto period_ns = static_cast<int64_t>(std::llround(1e9 / ctx.campaign.rate_hz));
   const auto n_cycles = static_cast<int64_t>(std::llround(spec.length_s * ctx.campaign.rate_hz));
@@ -152,8 +158,7 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
       if (lifted && on == 3u) res.step_touchdown_ms = static_cast<double>(t - push_ns) * 1e-6;
     }
     cmd.t_ns = t;
-    cmd.n_joints = pout.n_joints;
-    cmd.q_rad = pout.q_target_rad;
+    limiter.apply(pout.q_target_rad, 1.0 / ctx.campaign.rate_hz, cmd);
     robot.write(t, cmd);
 
     const double t_s = static_cast<double>(t) * 1e-9;

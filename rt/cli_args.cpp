@@ -120,14 +120,15 @@ int64_t CliArgs::integer(const std::string& flag, int64_t fallback, int64_t lo,
   return x;
 }
 
-int run_program(const char* program, int (*run)(int argc, char** argv), int argc, char** argv) {
+int run_program(const char* program, int (*run)(int argc, char** argv), int argc, char** argv,
+                bool report) {
   try {
     return run(argc, argv);
   } catch (const ConfigError& e) {
-    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    if (report) std::fprintf(stderr, "%s: %s\n", program, e.what());
     return kExitBadInput;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    if (report) std::fprintf(stderr, "%s: %s\n", program, e.what());
     return kExitRuntime;
   }
 }

@@ -48,8 +48,11 @@ class CliArgs final {
 };
 
 // A program's main(): runs `run` and turns what it throws into the documented exit codes, with
-// the program's name before the message on stderr: a ConfigError (bad command line or
-// configuration) is 2, any other exception 1. Start-up only.
-int run_program(const char* program, int (*run)(int argc, char** argv), int argc, char** argv);
+// the program's name before the one-line message on stderr (`PROGRAM: FILE: FIELD: REASON`; the
+// usage is --help's alone): a ConfigError (bad command line or configuration) is 2, any other
+// exception 1. `report` false keeps the message back (an MPI rank other than the first, whose
+// message would repeat rank 0's). Start-up only.
+int run_program(const char* program, int (*run)(int argc, char** argv), int argc, char** argv,
+                bool report = true);
 
 }  // namespace poise

@@ -204,4 +204,16 @@ Fields Fields::operator[](std::size_t i) const {
   return Fields(n[i], file_, item(path_, i));
 }
 
+void require_same_robot(const std::string& file, const std::string& field, const std::string& path,
+                        const std::string& ref_file, const std::string& ref_path) {
+  std::error_code ec1, ec2;
+  const std::filesystem::path a = std::filesystem::weakly_canonical(path, ec1);
+  const std::filesystem::path b = std::filesystem::weakly_canonical(ref_path, ec2);
+  if (ec1 || ec2 || a != b) {
+    throw ConfigError(file, field,
+                      "names " + path + ", but the run's robot is " + ref_path + " (" + ref_file +
+                          "'s robot:): every part of a run reads the one robot description");
+  }
+}
+
 }  // namespace poise::yaml

@@ -160,4 +160,10 @@ class Fields {
   std::string file_, path_;
 };
 
+// A part's configuration names the robot description the run already loaded (from ref_file's
+// robot:), not one of its own: `path` (file's field) must be the same file as `ref_path`, else a
+// ConfigError naming both. One robot for every part of a run.
+void require_same_robot(const std::string& file, const std::string& field, const std::string& path,
+                        const std::string& ref_file, const std::string& ref_path);
+
 }  // namespace poise::yaml

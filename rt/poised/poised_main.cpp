@@ -34,6 +34,7 @@
 #include "rt/poised/poised_report.hpp"
 #include "rt/poised/push_event_log.hpp"
 #include "rt/poised/telemetry_fill.hpp"
+#include "rt/yaml_fields.hpp"
 #include "rt/rt_setup.hpp"
 #include "rt/timing_report.hpp"
 #include "rt/watchdog.hpp"
@@ -170,6 +171,7 @@ Robot open_robot(PoisedConfig& cfg, RunOptions& o, const CliArgs& args,
 #ifdef POISE_HAVE_SIM
     if (cfg.sim.empty()) throw ConfigError(cfg.file, "sim", "is needed for --driver sim");
     sim::SimConfig sc = sim::load_sim_config(cfg.sim);
+    yaml::require_same_robot(cfg.sim, "robot", sc.robot.file, cfg.file, cfg.robot);
     sc.mode = o.deterministic ? sim::SimMode::kLockstep : sim::SimMode::kRealTime;
     sc.seed = static_cast<uint64_t>(
         args.integer("--seed", static_cast<int64_t>(sc.seed), 0, INT64_MAX));
@@ -215,6 +217,7 @@ Stages make_stages(const PoisedConfig& cfg, const std::shared_ptr<const model::R
   Stages st;
   if (cfg.estimator.empty()) throw ConfigError(cfg.file, "estimator", "is missing");
   st.ecfg = est::load_estimator_config(cfg.estimator);
+  yaml::require_same_robot(cfg.estimator, "robot", st.ecfg.robot_yaml, cfg.file, cfg.robot);
   if (cfg.estimator_kind == "current") {
     auto e = std::make_unique<est::PushEstimator>();
     e->init(st.ecfg, model);
@@ -226,6 +229,7 @@ Stages make_stages(const PoisedConfig& cfg, const std::shared_ptr<const model::R
   }
   if (cfg.policy.empty()) throw ConfigError(cfg.file, "policy", "is missing");
   st.policy = policy::load_policy_setup(cfg.policy);
+  yaml::require_same_robot(cfg.policy, "robot", st.policy.cfg.robot_yaml, cfg.file, cfg.robot);
   const policy::PolicySetup& ps = st.policy;
   st.controller =
       policy::make_controller(cfg.controller, ps.joints, ps.table, ps.cfg, &*ps.robot);
@@ -572,62 +576,58 @@ int report_run(const PoisedConfig& cfg, const RunOptions& o, Robot& robot,
   return exit_code;
 }
 
-}  // namespace
-
 // Start-up (everything that allocates), the loop, then the report.
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   // Before any thread exists: small stacks, since mlockall locks each one whole.
   if (!rt::set_default_thread_stack()) std::fprintf(stderr, "poised: cannot set thread stacks\n");
-  try {
-    const CliArgs args(argc, argv,
-                       {.valued = {"--config", "--driver", "--rate", "--duration", "--cycles",
-                                   "--seed", "--push", "--controller", "--estimator", "--report",
-                                   "--record", "--input", "--fault"},
-                        .switches = {"--deterministic", "--no-telemetry"}});
-    if (args.help()) {
-      std::fputs(kHelp, stdout);
-      return kExitOk;
-    }
-    PoisedConfig cfg = load_poised_config(args.required("--config"));
-    RunOptions opts = read_run_options(args, cfg);
-    const auto model =
-        std::make_shared<const model::RobotModel>(model::load_robot_model(cfg.robot));
-    Robot robot = open_robot(cfg, opts, args, *model);
-    Stages stages = make_stages(cfg, model);
-    const rt::PipelineConfig pc = make_pipeline_config(cfg, *model, stages.ecfg,
-                                                       stages.policy.joints);
-    rt::MonotonicClock mono;
-    rt::VirtualClock virt(robot.replay ? robot.replay->clock_start_ns() : 0);
-    rt::LoopClock& clock = opts.deterministic ? static_cast<rt::LoopClock&>(virt) : mono;
-    add_faults(cfg, opts, *model, pc, clock, robot);
-    rt::Pipeline pipeline;
-    pipeline.init(pc, *robot.io, *stages.estimator, *stages.controller, cfg.file);
-
-    // Keep every non-RT thread (telemetry, recorder, watchdog, and Cyclone's own threads, which
-    // inherit the affinity of the thread that creates them) off the RT thread's CPU.
-    if (cfg.rt.cpu >= 0) rt::keep_off_cpu(cfg.rt.cpu);
-    const std::unique_ptr<Outputs> outputs = open_outputs(cfg, opts, *model, robot.seed);
-    const auto events = std::make_unique<PushEventLog>();
-    const auto transitions = std::make_unique<policy::TransitionLog>();  // for the report
-
-    const auto period_ns = static_cast<int64_t>(1e9 / cfg.rate_hz + 0.5);
-    rt::FixedRateLoop loop(clock, period_ns);
-
-    const RunResult result =
-        run_loop(cfg, opts, robot, pipeline, *outputs, *events, *transitions, loop, virt,
-                 period_ns);
-    if (outputs->publisher) outputs->publisher->stop();
-    const bool record_ok = outputs->recorder ? outputs->recorder->stop() : true;
-    std::vector<LinkCounter> final_counters;  // before deactivate: "connected" still says so
-    if (robot.owner) robot.owner->link_counters(final_counters);
-    robot.io->deactivate();
-    return report_run(cfg, opts, robot, pipeline, *events, *transitions, *outputs, loop, result,
-                      record_ok, final_counters);
-  } catch (const ConfigError& e) {
-    std::fprintf(stderr, "poised: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "poised: %s\n", e.what());
-    return kExitRuntime;
+  const CliArgs args(argc, argv,
+                     {.valued = {"--config", "--driver", "--rate", "--duration", "--cycles",
+                                 "--seed", "--push", "--controller", "--estimator", "--report",
+                                 "--record", "--input", "--fault"},
+                      .switches = {"--deterministic", "--no-telemetry"}});
+  if (args.help()) {
+    std::fputs(kHelp, stdout);
+    return kExitOk;
   }
+  PoisedConfig cfg = load_poised_config(args.required("--config"));
+  RunOptions opts = read_run_options(args, cfg);
+  const auto model =
+      std::make_shared<const model::RobotModel>(model::load_robot_model(cfg.robot));
+  Robot robot = open_robot(cfg, opts, args, *model);
+  Stages stages = make_stages(cfg, model);
+  const rt::PipelineConfig pc = make_pipeline_config(cfg, *model, stages.ecfg,
+                                                     stages.policy.joints);
+  rt::MonotonicClock mono;
+  rt::VirtualClock virt(robot.replay ? robot.replay->clock_start_ns() : 0);
+  rt::LoopClock& clock = opts.deterministic ? static_cast<rt::LoopClock&>(virt) : mono;
+  add_faults(cfg, opts, *model, pc, clock, robot);
+  rt::Pipeline pipeline;
+  pipeline.init(pc, *robot.io, *stages.estimator, *stages.controller, cfg.file);
+
+  // Keep every non-RT thread (telemetry, recorder, watchdog, and Cyclone's own threads, which
+  // inherit the affinity of the thread that creates them) off the RT thread's CPU.
+  if (cfg.rt.cpu >= 0) rt::keep_off_cpu(cfg.rt.cpu);
+  const std::unique_ptr<Outputs> outputs = open_outputs(cfg, opts, *model, robot.seed);
+  const auto events = std::make_unique<PushEventLog>();
+  const auto transitions = std::make_unique<policy::TransitionLog>();  // for the report
+
+  const auto period_ns = static_cast<int64_t>(1e9 / cfg.rate_hz + 0.5);
+  rt::FixedRateLoop loop(clock, period_ns);
+
+  const RunResult result =
+      run_loop(cfg, opts, robot, pipeline, *outputs, *events, *transitions, loop, virt,
+               period_ns);
+  if (outputs->publisher) outputs->publisher->stop();
+  const bool record_ok = outputs->recorder ? outputs->recorder->stop() : true;
+  std::vector<LinkCounter> final_counters;  // before deactivate: "connected" still says so
+  if (robot.owner) robot.owner->link_counters(final_counters);
+  robot.io->deactivate();
+  return report_run(cfg, opts, robot, pipeline, *events, *transitions, *outputs, loop, result,
+                    record_ok, final_counters);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return poise::run_program("poised", run, argc, argv);
 }

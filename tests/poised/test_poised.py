@@ -255,6 +255,31 @@ def bad_input_exits_2(poised, config, tmp):
         f.write(f"robot: {robot}\nrate: 100\n")
     p = run(poised, "--config", bad_yaml, expect=2)
     check("rate" in p.stderr and "unknown field" in p.stderr, p.stderr)
+    # A part configured for another robot description than poised's robot: is refused (file,
+    # field, reason), not run on a second robot: here the policy's, a copy of the robot YAML.
+    cfg_dir = os.path.dirname(os.path.abspath(config))
+    with open(robot) as f:
+        other = f.read().replace("urdf: tigerbot.urdf",
+                                 f"urdf: {cfg_dir}/robots/tigerbot/tigerbot.urdf")
+    other_robot = os.path.join(tmp, "other_robot.yaml")
+    with open(other_robot, "w") as f:
+        f.write(other)
+    with open(os.path.join(cfg_dir, "policy/poise.yaml")) as f:
+        policy = f.read().replace("robot: ../robots/tigerbot/tigerbot.yaml",
+                                  f"robot: {other_robot}")
+    policy = policy.replace("pose_table: pose_table.yaml",
+                            f"pose_table: {cfg_dir}/policy/pose_table.yaml")
+    policy_yaml = os.path.join(tmp, "policy.yaml")
+    with open(policy_yaml, "w") as f:
+        f.write(policy)
+    two_robots = os.path.join(tmp, "two_robots.yaml")
+    with open(two_robots, "w") as f:
+        f.write(f"robot: {robot}\nsim: {cfg_dir}/sim/tigerbot_sim.yaml\n"
+                f"estimator: {cfg_dir}/estimators/tigerbot_estimator.yaml\n"
+                f"policy: {policy_yaml}\ncontroller: passive\n")
+    p = run(poised, "--config", two_robots, "--driver", "sim", "--cycles", "10", "--no-telemetry",
+            expect=2)
+    check("policy.yaml: robot: " in p.stderr and "other_robot.yaml" in p.stderr, p.stderr)
     # A typo inside the rt: and safety: sections is named too, with its dotted path.
     for section, key in (("rt", "priorty: 80"), ("safety", "recover_hold: 0.5")):
         with open(bad_yaml, "w") as f:

@@ -21,23 +21,23 @@ void print_usage() {
       stdout);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  // Google Benchmark takes its own --benchmark_* flags (and prints the usage for --help, exit 0);
-  // whatever it leaves must be nothing, checked by the command-line reader every program uses.
-  benchmark::Initialize(&argc, argv, print_usage);
-  try {
-    const poise::CliArgs rest(argc, argv, {});
-    if (rest.help()) {
-      print_usage();
-      return poise::kExitOk;
-    }
-  } catch (const poise::ConfigError& e) {
-    std::fprintf(stderr, "poise-bench: %s\n", e.what());
-    return poise::kExitBadInput;
+// What Google Benchmark left of the command line must be nothing; then every benchmark.
+int run(int argc, char** argv) {
+  const poise::CliArgs rest(argc, argv, {});
+  if (rest.help()) {
+    print_usage();
+    return poise::kExitOk;
   }
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return poise::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Google Benchmark takes its own --benchmark_* flags (and prints the usage for --help, exit 0);
+  // whatever it leaves is checked by the command-line reader every program uses.
+  benchmark::Initialize(&argc, argv, print_usage);
+  return poise::run_program("poise-bench", run, argc, argv);
 }

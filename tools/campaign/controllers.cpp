@@ -2,6 +2,7 @@
 
 #include "policy/balance/make_controller.hpp"
 #include "rt/config_error.hpp"
+#include "rt/yaml_fields.hpp"
 
 namespace poise::campaign {
 
@@ -30,6 +31,8 @@ std::unique_ptr<PolicyStage> make_controller(const std::string& name,
     if (name != p) continue;
     // The policy's controllers (policy/balance/make_controller.hpp), with its own settings.
     const policy::PolicySetup s = policy::load_policy_setup(ctx.policy_yaml);
+    yaml::require_same_robot(ctx.policy_yaml, "robot", s.cfg.robot_yaml, "the estimator",
+                             ctx.robot_yaml);
     return policy::make_controller(name, s.joints, s.table, s.cfg, &*s.robot);
   }
   std::string known;

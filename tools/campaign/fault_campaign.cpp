@@ -22,6 +22,7 @@
 #include "rt/pipeline/pipeline.hpp"
 #include "rt/poised/pipeline_setup.hpp"
 #include "rt/poised/poised_config.hpp"
+#include "rt/yaml_fields.hpp"
 
 namespace poise::campaign {
 namespace {
@@ -156,6 +157,10 @@ std::vector<FaultTrial> run_fault_campaign(const FaultCampaignConfig& cfg) {
   s.est = est::load_estimator_config(s.poised.estimator);
   s.model = std::make_shared<const model::RobotModel>(model::load_robot_model(s.poised.robot));
   s.policy = policy::load_policy_setup(s.poised.policy);
+  const PoisedConfig& pc = s.poised;
+  yaml::require_same_robot(pc.sim, "robot", s.sim.robot.file, pc.file, pc.robot);
+  yaml::require_same_robot(pc.estimator, "robot", s.est.robot_yaml, pc.file, pc.robot);
+  yaml::require_same_robot(pc.policy, "robot", s.policy.cfg.robot_yaml, pc.file, pc.robot);
   s.pipeline = make_pipeline_config(s.poised, *s.model, s.est, s.policy.joints);
   s.timing = fault_timing(s.poised, *s.model, s.pipeline.channels.max_counts);
   s.controller = cfg.controller.empty() ? s.poised.controller : cfg.controller;

@@ -6,18 +6,19 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "drivers/sim/sim_config.hpp"
 #include "estimators/model/robot_model.hpp"
 #include "estimators/push/estimator_config.hpp"
+#include "rt/cli_args.hpp"
 #include "rt/config_error.hpp"
+#include "rt/yaml_fields.hpp"
 #include "tools/campaign/campaign_config.hpp"
 #include "tools/campaign/campaign_report.hpp"
 #include "tools/campaign/campaign_runner.hpp"
 #include "tools/campaign/controllers.hpp"
 #include "tools/campaign/fault_campaign.hpp"
-#include "rt/cli_args.hpp"
-#include <sstream>
 #include "tools/campaign/impulse_sweep.hpp"
 #include "tools/campaign/step_figure.hpp"
 #include "tools/campaign/svg_plot.hpp"
@@ -83,6 +84,9 @@ int run(int argc, char** argv) {
   ctx.est = est::load_estimator_config(cfg.estimator_yaml, cfg.train_out.empty(), cfg.trained_file);
   ctx.model =
       std::make_shared<const model::RobotModel>(model::load_robot_model(ctx.est.robot_yaml));
+  // The run's robot is the estimator's (its model); the simulator and the policy must name it.
+  yaml::require_same_robot(cfg.sim_yaml, "robot", ctx.sim.robot.file, cfg.estimator_yaml,
+                           ctx.est.robot_yaml);
   ctx.campaign = cfg;
   for (const std::string& c : cfg.controllers) {
     campaign::make_controller(c, {ctx.est.robot_yaml, ctx.model->standing(), cfg.policy_yaml});
@@ -207,14 +211,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const poise::ConfigError& e) {
-    std::fprintf(stderr, "poise-campaign: %s\n%s", e.what(), poise::campaign::usage().c_str());
-    return poise::kExitBadInput;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "poise-campaign: %s\n", e.what());
-    return poise::kExitRuntime;
-  }
-}
+int main(int argc, char** argv) { return poise::run_program("poise-campaign", run, argc, argv); }

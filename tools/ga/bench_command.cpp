@@ -1,6 +1,6 @@
 #include "tools/ga/bench_command.hpp"
 
-#include <charconv>
+#include <limits>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -10,7 +10,6 @@
 
 #include "rt/cli_args.hpp"
 #include "rt/config_error.hpp"
-#include "tools/ga/cli_number.hpp"
 
 namespace poise::ga {
 
@@ -69,9 +68,10 @@ BenchOptions parse_bench_options(const std::vector<std::string>& args) {
   const auto id = parse_test_function(v);
   if (!id) throw ConfigError(kWhere, "--function", "unknown function '" + v + "'");
   o.function = *id;
-  o.dim = parse_number<std::size_t>("--dim", a.required("--dim"));
-  if (o.dim < 1 || o.dim > 10000) throw ConfigError(kWhere, "--dim", "must be in 1..10000");
-  o.evals = parse_number<std::uint64_t>("--evals", a.required("--evals"));
+  a.required("--dim");
+  o.dim = static_cast<std::size_t>(a.integer("--dim", 0, 1, 10000));
+  a.required("--evals");
+  o.evals = static_cast<std::uint64_t>(a.integer("--evals", 0, 0, 1'000'000'000));
   v = a.required("--algo");
   o.algo = v;
   if (v != "thesis") {
@@ -80,39 +80,16 @@ BenchOptions parse_bench_options(const std::vector<std::string>& args) {
       throw ConfigError(kWhere, "--algo", "unknown algorithm '" + v + "' (thesis cmaes sga de pso)");
     }
   }
-  if (a.has("--seed")) o.seed = parse_number<std::uint64_t>("--seed", a.str("--seed", ""));
-  if (a.has("--repeat")) {
-    o.repeat = parse_number<std::size_t>("--repeat", a.str("--repeat", ""));
-    if (o.repeat < 1 || o.repeat > 10000) throw ConfigError(kWhere, "--repeat", "must be in 1..10000");
-  }
-  if (a.has("--threads")) {
-    o.threads = parse_number<std::size_t>("--threads", a.str("--threads", ""));
-    if (o.threads > 1024) throw ConfigError(kWhere, "--threads", "must be in 0..1024");
-  }
-  if (a.has("--bits")) {
-    o.ga.bits_per_parameter = parse_number<std::size_t>("--bits", a.str("--bits", ""));
-    if (o.ga.bits_per_parameter < 1 || o.ga.bits_per_parameter > 52) {
-      throw ConfigError(kWhere, "--bits", "must be in 1..52");
-    }
-  }
-  if (a.has("--mutation")) {
-    o.ga.mutation_rate = parse_number<double>("--mutation", a.str("--mutation", ""));
-    if (!(o.ga.mutation_rate >= 0.0 && o.ga.mutation_rate <= 1.0)) {
-      throw ConfigError(kWhere, "--mutation", "must be in [0, 1]");
-    }
-  }
-  if (a.has("--cost-us")) {
-    o.cost_us = parse_number<double>("--cost-us", a.str("--cost-us", ""));
-    if (!(o.cost_us >= 0.0 && o.cost_us <= 1e7)) {
-      throw ConfigError(kWhere, "--cost-us", "must be in [0, 1e7]");
-    }
-  }
-  if (a.has("--series-points")) {
-    o.series_points = parse_number<std::size_t>("--series-points", a.str("--series-points", ""));
-    if (o.series_points < 1 || o.series_points > 100000) {
-      throw ConfigError(kWhere, "--series-points", "must be in 1..100000");
-    }
-  }
+  o.seed = static_cast<std::uint64_t>(
+      a.integer("--seed", static_cast<int64_t>(o.seed), 0, std::numeric_limits<int64_t>::max()));
+  o.repeat = static_cast<std::size_t>(a.integer("--repeat", static_cast<int64_t>(o.repeat), 1, 10000));
+  o.threads = static_cast<std::size_t>(a.integer("--threads", static_cast<int64_t>(o.threads), 0, 1024));
+  o.ga.bits_per_parameter = static_cast<std::size_t>(
+      a.integer("--bits", static_cast<int64_t>(o.ga.bits_per_parameter), 1, 52));
+  o.ga.mutation_rate = a.real("--mutation", o.ga.mutation_rate, 0.0, 1.0);
+  o.cost_us = a.real("--cost-us", o.cost_us, 0.0, 1e7);
+  o.series_points = static_cast<std::size_t>(
+      a.integer("--series-points", static_cast<int64_t>(o.series_points), 1, 100000));
   o.json_path = a.str("--json", o.json_path);
   if (o.evals < o.ga.population || o.evals > 1000000000ULL) {
     throw ConfigError(kWhere, "--evals",

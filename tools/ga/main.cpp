@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "rt/cli_args.hpp"
 #include "rt/config_error.hpp"
 #include "tools/ga/bench_command.hpp"
 #include "tools/ga/mpi_evaluator.hpp"
@@ -27,61 +28,59 @@ std::string usage() {
 #endif
 }
 
+// The ranks' session, opened by main before anything else (MPI_Init takes argc and argv).
+poise::ga::MpiSession* g_mpi = nullptr;
+
+int run(int argc, char** argv) {
+  poise::ga::MpiSession& mpi = *g_mpi;
+  const bool root = mpi.rank() == 0;
+  if (argc < 2) {
+    throw poise::ConfigError("command line", "subcommand", "missing (bench, poses, render, plot)");
+  }
+  const std::string command = argv[1];
+  const std::vector<std::string> args(argv + 2, argv + argc);
+  // Each subcommand's flags are read by the one command-line reader (rt/cli_args);
+  // `poise-ga --help` and `poise-ga SUBCOMMAND --help` print the usage.
+  const auto help = [&] {
+    if (root) std::cout << usage();
+    return poise::kExitOk;
+  };
+  if (command == "--help" || command == "-h") return help();
+  if (command == "bench") {
+    const auto o = poise::ga::parse_bench_options(args);
+    return o.help ? help() : poise::ga::run_bench(o, mpi);
+  }
+  if (command == "plot") {
+    const auto o = poise::ga::parse_plot_options(args);
+    if (o.help) return help();
+    return root ? poise::ga::run_plot(o) : poise::kExitOk;
+  }
+#if POISE_GA_WITH_POSES
+  if (command == "poses") {
+    const auto o = poise::ga::parse_poses_options(args);
+    return o.help ? help() : poise::ga::run_poses(o, mpi);
+  }
+  if (command == "render") {
+    const auto o = poise::ga::parse_render_options(args);
+    if (o.help) return help();
+    if (!root) return poise::kExitOk;  // one picture set, not one a rank
+    return poise::ga::run_render(o);
+  }
+#else
+  if (command == "poses" || command == "render") {
+    throw poise::ConfigError("command line", command,
+                             "not in this build: it needs the simulator (POISE_WITH_SIM)");
+  }
+#endif
+  throw poise::ConfigError("command line", "subcommand",
+                           "unknown '" + command + "' (bench, poses, render, plot)");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   poise::ga::MpiSession mpi(&argc, &argv);
-  const bool root = mpi.rank() == 0;
-  try {
-    if (argc < 2) {
-      throw poise::ConfigError("command line", "subcommand",
-                               "missing (bench, poses, render, plot)");
-    }
-    const std::string command = argv[1];
-    const std::vector<std::string> args(argv + 2, argv + argc);
-    if (command == "--help" || command == "-h") {
-      if (root) std::cout << usage();
-      return poise::kExitOk;
-    }
-    // Each subcommand's flags are read by the one command-line reader (rt/cli_args);
-    // `poise-ga SUBCOMMAND --help` prints the usage.
-    const auto help = [&] {
-      if (root) std::cout << usage();
-      return poise::kExitOk;
-    };
-    if (command == "bench") {
-      const auto o = poise::ga::parse_bench_options(args);
-      return o.help ? help() : poise::ga::run_bench(o, mpi);
-    }
-    if (command == "plot") {
-      const auto o = poise::ga::parse_plot_options(args);
-      if (o.help) return help();
-      return root ? poise::ga::run_plot(o) : poise::kExitOk;
-    }
-#if POISE_GA_WITH_POSES
-    if (command == "poses") {
-      const auto o = poise::ga::parse_poses_options(args);
-      return o.help ? help() : poise::ga::run_poses(o, mpi);
-    }
-    if (command == "render") {
-      const auto o = poise::ga::parse_render_options(args);
-      if (o.help) return help();
-      if (!root) return poise::kExitOk;  // one picture set, not one a rank
-      return poise::ga::run_render(o);
-    }
-#else
-    if (command == "poses" || command == "render") {
-      throw poise::ConfigError("command line", command,
-                               "not in this build: it needs the simulator (POISE_WITH_SIM)");
-    }
-#endif
-    throw poise::ConfigError("command line", "subcommand",
-                             "unknown '" + command + "' (bench, poses, render, plot)");
-  } catch (const poise::ConfigError& e) {
-    if (root) std::cerr << "poise-ga: " << e.what() << "\n" << usage();
-    return poise::kExitBadInput;
-  } catch (const std::exception& e) {
-    if (root) std::cerr << "poise-ga: " << e.what() << "\n";
-    return poise::kExitRuntime;
-  }
+  g_mpi = &mpi;
+  // Every rank fails alike; rank 0 says why.
+  return poise::run_program("poise-ga", run, argc, argv, mpi.rank() == 0);
 }

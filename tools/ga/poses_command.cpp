@@ -4,7 +4,7 @@
 #include <oneapi/tbb/task_arena.h>
 #include <unistd.h>
 
-#include <charconv>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -19,7 +19,6 @@
 #include "policy/balance/pose_table.hpp"
 #include "rt/cli_args.hpp"
 #include "rt/config_error.hpp"
-#include "tools/ga/cli_number.hpp"
 #include "tools/ga/convergence_trace.hpp"
 #include "tools/ga/pagmo_optimiser.hpp"
 #include "tools/ga/policy_table_entry.hpp"
@@ -237,38 +236,25 @@ PosesOptions parse_poses_options(const std::vector<std::string>& args) {
     }
     o.algo = v;
   }
-  if (a.has("--evals")) o.evals = parse_number<std::uint64_t>("--evals", a.str("--evals", ""));
-  if (a.has("--seed")) o.seed = parse_number<std::uint64_t>("--seed", a.str("--seed", ""));
-  if (a.has("--settle-s")) {
-    o.settle_s = parse_number<double>("--settle-s", a.str("--settle-s", ""));
-    if (!(*o.settle_s >= 0.0 && *o.settle_s <= 60.0)) {
-      throw ConfigError(kWhere, "--settle-s", "must be in [0, 60]");
-    }
+  if (a.has("--evals")) o.evals = static_cast<std::uint64_t>(a.integer("--evals", 0, 1, 1'000'000'000));
+  if (a.has("--seed")) {
+    o.seed = static_cast<std::uint64_t>(
+        a.integer("--seed", 0, 0, std::numeric_limits<int64_t>::max()));
   }
+  if (a.has("--settle-s")) o.settle_s = a.real("--settle-s", 0.0, 0.0, 60.0);
   if (a.has("--cmaes-sigma0")) {
-    o.cmaes_sigma0 = parse_number<double>("--cmaes-sigma0", a.str("--cmaes-sigma0", ""));
-    if (!(*o.cmaes_sigma0 > 0.0 && *o.cmaes_sigma0 <= 1.0)) {
+    o.cmaes_sigma0 = a.real("--cmaes-sigma0", 0.0, 0.0, 1.0);
+    if (!(*o.cmaes_sigma0 > 0.0)) {
       throw ConfigError(kWhere, "--cmaes-sigma0", "must be in (0, 1]");
     }
   }
-  if (a.has("--cmaes-population")) {
-    o.cmaes_population =
-        parse_number<std::size_t>("--cmaes-population", a.str("--cmaes-population", ""));
-    if (*o.cmaes_population < 5 || *o.cmaes_population > 1000) {
-      throw ConfigError(kWhere, "--cmaes-population", "must be in 5..1000");
-    }
-  }
+  if (a.has("--cmaes-population"))
+    o.cmaes_population = static_cast<std::size_t>(a.integer("--cmaes-population", 0, 5, 1000));
   if (a.has("--cmaes-initial-sample")) {
     o.cmaes_initial_sample =
-        parse_number<std::size_t>("--cmaes-initial-sample", a.str("--cmaes-initial-sample", ""));
-    if (*o.cmaes_initial_sample > 100000) {
-      throw ConfigError(kWhere, "--cmaes-initial-sample", "must be <= 1e5");
-    }
+        static_cast<std::size_t>(a.integer("--cmaes-initial-sample", 0, 0, 100000));
   }
-  if (a.has("--threads")) {
-    o.threads = parse_number<std::size_t>("--threads", a.str("--threads", ""));
-    if (o.threads > 1024) throw ConfigError(kWhere, "--threads", "must be in 0..1024");
-  }
+  o.threads = static_cast<std::size_t>(a.integer("--threads", static_cast<int64_t>(o.threads), 0, 1024));
   o.cells = a.list("--cells");
   return o;
 }

@@ -1,6 +1,5 @@
 #include "tools/ga/render_command.hpp"
 
-#include <charconv>
 #include <filesystem>
 #include <iostream>
 #include <set>
@@ -20,16 +19,6 @@ namespace {
 
 constexpr const char* kWhere = "command line";
 
-int parse_size(const std::string& flag, const std::string& text) {
-  int v = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
-  if (ec != std::errc() || ptr != end || v < 16 || v > 2048) {
-    throw ConfigError(kWhere, flag, "'" + text + "' is not a size in 16..2048");
-  }
-  return v;
-}
-
 }  // namespace
 
 std::string render_usage() {
@@ -48,8 +37,8 @@ RenderOptions parse_render_options(const std::vector<std::string>& args) {
   o.config_path = a.required("--config");
   o.poses_path = a.required("--poses");
   o.out_dir = a.required("--out");
-  if (a.has("--width")) o.view_width = parse_size("--width", a.str("--width", ""));
-  if (a.has("--height")) o.view_height = parse_size("--height", a.str("--height", ""));
+  o.view_width = static_cast<int>(a.integer("--width", o.view_width, 16, 2048));
+  o.view_height = static_cast<int>(a.integer("--height", o.view_height, 16, 2048));
   o.entries = a.list("--entries");
   return o;
 }

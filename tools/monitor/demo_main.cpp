@@ -21,7 +21,6 @@
 #include <thread>
 #include <vector>
 
-#include "ipc/telemetry/dds_error.hpp"
 #include "ipc/telemetry/telemetry_config.hpp"
 #include "ipc/telemetry/telemetry_publisher.hpp"
 #include "rt/cli_args.hpp"
@@ -202,17 +201,13 @@ int run(const Options& o) {
   return poise::kExitOk;
 }
 
+int run_cli(int argc, char** argv) {
+  const std::optional<Options> o = parse(argc, argv);
+  return o ? run(*o) : poise::kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    const std::optional<Options> o = parse(argc, argv);
-    return o ? run(*o) : poise::kExitOk;
-  } catch (const poise::ConfigError& e) {
-    std::cerr << "poise-telemetry-demo: " << e.what() << "\n" << kUsage;
-    return poise::kExitBadInput;
-  } catch (const poise::DdsError& e) {
-    std::cerr << "poise-telemetry-demo: " << e.what() << "\n";
-    return poise::kExitRuntime;
-  }
+  return poise::run_program("poise-telemetry-demo", run_cli, argc, argv);
 }

@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "ipc/telemetry/dds_error.hpp"
 #include "ipc/telemetry/telemetry_event.hpp"
 #include "ipc/telemetry/telemetry_subscriber.hpp"
+#include "rt/cli_args.hpp"
 #include "rt/config_error.hpp"
 #include "tools/monitor/cycle_csv_writer.hpp"
 #include "tools/monitor/monitor_options.hpp"
@@ -152,21 +152,17 @@ int run(const poise::MonitorOptions& o) {
   return poise::kExitOk;
 }
 
+int run_cli(int argc, char** argv) {
+  const poise::MonitorOptions o = poise::parse_monitor_options(argc, argv);
+  if (o.help) {
+    std::cout << poise::kMonitorUsage;
+    return poise::kExitOk;
+  }
+  return run(o);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    const poise::MonitorOptions o = poise::parse_monitor_options(argc, argv);
-    if (o.help) {
-      std::cout << poise::kMonitorUsage;
-      return poise::kExitOk;
-    }
-    return run(o);
-  } catch (const poise::ConfigError& e) {
-    std::cerr << "poise-monitor: " << e.what() << "\n" << poise::kMonitorUsage;
-    return poise::kExitBadInput;
-  } catch (const poise::DdsError& e) {
-    std::cerr << "poise-monitor: " << e.what() << "\n";
-    return poise::kExitRuntime;
-  }
+  return poise::run_program("poise-monitor", run_cli, argc, argv);
 }

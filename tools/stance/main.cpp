@@ -35,57 +35,49 @@ constexpr const char* kUsage =
     "  reports the saving against the default stance (docs/policy.md, \"Standing cheaply\").\n"
     "  Exit 0: a stable stance found; 1: none; 2: bad input.\n";
 
+int run(int argc, char** argv) {
+  const poise::CliArgs args(argc, argv,
+                            {.valued = {"--config", "--json"}, .switches = {"--quick"}});
+  if (args.help()) {
+    std::cout << kUsage;
+    return poise::kExitOk;
+  }
+  const std::string config = args.required("--config");
+  const std::string json_out = args.required("--json");
+  const bool quick = args.has("--quick");
+  poise::stance::StanceSearchConfig cfg = poise::stance::load_stance_search_config(config);
+  if (quick) cfg.grid = {3, 2, 2, 1}, cfg.refine_rounds = 1, cfg.finalists = 2;
+  poise::stance::StanceSearch search(cfg);
+  poise::stance::StanceEval best, standard;
+  const auto all = search.run(best, standard);
+  const double saving_sensed =
+      standard.sensed_A > 0 ? 1.0 - best.sensed_A / standard.sensed_A : 0.0;
+  const double saving_total = standard.total_A > 0 ? 1.0 - best.total_A / standard.total_A : 0.0;
+  nlohmann::json j;
+  j["config"] = config;
+  j["evaluations"] = search.evaluations();
+  j["default"] = to_json(standard);
+  j["best"] = to_json(best);
+  j["saving_sensed_pct"] = 100.0 * saving_sensed;
+  j["saving_total_pct"] = 100.0 * saving_total;
+  j["goal_pct"] = 30.0;
+  j["goal_met"] = best.pushes_ok && saving_sensed >= 0.30;
+  for (const auto& e : all) j["candidates"].push_back(to_json(e));
+  std::ofstream(json_out) << j.dump(2) << "\n";
+  std::printf("default stance: %.3f A sensed (%.3f A all servos)\n", standard.sensed_A,
+              standard.total_A);
+  std::printf(
+      "cheapest stable stance: %.3f A sensed (%.3f A all servos), knee %.3f ankle %+.3f hip "
+      "%+.3f width %.3f rad%s\n",
+      best.sensed_A, best.total_A, best.p[0], best.p[1], best.p[2], best.p[3],
+      best.pushes_ok ? "" : " (FAILED the check pushes)");
+  std::printf("saving: %.1f %% sensed, %.1f %% all servos (goal 30 %%), %d evaluations\n",
+              100.0 * saving_sensed, 100.0 * saving_total, search.evaluations());
+  return best.stable ? poise::kExitOk : poise::kExitRuntime;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string config, json_out;
-  bool quick = false;
-  try {
-    const poise::CliArgs args(argc, argv,
-                              {.valued = {"--config", "--json"}, .switches = {"--quick"}});
-    if (args.help()) {
-      std::cout << kUsage;
-      return poise::kExitOk;
-    }
-    config = args.required("--config");
-    json_out = args.required("--json");
-    quick = args.has("--quick");
-  } catch (const poise::ConfigError& e) {
-    std::cerr << "poise-stance: " << e.what() << "\n" << kUsage;
-    return poise::kExitBadInput;
-  }
-  try {
-    poise::stance::StanceSearchConfig cfg = poise::stance::load_stance_search_config(config);
-    if (quick) cfg.grid = {3, 2, 2, 1}, cfg.refine_rounds = 1, cfg.finalists = 2;
-    poise::stance::StanceSearch search(cfg);
-    poise::stance::StanceEval best, standard;
-    const auto all = search.run(best, standard);
-    const double saving_sensed =
-        standard.sensed_A > 0 ? 1.0 - best.sensed_A / standard.sensed_A : 0.0;
-    const double saving_total = standard.total_A > 0 ? 1.0 - best.total_A / standard.total_A : 0.0;
-    nlohmann::json j;
-    j["config"] = config;
-    j["evaluations"] = search.evaluations();
-    j["default"] = to_json(standard);
-    j["best"] = to_json(best);
-    j["saving_sensed_pct"] = 100.0 * saving_sensed;
-    j["saving_total_pct"] = 100.0 * saving_total;
-    j["goal_pct"] = 30.0;
-    j["goal_met"] = best.pushes_ok && saving_sensed >= 0.30;
-    for (const auto& e : all) j["candidates"].push_back(to_json(e));
-    std::ofstream(json_out) << j.dump(2) << "\n";
-    std::printf("default stance: %.3f A sensed (%.3f A all servos)\n", standard.sensed_A,
-                standard.total_A);
-    std::printf(
-        "cheapest stable stance: %.3f A sensed (%.3f A all servos), knee %.3f ankle %+.3f hip "
-        "%+.3f width %.3f rad%s\n",
-        best.sensed_A, best.total_A, best.p[0], best.p[1], best.p[2], best.p[3],
-        best.pushes_ok ? "" : " (FAILED the check pushes)");
-    std::printf("saving: %.1f %% sensed, %.1f %% all servos (goal 30 %%), %d evaluations\n",
-                100.0 * saving_sensed, 100.0 * saving_total, search.evaluations());
-    return best.stable ? poise::kExitOk : poise::kExitRuntime;
-  } catch (const poise::ConfigError& e) {
-    std::cerr << "poise-stance: " << e.what() << "\n";
-    return poise::kExitBadInput;
-  }
+  return poise::run_program("poise-stance", run, argc, argv);
 }

@@ -34,80 +34,76 @@ Without CAP_SYS_NICE / CAP_IPC_LOCK the loop runs on the normal scheduler and sa
 Exit codes: 0 ok, 1 runtime failure, 2 bad command line.
 )";
 
+int run(int argc, char** argv) {
+  using namespace poise;
+  CliArgs args(argc, argv,
+               {.valued = {"--rate", "--duration", "--json", "--priority", "--cpu", "--workload"},
+                .switches = {"--no-mlock", "--virtual"}});
+  if (args.help()) {
+    std::fputs(kHelp, stdout);
+    return kExitOk;
+  }
+  const double rate_hz = args.real("--rate", 0, rt::kMinRateHz, rt::kMaxRateHz);
+  if (!args.has("--rate")) throw ConfigError("command line", "--rate", "is required");
+  const double duration_s = args.real("--duration", 0, 1e-3, 86400.0);
+  if (!args.has("--duration")) throw ConfigError("command line", "--duration", "is required");
+  const std::string json_path = args.required("--json");
+  rt::RtConfig rtc;
+  rtc.priority = static_cast<int>(args.integer("--priority", 80, 0, 1 << 20));
+  rtc.cpu = static_cast<int>(args.integer("--cpu", -1, -1, 1 << 20));
+  rtc.lock_memory = !args.has("--no-mlock");
+  rt::validate_rt_config(rtc, "command line");
+  const int workload = static_cast<int>(args.integer("--workload", 100, 0, 1'000'000));
+  const bool virtual_time = args.has("--virtual");
+
+  const auto period_ns = static_cast<int64_t>(1e9 / rate_hz + 0.5);
+  const auto cycles = static_cast<uint64_t>(duration_s * rate_hz + 0.5);
+
+  rt::MonotonicClock mono;
+  rt::VirtualClock virt;
+  rt::LoopClock& clock = virtual_time ? static_cast<rt::LoopClock&>(virt) : mono;
+  rt::FixedRateLoop loop(clock, period_ns);
+  tools::SyntheticWorkload work(workload);
+  rt::RtStatus status;
+  uint64_t allocations = 0;
+  double sink = 0;
+
+  std::thread rt_thread([&] {
+    status = rt::apply_rt_config(rtc);
+    rt::AllocScope scope;  // everything after start-up counts
+    loop.run(cycles, [&](const rt::CycleInfo&) {
+      sink += work.step();
+      return true;
+    });
+    allocations = scope.allocations();
+  });
+  rt_thread.join();
+  if (status.degraded) std::fprintf(stderr, "poise-timing: %s\n", status.message.c_str());
+
+  nlohmann::json report;
+  report["tool"] = "poise-timing";
+  report["duration_s"] = duration_s;
+  report["virtual_clock"] = virtual_time;
+  report["workload_iterations"] = workload;
+  rt::add_loop_report(report, loop.stats(), status, rate_hz);
+  report["heap_allocations_in_loop"] = allocations;
+  report["checksum"] = sink;
+  if (json_path == "-") {
+    std::cout << report.dump(2) << "\n";
+  } else {
+    std::ofstream out(json_path);
+    if (!out) throw ConfigError(json_path, "--json", "cannot open for writing");
+    out << report.dump(2) << "\n";
+    if (!out) {
+      std::fprintf(stderr, "poise-timing: writing %s failed\n", json_path.c_str());
+      return kExitRuntime;
+    }
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  using namespace poise;
-  try {
-    CliArgs args(argc, argv,
-                 {.valued = {"--rate", "--duration", "--json", "--priority", "--cpu", "--workload"},
-                  .switches = {"--no-mlock", "--virtual"}});
-    if (args.help()) {
-      std::fputs(kHelp, stdout);
-      return kExitOk;
-    }
-    const double rate_hz = args.real("--rate", 0, rt::kMinRateHz, rt::kMaxRateHz);
-    if (!args.has("--rate")) throw ConfigError("command line", "--rate", "is required");
-    const double duration_s = args.real("--duration", 0, 1e-3, 86400.0);
-    if (!args.has("--duration")) throw ConfigError("command line", "--duration", "is required");
-    const std::string json_path = args.required("--json");
-    rt::RtConfig rtc;
-    rtc.priority = static_cast<int>(args.integer("--priority", 80, 0, 1 << 20));
-    rtc.cpu = static_cast<int>(args.integer("--cpu", -1, -1, 1 << 20));
-    rtc.lock_memory = !args.has("--no-mlock");
-    rt::validate_rt_config(rtc, "command line");
-    const int workload = static_cast<int>(args.integer("--workload", 100, 0, 1'000'000));
-    const bool virtual_time = args.has("--virtual");
-
-    const auto period_ns = static_cast<int64_t>(1e9 / rate_hz + 0.5);
-    const auto cycles = static_cast<uint64_t>(duration_s * rate_hz + 0.5);
-
-    rt::MonotonicClock mono;
-    rt::VirtualClock virt;
-    rt::LoopClock& clock = virtual_time ? static_cast<rt::LoopClock&>(virt) : mono;
-    rt::FixedRateLoop loop(clock, period_ns);
-    tools::SyntheticWorkload work(workload);
-    rt::RtStatus status;
-    uint64_t allocations = 0;
-    double sink = 0;
-
-    std::thread rt_thread([&] {
-      status = rt::apply_rt_config(rtc);
-      rt::AllocScope scope;  // everything after start-up counts
-      loop.run(cycles, [&](const rt::CycleInfo&) {
-        sink += work.step();
-        return true;
-      });
-      allocations = scope.allocations();
-    });
-    rt_thread.join();
-    if (status.degraded) std::fprintf(stderr, "poise-timing: %s\n", status.message.c_str());
-
-    nlohmann::json report;
-    report["tool"] = "poise-timing";
-    report["duration_s"] = duration_s;
-    report["virtual_clock"] = virtual_time;
-    report["workload_iterations"] = workload;
-    rt::add_loop_report(report, loop.stats(), status, rate_hz);
-    report["heap_allocations_in_loop"] = allocations;
-    report["checksum"] = sink;
-    if (json_path == "-") {
-      std::cout << report.dump(2) << "\n";
-    } else {
-      std::ofstream out(json_path);
-      if (!out) throw ConfigError(json_path, "--json", "cannot open for writing");
-      out << report.dump(2) << "\n";
-      if (!out) {
-        std::fprintf(stderr, "poise-timing: writing %s failed\n", json_path.c_str());
-        return kExitRuntime;
-      }
-    }
-    return kExitOk;
-  } catch (const ConfigError& e) {
-    std::fprintf(stderr, "poise-timing: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "poise-timing: %s\n", e.what());
-    return kExitRuntime;
-  }
+  return poise::run_program("poise-timing", run, argc, argv);
 }

@@ -62,6 +62,14 @@ void support_split(const RobotModel& model, RobotData& data, const Eigen::Matrix
       data.split_clamped = (w_right != t);
       break;
     }
+    case Support::kNone:
+      // The stand carries the weight at the pelvis: no ground reaction on either foot.
+      data.load_share = {0.0, 0.0};
+      for (size_t s = 0; s < 2; ++s) {
+        data.f_P_ground[s].setZero();
+        data.n_P_ground[s].setZero();
+      }
+      return;
   }
   data.load_share = {1.0 - w_right, w_right};
   const Eigen::Vector3d Mg_P = model.mass_kg * kGravity_m_s2 * -R_WP.row(2).transpose();

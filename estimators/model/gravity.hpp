@@ -38,6 +38,7 @@ enum class Support : uint8_t {
   kRightFoot,    // single support on the right foot
   kDoubleByCom,  // both feet, share by the COM's position between them (the lever rule)
   kDoubleEqual,  // both feet, half each (the thesis's assumption, kept for comparison)
+  kNone,         // neither: the pelvis held (the robot in a stand, its legs hanging)
 };
 
 // data.mc_subtree_P and data.p_P_com from data.X_PL (call forward_kinematics first).

@@ -19,7 +19,7 @@ struct RobotData {
   Eigen::Vector3d p_P_com = Eigen::Vector3d::Zero();
   // support_split: sole centres in P, and the share of the weight each foot carries.
   std::array<Eigen::Vector3d, 2> p_P_sole{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-  std::array<double, 2> load_share{0.5, 0.5};  // kLeft, kRight; sums to 1
+  std::array<double, 2> load_share{0.5, 0.5};  // kLeft, kRight; sums to 1 (0, 0 in a stand)
   // True when the COM's projection fell outside the segment between the soles and the share
   // was clamped to one foot (the robot is tipping over that foot's edge).
   bool split_clamped = false;

@@ -139,7 +139,7 @@ RobotModel load_robot_model(const std::string& yaml_path) {
   const yaml::Fields root = yaml::Fields::load(yaml_path);
   if (!root.node().IsMap()) root.fail("document", "must be a mapping");
   root.known({"robot", "urdf", "root_link", "imu_link", "feet", "servo", "joints", "held_servos",
-              "current_sense", "poses"});
+              "current_sense", "poses", "calibration"});
   m.robot_name = root.get<std::string>("robot", "");
   const auto urdf_rel = root.get<std::string>("urdf");
   const fs::path urdf_path = fs::path(urdf_rel).is_absolute()
@@ -476,6 +476,8 @@ RobotModel load_robot_model(const std::string& yaml_path) {
     c.joint = m.joint_index(name);
     if (c.joint < 0) ch[k].fail("joint", "unknown joint " + name);
     if (!sensed.insert(c.joint).second) ch[k].fail("joint", name + " is sensed twice");
+    c.torque_constant_Nm_per_A = cal.torque_constant_Nm_per_A;
+    c.idle_A = cal.idle_A;
     m.current_channels.push_back(c);
   }
 
@@ -497,7 +499,106 @@ RobotModel load_robot_model(const std::string& yaml_path) {
     m.poses[pname] = std::move(q);
   });
   if (!m.poses.count("standing")) throw ConfigError(yaml_path, "poses.standing", "missing");
+
+  // ---- the measured calibration, if this robot has one ----
+  if (root.has("calibration")) {
+    const std::string cal_path = root.file_path("calibration");
+    if (!fs::is_regular_file(cal_path)) {
+      throw ConfigError(yaml_path, "calibration", "file not found: " + cal_path);
+    }
+    apply_calibration_file(m, cal_path);
+  }
   return m;
+}
+
+Eigen::Matrix3d rotation_from_rpy(const Eigen::Vector3d& rpy_rad) {
+  return (Eigen::AngleAxisd(rpy_rad.z(), Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(rpy_rad.y(), Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(rpy_rad.x(), Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+Eigen::Vector3d rpy_from_rotation(const Eigen::Matrix3d& R) {
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  return {std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0))};
+}
+
+void apply_calibration_file(RobotModel& m, const std::string& path) {
+  const yaml::Fields root = yaml::Fields::load(path);
+  if (!root.node().IsMap()) root.fail("document", "must be a mapping");
+  root.known({"robot", "current_channels", "imu", "servo_signs_checked"});
+  const auto robot = root.get<std::string>("robot");
+  if (robot != m.robot_name) {
+    root.fail("robot", "is '" + robot + "', but " + m.yaml_path + " describes '" + m.robot_name +
+                           "' (a calibration file belongs to one robot)");
+  }
+  m.calibration_path = path;
+  if (root.has("current_channels")) {
+    const yaml::Fields ch = root.list("current_channels");
+    std::set<int> seen;
+    for (size_t k = 0; k < ch.size(); ++k) {
+      const yaml::Fields e = ch[k];
+      e.known({"channel", "joint", "offset_counts", "noise_counts", "torque_constant_Nm_per_A",
+               "idle_A", "fit"});
+      const int c = e.integer("channel", 0, static_cast<int>(m.current_channels.size()) - 1);
+      if (!seen.insert(c).second) e.fail("channel", "channel " + std::to_string(c) + " listed twice");
+      CurrentChannel& cc = m.current_channels[static_cast<size_t>(c)];
+      const auto joint = e.get<std::string>("joint");
+      const std::string& sensed = m.joints[static_cast<size_t>(cc.joint)].name;
+      if (joint != sensed) {
+        e.fail("joint", "is " + joint + ", but the description senses " + sensed +
+                            " on channel " + std::to_string(c) + " (calibrated for another map?)");
+      }
+      if (e.has("offset_counts")) {
+        cc.offset_counts = e.number("offset_counts", -1000, 1000);
+        cc.noise_counts = e.number("noise_counts", 0, 1000, 0.0);
+        cc.offset_measured = true;
+      }
+      if (e.has("torque_constant_Nm_per_A") || e.has("idle_A")) {
+        cc.torque_constant_Nm_per_A = e.number("torque_constant_Nm_per_A", 1e-3, 100);
+        cc.idle_A = e.number("idle_A", 0, 10);
+        cc.torque_fitted = true;
+      }
+      if (e.has("fit")) {
+        // The fit's quality, for people and reports: read so that a typo there is caught too.
+        const yaml::Fields f = e.map("fit");
+        f.known({"poses", "torque_span_Nm", "rms_residual_A", "k_rel_se", "r_squared"});
+        if (f.has("poses")) f.integer("poses", 0, 100000);
+        for (const char* key : {"torque_span_Nm", "rms_residual_A", "k_rel_se", "r_squared"})
+          if (f.has(key)) f.number(key, -1e9, 1e9);
+      }
+    }
+  }
+  if (root.has("imu")) {
+    const yaml::Fields imu = root.map("imu");
+    imu.known({"mount_rpy_rad", "fit"});
+    const yaml::Fields r = imu.at("mount_rpy_rad");
+    if (!r.defined() || !r.node().IsSequence() || r.size() != 3) {
+      imu.fail("mount_rpy_rad", "must be [roll, pitch, yaw] in rad");
+    }
+    Eigen::Vector3d rpy;
+    for (size_t i = 0; i < 3; ++i) {
+      rpy[static_cast<Eigen::Index>(i)] = r[i].value<double>();
+      if (!std::isfinite(rpy[static_cast<Eigen::Index>(i)]) ||
+          std::abs(rpy[static_cast<Eigen::Index>(i)]) > std::numbers::pi) {
+        r[i].fail("", "must be a finite angle within [-pi, pi] rad");
+      }
+    }
+    m.R_IS = rotation_from_rpy(rpy);
+    if (imu.has("fit")) {
+      const yaml::Fields f = imu.map("fit");
+      f.known({"poses", "gravity_residual_mps2"});
+      if (f.has("poses")) f.integer("poses", 0, 100000);
+      if (f.has("gravity_residual_mps2")) f.number("gravity_residual_mps2", 0, 1e9);
+    }
+  }
+  if (root.has("servo_signs_checked")) {
+    const yaml::Fields s = root.list("servo_signs_checked");
+    for (size_t k = 0; k < s.size(); ++k) {
+      const auto name = s[k].value<std::string>();
+      if (m.joint_index(name) < 0) s[k].fail("", "no joint named " + name);
+    }
+  }
 }
 
 }  // namespace poise::model

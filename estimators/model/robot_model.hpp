@@ -99,9 +99,18 @@ struct Leg {
   DhTable dh;
 };
 
+// One current-sense channel: where it sits and what it measures. The calibration values are
+// the description's nominal `current_sense:` ones (offset 0) until a calibration file (the
+// robot YAML's `calibration:`, written by poise-calibrate) gives this channel's measured ones.
 struct CurrentChannel {
   int channel = 0;  // = its place in current_channels (the board's frame order)
   int joint = -1;   // index into joints
+  double offset_counts = 0.0;  // ADC reading at zero current. Unit: [counts]
+  double noise_counts = 0.0;   // one sigma at zero current; 0: not measured. Unit: [counts]
+  double torque_constant_Nm_per_A = 0.69;  // K: |tau| = K (I - idle_A)
+  double idle_A = 0.005;                   // the servo's draw at rest with no load
+  bool offset_measured = false;            // offset_counts and noise_counts from the file
+  bool torque_fitted = false;              // K and idle_A from the file (else nominal)
 };
 
 // The servos' pulse mapping, the same for every joint (robot YAML `servo:`):
@@ -138,6 +147,10 @@ struct RobotModel {
   ServoCalibration servo;
   CurrentSenseCalibration current_sense;
   std::map<std::string, std::vector<double>> poses;  // named poses, full q vectors
+  // The IMU board's mounting: its axes (gyro and accelerometer) in the imu link's frame,
+  // v_I = R_IS · v_S. Identity until a calibration file measures it.
+  Eigen::Matrix3d R_IS = Eigen::Matrix3d::Identity();
+  std::string calibration_path;  // the calibration file read, "" if none
 
   int nq() const { return static_cast<int>(joints.size()); }
   // -1 if absent. Not RT (string compare); look indices up once.
@@ -156,5 +169,17 @@ struct RobotModel {
 // every cross reference and the leg structure, and derives the DH tables. Throws ConfigError
 // (file, element, reason) on any problem. Not RT.
 RobotModel load_robot_model(const std::string& yaml_path);
+
+// The robot's measured calibration (config/robots/<robot>/<robot>_calibration.yaml, written by
+// poise-calibrate, named by the robot YAML's `calibration:` key) applied to a model built from
+// the description: per-channel offset, noise, K and idle current, and the IMU's mounting.
+// load_robot_model calls it when the YAML names a file; poise-calibrate calls it to check what
+// it wrote. Every channel must name the joint the description senses there; unknown keys,
+// a wrong robot name or a value out of range are ConfigError(file, field, reason). Not RT.
+void apply_calibration_file(RobotModel& m, const std::string& path);
+
+// URDF rpy (rad; R = Rz(yaw) Ry(pitch) Rx(roll)) to a rotation and back (pitch in [-pi/2, pi/2]).
+Eigen::Matrix3d rotation_from_rpy(const Eigen::Vector3d& rpy_rad);
+Eigen::Vector3d rpy_from_rotation(const Eigen::Matrix3d& R);
 
 }  // namespace poise::model

@@ -33,6 +33,8 @@ void robot_part(const model::RobotModel& m, EstimatorConfig& cfg) {
   nominal.torque_constant_Nm_per_A = cs.torque_constant_Nm_per_A;
   nominal.idle_A = cs.idle_A;
   // At most kMaxCurrentChannels, listed as 0, 1, ... (the board's order): checked by the model.
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) cfg.R_IS[static_cast<size_t>(3 * r + k)] = m.R_IS(r, k);
   cfg.current.n_channels = static_cast<int>(m.current_channels.size());
   for (auto& row : cfg.leg_channel) row.fill(-1);
   cfg.waist_channel = -1;
@@ -41,7 +43,13 @@ void robot_part(const model::RobotModel& m, EstimatorConfig& cfg) {
     const model::Joint& J = m.joints[static_cast<size_t>(j)];
     cfg.channel_joint[c] = j;
     cfg.channel_short[c] = J.short_name;
+    // The robot's measured calibration where it has one (offset, K, idle: the model carries the
+    // nominal values until then); the estimator YAML below may still override a channel.
+    const model::CurrentChannel& mc = m.current_channels[static_cast<size_t>(c)];
     cfg.current.cal[c] = nominal;
+    cfg.current.cal[c].offset_counts = mc.offset_counts;
+    cfg.current.cal[c].torque_constant_Nm_per_A = mc.torque_constant_Nm_per_A;
+    cfg.current.cal[c].idle_A = mc.idle_A;
     if (J.leg >= 0) {
       cfg.leg_channel[J.leg][J.leg_joint] = c;
     } else if (J.name.find("waist") != std::string::npos) {

@@ -134,7 +134,10 @@ struct EstimatorConfig {
   std::array<std::array<int, model::kLegJoints>, 2> leg_channel{};
   int waist_channel = -1;
 
-  // IMU: base-frame pitch and roll rates from the IMU's axes (rate = sign · gyro[axis]).
+  // IMU: the board's mounting (the robot model's R_IS, row-major: v_imu_link = R_IS · v_sensor),
+  // applied to every gyro and accelerometer sample first (imu_in_link_frame); then base-frame
+  // pitch and roll rates from the link's axes (rate = sign · gyro[axis]).
+  std::array<double, 9> R_IS{1, 0, 0, 0, 1, 0, 0, 0, 1};
   int pitch_axis = 1, roll_axis = 0;
   double pitch_sign = 1.0, roll_sign = 1.0;
   double tilt_tau_s = 1.0;  // complementary filter: gyro short-term, accel long-term
@@ -193,5 +196,19 @@ TrainedParams load_trained_params(const std::string& path);
 // Writes one. Throws ConfigError(path, "", reason) when the file cannot be written.
 void save_trained_params(const std::string& path, const TrainedParams& p,
                          const std::string& comment);
+
+// RT-safe. A sample's gyro and accelerometer rotated from the board's axes into the imu link's
+// frame by cfg.R_IS (the calibrated mounting; identity without a calibration).
+inline ImuReading imu_in_link_frame(const EstimatorConfig& cfg, const ImuReading& in) {
+  ImuReading out = in;
+  const std::array<double, 9>& R = cfg.R_IS;
+  for (int r = 0; r < 3; ++r) {
+    out.gyro_radps[r] = R[3 * r] * in.gyro_radps[0] + R[3 * r + 1] * in.gyro_radps[1] +
+                        R[3 * r + 2] * in.gyro_radps[2];
+    out.accel_mps2[r] = R[3 * r] * in.accel_mps2[0] + R[3 * r + 1] * in.accel_mps2[1] +
+                        R[3 * r + 2] * in.accel_mps2[2];
+  }
+  return out;
+}
 
 }  // namespace poise::est

@@ -21,7 +21,7 @@ void ImuOnlyDetector::step(const SensorFrame& in, const JointCommand& /*last_cmd
   out.t_ns = t_ns;
   out.push_onset = false;
   out.flags &= ~(kEstImuMissing | kEstImuStale | kEstImuCorrupt);
-  const ImuReading& m = in.imu;
+  const ImuReading m = imu_in_link_frame(cfg_, in.imu);
   if (!started_) {
     started_ = true;
     t_start_ns_ = t_ns;

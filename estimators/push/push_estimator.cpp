@@ -132,8 +132,9 @@ void PushEstimator::check_inputs(const SensorFrame& in, int64_t t_ns, Estimate& 
 void PushEstimator::update_imu(const SensorFrame& in, double dt_s, Estimate& out) {
   if ((out.flags & kImuFlags) != 0) return;
   ImuState& s = st_.imu;
-  const std::array<double, 3>& g = in.imu.gyro_radps;
-  const std::array<double, 3>& a = in.imu.accel_mps2;
+  const ImuReading imu = imu_in_link_frame(cfg_, in.imu);
+  const std::array<double, 3>& g = imu.gyro_radps;
+  const std::array<double, 3>& a = imu.accel_mps2;
   // The gyro's bias and the standing specific force are learned with the current baseline.
   if (!base_i_.learned()) {
     for (int k = 0; k < 3; ++k) {

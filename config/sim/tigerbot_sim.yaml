@@ -99,3 +99,7 @@ pushes:
       from: left
       left:  {body: l_shin, point: [0.0, 0.0, 0.0]}
       right: {body: r_shin, point: [0.0, 0.0, 0.0]}
+
+# as_built: (optional) how this simulated robot differs from its description — per-channel K,
+# idle current and amplifier offset, the IMU board's mounting, reversed servos — as a real robot
+# does until it is calibrated (docs/sim.md, "As built"; poise-calibrate's tests use it).

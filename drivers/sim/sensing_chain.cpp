@@ -46,13 +46,13 @@ void sensing_chain_advance(const SensingChainParams& p, SensingChainState& s, do
 }
 
 uint32_t sensing_chain_frame(const SensingChainParams& p, SensingChainState& s, double i_A,
-                             double frame_s, SimRng& rng) {
+                             double frame_s, double offset_V, SimRng& rng) {
   const int k_n = std::max(1, p.adc_oversample);
   const double step_s = frame_s / k_n;
   uint32_t sum = 0;
   for (int k = 0; k < k_n; ++k) {
     sensing_chain_advance(p, s, i_A, step_s);
-    sum += adc_counts(p, s.v_filter_V, p.adc_noise_V * rng.gaussian());
+    sum += adc_counts(p, s.v_filter_V + offset_V, p.adc_noise_V * rng.gaussian());
   }
   return sum;
 }

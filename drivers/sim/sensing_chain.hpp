@@ -64,7 +64,8 @@ uint16_t adc_counts(const SensingChainParams& p, double v_V, double noise_V);
 // RT-safe. An oversampling board's frame: advances the filter by frame_s in adc_oversample
 // equal steps with a constant mean supply current i_A, converts after each step (noise from
 // rng) and returns the sum of the conversions.
+// offset_V is the amplifier's output offset, added at the ADC input.
 uint32_t sensing_chain_frame(const SensingChainParams& p, SensingChainState& s, double i_A,
-                             double frame_s, SimRng& rng);
+                             double frame_s, double offset_V, SimRng& rng);
 
 }  // namespace poise::sim

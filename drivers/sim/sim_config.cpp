@@ -68,7 +68,7 @@ SimConfig load_sim_config(const std::string& path) {
   const Fields root = Fields::load(path);
   // A typo must not silently keep a default: every section names its keys.
   root.known({"robot", "mode", "seed", "settle_s", "realtime_max_catchup_s", "physics", "servo",
-              "current", "sensing_chain", "imu", "ground_truth", "pushes"});
+              "current", "sensing_chain", "imu", "ground_truth", "pushes", "as_built"});
   SimConfig c;
   c.file = path;
   c.robot = load_robot_yaml(root.file_path("robot"));
@@ -172,6 +172,40 @@ SimConfig load_sim_config(const std::string& path) {
   imu.known({"gyro", "accel"});
   load_axis(imu.at("gyro"), c.imu.gyro);
   load_axis(imu.at("accel"), c.imu.accel);
+
+  c.as_built.idle_A.fill(-1.0);
+  if (const Fields n = root.at("as_built"); n.defined()) {
+    n.known({"imu_mount_rpy_rad", "current_channels", "reversed_servos"});
+    if (n.has("reversed_servos")) {
+      const Fields rs = n.list("reversed_servos");
+      for (size_t k = 0; k < rs.size(); ++k) {
+        const auto name = rs[k].value<std::string>();
+        const int j = r.joint_index(name);
+        if (j < 0) rs[k].fail("", "no joint named " + name);
+        c.as_built.reversed_joints.push_back(j);
+      }
+    }
+    if (n.has("imu_mount_rpy_rad")) {
+      c.as_built.imu_mount_rpy_rad = vec3(n, "imu_mount_rpy_rad");
+      for (int i = 0; i < 3; ++i) {
+        if (!(std::abs(c.as_built.imu_mount_rpy_rad[static_cast<size_t>(i)]) <= 3.2)) {
+          n.at("imu_mount_rpy_rad")[static_cast<size_t>(i)].fail("", "must be within [-pi, pi] rad");
+        }
+      }
+    }
+    if (n.has("current_channels")) {
+      const Fields list = n.list("current_channels");
+      const int n_ch = static_cast<int>(r.channel_joint.size());
+      for (size_t k = 0; k < list.size(); ++k) {
+        const Fields e = list[k];
+        e.known({"channel", "offset_V", "torque_constant_Nm_per_A", "idle_A"});
+        const auto i = static_cast<size_t>(e.integer("channel", 0, n_ch - 1));
+        c.as_built.offset_V[i] = e.number("offset_V", -1.0, 1.0, 0.0);
+        c.as_built.torque_constant_Nm_per_A[i] = e.number("torque_constant_Nm_per_A", 1e-3, 100, 0.0);
+        c.as_built.idle_A[i] = e.number("idle_A", 0, 10, -1.0);
+      }
+    }
+  }
 
   if (const Fields n = root.at("ground_truth"); n.defined()) {
     n.known({"fall_tilt_deg", "fall_height_frac", "unstable_speed"});

@@ -6,7 +6,9 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
+#include "drivers/io/sensor_frame.hpp"
 #include "drivers/sim/imu_model.hpp"
 #include "drivers/sim/push_spec.hpp"
 #include "drivers/sim/robot_yaml.hpp"
@@ -48,6 +50,22 @@ struct SimPhysics {
 // behind loses that time (counted in SimRobot::realtime_slip_s()), so read never blocks long.
 enum class SimMode { kLockstep, kRealTime };
 
+// How this simulated robot differs from its description, as a real robot does until it is
+// calibrated (poise-calibrate's tests perturb these and check what it recovers). Defaults: as
+// described.
+struct SimAsBuilt {
+  // Per current channel: the amplifier's output offset (seen at the ADC with zero current), the
+  // servo's real torque constant and idle draw (0 / negative: the description's).
+  std::array<double, kMaxCurrentChannels> offset_V{};
+  std::array<double, kMaxCurrentChannels> torque_constant_Nm_per_A{};
+  std::array<double, kMaxCurrentChannels> idle_A{};
+  // The IMU board's mounting in the imu link (URDF rpy, rad): the chips measure v_S = R_ISᵀ v_I.
+  std::array<double, 3> imu_mount_rpy_rad{};
+  // Joints whose servo is mounted the other way round from the description's sign.
+  std::vector<int> reversed_joints;
+  bool has_idle(int c) const { return idle_A[static_cast<size_t>(c)] >= 0.0; }
+};
+
 struct SimConfig {
   std::string file;  // this config's path, for messages
   RobotYaml robot;
@@ -56,6 +74,7 @@ struct SimConfig {
   SupplyCurrentParams current;
   SensingChainParams chain;
   ImuParams imu;
+  SimAsBuilt as_built;
   SimMode mode = SimMode::kLockstep;
   uint64_t seed = 1;
   double settle_s = 1.0;          // standing still before time 0, servos at the standing pose

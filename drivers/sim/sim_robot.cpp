@@ -58,9 +58,34 @@ SimRobot::SimRobot(const SimConfig& cfg) : cfg_(cfg) {
     j.sign = jy.pulse.sign;
     j.offset_rad = jy.pulse.offset_rad;
     j.map = jy.pulse;
+    j.current = cfg_.current;
     joints_.push_back(j);
   }
-  for (int jn : r.channel_joint) channels_.push_back(Channel{jn, {}});
+  // As built: each sensed servo's own K and idle draw, each amplifier's offset, the IMU
+  // board's mounting (the description's nominal values where the sim config says nothing).
+  const SimAsBuilt& ab = cfg_.as_built;
+  for (size_t k = 0; k < r.channel_joint.size(); ++k) {
+    Channel ch{r.channel_joint[k], {}, ab.offset_V[k]};
+    SupplyCurrentParams& sc = joints_[static_cast<size_t>(ch.joint)].current;
+    if (ab.torque_constant_Nm_per_A[k] > 0.0) sc.torque_constant_Nm_per_A = ab.torque_constant_Nm_per_A[k];
+    if (ab.has_idle(static_cast<int>(k))) sc.idle_A = ab.idle_A[k];
+    channels_.push_back(ch);
+  }
+  // A servo mounted the other way round turns its shaft against the description's sign.
+  for (int jn : ab.reversed_joints) joints_[static_cast<size_t>(jn)].sign = -joints_[static_cast<size_t>(jn)].sign;
+  {
+    mjtNum q_IS[4], R_IS[9];
+    const double hr = 0.5 * ab.imu_mount_rpy_rad[0], hp = 0.5 * ab.imu_mount_rpy_rad[1],
+                 hy = 0.5 * ab.imu_mount_rpy_rad[2];
+    // Rz(yaw) Ry(pitch) Rx(roll) as a quaternion (w, x, y, z).
+    q_IS[0] = std::cos(hr) * std::cos(hp) * std::cos(hy) + std::sin(hr) * std::sin(hp) * std::sin(hy);
+    q_IS[1] = std::sin(hr) * std::cos(hp) * std::cos(hy) - std::cos(hr) * std::sin(hp) * std::sin(hy);
+    q_IS[2] = std::cos(hr) * std::sin(hp) * std::cos(hy) + std::sin(hr) * std::cos(hp) * std::sin(hy);
+    q_IS[3] = std::cos(hr) * std::cos(hp) * std::sin(hy) - std::sin(hr) * std::sin(hp) * std::cos(hy);
+    mju_quat2Mat(R_IS, q_IS);
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) R_SI_[static_cast<size_t>(3 * a + b)] = R_IS[3 * b + a];
+  }
   gyro_adr_ = sensor_adr(m, kImuGyro, cfg_.file);
   accel_adr_ = sensor_adr(m, kImuAccel, cfg_.file);
   root_body_ = mj_name2id(m, mjOBJ_BODY, r.root_link.c_str());
@@ -110,9 +135,7 @@ void SimRobot::apply_seed(uint64_t seed) {
   // The chips' filters start from what the standing robot reads (its pose was forwarded, so
   // sensordata is valid): unprimed, the frames before the first step would read 0 g, which an
   // estimator takes for a robot lying at a random angle.
-  const mjtNum* g = d_->sensordata + gyro_adr_;
-  const mjtNum* a = d_->sensordata + accel_adr_;
-  imu_.advance({g[0], g[1], g[2]}, {a[0], a[1], a[2]}, 0.0);
+  imu_.advance(imu_sensor_axes(gyro_adr_), imu_sensor_axes(accel_adr_), 0.0);
 }
 
 void SimRobot::reset(uint64_t seed) {
@@ -130,7 +153,69 @@ void SimRobot::reset(uint64_t seed) {
   slip_ns_ = 0;
   seq_ = 0;
   pulse_stats_ = SimPulseStats{};
+  servo_power_ = true;
+  stand_ = Stand{};
   apply_seed(seed);
+}
+
+std::array<double, 3> SimRobot::imu_sensor_axes(int adr) const {
+  const mjtNum* v = d_->sensordata + adr;
+  const std::array<double, 9>& R = R_SI_;
+  return {R[0] * v[0] + R[1] * v[1] + R[2] * v[2], R[3] * v[0] + R[4] * v[1] + R[5] * v[2],
+          R[6] * v[0] + R[7] * v[1] + R[8] * v[2]};
+}
+
+void SimRobot::set_servo_power(bool on) { servo_power_ = on; }
+
+void SimRobot::hold_in_stand(bool hold, const std::array<double, 3>& rpy_rad, double height_m) {
+  stand_.active = hold;
+  if (!hold) return;
+  const int root_q = m_->jnt_qposadr[mj_name2id(m_.get(), mjOBJ_JOINT, kRootJoint)];
+  const int root_v = m_->jnt_dofadr[mj_name2id(m_.get(), mjOBJ_JOINT, kRootJoint)];
+  const double hr = 0.5 * rpy_rad[0], hp = 0.5 * rpy_rad[1], hy = 0.5 * rpy_rad[2];
+  stand_.q_WP = {std::cos(hr) * std::cos(hp) * std::cos(hy) + std::sin(hr) * std::sin(hp) * std::sin(hy),
+                 std::sin(hr) * std::cos(hp) * std::cos(hy) - std::cos(hr) * std::sin(hp) * std::sin(hy),
+                 std::cos(hr) * std::sin(hp) * std::cos(hy) + std::sin(hr) * std::cos(hp) * std::sin(hy),
+                 std::cos(hr) * std::cos(hp) * std::sin(hy) - std::sin(hr) * std::sin(hp) * std::cos(hy)};
+  stand_.p_W = {d_->qpos[root_q], d_->qpos[root_q + 1], height_m};
+  // Lifted into the stand at rest: the pelvis placed, every body still.
+  for (int i = 0; i < 3; ++i) d_->qpos[root_q + i] = stand_.p_W[static_cast<size_t>(i)];
+  for (int i = 0; i < 4; ++i) d_->qpos[root_q + 3 + i] = stand_.q_WP[static_cast<size_t>(i)];
+  for (int v = 0; v < m_->nv; ++v) d_->qvel[v] = 0.0;
+  (void)root_v;
+  mj_forward(m_.get(), d_.get());
+}
+
+void SimRobot::apply_stand() {
+  const int jid = mj_name2id(m_.get(), mjOBJ_JOINT, kRootJoint);
+  const int qa = m_->jnt_qposadr[jid], va = m_->jnt_dofadr[jid];
+  mjtNum* f = d_->qfrc_applied + va;
+  if (!stand_.active) {
+    for (int k = 0; k < 6; ++k) f[k] = 0.0;
+    return;
+  }
+  // A stiff, damped spring on the pelvis (free joint: linear dofs in the world frame, angular
+  // ones in the pelvis frame), plus the robot's weight carried at its centre of mass.
+  constexpr double kp_N_m = 2e4, kd_Ns_m = 600.0, kr_Nm_rad = 2000.0, kdr_Nms_rad = 5.0;
+  double M = 0.0;
+  for (int b = 1; b < m_->nbody; ++b) M += m_->body_mass[b];
+  const double W = M * -m_->opt.gravity[2];
+  const mjtNum* p = d_->qpos + qa;
+  const mjtNum* v = d_->qvel + va;
+  for (int i = 0; i < 3; ++i) f[i] = -kp_N_m * (p[i] - stand_.p_W[static_cast<size_t>(i)]) - kd_Ns_m * v[i];
+  f[2] += W;
+  // The weight's moment about the pelvis origin, in the pelvis frame.
+  const mjtNum* c = d_->subtree_com + 3 * root_body_;
+  const double tw[3] = {(c[1] - p[1]) * W, -(c[0] - p[0]) * W, 0.0};
+  const mjtNum* R = d_->xmat + 9 * root_body_;
+  mjtNum q_err[4], q0_inv[4], q0[4] = {stand_.q_WP[0], stand_.q_WP[1], stand_.q_WP[2], stand_.q_WP[3]};
+  mju_negQuat(q0_inv, q0);
+  mju_mulQuat(q_err, q0_inv, d_->qpos + qa + 3);
+  const double s = q_err[0] < 0 ? -2.0 : 2.0;
+  for (int i = 0; i < 3; ++i) {
+    const double t_local = R[i] * tw[0] + R[3 + i] * tw[1] + R[6 + i] * tw[2];
+    f[3 + i] = -kr_Nm_rad * s * q_err[1 + i] - kdr_Nms_rad * v[3 + i] + t_local;
+  }
 }
 
 SimRobot::~SimRobot() = default;
@@ -273,16 +358,20 @@ void SimRobot::step_physics() {
   for (Joint& j : joints_) j.i_accum_A = 0.0;
   for (int k = 0; k < n_sub; ++k) {
     apply_pushes();
+    apply_stand();
     for (Joint& j : joints_) {
       const double theta = j.sign * (d_->qpos[j.qpos_adr] - j.offset_rad);
       const double theta_dot = j.sign * d_->qvel[j.dof_adr];
-      if (j.limp) j.servo = Rs1270State{};  // no drive, no torque, idle draw
+      const bool off = j.limp || !servo_power_;
+      if (off) j.servo = Rs1270State{};  // no drive, no torque
       const double tau =
-          j.limp ? 0.0 : rs1270_step(cfg_.servo, j.servo, j.pulse_us, theta, theta_dot, dt_sub);
+          off ? 0.0 : rs1270_step(cfg_.servo, j.servo, j.pulse_us, theta, theta_dot, dt_sub);
       d_->qfrc_applied[j.dof_adr] = j.sign * tau;
       j.tau_joint_Nm = j.sign * j.servo.torque_Nm;
-      j.i_supply_A =
-          supply_current_A(cfg_.current, j.servo.motor_torque_Nm, j.servo.motor_speed_radps);
+      // A limp servo still draws its idle current; one without supply draws nothing.
+      j.i_supply_A = servo_power_ ? supply_current_A(j.current, j.servo.motor_torque_Nm,
+                                                     j.servo.motor_speed_radps)
+                                  : 0.0;
       j.i_accum_A += j.i_supply_A;
     }
     mj_step(m_.get(), d_.get());
@@ -292,14 +381,12 @@ void SimRobot::step_physics() {
   for (Channel& c : channels_) {
     const double i_A = joints_[c.joint].i_accum_A / n_sub;
     if (cfg_.chain.adc_oversample > 1)  // a streaming board: one frame per physics step
-      c.chain.frame_counts =
-          sensing_chain_frame(cfg_.chain, c.chain, i_A, cfg_.physics.timestep_s, rng_);
+      c.chain.frame_counts = sensing_chain_frame(cfg_.chain, c.chain, i_A,
+                                                 cfg_.physics.timestep_s, c.offset_V, rng_);
     else
       sensing_chain_advance(cfg_.chain, c.chain, i_A, cfg_.physics.timestep_s);
   }
-  const mjtNum* g = d_->sensordata + gyro_adr_;
-  const mjtNum* a = d_->sensordata + accel_adr_;
-  imu_.advance({g[0], g[1], g[2]}, {a[0], a[1], a[2]}, cfg_.physics.timestep_s);
+  imu_.advance(imu_sensor_axes(gyro_adr_), imu_sensor_axes(accel_adr_), cfg_.physics.timestep_s);
   sim_ns_ += step_ns_;
   update_truth();
 }
@@ -394,7 +481,7 @@ void SimRobot::read(int64_t t_ns, SensorFrame& out) {
     c.counts[k] =
         cfg_.chain.adc_oversample > 1
             ? static_cast<uint16_t>(std::min<uint32_t>(channels_[k].chain.frame_counts, UINT16_MAX))
-            : adc_counts(cfg_.chain, channels_[k].chain.v_filter_V,
+            : adc_counts(cfg_.chain, channels_[k].chain.v_filter_V + channels_[k].offset_V,
                          cfg_.chain.adc_noise_V * rng_.gaussian());
   }
   c.flags = flags;
@@ -409,7 +496,7 @@ void SimRobot::read(int64_t t_ns, SensorFrame& out) {
   jf.n_joints = static_cast<uint16_t>(joints_.size());
   for (size_t i = 0; i < joints_.size(); ++i) {
     jf.q_rad[i] = d_->qpos[joints_[i].qpos_adr];
-    jf.current_A[i] = joints_[i].tau_joint_Nm / cfg_.current.torque_constant_Nm_per_A;
+    jf.current_A[i] = joints_[i].tau_joint_Nm / joints_[i].current.torque_constant_Nm_per_A;
   }
   jf.flags = flags;
 }

@@ -32,6 +32,7 @@
 #include "drivers/sim/sensing_chain.hpp"
 #include "drivers/sim/sim_config.hpp"
 #include "drivers/sim/sim_rng.hpp"
+#include "drivers/sim/supply_current.hpp"
 
 struct mjModel_;
 struct mjData_;
@@ -115,6 +116,17 @@ class SimRobot final : public RobotIo, public LimpServos {
   // makes every servo work again.
   void set_servo_limp(int joint, bool limp) override;
 
+  // Not RT-safe (calibration procedures, tests). The servos' supply switched off (every servo
+  // limp and drawing nothing: what the current channels read then is their zero offset) or on
+  // again.
+  void set_servo_power(bool on);
+  // Not RT-safe. The robot lifted into a stand: the pelvis moved to height_m above the floor
+  // with the orientation R_WP = Rz(yaw) Ry(pitch) Rx(roll) (URDF rpy, rad), held there by a
+  // stiff spring (the stand's compliance: 2 mm under the robot's weight) while the legs hang
+  // and move freely; the servos keep their commands. hold = false releases it (the robot then
+  // drops to the floor).
+  void hold_in_stand(bool hold, const std::array<double, 3>& rpy_rad, double height_m);
+
   // Not RT-safe. Back to the settled standing robot of construction, with a new seed: no
   // pushes, time origin at the next read. Identical to a freshly built SimRobot whose config
   // has this seed (test reset_is_the_same_robot_as_a_fresh_one), without rebuilding the model
@@ -145,7 +157,9 @@ class SimRobot final : public RobotIo, public LimpServos {
   double joint_pulse_us(int j) const { return joints_[j].pulse_us; }
   // The voltage on a current channel's RC filter, i.e. at the board's ADC input (no ADC
   // noise): what poise-emu --firmware feeds the simulated board's converter. Unit: [V]
-  double adc_input_V(int channel) const { return channels_[channel].chain.v_filter_V; }
+  double adc_input_V(int channel) const {
+    return channels_[channel].chain.v_filter_V + channels_[channel].offset_V;
+  }
   const mjModel_* model() const { return m_.get(); }
   const mjData_* data() const { return d_.get(); }
 
@@ -160,11 +174,20 @@ class SimRobot final : public RobotIo, public LimpServos {
     double i_supply_A = 0.0;
     double i_accum_A = 0.0;  // summed over a step's substeps
     bool limp = false;       // fault injection: the drive produces nothing
+    SupplyCurrentParams current{};  // this servo's K and idle draw (the sim config's as-built)
   };
   struct Channel {
     int joint = 0;
     SensingChainState chain{};
+    double offset_V = 0.0;  // the amplifier's output offset (as built)
   };
+  struct Stand {
+    bool active = false;
+    std::array<double, 3> p_W{};     // the pelvis origin it holds
+    std::array<double, 4> q_WP{};    // and its orientation (w, x, y, z)
+  };
+  void apply_stand();                              // the stand's spring, if holding
+  std::array<double, 3> imu_sensor_axes(int adr) const;  // a sensor's value in the board's axes
   struct Push {
     int record = 0;  // index into log_
     int body = 0, site = 0;
@@ -196,6 +219,9 @@ class SimRobot final : public RobotIo, public LimpServos {
   std::vector<Push> pushes_;
   std::vector<PushRecord> log_;
   ImuModel imu_;
+  std::array<double, 9> R_SI_{1, 0, 0, 0, 1, 0, 0, 0, 1};  // imu link -> sensor axes (as built)
+  bool servo_power_ = true;
+  Stand stand_;
   SimRng rng_;
   int gyro_adr_ = 0, accel_adr_ = 0;
   int root_body_ = 0;

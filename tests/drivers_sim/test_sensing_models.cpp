@@ -161,7 +161,7 @@ TEST(SensingChain, an_oversampling_board_cancels_the_pwm_ripple_a_fast_rc_lets_t
     q.adc_oversample = 16;
     q.adc_noise_V = 0.0;
     SimRng rng(3);
-    const double mean = sensing_chain_frame(q, s, i_A, 1e-3, rng) / 16.0;
+    const double mean = sensing_chain_frame(q, s, i_A, 1e-3, 0.0, rng) / 16.0;
     EXPECT_NEAR(mean, dc_counts - 0.5, 1.0) << phase;  // floor: half a count low on average
   }
   EXPECT_GT(worst_single, 10.0);
@@ -174,7 +174,7 @@ TEST(SensingChain, an_oversampling_board_cancels_the_pwm_ripple_a_fast_rc_lets_t
   double sum = 0, sum2 = 0;
   constexpr int kFrames = 4000;
   for (int k = 0; k < kFrames; ++k) {
-    const double m = sensing_chain_frame(q, s, i_A, 1e-3, rng) / 16.0;
+    const double m = sensing_chain_frame(q, s, i_A, 1e-3, 0.0, rng) / 16.0;
     sum += m;
     sum2 += m * m;
   }

@@ -3,13 +3,14 @@
 # are those of the prefix given at install time (not at configure time), so the script below
 # runs at install time: CMAKE_INSTALL_PREFIX there is --prefix, or /usr inside `cpack`.
 # The programs a robot owner runs: the controller, its monitor, the timing check, the robot
-# model's checks, the board emulator, the campaigns (training a classifier), and the tools that
-# open a recording (MCAP export, plots). Every install rule of a program is here.
+# model's checks, the board emulator, the calibration procedure, the campaigns (training a
+# classifier), and the tools that open a recording (MCAP export, plots). Every install rule of
+# a program is here.
 # `cmake --build build --target installed-programs` builds just these, so packaging does not
 # wait for the tests (installing does not depend on `all`: CMAKE_SKIP_INSTALL_ALL_DEPENDENCY).
 add_custom_target(installed-programs)
 foreach(program poised poise-monitor poise-timing poise-model poise-emu poise-campaign
-                poise-export poise-plot)
+                poise-calibrate poise-train poise-export poise-plot)
   if(TARGET ${program})
     install(TARGETS ${program} RUNTIME DESTINATION bin)
     add_dependencies(installed-programs ${program})

@@ -2,8 +2,8 @@
 # unknown flag exits 2 with a message naming it. One pair of tests a program (a subcommand
 # each for poise-ga).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-set(poise_cli_programs poised poise-bench poise-campaign poise-emu poise-export poise-model poise-monitor
-    poise-plot
+set(poise_cli_programs poised poise-bench poise-calibrate poise-campaign poise-emu poise-export poise-model poise-monitor
+    poise-plot poise-train
     poise-stance poise-telemetry-demo poise-timing)
 foreach(prog IN LISTS poise_cli_programs)
   if(TARGET ${prog})

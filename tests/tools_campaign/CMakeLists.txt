@@ -8,3 +8,14 @@ if(TARGET poise::campaign)
   add_dependencies(test_tools_campaign poise-campaign)
   gtest_discover_tests(test_tools_campaign DISCOVERY_TIMEOUT 30)
 endif()
+
+# poise-train against poise-campaign --train on the same pushes: the campaign's trials run again
+# by poised with --record, trained from the recordings and labels, both evaluated on held-out
+# trials (about 40 s: 10 training and 10 evaluation trials, 10 poised runs).
+if(TARGET poise-train AND TARGET poised)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME campaign.train_from_recordings_matches_campaign_training
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/campaign/train_from_recordings.py
+            --build ${CMAKE_BINARY_DIR} --trials 10 --eval-trials 10 --check)
+  set_tests_properties(campaign.train_from_recordings_matches_campaign_training PROPERTIES TIMEOUT 600)
+endif()

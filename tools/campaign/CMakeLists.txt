@@ -3,8 +3,8 @@
 if(POISE_WITH_SIM AND TARGET poise::sim AND TARGET poise::est_push)
   find_package(nlohmann_json REQUIRED)
   add_library(poise_campaign STATIC campaign_config.cpp campaign_report.cpp campaign_runner.cpp
-              controllers.cpp fault_campaign.cpp impulse_sweep.cpp svg_plot.cpp training.cpp
-              trial.cpp)
+              controllers.cpp fault_campaign.cpp impulse_sweep.cpp recording_training.cpp
+              svg_plot.cpp training.cpp trial.cpp)
   add_library(poise::campaign ALIAS poise_campaign)
   target_include_directories(poise_campaign PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(poise_campaign PUBLIC poise::est_push poise::sim poise::policy poise::rt_tools
@@ -13,4 +13,7 @@ if(POISE_WITH_SIM AND TARGET poise::sim AND TARGET poise::est_push)
                         poise::warnings)
   add_executable(poise-campaign main.cpp)
   target_link_libraries(poise-campaign PRIVATE poise_campaign poise::warnings)
+  # poise-train: the same training from poised recordings and a labels file.
+  add_executable(poise-train train_main.cpp)
+  target_link_libraries(poise-train PRIVATE poise_campaign poise::warnings)
 endif()

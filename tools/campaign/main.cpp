@@ -24,7 +24,6 @@
 
 namespace {
 
-constexpr double kThresholdMargin = 1.3;  // both detectors: threshold = 1.3 × quiet peak
 
 int run_faults(int argc, char** argv) {
   using namespace poise;
@@ -162,7 +161,7 @@ int run(int argc, char** argv) {
     // controller's response shapes them (a balancing controller moves the joints during the
     // window), and the thresholds cover every controller's quiet standing.
     const campaign::TrainingReport rep = campaign::train_from_trials(
-        ctx.est, results, cfg.saturation_Nm, kThresholdMargin, cfg.magnitude_controllers);
+        ctx.est, results, cfg.saturation_Nm, campaign::kThresholdMargin, cfg.magnitude_controllers);
     std::string mag_list;
     for (const std::string& c : cfg.magnitude_controllers)
       mag_list += (mag_list.empty() ? " --magnitude-controllers " : ",") + c;

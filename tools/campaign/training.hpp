@@ -15,6 +15,10 @@
 
 namespace poise::campaign {
 
+// Both detectors' thresholds: this margin × the largest value their statistic reached in quiet
+// standing (poise-campaign --train and poise-train alike).
+inline constexpr double kThresholdMargin = 1.3;
+
 struct TrainingReport {
   est::TrainedParams params;
   int samples = 0;

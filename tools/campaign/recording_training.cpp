@@ -1,0 +1,148 @@
+#include "tools/campaign/recording_training.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+#include "estimators/push/imu_only_detector.hpp"
+#include "estimators/push/push_estimator.hpp"
+#include "rt/config_error.hpp"
+#include "rt/yaml_fields.hpp"
+
+namespace poise::campaign {
+
+std::vector<PushLabel> load_push_labels(const std::string& path) {
+  const yaml::Fields root = yaml::Fields::load(path);
+  root.known({"pushes"});
+  const yaml::Fields list = root.list("pushes", 1);
+  std::vector<PushLabel> out;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const yaml::Fields e = list[k];
+    e.known({"recording", "t_s", "region", "from", "magnitude_Nm"});
+    PushLabel l;
+    l.where = path + ": pushes[" + std::to_string(k) + "]";
+    l.recording = e.get<std::string>("recording");
+    l.t_s = e.number("t_s", 0, 1e7);
+    const auto region = e.get<std::string>("region");
+    const bool digits = region.size() >= 2 && region.size() <= 3 && region[0] == 'R' &&
+                        std::all_of(region.begin() + 1, region.end(),
+                                    [](char ch) { return ch >= '0' && ch <= '9'; });
+    if (digits) l.region = std::atoi(region.c_str() + 1);
+    if (l.region < 1 || l.region > 10) e.fail("region", "must be R1 .. R10, got '" + region + "'");
+    if (!e.has("from")) e.fail("from", "is missing");
+    const yaml::Fields from = e.at("from");
+    const auto s = from.value<std::string>();
+    if (s == "front") {
+      l.from_deg = 0;
+    } else if (s == "left") {
+      l.from_deg = 90;
+    } else if (s == "back") {
+      l.from_deg = 180;
+    } else if (s == "right") {
+      l.from_deg = 270;
+    } else {
+      l.from_deg = e.number("from", -360, 720);
+    }
+    l.magnitude_Nm = e.number("magnitude_Nm", 0, 1000, 0.0);
+    out.push_back(l);
+  }
+  return out;
+}
+
+RecordingTrials trials_from_recording(const ReplaySetup& setup, const rt::Recording& rec,
+                                      const std::string& name, const std::vector<PushLabel>& all) {
+  RecordingTrials out;
+  std::vector<const PushLabel*> labels;
+  for (const PushLabel& l : all)
+    if (l.recording == name) labels.push_back(&l);
+  out.labels.resize(labels.size());
+  for (std::size_t i = 0; i < labels.size(); ++i) out.labels[i].t_label_s = labels[i]->t_s;
+  std::vector<TrialResult> pushed(labels.size());
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    TrialSpec& s = pushed[i].spec;
+    s.index = static_cast<int>(i);
+    s.region = labels[i]->region;
+    s.from_deg = labels[i]->from_deg;
+    s.magnitude_Nm = labels[i]->magnitude_Nm;
+    s.t_push_s = labels[i]->t_s;
+    s.controller = "recording";
+    pushed[i].true_Nm = labels[i]->magnitude_Nm;
+  }
+  TrialResult quiet;
+  quiet.spec.quiet = true;
+  quiet.spec.controller = "recording";
+  if (rec.cycles.empty()) return out;
+
+  // The pipeline's input stage and the estimators, as poised ran them (rt/pipeline/pipeline.cpp):
+  // the sensor checks first, then each estimator with the command the previous cycle sent.
+  rt::SensorHealth health;
+  health.init(setup.health, setup.channels);
+  est::PushEstimator estimator;
+  estimator.init(setup.est, setup.model);
+  est::ImuOnlyDetector imu_detector;
+  imu_detector.init(setup.est);
+  JointCommand last_cmd;
+  last_cmd.n_joints = static_cast<uint16_t>(setup.model->nq());
+  for (int j = 0; j < setup.model->nq(); ++j) last_cmd.q_rad[static_cast<std::size_t>(j)] = setup.model->standing()[static_cast<std::size_t>(j)];
+  SensorFrame checked;
+  Estimate e_cur, e_imu;
+  const int64_t t0 = rec.cycles.front().t_ns;
+  int current = -1;           // the label whose onset was matched, awaiting its classification
+  const double learn_s = setup.est.baseline.learn_s;
+  for (const rt::CycleRecord& c : rec.cycles) {
+    const int64_t t = c.t_ns;
+    const double t_s = static_cast<double>(t - t0) * 1e-9;
+    health.step(c.in, t, checked);
+    estimator.step(checked, last_cmd, t, e_cur);
+    imu_detector.step(checked, last_cmd, t, e_imu);
+    last_cmd = c.cmd;
+
+    // Which label's window this cycle is in (before it: -1).
+    int near = -1;
+    bool quiet_now = t_s >= learn_s;
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+      const double dt = t_s - labels[i]->t_s;
+      if (dt >= -setup.label_before_s && dt <= setup.detect_window_s) near = static_cast<int>(i);
+      // Quiet standing is what the campaign calls it: before the push starts, and long after.
+      if (dt >= 0 && dt <= setup.after_push_s) quiet_now = false;
+    }
+    if (e_cur.push_onset) {
+      if (near >= 0 && !out.labels[static_cast<std::size_t>(near)].detected) {
+        RecordingMatch& m = out.labels[static_cast<std::size_t>(near)];
+        m.detected = true;
+        m.latency_ms = (t_s - labels[static_cast<std::size_t>(near)]->t_s) * 1e3;
+        pushed[static_cast<std::size_t>(near)].current.detected = true;
+        pushed[static_cast<std::size_t>(near)].current.latency_ms = m.latency_ms;
+        current = near;
+      } else if (t_s >= learn_s && near < 0) {
+        out.unlabelled_onsets_s.push_back(t_s);
+      }
+    }
+    if (current >= 0 && estimator.classified()) {
+      TrialResult& r = pushed[static_cast<std::size_t>(current)];
+      r.classified = true;
+      r.rule_region = static_cast<int>(estimator.rule_region());
+      r.lda_region = static_cast<int>(estimator.lda_region());
+      r.reported_region = static_cast<int>(e_cur.region);
+      r.est_Nm = e_cur.push_Nm;
+      r.saturated = estimator.features().saturated;
+      const est::PushFeatures& f = estimator.features();
+      r.features.assign(static_cast<std::size_t>(est::PushFeatures::size(f.n_channels)), 0.0);
+      f.to_vector(r.features);
+      f.magnitude_inputs(setup.est.waist_channel, r.magnitude_inputs);
+      current = -1;
+    }
+    if (quiet_now) {
+      quiet.quiet_peak_imu = std::max(quiet.quiet_peak_imu, imu_detector.ratio());
+      quiet.quiet_peak_current_Nm = std::max(quiet.quiet_peak_current_Nm, estimator.detection_Nm());
+      quiet.quiet_peak_current_roll_Nm =
+          std::max(quiet.quiet_peak_current_roll_Nm, estimator.detection_roll_Nm());
+      quiet.quiet_s += 1.0 / rec.header.rate_hz;
+    }
+  }
+  out.results = std::move(pushed);
+  out.results.push_back(quiet);
+  return out;
+}
+
+}  // namespace poise::campaign

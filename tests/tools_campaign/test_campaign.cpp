@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +14,7 @@
 #include "estimators/model/robot_model.hpp"
 #include "tools/campaign/campaign_report.hpp"
 #include "tools/campaign/campaign_runner.hpp"
+#include "tools/campaign/impulse_sweep.hpp"
 #include "tools/campaign/trial.hpp"
 
 namespace poise::campaign {
@@ -185,6 +188,42 @@ TEST(CampaignCli, train_pools_every_listed_controller_and_series_keeps_every_tri
   std::string first_line;
   std::getline(tf, first_line);
   EXPECT_NE(first_line.find("--controllers hold,poise"), std::string::npos) << first_line;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ImpulseSweep, svgs_show_each_controllers_trials_by_outcome_and_its_survival_step) {
+  const std::string dir = ::testing::TempDir() + "/sweep_svg_" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  auto trial = [](double peak_Nm, bool fallen, bool returned) {
+    TrialResult t;
+    t.spec.magnitude_Nm = peak_Nm;
+    t.fallen = fallen;
+    t.returned_to_standing = returned;
+    return t;
+  };
+  SweepCell poise_cell{"poise", 1, 0.0, "front", 6.0, 7.0, true, {}};
+  poise_cell.trials = {trial(4.0, false, true), trial(6.0, false, false), trial(7.0, true, false)};
+  SweepCell passive_cell{"passive", 1, 0.0, "front", 4.0, 5.0, true, {}};
+  passive_cell.trials = {trial(4.0, false, true), trial(5.0, true, false)};
+  SweepCell back_cell{"poise", 1, 180.0, "back", 9.0, 10.0, true, {}};
+  back_cell.trials = {trial(9.0, false, true)};
+  write_sweep_svgs(dir, {poise_cell, passive_cell, back_cell}, 0.1);
+  std::ifstream in(dir + "/sweep_R1_front.svg");
+  ASSERT_TRUE(in) << "no sweep_R1_front.svg";
+  const std::string svg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto count = [&svg](const std::string& what) {
+    std::size_t n = 0;
+    for (std::size_t at = svg.find(what); at != std::string::npos; at = svg.find(what, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("<circle"), 5u);  // the front's five trials, the back's in its own file
+  EXPECT_NE(svg.find(">poise<"), std::string::npos);
+  EXPECT_NE(svg.find(">passive<"), std::string::npos);
+  EXPECT_EQ(count(">back to standing<"), 2u);  // a code axis per controller's panel
+  char poise_step[64];
+  std::snprintf(poise_step, sizeof poise_step, "survived up to %.3f", push_impulse_Nms(6.0, 0.1));
+  EXPECT_NE(svg.find(poise_step), std::string::npos) << svg;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/sweep_R1_back.svg"));
   std::filesystem::remove_all(dir);
 }
 

@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <sstream>
 
 #include "rt/config_error.hpp"
 #include "tools/campaign/campaign_runner.hpp"
+#include "tools/svg/svg_figure.hpp"
 
 namespace poise::campaign {
 
@@ -197,54 +197,38 @@ void write_sweep_svgs(const std::string& dir, const std::vector<SweepCell>& cell
   std::map<std::string, std::vector<const SweepCell*>> groups;
   for (const SweepCell& c : cells)
     groups["R" + std::to_string(c.region) + "_" + c.direction].push_back(&c);
-  static const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c",
-                                   "#9467bd", "#ff7f0e", "#8c564b"};
   for (const auto& [name, list] : groups) {
+    svg::Figure fig;
+    fig.title = "Survival against impulse, " + name;
+    fig.x_label = "angular impulse about the feet (N·m·s)";
     double x_max = 0;
     for (const SweepCell* c : list)
       for (const TrialResult& t : c->trials)
         x_max = std::max(x_max, push_impulse_Nms(t.spec.magnitude_Nm, duration_s));
-    x_max = std::max(x_max, 1e-6) * 1.05;
-    const double W = 720, H = 120 + 60.0 * static_cast<double>(list.size()), L = 90, R = 20, T = 40;
-    const double rowh = 60;
-    const auto X = [&](double v) { return L + (W - L - R) * v / x_max; };
-    std::ofstream f(dir + "/sweep_" + name + ".svg");
-    if (!f) throw ConfigError(dir, "--plots", "cannot write " + name);
-    f << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
-      << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' "
-         "fill='white'/>\n"
-      << "<text x='" << L << "' y='20' font-size='14'>Survival against impulse, " << name
-      << " (filled: survived and back to standing, hollow: survived, x: fell)</text>\n";
-    for (size_t k = 0; k < list.size(); ++k) {
-      const SweepCell& c = *list[k];
-      const double y0 = T + rowh * static_cast<double>(k) + 10, y1 = y0 + rowh - 20;
-      const char* col = kColours[k % 6];
-      f << "<text x='5' y='" << (y0 + y1) / 2 + 4 << "'>" << c.controller << "</text>\n";
-      // The step: survived up to lo (y1 -> y0 means 1), fell beyond.
-      const double xs = X(push_impulse_Nms(c.lo_Nm, duration_s));
-      f << "<polyline fill='none' stroke='" << col << "' stroke-width='2' points='" << X(0) << ","
-        << y0 << " " << xs << "," << y0 << " " << xs << "," << y1 << " " << X(x_max) << "," << y1
-        << "'/>\n";
-      for (const TrialResult& t : c.trials) {
-        const double x = X(push_impulse_Nms(t.spec.magnitude_Nm, duration_s));
-        const bool ok = !t.fallen && !t.sim_fault;
-        if (ok)
-          f << "<circle cx='" << x << "' cy='" << y0 << "' r='4' stroke='" << col << "' fill='"
-            << (t.returned_to_standing ? col : "white") << "'/>\n";
-        else
-          f << "<text x='" << x - 4 << "' y='" << y1 + 4 << "' fill='" << col << "'>x</text>\n";
+    fig.t1 = std::max(x_max, 1e-6) * 1.05;
+    // One panel per controller: every trial at its impulse, on the row of its outcome, and
+    // the largest survived impulse as a step from "survived" down to "fell".
+    for (const SweepCell* c : list) {
+      svg::Panel p;
+      p.title = c->controller;
+      p.y_names = {"fell", "survived", "back to standing"};
+      const double lo = push_impulse_Nms(c->lo_Nm, duration_s);
+      char label[64];
+      std::snprintf(label, sizeof label, "survived up to %.3f N·m·s", lo);
+      svg::Series bound{label, {}, {}, true};
+      bound.t = {0.0, lo, lo, fig.t1};
+      bound.v = {1.0, 1.0, 0.0, 0.0};
+      svg::Series trials{"trials", {}, {}};
+      trials.points = true;
+      for (const TrialResult& t : c->trials) {
+        trials.t.push_back(push_impulse_Nms(t.spec.magnitude_Nm, duration_s));
+        const bool survived = !t.fallen && !t.sim_fault;
+        trials.v.push_back(!survived ? 0.0 : (t.returned_to_standing ? 2.0 : 1.0));
       }
+      p.series = {std::move(bound), std::move(trials)};
+      fig.panels.push_back(std::move(p));
     }
-    const double ya = T + rowh * static_cast<double>(list.size()) + 10;
-    f << "<line x1='" << L << "' y1='" << ya << "' x2='" << W - R << "' y2='" << ya
-      << "' stroke='black'/>\n";
-    for (int i = 0; i <= 5; ++i) {
-      const double v = x_max * i / 5;
-      f << "<text x='" << X(v) - 10 << "' y='" << ya + 16 << "'>" << std::round(v * 1000) / 1000
-        << "</text>\n";
-    }
-    f << "<text x='" << (L + W) / 2 - 80 << "' y='" << ya + 36
-      << "'>angular impulse about the feet (N·m·s)</text>\n</svg>\n";
+    svg::write(dir + "/sweep_" + name + ".svg", fig, "--plots");
   }
 }
 

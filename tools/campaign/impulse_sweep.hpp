@@ -33,8 +33,8 @@ std::vector<SweepCell> run_impulse_sweep(const TrialContext& ctx);
 nlohmann::json sweep_summary(const CampaignConfig& cfg, const std::vector<SweepCell>& cells);
 std::string sweep_summary_text(const nlohmann::json& summary);
 
-// One SVG per region and direction: each controller's trials (survived above, fell below) and
-// its survival step against impulse.
+// One SVG per region and direction (tools/svg): a panel per controller with each trial at its
+// impulse on the row of its outcome (fell, survived, back to standing) and its survival step.
 void write_sweep_svgs(const std::string& dir, const std::vector<SweepCell>& cells,
                       double duration_s);
 

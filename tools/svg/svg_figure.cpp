@@ -105,6 +105,19 @@ void draw_panel(std::ostringstream& os, const Figure& f, const Panel& p, int y_o
   for (std::size_t k = 0; k < p.series.size(); ++k) {
     const Series& s = p.series[k];
     const char* colour = kColours[k % kColourCount];
+    if (s.points) {
+      for (std::size_t i = 0; i < s.t.size(); ++i) {
+        if (s.t[i] < f.t0 || s.t[i] > f.t1 || !std::isfinite(s.v[i])) continue;
+        std::snprintf(b, sizeof b, "<circle cx='%.1f' cy='%.1f' r='3.5' fill='%s'/>\n", X(s.t[i]),
+                      Y(s.v[i]), colour);
+        os << b;
+      }
+      std::snprintf(b, sizeof b, "<text x='%d' y='%d' font-size='11' fill='%s'>%s</text>\n",
+                    kX + kW + 8, y_off + 12 + 14 * static_cast<int>(k), colour,
+                    escape(s.name).c_str());
+      os << b;
+      continue;
+    }
     os << "<polyline fill='none' stroke-width='1.2' stroke='" << colour << "' points='";
     // Per pixel column the first, minimum, maximum and last point, in time order.
     int column = -1;

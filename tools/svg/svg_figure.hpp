@@ -1,5 +1,5 @@
 #pragma once
-// Figures as plain SVG: panels stacked over one time axis, each with its lines, a legend, and
+// Figures as plain SVG: panels stacked over one x axis (time, or whatever x_label says), each with its lines, a legend, and
 // dashed vertical markers for events. poise's one SVG writer (the campaign's trial plots and
 // poise-plot draw with it). Long series are thinned to the minimum and maximum of each pixel
 // column, so a minute at 1 kHz draws the same as it looks and stays a small file. Not RT.
@@ -13,6 +13,7 @@ struct Series {
   std::string name;
   std::vector<double> t, v;  // same length; t in the figure's time unit
   bool step = false;         // a state: drawn as steps, not slopes
+  bool points = false;       // each sample a dot and no line (trials against their impulse)
 };
 
 struct Marker {

@@ -104,12 +104,17 @@ TEST(CycleCsvWriter, writes_rows_once_they_are_older_than_the_join_window) {
   std::remove(file.c_str());
 }
 
-TEST(MonitorView, labels_joints_channels_and_states_with_the_status_names) {
+// The live view reads its loss figures from a subscriber; one on the test's loopback domain.
+SubscriberConfig view_subscriber(TopicId topic) {
   test::use_loopback();
   SubscriberConfig sc;
   sc.domain_id = test::test_domain();
-  sc.topics = {TopicId::kCurrents};
-  TelemetrySubscriber sub(sc);
+  sc.topics = {topic};
+  return sc;
+}
+
+TEST(MonitorView, labels_joints_channels_and_states_with_the_status_names) {
+  TelemetrySubscriber sub(view_subscriber(TopicId::kCurrents));
   MonitorState s;
   TelemetryRecord r;
   demo::make_demo_record(1500, 0, r);
@@ -136,11 +141,7 @@ TEST(MonitorView, labels_joints_channels_and_states_with_the_status_names) {
 }
 
 TEST(MonitorView, safe_mode_reasons_and_the_link_read_as_words) {
-  test::use_loopback();
-  SubscriberConfig sc;
-  sc.domain_id = test::test_domain();
-  sc.topics = {TopicId::kState};
-  TelemetrySubscriber sub(sc);
+  TelemetrySubscriber sub(view_subscriber(TopicId::kState));
   MonitorState s;
   s.have_state = true;
   s.state.safe_mode_reasons = (1u << 0) | (1u << 3) | (1u << 9);

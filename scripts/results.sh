@@ -72,11 +72,13 @@ if [ "$SIZE" = default ]; then
   EST_TRIALS=100; EST_QUIET=2; FAST_TRIALS=60; FAST_QUIET=1; BOUND_TRIALS=40
   SWEEP_IT=5; LOW_TRIALS=40; GA_REPEAT=5; GA_POSE_SEEDS="3"; GA_POSE_THESIS=450
   TEL_S=20; STANCE_ARGS=""; R1_EVALS=200; FUZZ_S=10; AVR_S=10; AVR_TRIALS=3
+  CAL_SEEDS="1 2 3"; REC_TRIALS=60; REC_EVAL=60
 else
   TIMING_S=3; TIMING_ROUNDS=1; BENCH_MIN_TIME=0.01; RING_REPS=1
   EST_TRIALS=20; EST_QUIET=1; FAST_TRIALS=20; FAST_QUIET=1; BOUND_TRIALS=10
   SWEEP_IT=2; LOW_TRIALS=10; GA_REPEAT=2; GA_POSE_SEEDS="1"; GA_POSE_THESIS=150
   TEL_S=5; STANCE_ARGS="--quick"; R1_EVALS=60; FUZZ_S=3; AVR_S=3; AVR_TRIALS=1
+  CAL_SEEDS="1"; REC_TRIALS=10; REC_EVAL=10
 fi
 
 T0=$(date +%s)
@@ -143,7 +145,7 @@ wait_beside() {
 
 # --- build: once, every program a step runs ---------------------------------------------------
 TARGETS="poised poise-bench poise-timing poise-model poise-campaign poise-stance poise-ga \
-poise-monitor poise-telemetry-demo poise-export"
+poise-monitor poise-telemetry-demo poise-export poise-calibrate poise-train"
 if [ ! -f "$BUILD/CMakeCache.txt" ]; then
   cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release > "$WORK/configure.log" 2>&1 ||
     { echo "results.sh: cmake configure failed (see $WORK/configure.log)" >&2; exit 1; }
@@ -320,6 +322,14 @@ if [ -f "$ELF" ] && [ -x "$BIN/poise-avr-timing" ] && [ -x "$BIN/poise-emu" ]; t
   step push_latency "push detection through the drivers, emulator and firmware image" -- python3 \
     tools/avr_board/push_latency.py --build "$BUILD" --trials "$AVR_TRIALS" --emu-fifo 70
 fi
+
+# --- robot set-up: calibration recovery, training from recordings (docs/robot-setup.md) ---------
+# shellcheck disable=SC2086
+step calibration "poise-calibrate on a perturbed simulated robot" -- python3 \
+  tools/calibrate/calibration_recovery.py --build "$BUILD" --seeds $CAL_SEEDS --json "$WORK/calibration.json"
+step recordings "training from poised recordings against campaign training" -- python3 \
+  tools/campaign/train_from_recordings.py --build "$BUILD" --trials "$REC_TRIALS" \
+  --eval-trials "$REC_EVAL" --json "$WORK/recordings.json"
 
 T1=$(date +%s)
 
@@ -823,6 +833,55 @@ if "avr_timing" in steps or "push_latency" in steps:
             w("```")
             w("")
     stamp("avr_timing", "avr_timing_fifo", "push_latency")
+
+# ---------------------------------------------------------------- robot set-up
+if "calibration" in steps or "recordings" in steps:
+    w("## 11. Robot set-up: calibration and training from recordings")
+    w("")
+    cal = load("calibration.json")
+    if cal:
+        w("**Calibration recovery** (docs/robot-setup.md): `poise-calibrate --driver sim` on the "
+          "simulated robot built with other K (4 channels), idle currents (2), amplifier offsets "
+          "(6) and IMU mounting (rpy 0.14, −0.10, 0.26 rad) than its description says; the "
+          "written file against the truth, per seed (sensor noise, IMU bias):")
+        w("")
+        w("| seed | K, max relative error | offset, max relative error | idle current, max error | "
+          "K of unperturbed channels, max relative error | IMU mounting, error / its angle | "
+          "K's largest standard error | servo signs checked |")
+        w("|---|---|---|---|---|---|---|---|")
+        for r in cal["runs"]:
+            w(f"| {r['seed']} | {100 * r['k_rel_err_max']:.2f} % | {100 * r['offset_rel_err_max']:.2f} % | "
+              f"{1000 * r['idle_abs_err_max_A']:.2f} mA | {100 * r['nominal_k_rel_err_max']:.2f} % | "
+              f"{100 * r['mount_rel_err']:.3f} % | {100 * r['k_rel_se_max']:.3f} % | {r['signs_checked']} of 13 |")
+        w("")
+        w("Goal: within 5 %. The simulated robot has the URDF's masses exactly, so K's figure does "
+          "not include what a real robot's mass errors add to it (docs/robot-setup.md).")
+        w("")
+    elif "calibration" in steps:
+        w("Calibration recovery: not measured (the step failed; see its command).")
+        w("")
+    stamp("calibration")
+    rec = load("recordings.json")
+    if rec:
+        w(f"**Training from recordings**: the campaign's {rec['train_trials']} pushed trials of "
+          f"seed 1 (passive controller) trained by `poise-campaign --train`, and the same pushes "
+          f"run by `poised --record` and trained by `poise-train` from the recordings and a labels "
+          f"file; both evaluated on {rec['eval_trials']} held-out trials of seed 2:")
+        w("")
+        w("| | campaign training | training from recordings |")
+        w("|---|---|---|")
+        w(f"| region accuracy, trained classifier | {100 * rec['accuracy_campaign']:.1f} % | "
+          f"{100 * rec['accuracy_recordings']:.1f} % |")
+        w("")
+        w(f"Difference {rec['difference_points']:+.1f} points (goal: within 2); "
+          f"{rec['detected']} of {rec['labelled']} labelled pushes detected, {rec['trained_on']} "
+          f"trained on; largest difference between a push's features from its trial and from its "
+          f"recording: {rec['max_feature_difference']:.3g}.")
+        w("")
+    elif "recordings" in steps:
+        w("Training from recordings: not measured (the step failed; see its command).")
+        w("")
+    stamp("recordings")
 
 w("## Run time")
 w("")

@@ -425,3 +425,45 @@ TEST(SimConfigLoad, region_on_a_body_the_urdf_lacks_is_a_config_error_naming_the
 
 }  // namespace
 }  // namespace poise::sim::test
+
+namespace poise::sim::test {
+namespace {
+
+// What poise-calibrate relies on: the stand holds the pelvis where it was put (the accelerometer
+// reading 1 g along the pelvis's up), with the servos' supply off every channel reads its
+// amplifier's offset (as built) and nothing else, and a channel's as-built K sets its current.
+TEST(SimRobot, the_stand_holds_the_pelvis_and_with_the_supply_off_a_channel_reads_its_offset) {
+  SimConfig cfg = shipped_config();
+  cfg.settle_s = 0.2;
+  cfg.as_built.offset_V[3] = 0.03;  // about 6.1 counts
+  SimRobot robot(cfg);
+  robot.hold_in_stand(true, {0.0, -0.5, 0.0}, 0.75);
+  robot.set_servo_power(false);
+  SensorFrame f;
+  JointCommand cmd = standing_command(robot);
+  double sum3 = 0, sum0 = 0, ax = 0, az = 0;
+  int n = 0;
+  for (int64_t t = 1'000'000; t <= 1'500'000'000; t += 1'000'000) {
+    robot.write(t, cmd);
+    robot.read(t, f);
+    if (t < 500'000'000) continue;
+    sum3 += f.current.counts[3];
+    sum0 += f.current.counts[0];
+    ax += f.imu.accel_mps2[0];
+    az += f.imu.accel_mps2[2];
+    ++n;
+  }
+  ASSERT_FALSE(robot.fault().active);
+  EXPECT_NEAR(sum3 / n + 0.5, 0.03 * 1024 / 5.0, 0.3);
+  EXPECT_LT(sum0 / n, 0.1);  // no offset, no current: the ADC's floor
+  // Pitched back by 0.5 rad (Ry(-0.5)): the specific force, up in the world, is
+  // g (sin 0.5, 0, cos 0.5) in the imu link (aligned with the pelvis at the zero pose), within
+  // the chips' bias (0.2 m/s² a run).
+  EXPECT_NEAR(ax / n, 9.81 * std::sin(0.5), 0.5);
+  EXPECT_NEAR(az / n, 9.81 * std::cos(0.5), 0.5);
+  const int root = mj_name2id(robot.model(), mjOBJ_BODY, cfg.robot.root_link.c_str());
+  EXPECT_NEAR(robot.data()->xpos[3 * root + 2], 0.75, 0.003);
+}
+
+}  // namespace
+}  // namespace poise::sim::test

@@ -50,6 +50,38 @@ TEST(ImuOnlyDetector, detects_a_pitch_rate_push_after_its_sample_count_not_noise
   EXPECT_TRUE(e.push_active);
 }
 
+// The IMU board turned by 90 degrees about z in the imu link (v_link = Rz(90) v_board): the
+// board's x axis measures the link's pitch rate. With the calibrated mounting (the robot model's
+// R_IS, in cfg.R_IS) the push is sagittal, as on a board mounted straight.
+TEST(ImuOnlyDetector, a_board_mounted_turned_sees_the_push_in_the_link_frame_once_calibrated) {
+  const auto run = [](bool calibrated) {
+    EstimatorConfig cfg = load_estimator_config(kYaml);
+    if (calibrated) cfg.R_IS = {0, -1, 0, 1, 0, 0, 0, 0, 1};
+    ImuOnlyDetector det;
+    det.init(cfg);
+    std::mt19937 rng(4);
+    Estimate e;
+    JointCommand cmd;
+    int sagittal = 0, coronal = 0;
+    int64_t t = 0;
+    for (int k = 0; k < 3100; ++k, t += kMs) {
+      SensorFrame f = imu_frame(t, k >= 3000 ? -0.5 : 0.0, rng);
+      // Link → board: v_board = Rz(90)ᵀ v_link = (v_y, −v_x, v_z).
+      const auto g = f.imu.gyro_radps, a = f.imu.accel_mps2;
+      f.imu.gyro_radps = {g[1], -g[0], g[2]};
+      f.imu.accel_mps2 = {a[1], -a[0], a[2]};
+      det.step(f, cmd, t, e);
+      if (e.push_onset) {
+        sagittal = e.sagittal_dir;
+        coronal = e.coronal_dir;
+      }
+    }
+    return std::pair{sagittal, coronal};
+  };
+  EXPECT_EQ(run(true).first, -1);   // falling backwards, as pushed
+  EXPECT_NE(run(false).first, -1);  // uncalibrated, the board's axes mislead it
+}
+
 TEST(ImuOnlyDetector, flags_nan_and_stale_imu_and_allocates_nothing) {
   const EstimatorConfig cfg = load_estimator_config(kYaml);
   ImuOnlyDetector det;

@@ -109,9 +109,11 @@ class Procedure {
     for (int i = 0; i < n_settle; ++i) rig_.cycle(cmd_, frame_);
     Window w;
     w.q_sum.assign(static_cast<size_t>(m_.nq()), 0.0);
+    uint32_t flags_seen = 0;
     for (int i = 0; i < n_meas; ++i) {
       rig_.cycle(cmd_, frame_);
       const CurrentCounts& c = frame_.current;
+      flags_seen |= c.flags;
       if (c.flags == 0 && c.n_channels >= n_ch_ && (!have_seq_ || c.seq != last_seq_ || c.t_rx_ns != last_cur_rx_)) {
         have_seq_ = true;
         last_seq_ = c.seq;
@@ -136,7 +138,15 @@ class Procedure {
         for (int j = 0; j < m_.nq(); ++j) w.q_sum[static_cast<size_t>(j)] += jf.q_rad[static_cast<size_t>(j)];
       }
     }
-    if (w.n_cur == 0) throw std::runtime_error("no current sample arrived in " + std::to_string(measure_s) + " s: is the current board connected?");
+    if (w.n_cur == 0) {
+      std::string why = "is the current board connected?";
+      if (flags_seen & kSampleOutOfRange) why = "a channel at full scale (a servo stalled against something?)";
+      else if (flags_seen & kSampleCorrupt) why = "every frame rejected (the link: see poised's link line)";
+      else if (flags_seen & kSampleStale) why = "every sample stale (the board stopped sending?)";
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.2f", measure_s);
+      throw std::runtime_error(std::string("no good current sample in ") + buf + " s: " + why);
+    }
     return w;
   }
 
@@ -188,6 +198,13 @@ class Procedure {
       // idle current (step 2) absorbs the difference, and a channel whose offset lies well below
       // the floor shows as a negative idle current there.
       cr.at_floor = cr.zero_share > o_.max_offset_zero_share;
+      if (cr.noise_counts > o_.max_offset_noise_counts) {
+        std::ostringstream why;
+        why << std::setprecision(3) << "its zero reading spreads by " << cr.noise_counts
+            << " counts (one sigma; limit " << o_.max_offset_noise_counts
+            << "): the servos' supply was not off, or the channel picks up noise";
+        cr.refused = why.str();
+      }
     }
     std::fprintf(stderr, "poise-calibrate:   %d samples a channel\n", w.n_cur);
   }
@@ -371,10 +388,11 @@ class Procedure {
     if (s.agreement < -0.5) {
       s.why = "reversed: the joint moved the other way (set its sign to " +
               std::to_string(-m_.joints[static_cast<size_t>(j)].sign) + " in the robot YAML)";
-    } else if (s.agreement < 0.5) {
+    } else if (s.agreement < 0.5 || s.agreement > 2.5) {
       std::ostringstream why;
       why << std::setprecision(2) << "the response was " << s.agreement
-          << " of the model's prediction: the servo did not move as commanded";
+          << " times the model's prediction: the joint did not move as commanded, or something "
+             "else loaded it";
       s.why = why.str();
     }
     return s;

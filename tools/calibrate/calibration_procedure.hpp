@@ -56,6 +56,7 @@ struct ProcedureOptions {
   double max_k_rel_se = 0.02;   // K's standard error relative to K
   double min_r_squared = 0.99;  // of the current-torque line
   double min_torque_span_Nm = 0.05;  // a channel whose |tau| spans less is not fitted (nominal K kept)
+  double max_offset_noise_counts = 3.0;  // a zero reading that spreads more is not at zero current
   double max_offset_zero_share = 0.5;  // a larger share of zero counts: the reading sits at the ADC floor
   double max_imu_residual_mps2 = 0.3;
 };
@@ -78,7 +79,8 @@ struct SignResult {
   std::string joint;
   bool checked = false;
   std::string why;          // unchecked: why; checked: "" or "reversed"
-  double agreement = 0.0;   // measured change · predicted change / |predicted|² (1: as described)
+  double agreement = 0.0;   // measured change · predicted change / |predicted|² (1: as described;
+                            // accepted within 0.5 .. 2.5, below -0.5 reversed)
   double predicted_A = 0.0; // |predicted change| summed over channels
 };
 

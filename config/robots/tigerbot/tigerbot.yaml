@@ -18,6 +18,10 @@ urdf: tigerbot.urdf          # relative to this file
 root_link: pelvis
 imu_link: imu
 feet: {left: l_foot, right: r_foot}
+# The robot's measured calibration (current offsets, K and idle per channel, the IMU's mounting),
+# written by poise-calibrate (docs/robot-setup.md); until a robot has been measured, the nominal
+# values below stand:
+# calibration: tigerbot_calibration.yaml
 
 # SSC-32 servo controller: pulse_us = neutral_us + sign * us_per_rad * (q - offset_rad).
 # Signs follow how each RS-1270 is mounted (the right leg is the left leg mirrored, so its

@@ -327,6 +327,10 @@ fi
 # shellcheck disable=SC2086
 step calibration "poise-calibrate on a perturbed simulated robot" -- python3 \
   tools/calibrate/calibration_recovery.py --build "$BUILD" --seeds $CAL_SEEDS --json "$WORK/calibration.json"
+# shellcheck disable=SC2086
+step calibration_cmd "poise-calibrate on a perturbed simulated robot, commanded angles (as the SSC-32)" \
+  -- python3 tools/calibrate/calibration_recovery.py --build "$BUILD" --seeds $CAL_SEEDS \
+  --no-joint-angles --json "$WORK/calibration_cmd.json"
 step recordings "training from poised recordings against campaign training" -- python3 \
   tools/campaign/train_from_recordings.py --build "$BUILD" --trials "$REC_TRIALS" \
   --eval-trials "$REC_EVAL" --json "$WORK/recordings.json"
@@ -835,32 +839,39 @@ if "avr_timing" in steps or "push_latency" in steps:
     stamp("avr_timing", "avr_timing_fifo", "push_latency")
 
 # ---------------------------------------------------------------- robot set-up
-if "calibration" in steps or "recordings" in steps:
+if "calibration" in steps or "calibration_cmd" in steps or "recordings" in steps:
     w("## 11. Robot set-up: calibration and training from recordings")
     w("")
-    cal = load("calibration.json")
-    if cal:
-        w("**Calibration recovery** (docs/robot-setup.md): `poise-calibrate --driver sim` on the "
-          "simulated robot built with other K (4 channels), idle currents (2), amplifier offsets "
-          "(6) and IMU mounting (rpy 0.14, −0.10, 0.26 rad) than its description says; the "
-          "written file against the truth, per seed (sensor noise, IMU bias):")
+    w("**Calibration recovery** (docs/robot-setup.md): `poise-calibrate --driver sim` on the "
+      "simulated robot built with other K (4 channels), idle currents (2), amplifier offsets (6) "
+      "and IMU mounting (rpy 0.14, −0.10, 0.26 rad) than its description says; the written file "
+      "against the truth, per seed (sensor noise, IMU bias). Goal: within 5 %. The simulated "
+      "robot has the URDF's masses exactly, so K's figure does not include what a real robot's "
+      "mass errors add to it (docs/robot-setup.md).")
+    w("")
+    for name, angles in (("calibration", "the joint angles the sim measures"),
+                         ("calibration_cmd", "the commanded angles only, as on the SSC-32 "
+                          "(`--no-joint-angles`: the servos' sag under gravity fitted)")):
+        if name not in steps:
+            continue
+        cal = load(name + ".json")
+        w(f"With {angles}:")
         w("")
-        w("| seed | K, max relative error | offset, max relative error | idle current, max error | "
-          "K of unperturbed channels, max relative error | IMU mounting, error / its angle | "
-          "K's largest standard error | servo signs checked |")
-        w("|---|---|---|---|---|---|---|---|")
-        for r in cal["runs"]:
-            w(f"| {r['seed']} | {100 * r['k_rel_err_max']:.2f} % | {100 * r['offset_rel_err_max']:.2f} % | "
-              f"{1000 * r['idle_abs_err_max_A']:.2f} mA | {100 * r['nominal_k_rel_err_max']:.2f} % | "
-              f"{100 * r['mount_rel_err']:.3f} % | {100 * r['k_rel_se_max']:.3f} % | {r['signs_checked']} of 13 |")
-        w("")
-        w("Goal: within 5 %. The simulated robot has the URDF's masses exactly, so K's figure does "
-          "not include what a real robot's mass errors add to it (docs/robot-setup.md).")
-        w("")
-    elif "calibration" in steps:
-        w("Calibration recovery: not measured (the step failed; see its command).")
-        w("")
-    stamp("calibration")
+        if cal:
+            w("| seed | K, max relative error | offset, max relative error | idle current, max error | "
+              "K of unperturbed channels, max relative error | IMU mounting, error / its angle | "
+              "K's largest standard error | fitted sag (rad/N·m) | servo signs checked |")
+            w("|---|---|---|---|---|---|---|---|---|")
+            for r in cal["runs"]:
+                w(f"| {r['seed']} | {100 * r['k_rel_err_max']:.2f} % | {100 * r['offset_rel_err_max']:.2f} % | "
+                  f"{1000 * r['idle_abs_err_max_A']:.2f} mA | {100 * r['nominal_k_rel_err_max']:.2f} % | "
+                  f"{100 * r['mount_rel_err']:.3f} % | {100 * r['k_rel_se_max']:.3f} % | "
+                  f"{r['servo_compliance_rad_per_Nm']:.4f} | {r['signs_checked']} of 13 |")
+            w("")
+        else:
+            w("Not measured (the step failed; see its command).")
+            w("")
+        stamp(name)
     rec = load("recordings.json")
     if rec:
         w(f"**Training from recordings**: the campaign's {rec['train_trials']} pushed trials of "

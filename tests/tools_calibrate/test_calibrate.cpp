@@ -147,12 +147,13 @@ constexpr const char* kAsBuilt =
     "    - {channel: 7, offset_V: 0.010, torque_constant_Nm_per_A: 0.74, idle_A: 0.002}\n"
     "    - {channel: 9, offset_V: 0.025, torque_constant_Nm_per_A: 0.65}\n";
 
-TEST(PoiseCalibrate, recovers_the_simulated_robots_K_offsets_and_imu_mounting_within_5_percent) {
-  const fs::path d = temp_dir("recover");
+void expect_recovery(const std::string& name, const std::string& extra_flags) {
+  const fs::path d = temp_dir(name);
   const fs::path sim = perturbed_sim(d, kAsBuilt);
   const fs::path out = d / "cal.yaml", report = d / "report.json";
   const ToolRun r = run_tool("--config " + kSrc + "/config/tigerbot.yaml --driver sim --sim-config " +
-                             sim.string() + " --out " + out.string() + " --report " + report.string(),
+                             sim.string() + " --out " + out.string() + " --report " + report.string() +
+                             extra_flags,
                          d);
   ASSERT_EQ(r.exit_code, 0) << r.err << slurp((d / "stdout.txt").string());
   model::RobotModel m = model::load_robot_model(kRobotYaml);
@@ -183,7 +184,7 @@ TEST(PoiseCalibrate, recovers_the_simulated_robots_K_offsets_and_imu_mounting_wi
       EXPECT_NEAR(m.current_channels[static_cast<size_t>(c)].torque_constant_Nm_per_A, 0.69, 0.05 * 0.69) << c;
     }
   }
-  EXPECT_NEAR(m.current_channels[2].idle_A, 0.012, 0.002);
+  EXPECT_NEAR(m.current_channels[2].idle_A, 0.012, 0.003);  // 0.4 mA measured angles, 2 mA commanded
   const Eigen::Matrix3d truth = model::rotation_from_rpy({0.14, -0.10, 0.26});
   const double err = rotation_angle_rad(m.R_IS * truth.transpose());
   EXPECT_LT(err, 0.05 * rotation_angle_rad(truth)) << "mounting error " << err << " rad";
@@ -192,6 +193,17 @@ TEST(PoiseCalibrate, recovers_the_simulated_robots_K_offsets_and_imu_mounting_wi
   const nlohmann::json j = nlohmann::json::parse(slurp(report.string()));
   EXPECT_TRUE(j.at("trusted").get<bool>());
   EXPECT_NE(j.at("current_channels")[10].at("not_fitted").get<std::string>().find("WY"), std::string::npos);
+}
+
+TEST(PoiseCalibrate, recovers_the_simulated_robots_K_offsets_and_imu_mounting_within_5_percent) {
+  expect_recovery("recover", "");
+}
+
+// As on the SSC-32, which reports no joint angles: the legs stand where the servos' stiffness
+// lets gravity put them, and the procedure fits that sag (the sim's servo: 0.1 rad of error for
+// full torque, 3.43 N·m, about 0.03 rad/N·m).
+TEST(PoiseCalibrate, recovers_them_within_5_percent_from_commanded_angles_fitting_the_servos_sag) {
+  expect_recovery("recover_cmd", " --no-joint-angles");
 }
 
 TEST(PoiseCalibrate, refuses_a_reversed_servo_and_a_channel_below_the_adc_naming_them) {

@@ -133,7 +133,7 @@ class Procedure {
         w.accel_sum += Eigen::Vector3d(imu.accel_mps2[0], imu.accel_mps2[1], imu.accel_mps2[2]);
       }
       const JointFeedback& jf = frame_.joints;
-      if (jf.flags == 0 && jf.n_joints == m_.nq()) {
+      if (o_.use_joint_feedback && jf.flags == 0 && jf.n_joints == m_.nq()) {
         ++w.n_q;
         for (int j = 0; j < m_.nq(); ++j) w.q_sum[static_cast<size_t>(j)] += jf.q_rad[static_cast<size_t>(j)];
       }
@@ -220,24 +220,88 @@ class Procedure {
         {0.4, 0.0, 0.0, 0.0, 0.0},     {-0.3, 1.2, 0.0, 0.0, 0.0},   {0.0, 0.8, 0.9, 0.0, 0.0},
         {0.0, 0.0, -1.0, 0.0, 0.0},    {0.0, 0.0, 1.0, 0.0, 0.0},    {0.0, 0.0, 0.0, 0.2, 0.5},
         {0.0, 0.0, 0.0, 0.45, 0.55},   {-0.6, 0.6, 0.6, 0.3, -0.5}};
-    std::vector<std::vector<double>> x(static_cast<size_t>(n_ch_)), y(static_cast<size_t>(n_ch_));
-    std::vector<double> tau_max(static_cast<size_t>(n_ch_), 0.0);
     const Eigen::Matrix3d R_WP = stand_R(level);
+    struct PoseReading {
+      std::vector<double> q;       // measured angles, or the commanded ones
+      std::vector<double> i_A;     // per channel
+      std::vector<bool> clipped;   // per channel: read mostly as 0 (below its range)
+    };
+    std::vector<PoseReading> readings;
+    bool measured_angles = true;
     for (const auto& p : poses) {
       const Window w = hold(leg_pose(p[0], p[1], p[2], p[3], p[4]), o_.measure_s);
-      const std::vector<double> tau = channel_torque_Nm(angles(w), R_WP);
+      PoseReading pr{angles(w), {}, {}};
+      measured_angles = measured_angles && w.n_q > 0;
       for (int c = 0; c < n_ch_; ++c) {
-        tau_max[static_cast<size_t>(c)] = std::max(tau_max[static_cast<size_t>(c)], tau[static_cast<size_t>(c)]);
+        pr.i_A.push_back(amps(c, w.mean(c)));
         // A pose whose current the channel reads mostly as 0 is below its range: the mean count
         // is not the current's, so the pose does not enter the fit.
-        if (w.zeros[static_cast<size_t>(c)] > o_.max_offset_zero_share * w.n_cur) {
-          ++r.channels[static_cast<size_t>(c)].clipped_poses;
-          continue;
+        pr.clipped.push_back(w.zeros[static_cast<size_t>(c)] > o_.max_offset_zero_share * w.n_cur);
+      }
+      readings.push_back(std::move(pr));
+    }
+    // Every channel's points for a servo compliance c (rad per N·m): where the driver reports no
+    // angles (the SSC-32), each joint stands where the servo's stiffness lets gravity put it,
+    // q = q_commanded − c·tau(q), not where it was commanded.
+    std::vector<std::vector<double>> x, y;
+    std::vector<double> tau_max;
+    double play_rad = 0.0;  // and a fixed lag of the gear play and dead band, with the torque
+    const auto points = [&](double c_rad_per_Nm) {
+      x.assign(static_cast<size_t>(n_ch_), {});
+      y.assign(static_cast<size_t>(n_ch_), {});
+      tau_max.assign(static_cast<size_t>(n_ch_), 0.0);
+      std::vector<double> tau_all(static_cast<size_t>(m_.nq()));
+      for (const PoseReading& pr : readings) {
+        std::vector<double> q = pr.q;
+        for (int it = 0; it < 4 && (c_rad_per_Nm > 0 || play_rad > 0); ++it) {
+          model::gravity_torque(m_, data_, q, R_WP, model::Support::kNone, tau_all);
+          for (int j = 0; j < m_.nq(); ++j) {
+            const double t = tau_all[static_cast<size_t>(j)];
+            q[static_cast<size_t>(j)] =
+                pr.q[static_cast<size_t>(j)] - c_rad_per_Nm * t - play_rad * std::tanh(t / 0.02);
+          }
         }
-        x[static_cast<size_t>(c)].push_back(tau[static_cast<size_t>(c)]);
-        y[static_cast<size_t>(c)].push_back(amps(c, w.mean(c)));
+        const std::vector<double> tau = channel_torque_Nm(q, R_WP);
+        for (int c = 0; c < n_ch_; ++c) {
+          tau_max[static_cast<size_t>(c)] = std::max(tau_max[static_cast<size_t>(c)], tau[static_cast<size_t>(c)]);
+          if (pr.clipped[static_cast<size_t>(c)]) continue;
+          x[static_cast<size_t>(c)].push_back(tau[static_cast<size_t>(c)]);
+          y[static_cast<size_t>(c)].push_back(pr.i_A[static_cast<size_t>(c)]);
+        }
+      }
+      double misfit = 0;  // what the lines leave unexplained, summed over the loaded channels
+      for (int c = 0; c < n_ch_; ++c) {
+        if (tau_max[static_cast<size_t>(c)] < o_.min_torque_span_Nm) continue;
+        misfit += 1.0 - fit_line(x[static_cast<size_t>(c)], y[static_cast<size_t>(c)]).r_squared;
+      }
+      return misfit;
+    };
+    double compliance = 0.0, best_play = 0.0;
+    if (!measured_angles) {
+      // The compliance that makes currents and torques most nearly lines (golden section), for
+      // each play on a grid; the best pair.
+      double best = 1e300;
+      for (int k = 0; k <= 8; ++k) {
+        play_rad = 0.0025 * k;
+        double lo = 0.0, hi = o_.max_compliance_rad_per_Nm;
+        const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+        double a = hi - g * (hi - lo), b = lo + g * (hi - lo), fa = points(a), fb = points(b);
+        for (int it = 0; it < 30; ++it) {
+          if (fa < fb) {
+            hi = b, b = a, fb = fa, a = hi - g * (hi - lo), fa = points(a);
+          } else {
+            lo = a, a = b, fa = fb, b = lo + g * (hi - lo), fb = points(b);
+          }
+        }
+        const double c = 0.5 * (lo + hi), f = points(c);
+        if (f < best) best = f, compliance = c, best_play = play_rad;
       }
     }
+    play_rad = best_play;
+    points(compliance);
+    r.servo_play_rad = best_play;
+    r.servo_compliance_rad_per_Nm = compliance;
+    r.measured_angles = measured_angles;
     for (int c = 0; c < n_ch_; ++c) {
       ChannelResult& cr = r.channels[static_cast<size_t>(c)];
       cr.line = fit_line(x[static_cast<size_t>(c)], y[static_cast<size_t>(c)]);
@@ -483,6 +547,9 @@ std::string calibration_json(const model::RobotModel& model, const CalibrationRe
   j["robot"] = model.robot_name;
   j["trusted"] = r.trusted();
   j["first_refusal"] = r.first_refusal();
+  j["measured_joint_angles"] = r.measured_angles;
+  j["servo_compliance_rad_per_Nm"] = r.servo_compliance_rad_per_Nm;
+  j["servo_play_rad"] = r.servo_play_rad;
   for (const ChannelResult& c : r.channels) {
     nlohmann::json e{{"channel", c.channel},        {"joint", c.joint},
                      {"short", c.short_name},       {"offset_counts", c.offset_counts},

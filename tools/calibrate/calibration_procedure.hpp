@@ -59,6 +59,9 @@ struct ProcedureOptions {
   double max_offset_noise_counts = 3.0;  // a zero reading that spreads more is not at zero current
   double max_offset_zero_share = 0.5;  // a larger share of zero counts: the reading sits at the ADC floor
   double max_imu_residual_mps2 = 0.3;
+  // Without measured joint angles, the servos' compliance is fitted within [0, this].
+  double max_compliance_rad_per_Nm = 0.1;
+  bool use_joint_feedback = true;  // false: ignore the driver's angles, as on the SSC-32
 };
 
 struct ChannelResult {
@@ -90,6 +93,9 @@ struct CalibrationResult {
   int imu_poses = 0;
   std::string imu_refused;
   std::vector<SignResult> signs;
+  bool measured_angles = false;               // step 2 used the driver's joint angles
+  double servo_compliance_rad_per_Nm = 0.0;   // else: the servos' sag under load, fitted,
+  double servo_play_rad = 0.0;                // and their lag with the load's sign (play, dead band)
   bool trusted() const;  // nothing refused
   std::string first_refusal() const;
 };

@@ -47,6 +47,8 @@ def main():
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
     ap.add_argument("--json")
+    ap.add_argument("--no-joint-angles", action="store_true",
+                    help="as with the SSC-32: the driver's angles ignored, the servos' sag fitted")
     a = ap.parse_args()
     tool = os.path.join(a.build, "bin", "poise-calibrate")
     robot = os.path.join(ROOT, "config", "robots", "tigerbot", "tigerbot.yaml")
@@ -70,7 +72,8 @@ def main():
             report = os.path.join(tmp, f"report_{seed}.json")
             p = subprocess.run([tool, "--config", os.path.join(ROOT, "config", "tigerbot.yaml"),
                                 "--driver", "sim", "--sim-config", path, "--out",
-                                os.path.join(tmp, f"cal_{seed}.yaml"), "--report", report],
+                                os.path.join(tmp, f"cal_{seed}.yaml"), "--report", report]
+                               + (["--no-joint-angles"] if a.no_joint_angles else []),
                                capture_output=True, text=True)
             if p.returncode != 0:
                 print(p.stderr, file=sys.stderr)
@@ -91,9 +94,11 @@ def main():
                          "idle_abs_err_max_A": max(idle_err), "nominal_k_rel_err_max": max(nominal_k_err),
                          "mount_rel_err": mount_err,
                          "k_rel_se_max": max(c.get("k_rel_se", 0) for c in r["current_channels"] if c["fitted"]),
-                         "signs_checked": sum(1 for s in r["servo_signs"] if s["checked"])})
-    out = {"runs": runs, "command": "python3 tools/calibrate/calibration_recovery.py --seeds " +
-           " ".join(map(str, a.seeds))}
+                         "signs_checked": sum(1 for s in r["servo_signs"] if s["checked"]),
+                         "servo_compliance_rad_per_Nm": r["servo_compliance_rad_per_Nm"]})
+    out = {"runs": runs, "joint_angles": "commanded" if a.no_joint_angles else "measured",
+           "command": "python3 tools/calibrate/calibration_recovery.py --seeds " +
+           " ".join(map(str, a.seeds)) + (" --no-joint-angles" if a.no_joint_angles else "")}
     print(json.dumps(out, indent=1))
     if a.json:
         with open(a.json, "w") as f:

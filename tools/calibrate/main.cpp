@@ -50,6 +50,8 @@ servos' supply).
   --settle-s S         still time before each measurement (default 0.7)
   --measure-s S        averaging time of each measurement (default 0.5)
   --max-k-rel-se X     refuse a channel whose K is more uncertain than this (default 0.02)
+  --no-joint-angles    ignore the angles the driver reports, as with the SSC-32, which reports
+                       none: the servos' sag under gravity is then fitted (step 2)
 
 Exit codes: 0 written; 2 bad input or a fit refused (the message names the channel or joint);
 1 a runtime failure (no samples from a board).
@@ -139,6 +141,12 @@ void print_table(const calib::CalibrationResult& r) {
                   c.refused.empty() ? "" : ("; " + c.refused).c_str());
     }
   }
+  if (r.measured_angles) {
+    std::printf("joint angles: as the driver measured them\n");
+  } else {
+    std::printf("joint angles: commanded, less the servos' fitted sag of %.4f rad/N·m\n",
+                r.servo_compliance_rad_per_Nm);
+  }
   if (r.imu.ok) {
     const Eigen::Vector3d rpy = model::rpy_from_rotation(r.imu.R_IS);
     std::printf("imu mount rpy %.4f %.4f %.4f rad, gravity residual %.4f m/s2, bias %.3f %.3f %.3f m/s2 %s\n",
@@ -157,7 +165,7 @@ int run(int argc, char** argv) {
   const CliArgs args(argc, argv,
                      {.valued = {"--config", "--driver", "--sim-config", "--out", "--report",
                                  "--settle-s", "--measure-s", "--max-k-rel-se"},
-                      .switches = {"--yes"}});
+                      .switches = {"--yes", "--no-joint-angles"}});
   if (args.help()) {
     std::fputs(kUsage, stdout);
     return kExitOk;
@@ -172,6 +180,7 @@ int run(int argc, char** argv) {
   opt.settle_s = args.real("--settle-s", opt.settle_s, 0.0, 60.0);
   opt.measure_s = args.real("--measure-s", opt.measure_s, 0.01, 60.0);
   opt.max_k_rel_se = args.real("--max-k-rel-se", opt.max_k_rel_se, 1e-6, 1.0);
+  opt.use_joint_feedback = !args.has("--no-joint-angles");
   const model::RobotModel model = model::load_robot_model(cfg.robot);
 
   std::unique_ptr<calib::Rig> rig;

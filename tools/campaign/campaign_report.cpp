@@ -91,6 +91,10 @@ json trial_row(const TrialResult& r) {
     j["t_push_s"] = s.t_push_s;
     j["offset_m"] = s.offset_m;
     j["supply_bound_ms"] = r.supply_bound_ms;
+    if (r.classified) j["magnitude_inputs"] = r.magnitude_inputs;
+    j["extras"] = nlohmann::json::array();
+    for (const TrialResult::Extra& x : r.extras)
+      j["extras"].push_back({{"t_ms", x.t_ms}, {"est_Nm", x.est_Nm}, {"kept", x.kept}});
     j["current"] = {{"detected", r.current.detected},
                     {"latency_ms", r.current.latency_ms},
                     {"sagittal_dir", r.current.sagittal_dir},

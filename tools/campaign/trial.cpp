@@ -168,7 +168,9 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec) {
     }
     if (extra_pending && estimator.classified() && !e_cur.push_onset) {
       extra_pending = false;
-      if ((e_cur.flags & (kEstWithdrawn | kEstFootSlip)) == 0) ++res.extra_events;
+      const bool kept = (e_cur.flags & (kEstWithdrawn | kEstFootSlip)) == 0;
+      if (kept) ++res.extra_events;
+      res.extras.push_back({static_cast<double>(t - push_ns) * 1e-6, e_cur.push_Nm, kept});
     }
     if (estimator.classified() && res.current.detected && !res.classified) {
       res.classified = true;

@@ -70,6 +70,13 @@ struct TrialResult {
   // a rebound: each is one more event for whoever listens), and how many of them were kept as
   // pushes at their classification (not withdrawn, not a foot slip).
   int extra_onsets = 0, extra_events = 0;
+  // Each extra onset's classification: ms after the push's start, the estimated N·m (0 when
+  // withdrawn or a slip) and whether it was kept.
+  struct Extra {
+    double t_ms = 0, est_Nm = 0;
+    bool kept = false;
+  };
+  std::vector<Extra> extras;
   int rule_region = 0, lda_region = 0, reported_region = 0;
   double est_Nm = 0;
   int est_class = 0;

@@ -46,11 +46,12 @@ detector:
   rate_smoothing_s: 0.01
 
 own_motion:                  # what the commanded motion draws, subtracted (docs/estimation.md)
-  enabled: false             # on once the trained file is retrained with it (docs/estimation.md)
+  enabled: false             # off: from the command it predicts the currents worse than gravity alone (docs/estimation.md)
   tracking_lag_s: 0.03       # the servo's output lags the command: derivative_s 0.02 + 0.1 rad / 9.5 rad/s
   mechanical_lag_s: 0.005    # and the limbs' inertia a little more
   noload_A: 0.145            # RS-1270 "operating 150 mA" less idle: a turning motor's current ...
   noload_full_speed_radps: 0.5   # ... reached from this speed up
+  max_torque_Nm: 3.43        # the predicted effort capped at the RS-1270's stall torque
 
 magnitude:                   # classes on the estimated peak torque about the feet
   soft_max_Nm: 2.75

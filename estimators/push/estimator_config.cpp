@@ -158,7 +158,7 @@ EstimatorConfig load_estimator_config(const std::string& path, bool require_trai
   if (root.has("own_motion")) {
     const Fields om = root.map("own_motion");
     om.known({"enabled", "tracking_lag_s", "mechanical_lag_s", "noload_A",
-              "noload_full_speed_radps"});
+              "noload_full_speed_radps", "max_torque_Nm"});
     OwnMotionConfig& o = cfg.own_motion;
     o.enabled = om.get<bool>("enabled", true);
     o.tracking_lag_s = om.number("tracking_lag_s", 0, 1, o.tracking_lag_s);
@@ -166,6 +166,7 @@ EstimatorConfig load_estimator_config(const std::string& path, bool require_trai
     o.noload_A = om.number("noload_A", 0, 10, o.noload_A);
     o.noload_full_speed_radps =
         om.number("noload_full_speed_radps", 1e-3, 100, o.noload_full_speed_radps);
+    o.max_torque_Nm = om.number("max_torque_Nm", 1e-3, 1000, o.max_torque_Nm);
   }
 
   const Fields m = root.map("magnitude");

@@ -70,22 +70,24 @@ struct RuleParams {
 // classifier, score_k = w_k · x + b_k over the feature vector (push_features.hpp), largest wins,
 // trained either as a linear discriminant or by multinomial logistic regression (method); and the
 // per-region regression from the window's features to the push's torque about the feet.
-inline constexpr std::size_t kMagnitudeInputs = 6;
+inline constexpr std::size_t kMagnitudeInputs = 7;
 struct TrainedParams {
   // [region − 1]: push_Nm = m0·(leg channels' peak sum) + m1·(ankle sums' peak) + m2·(gyro peak)
-  // + m3·(first segment's external torque) + m4·(second segment's) + m5, least squares on the
-  // relative error of the training pushes. The early segments carry the size of a hard push
-  // before the feet tip and the ankles plateau. Untrained: the ankle sum alone.
-  std::array<std::array<double, kMagnitudeInputs>, 10> magnitude{{{0, 1, 0, 0, 0, 0},
-                                                                  {0, 1, 0, 0, 0, 0},
-                                                                  {0, 1, 0, 0, 0, 0},
-                                                                  {0, 1, 0, 0, 0, 0},
-                                                                  {0, 1, 0, 0, 0, 0},
-                                                                  {0, 1, 0, 0, 0, 0},
-                                                                  {0, 1, 0, 0, 0, 0},
-                                                                  {0, 1, 0, 0, 0, 0},
-                                                                  {0, 1, 0, 0, 0, 0},
-                                                                  {0, 1, 0, 0, 0, 0}}};
+  // + m3·(first segment's external torque) + m4·(second segment's) + m5·(the commanded motion
+  // in the window, PushFeatures::cmd_move_rad) + m6, least squares on the relative error of the
+  // training pushes. The early segments carry the size of a hard push before the feet tip and
+  // the ankles plateau; the commanded motion takes out what a controller's answer adds to the
+  // currents. Untrained: the ankle sum alone.
+  std::array<std::array<double, kMagnitudeInputs>, 10> magnitude{{{0, 1, 0, 0, 0, 0, 0},
+                                                                  {0, 1, 0, 0, 0, 0, 0},
+                                                                  {0, 1, 0, 0, 0, 0, 0},
+                                                                  {0, 1, 0, 0, 0, 0, 0},
+                                                                  {0, 1, 0, 0, 0, 0, 0},
+                                                                  {0, 1, 0, 0, 0, 0, 0},
+                                                                  {0, 1, 0, 0, 0, 0, 0},
+                                                                  {0, 1, 0, 0, 0, 0, 0},
+                                                                  {0, 1, 0, 0, 0, 0, 0},
+                                                                  {0, 1, 0, 0, 0, 0, 0}}};
   // Detection thresholds tuned to one false-alarm margin over quiet standing (both detectors
   // alike); 0 = not tuned, the estimator YAML's values stand.
   double onset_Nm = 0, imu_gyro_radps = 0, imu_accel_mps2 = 0;
@@ -111,6 +113,10 @@ struct OwnMotionConfig {
   double mechanical_lag_s = 0.005;       // the limbs' (a second lag after the first)
   double noload_A = 0.145;               // a turning motor draws this much more ...
   double noload_full_speed_radps = 0.5;  // ... from this speed up (ramping from zero)
+  // The most a servo can deliver (the RS-1270's stall torque, 3.43 N·m at 7.4 V): the predicted
+  // effort is capped here. The link inertia of a commanded step asks for tens of N·m that no
+  // servo gives; the real joint follows more slowly. Unit: [N·m]
+  double max_torque_Nm = 3.43;
 };
 
 struct EstimatorConfig {

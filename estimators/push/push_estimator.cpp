@@ -195,6 +195,10 @@ void PushEstimator::update_gravity(const SensorFrame& in, const JointCommand& la
   TorqueState& ts = st_.torque;
   const int nq = model_->nq();
   const bool own_motion = cfg_.own_motion.enabled;
+  if (last_cmd.n_joints == nq) {
+    for (int j = 0; j < nq; ++j) st_.cmd_rad[j] = last_cmd.q_rad[j];
+    st_.have_cmd = true;
+  }
   MotionState& ms = st_.motion;
   if (own_motion) {
     // The command as the servos track it: two lags in series (OwnMotionConfig). Always from
@@ -267,8 +271,11 @@ void PushEstimator::update_own_motion(double dt_s) {
     const int j = cfg_.channel_joint[c];
     const double turning = std::min(1.0, std::abs(ms.dq_radps[j]) / om.noload_full_speed_radps);
     const double noload_Nm = cal.torque_constant_Nm_per_A * om.noload_A * turning;
-    const double effort_Nm = std::abs(st_.torque.tau_g_Nm[j] + ms.tau_Nm[j]) + noload_Nm;
-    const double effort_ref_Nm = std::abs(ms.tau_ref_Nm[j] + ms.tau_Nm[j]) + noload_Nm;
+    const double effort_Nm =
+        std::min(om.max_torque_Nm, std::abs(st_.torque.tau_g_Nm[j] + ms.tau_Nm[j])) + noload_Nm;
+    const double effort_ref_Nm =
+        std::min(om.max_torque_Nm, std::abs(ms.tau_ref_Nm[j] + ms.tau_Nm[j])) + noload_Nm;
+    ms.effort_Nm[c] = effort_Nm;
     const double fast_tau_s =
         cfg_.current.undo_filter_lag ? cfg_.current.lag_smoothing_s : cal.filter_tau_s;
     const bool first = !ms.filters_primed;
@@ -478,6 +485,7 @@ void PushEstimator::start_push(int64_t t_ns, Estimate& out) {
   p.held.region = PushRegion::kNone;
   p.held.magnitude = MagnitudeClass::kNone;
   p.held.push_Nm = 0;
+  p.cmd_onset_rad = st_.cmd_rad;
 }
 
 void PushEstimator::accumulate_window(int64_t t_ns, double dt_s) {
@@ -519,6 +527,15 @@ void PushEstimator::accumulate_window(int64_t t_ns, double dt_s) {
   f.seg_gyro_rad[q][2] += imu.yaw_rate * dt_s;
   f.gyro_peak_radps = std::max(f.gyro_peak_radps, std::hypot(imu.pitch_rate, imu.roll_rate));
   if (st_.reading.saturated_mask != 0) f.saturated = true;
+  if (st_.have_cmd) {
+    double move = 0;
+    for (int c = 0; c < n; ++c) {
+      if (c == cfg_.waist_channel) continue;
+      const int j = cfg_.channel_joint[c];
+      move += std::abs(st_.cmd_rad[j] - st_.push.cmd_onset_rad[j]);
+    }
+    f.cmd_move_rad = std::max(f.cmd_move_rad, move);
+  }
 }
 
 void PushEstimator::track_end(double dt_s) {

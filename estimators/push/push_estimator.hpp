@@ -71,6 +71,11 @@ class PushEstimator final : public EstimatorStage {
     return cfg_.onset_detector == OnsetDetector::kRampFit ? st_.ramp.pitch_Nm : st_.sums.total_Nm;
   }
   double detection_roll_Nm() const { return st_.ramp.roll_Nm; }
+  // own_motion: per channel the predicted servo effort before any low-pass (what the servo's
+  // current should carry for gravity and the commanded motion), and the predicted joint angle.
+  // Unit: [N·m], [rad]
+  double own_motion_effort_Nm(int channel) const { return st_.motion.effort_Nm[channel]; }
+  double predicted_q_rad(int joint) const { return st_.motion.q_rad[joint]; }
   const EstimatorConfig& config() const { return cfg_; }
   const model::RobotModel& robot_model() const { return *model_; }
 
@@ -119,6 +124,7 @@ class PushEstimator final : public EstimatorStage {
     // currents are: as i_A (lag undone; gravity at the tilt, as without own_motion) and as raw_A
     // (the board's RC; gravity at the standing tilt, for the onset). [N·m]
     std::array<double, kMaxCurrentChannels> fast_Nm{}, rc_Nm{};
+    std::array<double, kMaxCurrentChannels> effort_Nm{};  // before the low-pass
   };
   struct SumState {  // update_sums: the plane sums and the lead-lag detector's statistic
     bool have_prev = false, floor_primed = false;
@@ -138,6 +144,7 @@ class PushEstimator final : public EstimatorStage {
     PushFeatures feat{};
     PushRegion rule_region = PushRegion::kNone, lda_region = PushRegion::kNone;
     bool classified = false;  // in this cycle
+    std::array<double, kMaxJoints> cmd_onset_rad{};  // the command at the onset
     Estimate held{};          // what persists between cycles: region, class, N·m, direction
   };
   struct FallState {  // update_fall
@@ -146,6 +153,8 @@ class PushEstimator final : public EstimatorStage {
   };
   struct State {
     bool started = false;
+    bool have_cmd = false;
+    std::array<double, kMaxJoints> cmd_rad{};  // the last command (the controller's answer)
     int64_t last_t_ns = 0;
     CurrentReading reading{};
     ImuState imu;

@@ -35,6 +35,11 @@ struct PushFeatures {
   double pitch_int_rad = 0, roll_int_rad = 0, yaw_int_rad = 0;  // ∫ rate dt over the window
   double ankle_sagittal_Nm = 0, ankle_coronal_Nm = 0;           // peaks of the ankle sums per plane
   bool saturated = false;  // a channel saturated within the window
+  // The controller's own answer within the window: the largest, over the window, of the leg
+  // channels' joints' summed |command − command at the onset|. Zero under a controller that
+  // holds its pose; under one that answers the push it says how far the servos were driven,
+  // which loads their currents as much as the push does (docs/estimation.md). Unit: [rad]
+  double cmd_move_rad = 0;
   // The time course: per segment of the window, Σ over fresh samples of each channel's signed
   // external torque, how many samples, and ∫ pitch, roll, yaw rate dt.
   std::array<std::array<double, kMaxCurrentChannels>, kFeatureSegments> seg_sum_Nm{};
@@ -58,7 +63,8 @@ struct PushFeatures {
     u[2] = gyro_peak_radps;
     u[3] = segment_load_Nm(0, skip);
     u[4] = segment_load_Nm(1, skip);
-    u[5] = 1.0;
+    u[5] = cmd_move_rad;
+    u[6] = 1.0;
   }
 
   // Number of entries in the vector for n channels.

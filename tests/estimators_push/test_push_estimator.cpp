@@ -293,7 +293,8 @@ TEST_F(PushEstimatorTest, features_keep_the_time_course_of_each_channel_over_the
   f.magnitude_inputs(cfg.waist_channel, u);
   EXPECT_NEAR(u[3], f.segment_load_Nm(0, cfg.waist_channel), 1e-12);
   EXPECT_GT(u[3], 0.3);
-  EXPECT_DOUBLE_EQ(u[5], 1.0);
+  EXPECT_DOUBLE_EQ(u[5], 0.0);  // the synthetic robot's command holds the pose
+  EXPECT_DOUBLE_EQ(u[6], 1.0);
 }
 
 TEST_F(PushEstimatorTest, rules_tell_shin_thigh_shoulder_and_coronal_pushes_apart) {
@@ -457,6 +458,29 @@ TEST_F(PushEstimatorTest, an_event_no_larger_than_the_onset_threshold_is_withdra
   // A real push is not withdrawn.
   push({{"LAL", 1.0}, {"RAL", 1.0}, {"LH", 0.4}, {"RH", 0.4}}, -0.3, 0);
   EXPECT_EQ(e.flags & kEstWithdrawn, 0u);
+}
+
+TEST_F(PushEstimatorTest, the_window_records_how_far_the_controller_moved_the_legs) {
+  // The magnitude regression's own-motion input: after the onset the command bends one knee by
+  // 0.1 rad; at the classification the window's commanded motion is that 0.1 rad.
+  run(1000);
+  const int knee = est.robot_model().joint_index("l_knee");
+  const double q0 = robot->q_[knee];
+  bool seen = false;
+  for (int k = 0; k < 400 && !seen; ++k, t += kMs) {
+    robot->extra_Nm_[ch("LAL")] = robot->extra_Nm_[ch("RAL")] =
+        k < 100 ? 1.0 * std::sin(M_PI * k / 100.0) : 0.0;
+    if (k >= 60) robot->q_[knee] = q0 + 0.1 * std::min(1.0, (k - 60) / 50.0);
+    est.step(robot->frame(t), robot->command(), t, e);
+    if (est.classified()) {
+      seen = true;
+      EXPECT_NEAR(est.features().cmd_move_rad, 0.1, 1e-9);
+      std::array<double, kMagnitudeInputs> u{};
+      est.features().magnitude_inputs(cfg.waist_channel, u);
+      EXPECT_NEAR(u[5], 0.1, 1e-9);
+    }
+  }
+  EXPECT_TRUE(seen);
 }
 
 // The robot moves itself: a fast squat and back, commanded, with the servos lagging the command

@@ -13,4 +13,7 @@ if(POISE_WITH_SIM AND TARGET poise::sim AND TARGET poise::est_push)
                         poise::warnings)
   add_executable(poise-campaign main.cpp)
   target_link_libraries(poise-campaign PRIVATE poise_campaign poise::warnings)
+  # poise-own-motion: the own-motion prediction against the sim's true servo effort.
+  add_executable(poise-own-motion own_motion_check.cpp)
+  target_link_libraries(poise-own-motion PRIVATE poise_campaign poise::warnings)
 endif()

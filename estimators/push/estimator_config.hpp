@@ -70,22 +70,24 @@ struct RuleParams {
 // classifier, score_k = w_k · x + b_k over the feature vector (push_features.hpp), largest wins,
 // trained either as a linear discriminant or by multinomial logistic regression (method); and the
 // per-region regression from the window's features to the push's torque about the feet.
-inline constexpr std::size_t kMagnitudeInputs = 6;
+inline constexpr std::size_t kMagnitudeInputs = 7;
 struct TrainedParams {
   // [region − 1]: push_Nm = m0·(leg channels' peak sum) + m1·(ankle sums' peak) + m2·(gyro peak)
-  // + m3·(first segment's external torque) + m4·(second segment's) + m5, least squares on the
-  // relative error of the training pushes. The early segments carry the size of a hard push
-  // before the feet tip and the ankles plateau. Untrained: the ankle sum alone.
-  std::array<std::array<double, kMagnitudeInputs>, 10> magnitude{{{0, 1, 0, 0, 0, 0},
-                                                                  {0, 1, 0, 0, 0, 0},
-                                                                  {0, 1, 0, 0, 0, 0},
-                                                                  {0, 1, 0, 0, 0, 0},
-                                                                  {0, 1, 0, 0, 0, 0},
-                                                                  {0, 1, 0, 0, 0, 0},
-                                                                  {0, 1, 0, 0, 0, 0},
-                                                                  {0, 1, 0, 0, 0, 0},
-                                                                  {0, 1, 0, 0, 0, 0},
-                                                                  {0, 1, 0, 0, 0, 0}}};
+  // + m3·(first segment's external torque) + m4·(second segment's) + m5·(the commanded motion
+  // in the window, PushFeatures::cmd_move_rad) + m6, least squares on the relative error of the
+  // training pushes. The early segments carry the size of a hard push before the feet tip and
+  // the ankles plateau; the commanded motion takes out what a controller's answer adds to the
+  // currents. Untrained: the ankle sum alone.
+  std::array<std::array<double, kMagnitudeInputs>, 10> magnitude{{{0, 1, 0, 0, 0, 0, 0},
+                                                                  {0, 1, 0, 0, 0, 0, 0},
+                                                                  {0, 1, 0, 0, 0, 0, 0},
+                                                                  {0, 1, 0, 0, 0, 0, 0},
+                                                                  {0, 1, 0, 0, 0, 0, 0},
+                                                                  {0, 1, 0, 0, 0, 0, 0},
+                                                                  {0, 1, 0, 0, 0, 0, 0},
+                                                                  {0, 1, 0, 0, 0, 0, 0},
+                                                                  {0, 1, 0, 0, 0, 0, 0},
+                                                                  {0, 1, 0, 0, 0, 0, 0}}};
   // Detection thresholds tuned to one false-alarm margin over quiet standing (both detectors
   // alike); 0 = not tuned, the estimator YAML's values stand.
   double onset_Nm = 0, imu_gyro_radps = 0, imu_accel_mps2 = 0;
@@ -111,6 +113,10 @@ struct OwnMotionConfig {
   double mechanical_lag_s = 0.005;       // the limbs' (a second lag after the first)
   double noload_A = 0.145;               // a turning motor draws this much more ...
   double noload_full_speed_radps = 0.5;  // ... from this speed up (ramping from zero)
+  // The most a servo can deliver (the RS-1270's stall torque, 3.43 N·m at 7.4 V): the predicted
+  // effort is capped here. The link inertia of a commanded step asks for tens of N·m that no
+  // servo gives; the real joint follows more slowly. Unit: [N·m]
+  double max_torque_Nm = 3.43;
 };
 
 struct EstimatorConfig {
@@ -134,7 +140,10 @@ struct EstimatorConfig {
   std::array<std::array<int, model::kLegJoints>, 2> leg_channel{};
   int waist_channel = -1;
 
-  // IMU: base-frame pitch and roll rates from the IMU's axes (rate = sign · gyro[axis]).
+  // IMU: the board's mounting (the robot model's R_IS, row-major: v_imu_link = R_IS · v_sensor),
+  // applied to every gyro and accelerometer sample first (imu_in_link_frame); then base-frame
+  // pitch and roll rates from the link's axes (rate = sign · gyro[axis]).
+  std::array<double, 9> R_IS{1, 0, 0, 0, 1, 0, 0, 0, 1};
   int pitch_axis = 1, roll_axis = 0;
   double pitch_sign = 1.0, roll_sign = 1.0;
   double tilt_tau_s = 1.0;  // complementary filter: gyro short-term, accel long-term
@@ -193,5 +202,19 @@ TrainedParams load_trained_params(const std::string& path);
 // Writes one. Throws ConfigError(path, "", reason) when the file cannot be written.
 void save_trained_params(const std::string& path, const TrainedParams& p,
                          const std::string& comment);
+
+// RT-safe. A sample's gyro and accelerometer rotated from the board's axes into the imu link's
+// frame by cfg.R_IS (the calibrated mounting; identity without a calibration).
+inline ImuReading imu_in_link_frame(const EstimatorConfig& cfg, const ImuReading& in) {
+  ImuReading out = in;
+  const std::array<double, 9>& R = cfg.R_IS;
+  for (int r = 0; r < 3; ++r) {
+    out.gyro_radps[r] = R[3 * r] * in.gyro_radps[0] + R[3 * r + 1] * in.gyro_radps[1] +
+                        R[3 * r + 2] * in.gyro_radps[2];
+    out.accel_mps2[r] = R[3 * r] * in.accel_mps2[0] + R[3 * r + 1] * in.accel_mps2[1] +
+                        R[3 * r + 2] * in.accel_mps2[2];
+  }
+  return out;
+}
 
 }  // namespace poise::est

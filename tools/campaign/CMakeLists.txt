@@ -3,8 +3,8 @@
 if(POISE_WITH_SIM AND TARGET poise::sim AND TARGET poise::est_push)
   find_package(nlohmann_json REQUIRED)
   add_library(poise_campaign STATIC campaign_config.cpp campaign_report.cpp campaign_runner.cpp
-              controllers.cpp fault_campaign.cpp impulse_sweep.cpp svg_plot.cpp training.cpp
-              trial.cpp)
+              controllers.cpp fault_campaign.cpp impulse_sweep.cpp recording_training.cpp
+              svg_plot.cpp training.cpp trial.cpp)
   add_library(poise::campaign ALIAS poise_campaign)
   target_link_libraries(poise_campaign PUBLIC poise::est_push poise::sim poise::policy poise::rt_tools
                         nlohmann_json::nlohmann_json Threads::Threads poise::faults poise_poised_setup
@@ -15,4 +15,10 @@ if(POISE_WITH_SIM AND TARGET poise::sim AND TARGET poise::est_push)
   find_package(mujoco REQUIRED)
   target_link_libraries(poise-campaign PRIVATE poise_campaign poise_ga_poses poise_svg
                         mujoco::mujoco poise::warnings)
+  # poise-own-motion: the own-motion prediction against the sim's true servo effort.
+  add_executable(poise-own-motion own_motion_check.cpp)
+  target_link_libraries(poise-own-motion PRIVATE poise_campaign poise::warnings)
+  # poise-train: the same training from poised recordings and a labels file.
+  add_executable(poise-train train_main.cpp)
+  target_link_libraries(poise-train PRIVATE poise_campaign poise::warnings)
 endif()

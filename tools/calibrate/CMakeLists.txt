@@ -1,7 +1,6 @@
 # poise-calibrate: measures a robot's calibration (docs/robot-setup.md) on the real robot or the
 # simulator. The fits and the procedure are a library of their own, for the tests.
 add_library(poise_calibrate STATIC calibration_fit.cpp calibration_procedure.cpp)
-target_include_directories(poise_calibrate PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(nlohmann_json REQUIRED)
 target_link_libraries(poise_calibrate PUBLIC poise::model poise::driver_io Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json poise::warnings)

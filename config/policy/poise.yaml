@@ -83,16 +83,18 @@ return:
 step:
   enabled: false             # poise steps (imu_step always does); off: the step does not yet
                              # catch a fall and loses pushes the stance survives (docs/policy.md)
-  recoverable_m: 0.0
+  recoverable_m: 0.03        # ξ this far beyond the soles before a step: the stance holds the rest
   push_horizon_s: 0.05
   margin_m: 0.02             # the stepping sole's centre lands this far beyond the capture point
-  max_step_m: 0.15           # within this of the foot's standing place
+  max_step_m: 0.08           # within this of the foot's standing place: what the swing reaches in time
   min_width_m: 0.08          # sole centres at least this far apart sideways: no leg crossing
-  lift_m: 0.025
+  lift_m: 0.04               # the stance knee sags under the whole weight: a lower lift touches early
   press_m: 0.005
   swing_min_s: 0.12
   stance_drop_m: 0.0         # the stance knee bends: the hips come down, the swing foot reaches further
   replan_until: 0.7          # the landing point follows the capture point for this share of the swing
+  carry_until: 0.4           # the foot is commanded over the landing point by this share of the swing
+  servo_lag_s: 0.07          # where the foot is at touchdown: its command lagged by this
   recentre_s: 0.3            # after touchdown: pelvis level and over the middle of the feet
   still_radps: 0.3
   settle_max_s: 0.8

@@ -186,6 +186,17 @@ bool CaptureStep::solve_leg(int leg, const model::Pose& X_PF, JointVec& q_d) {
   return true;
 }
 
+bool CaptureStep::solve_leg_quiet(int leg, const model::Pose& X_PF, JointVec& q_d) {
+  model::LegAngles q{};
+  const model::IkStatus st = model::leg_inverse(robot_, leg, X_PF, q, model::KneeBranch::kForward);
+  if (st != model::IkStatus::kOk && st != model::IkStatus::kSingular) return false;
+  for (int slot = 0; slot < model::kLegJoints; ++slot) {
+    const int k = pj_index_[leg][slot];
+    q_d[k] = q_hold_[k] = q[slot];
+  }
+  return true;
+}
+
 bool CaptureStep::solve_legs(const Vec3& p_GP, double pitch_rad, double roll_rad,
                              const Vec3 a_G[2], JointVec& q_d) {
   const Eigen::Matrix3d R_PG = tilt_rotation(pitch_rad, roll_rad).transpose();
@@ -261,6 +272,7 @@ void CaptureStep::decide(const Estimate& est) {
   }
   stance_ = 1 - swing_;
   swing_start_G_ = ankle0_G_[swing_];
+  swing_rel_G_ = swing_rel_est_G_ = ankle0_G_[swing_] - ankle0_G_[stance_];
   // The swing's length: the servos' speed for the largest joint move to the first landing plan,
   // with the smooth profile's peak speed (1.5× the mean) and a 1/3 reserve.
   const Vec3 land = plan_landing(cp, s_.swing_min_s);
@@ -310,9 +322,14 @@ StepEvent CaptureStep::update(const Estimate& est, bool start, double dt_s, Join
           if (std::abs(now[k] - home[k]) > std::abs(land_G_[k] - home[k])) land_G_[k] = now[k];
       }
       const Vec3 target = land_G_ - sole_F_;
-      const double sig = smoothstep((s - 0.1) / 0.75);
+      // The loaded servos follow the command tens of milliseconds late (their torque falls with
+      // speed), so the foot is carried early: up by a quarter of the swing, over by carry_until
+      // of it, held there and put down in the last quarter.
+      const double sig = smoothstep(s / s_.carry_until);
       Vec3 a = swing_start_G_ + (target - swing_start_G_) * sig;
-      a.z() = swing_start_G_.z() + (s < 1.0 ? s_.lift_m * std::sin(kPi * s) : -s_.press_m);
+      a.z() = swing_start_G_.z() +
+              (s < 1.0 ? s_.lift_m * (smoothstep(s / 0.25) - smoothstep((s - 0.75) / 0.25))
+                       : -s_.press_m);
       // The stance leg keeps its balancing command, bent by up to stance_drop_m so that the hips
       // come down and the swing foot reaches further; its ankle fixes where the pelvis is.
       model::LegAngles q_st{};
@@ -322,14 +339,41 @@ StepEvent CaptureStep::update(const Estimate& est, bool start, double dt_s, Join
       const Eigen::Matrix3d R_PG = tilt_rotation(th, ph).transpose();
       X_PS.p += R_PG * Vec3(0, 0, s_.stance_drop_m * smoothstep(s / 0.5));
       solve_leg(stance_, X_PS, q_d);
+      // The swing ankle relative to the stance ankle, in G. Beyond the leg's reach it goes as far
+      // towards the plan as the IK allows (bisection from the last reached point), so the foot
+      // always moves towards the landing point instead of freezing at the first unreachable cycle.
+      const Vec3 want = a - ankle0_G_[stance_];
       model::Pose X_PF;
       X_PF.R = R_PG;
-      X_PF.p = X_PS.p + R_PG * (a - ankle0_G_[stance_]);
-      solve_leg(swing_, X_PF, q_d);
+      X_PF.p = X_PS.p + R_PG * want;
+      if (solve_leg_quiet(swing_, X_PF, q_d)) {
+        swing_rel_G_ = want;
+      } else {
+        Vec3 lo = swing_rel_G_, hi = want;
+        for (int it = 0; it < 5; ++it) {
+          const Vec3 mid = 0.5 * (lo + hi);
+          X_PF.p = X_PS.p + R_PG * mid;
+          if (solve_leg_quiet(swing_, X_PF, q_d)) lo = mid;
+          else hi = mid;
+        }
+        swing_rel_G_ = lo;
+        X_PF.p = X_PS.p + R_PG * lo;
+        solve_leg(swing_, X_PF, q_d);
+      }
+      {
+        // Where the foot is: the servos follow the command with a lag (their speed falls with
+        // load), modelled as a first-order lag of servo_lag_s.
+        const double a_lag = s_.servo_lag_s > 0 ? std::min(1.0, dt_s / s_.servo_lag_s) : 1.0;
+        swing_rel_est_G_ += a_lag * (swing_rel_G_ - swing_rel_est_G_);
+      }
       if (s >= 1.0) {
-        // Touchdown: the feet where the step put them; re-centre from the pelvis's pose now.
+        // Touchdown: the feet where the step put them (as far as the leg reached); re-centre
+        // from the pelvis's pose now.
         ankle_G_[stance_] = ankle0_G_[stance_];
-        ankle_G_[swing_] = target;
+        // The foot is taken where the servos have brought it, not where it was commanded:
+        // both feet are on the floor now, and legs commanded further apart than they stand
+        // would push one foot off it.
+        ankle_G_[swing_] = ankle0_G_[stance_] + swing_rel_est_G_;
         ankle_G_[swing_].z() = swing_start_G_.z() - s_.press_m;
         for (int leg = 0; leg < 2; ++leg) foot_G_[leg] = ankle_G_[leg] + sole_F_;
         foot_G_[swing_].z() += s_.press_m;

@@ -125,6 +125,8 @@ class CaptureStep final {
   bool solve_legs(const Vec3& p_GP, double pitch_rad, double roll_rad, const Vec3 a_G[2],
                   JointVec& q_d);
   bool solve_leg(int leg, const model::Pose& X_PF, JointVec& q_d);
+  // solve_leg without counting a failure or touching q_d when it fails.
+  bool solve_leg_quiet(int leg, const model::Pose& X_PF, JointVec& q_d);
   // The pelvis position over ankles a_G with the model's COM above target_xy (2 iterations).
   Vec3 pelvis_over(const Vec3 a_G[2], double x_m, double y_m, double z_m, JointVec& q_scratch);
   Vec3 centred_pelvis(const Vec3 a_G[2], JointVec& q_scratch);
@@ -159,6 +161,8 @@ class CaptureStep final {
   double swing_T_s_ = 0;   // the swing's length
   Vec3 land_G_ = Vec3::Zero();       // the stepping foot's sole centre target (G)
   Vec3 swing_start_G_ = Vec3::Zero();  // its ankle at the decision
+  Vec3 swing_rel_G_ = Vec3::Zero();    // the swing ankle's last reached place, from the stance ankle
+  Vec3 swing_rel_est_G_ = Vec3::Zero();  // where the servos have it (swing_rel_G_ lagged)
   std::array<Vec3, 2> foot_G_{};     // soles where they stand after touchdown
   std::array<Vec3, 2> ankle_G_{};    // ankles likewise
   Vec3 p_from_G_ = Vec3::Zero(), p_to_G_ = Vec3::Zero();  // pelvis path of the current phase

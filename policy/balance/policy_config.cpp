@@ -136,6 +136,8 @@ PolicyConfig load_policy_config(const std::string& path) {
         .num("swing_min_s", st.swing_min_s, 0.02, 2)
         .num("stance_drop_m", st.stance_drop_m, 0, 0.1)
         .num("replan_until", st.replan_until, 0, 1)
+        .num("carry_until", st.carry_until, 0.2, 1)
+        .num("servo_lag_s", st.servo_lag_s, 0, 0.5)
         .num("recentre_s", st.recentre_s, 0.01, 5)
         .num("still_radps", st.still_radps, 0, 10)
         .num("settle_max_s", st.settle_max_s, 0, 10)

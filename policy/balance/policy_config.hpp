@@ -105,6 +105,8 @@ struct StepSettings {
   double swing_min_s = 0.12;     // the swing lasts at least this long
   double stance_drop_m = 0.0;    // the stance leg bends this much in the swing (reach)
   double replan_until = 0.7;     // share of the swing during which the landing point follows ξ
+  double carry_until = 0.6;      // share of the swing by which the foot is over the landing point
+  double servo_lag_s = 0.04;     // the foot follows its command with this first-order lag
   double recentre_s = 0.3;       // after touchdown: pelvis level and over the middle of the feet
   double still_radps = 0.3;      // landed: the body is still below this rate
   double settle_max_s = 0.8;     // ... or this long after touchdown

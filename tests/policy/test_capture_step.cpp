@@ -3,6 +3,8 @@
 // exact standing pose, the recorded transitions and no allocation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <vector>
 
@@ -95,6 +97,8 @@ struct StepRun {
   int swing_leg = -1;
   double land_x = 0, land_y = 0;
   double min_swing_sole_tilt = 1, max_lift = 0;  // cos of the placed sole's tilt; lift (m)
+  double landed_x = 0;  // where the step takes the stepping sole to be after touchdown (G)
+  bool landed = false;
 };
 
 template <typename Ctl>
@@ -120,6 +124,8 @@ StepRun run(Ctl& ctl, double pitch_rate, double roll_rate, double seconds = 6.0)
       for (int k = 0; k < kLegSlots; ++k) a[k] = o.q_target_rad[s.joints.leg[cs->swing_leg()][k]];
       r.max_lift = std::max(r.max_lift, model::leg_forward(m, cs->swing_leg(), a).p.z() - z0);
     }
+    if (cs && cs->phase() == StepPhase::kLanding && !r.landed)
+      r.landed = true, r.landed_x = cs->foot_x_m(cs->swing_leg());
   }
   r.last = o;
   return r;
@@ -143,6 +149,11 @@ TEST(CaptureStep, poise_steps_back_records_every_transition_and_ends_in_the_exac
   EXPECT_LT(r.land_x, ctl.capture_step()->support_x_min());
   EXPECT_GE(r.land_x, ctl.capture_step()->sole_x_m(r.swing_leg) - s.cfg.step.max_step_m - 1e-9);
   EXPECT_GT(r.max_lift, 0.5 * s.cfg.step.lift_m);
+  // After touchdown the foot is taken where the lagging servos have it: behind its standing
+  // place, short of the commanded landing point (its command lagged by servo_lag_s).
+  ASSERT_TRUE(r.landed);
+  EXPECT_LT(r.landed_x, ctl.capture_step()->sole_x_m(r.swing_leg) - 0.01);
+  EXPECT_GT(r.landed_x, r.land_x);
   EXPECT_EQ(r.last.state, BalanceState::kStanding);
   EXPECT_EQ(r.last.q_target_rad, s.joints.standing_rad);
 }
@@ -180,7 +191,8 @@ TEST(CaptureStep, a_fall_to_the_right_steps_with_the_right_leg_outwards_without_
   EXPECT_LT(r.land_y, ctl.capture_step()->support_y_min());
   EXPECT_LE(r.land_y, ctl.capture_step()->sole_y_m(kLegLeft) - s.cfg.step.min_width_m + 1e-9);
   ASSERT_FALSE(r.states.empty());
-  EXPECT_EQ(r.states.front(), BalanceState::kStepping);
+  // The ankle damper may counter first; the capture point then crosses recoverable_m.
+  EXPECT_NE(std::find(r.states.begin(), r.states.end(), BalanceState::kStepping), r.states.end());
   EXPECT_EQ(r.last.state, BalanceState::kStanding);
   EXPECT_EQ(r.last.q_target_rad, s.joints.standing_rad);
 }

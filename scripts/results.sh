@@ -150,6 +150,33 @@ step low "hard low pushes, poise and hold" -- "$BIN/poise-campaign" \
   --config config/policy/hard_low_pushes_campaign.yaml --trials "$LOW_TRIALS" --quiet-trials 0 \
   --seed 5 --regions R4,R5,R6,R7,R8 --magnitudes hard --controllers poise,hold --no-progress \
   --json "$WORK/low.json"
+# Capture steps (docs/policy.md, "Capture steps"): poise with its step switched on, every
+# baseline and imu_step on the same sweep; the soft and medium pushes a step must not answer; one
+# step drawn (a push the stance also holds, stepped early: recoverable_m 0).
+STEP_TRIALS=40; [ "$SIZE" = small ] && STEP_TRIALS=6
+sed 's/^  enabled: false /  enabled: true  /' config/policy/poise.yaml \
+  > config/policy/.results_step.yaml
+sed -e 's/^  enabled: false /  enabled: true  /' -e 's/^  recoverable_m: 0.03 /  recoverable_m: 0.0  /' \
+  config/policy/poise.yaml > config/policy/.results_step_early.yaml
+STEP_CMD="sed 's/^  enabled: false /  enabled: true  /' config/policy/poise.yaml > config/policy/poise_step.yaml
+$BIN/poise-campaign --config config/estimators/tigerbot_campaign.yaml --policy config/policy/poise_step.yaml --controllers poise,passive,ankle,hip,thesis,imu_step --regions R1,R9,R10 --sweep impulse --sweep-iterations $SWEEP_IT --seed 2 --no-progress --json step_sweep.json"
+step step_sweep "capture steps: impulse sweep, R1, R9, R10, poise with the step on" -- \
+  "$BIN/poise-campaign" --config config/estimators/tigerbot_campaign.yaml \
+  --policy config/policy/.results_step.yaml --controllers poise,passive,ankle,hip,thesis,imu_step \
+  --regions R1,R9,R10 --sweep impulse --sweep-iterations "$SWEEP_IT" --seed 2 --no-progress \
+  --json "$WORK/step_sweep.json"
+STEP_CMD="$BIN/poise-campaign --config config/estimators/tigerbot_campaign.yaml --policy config/policy/poise_step.yaml --trials $STEP_TRIALS --quiet-trials 0 --magnitudes soft,medium --controllers poise,imu_step --seed 2 --no-progress --json step_softmed.json"
+step step_softmed "capture steps: soft and medium pushes" -- "$BIN/poise-campaign" \
+  --config config/estimators/tigerbot_campaign.yaml --policy config/policy/.results_step.yaml \
+  --trials "$STEP_TRIALS" --quiet-trials 0 --magnitudes soft,medium --controllers poise,imu_step \
+  --seed 2 --no-progress --json "$WORK/step_softmed.json"
+STEP_CMD="sed -e 's/^  enabled: false /  enabled: true  /' -e 's/^  recoverable_m: 0.03 /  recoverable_m: 0.0  /' config/policy/poise.yaml > config/policy/poise_step_early.yaml
+$BIN/poise-campaign --config config/estimators/tigerbot_campaign.yaml --policy config/policy/poise_step_early.yaml --controllers poise --step-figure docs/img --step-push R1:front:6 --step-frame-s 0.1 --seed 1"
+step step_figure "capture steps: one step drawn" -- "$BIN/poise-campaign" \
+  --config config/estimators/tigerbot_campaign.yaml --policy config/policy/.results_step_early.yaml \
+  --controllers poise --step-figure "$WORK/step_figure" --step-push R1:front:6 --step-frame-s 0.1 \
+  --seed 1
+rm -f config/policy/.results_step.yaml config/policy/.results_step_early.yaml
 for c in passive poise; do
   step "demo_$c" "poised, chest push, $c" -- "$BIN/poised" --config config/tigerbot.yaml \
     --driver sim --deterministic --duration 5 --push R1:medium@1.0 --controller "$c" \
@@ -651,6 +678,63 @@ if rows:
     L.extend(rows)
     w("")
 stamp("r1", "r1_2x")
+
+w("### 5.6 Capture steps (poise with `step.enabled: true`)")
+w("")
+ss = load("step_sweep.json")
+if ss and "sweep" in ss:
+    s = ss["sweep"]
+    cells = s.get("cells", [])
+    keys = []
+    for c in cells:
+        k = f"{c['region']} {c['direction']}"
+        if k not in keys:
+            keys.append(k)
+    w("| largest survived (N·m) | " + " | ".join(keys) + " |")
+    w("|---|" + "---|" * len(keys))
+    for ctl in dict.fromkeys(c["controller"] for c in cells):
+        by = {f"{c['region']} {c['direction']}": c for c in cells if c["controller"] == ctl}
+        w(f"| `{ctl}` | " + " | ".join(
+            f"{by[k]['largest_survived_Nm']:.2f}{'+' if by[k].get('capped') else ''}"
+            if k in by else "—" for k in keys) + " |")
+    w("")
+    rat = s.get("ratios", {})
+    if rat:
+        w("| region / direction | poise ÷ passive | poise ÷ best of ankle, hip, thesis | poise ÷ imu_step |")
+        w("|---|---|---|---|")
+        for k, r in rat.items():
+            w(f"| {k} | {fmt(r.get('poise_over_passive'), 2)} | "
+              f"{fmt(r.get('poise_over_best_of_ankle_hip_thesis'), 2)} | "
+              f"{fmt(r.get('poise_over_imu_step'), 2)} |")
+        w("")
+    w("| controller | cell | trials stepped | stepped and survived | survived, back to standing | "
+      "decision p50 / p95 (ms) | touchdown p50 / p95 (ms) |")
+    w("|---|---|---|---|---|---|---|")
+    for c in cells:
+        if c["controller"] not in ("poise", "imu_step"):
+            continue
+        d, t = c.get("step_decision_ms") or {}, c.get("step_touchdown_ms") or {}
+        w(f"| `{c['controller']}` | {c['region']} {c['direction']} | {c['stepped']} | "
+          f"{c['stepped_and_survived']} | {c['returned_to_standing']} of {c['survived']} | "
+          f"{fmt(d.get('p50'), 0)} / {fmt(d.get('p95'), 0)} | "
+          f"{fmt(t.get('p50'), 0)} / {fmt(t.get('p95'), 0)} |")
+    w("")
+    w("Times from the push's start; touchdown from the simulator's contacts (both feet down "
+      "again after one left the floor). Seed 2; the step was tuned on seed 1.")
+    w("")
+stamp("step_sweep")
+sm = load("step_softmed.json")
+if sm:
+    w("Soft and medium pushes (the stance survives all of them): " + ", ".join(
+        f"`{c}` stepped in {s.get('trials_with_a_step')} of {s.get('pushed_trials')} "
+        f"({s.get('fallen')} fell)" for c, s in sm.get("summary", {}).items()) + ".")
+    w("")
+stamp("step_softmed")
+fig = log("step_figure").strip()
+if fig:
+    w("The step drawn (docs/img/step_R1_front_6Nm.svg and its PNG frames): " + fig)
+    w("")
+stamp("step_figure")
 
 # ---------------------------------------------------------------- GA
 w("## 6. The pose optimiser (poise-ga)")

@@ -1,6 +1,7 @@
 // poise-campaign: many seeded simulated pushes, the current-based estimator and the IMU-only
 // detector on the same pushes, every controller on the same pushes, per-trial rows and summary
 // tables (docs/estimation.md). Exit 0 ok, 1 runtime failure, 2 bad command line or config.
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -91,6 +92,22 @@ int run(int argc, char** argv) {
 
   if (!cfg.step_figure_dir.empty()) {
     const campaign::TrialResult r = campaign::write_step_figure(ctx);
+    // The soles 0.2 s after touchdown (the simulator's), against where they stood.
+    double moved_m[2] = {0, 0};
+    if (r.step_touchdown_ms >= 0 && !r.series.empty()) {
+      const double t = r.spec.t_push_s + 1e-3 * r.step_touchdown_ms + 0.2;
+      const campaign::SeriesPoint* p = &r.series.back();
+      for (const campaign::SeriesPoint& q : r.series)
+        if (q.t_s >= t) {
+          p = &q;
+          break;
+        }
+      const campaign::SeriesPoint& p0 = r.series.front();
+      for (int leg = 0; leg < 2; ++leg)
+        moved_m[leg] = std::hypot(p->foot_x[leg] - p0.foot_x[leg], p->foot_y[leg] - p0.foot_y[leg]);
+    }
+    std::printf("soles moved 0.2 s after touchdown: left %.3f m, right %.3f m\n", moved_m[0],
+                moved_m[1]);
     std::printf("%s R%d %.2f N·m from %.0f°: %s, %d step(s), decision %.0f ms, touchdown %.0f ms "
                 "after the push's start, ends %s -> %s\n",
                 r.spec.controller.c_str(), r.spec.region, r.spec.magnitude_Nm, r.spec.from_deg,

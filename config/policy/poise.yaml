@@ -81,8 +81,8 @@ return:
 # model's standing COM and soles) lies beyond the soles by more than recoverable_m. poise also
 # moves the prediction by the push torque the currents measure, as if it lasted push_horizon_s.
 step:
-  enabled: false             # poise steps (imu_step always does); off: the step does not yet
-                             # catch a fall and loses pushes the stance survives (docs/policy.md)
+  enabled: false             # poise steps (imu_step always does); off: its steps do not yet
+                             # catch a fall (docs/policy.md, "Capture steps")
   recoverable_m: 0.03        # ξ this far beyond the soles before a step: the stance holds the rest
   push_horizon_s: 0.05
   margin_m: 0.02             # the stepping sole's centre lands this far beyond the capture point

@@ -9,9 +9,11 @@ policy: policy/poise.yaml                 # pose table and response laws
 # chest and shoulder pushes (R1-R3) than passive from the front and from behind, returns
 # without a second swing, and falls no more often on hard low pushes (docs/policy.md). But its
 # own motion during the estimator's 200 ms classification window throws the push's magnitude
-# estimate off (about 80 % RMS against 8 % under passive, docs/estimation.md), so the reports
-# and telemetry would carry wrong N·m and classes. Until the estimator accounts for the
-# controller's commanded motion, passive is the default; choose poise with --controller.
+# off: seed 2, 100 pushes, class 79 % and 87 % RMS error under poise against 98 % and 9 % under
+# hold; with the commanded motion as a regression input (estimators/tigerbot_trained_pooled.yaml)
+# 84 % and 21 %, still short of 95 % and 15 %, and subtracting the predicted own motion is worse
+# than not (docs/estimation.md, "Own motion"). So passive is the default; choose poise with
+# --controller.
 controller: passive
 telemetry: dds/telemetry.yaml             # DDS topics, QoS, decimation
 

@@ -145,7 +145,7 @@ wait_beside() {
 
 # --- build: once, every program a step runs ---------------------------------------------------
 TARGETS="poised poise-bench poise-timing poise-model poise-campaign poise-stance poise-ga \
-poise-monitor poise-telemetry-demo poise-export poise-calibrate poise-train"
+poise-monitor poise-telemetry-demo poise-export poise-calibrate poise-train poise-own-motion"
 if [ ! -f "$BUILD/CMakeCache.txt" ]; then
   cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release > "$WORK/configure.log" 2>&1 ||
     { echo "results.sh: cmake configure failed (see $WORK/configure.log)" >&2; exit 1; }
@@ -192,6 +192,18 @@ step est "estimation campaign, thesis board, hold and poise" -- "$BIN/poise-camp
   --config config/estimators/tigerbot_campaign.yaml --trials "$EST_TRIALS" \
   --quiet-trials "$EST_QUIET" --seed 2 --controllers hold,poise --threads "$THREADS" \
   --no-progress --json "$WORK/est.json"
+# The magnitude regression pooled over hold and poise with the commanded motion as an input
+# (docs/estimation.md, "Training across controllers"), on the same pushes.
+step est_pooled "estimation campaign, thesis board, hold and poise, the pooled trained file" -- \
+  "$BIN/poise-campaign" --config config/estimators/tigerbot_campaign.yaml --trials "$EST_TRIALS" \
+  --quiet-trials "$EST_QUIET" --seed 2 --controllers hold,poise --threads "$THREADS" \
+  --trained config/estimators/tigerbot_trained_pooled.yaml --no-progress --json "$WORK/est_pooled.json"
+# The own-motion prediction against the sim's servo effort during poise's answer (docs/estimation.md,
+# "Own motion"): one large answer (chest) and one small (shin), a few seconds each.
+step own_motion_r1 "own motion, poise's answer to a chest push" -- "$BIN/poise-own-motion" \
+  --config config/estimators/tigerbot_campaign.yaml --push R1:4.5Nm@1.2 --json "$WORK/om_r1.json"
+step own_motion_r5 "own motion, poise's answer to a shin push" -- "$BIN/poise-own-motion" \
+  --config config/estimators/tigerbot_campaign.yaml --push R5:4Nm@1.2 --json "$WORK/om_r5.json"
 step fast "estimation campaign, fast board, hold" -- "$BIN/poise-campaign" \
   --config config/estimators/tigerbot_fastboard_campaign.yaml --trials "$FAST_TRIALS" \
   --quiet-trials "$FAST_QUIET" --seed 2 --threads "$THREADS" --no-progress --json "$WORK/fast.json"
@@ -586,13 +598,14 @@ def est_rows(summary, label):
                f"{fmt(g(det, 'supply_one_count', 'p50_ms'))} | "
                f"{pct(s.get('direction_accuracy'))} | "
                f"{fa.get('current')} / {fa.get('imu')} in {fmt(fa.get('quiet_minutes'), 2)} min | "
+               f"{fmt(g(s, 'extra', 'events_per_trial'), 2)} | "
                f"{s.get('fallen')} |")
 
 
 e, f = load("est.json"), load("fast.json")
 if e or f:
-    w("| board, controller | pushes | region (trained) | class | magnitude RMS error | latency current p50 / p95 (ms) | IMU-only p50 / p95 (ms) | ratio p50 | bound: supply 1 count p50 (ms) | direction | false alarms current / IMU | fallen |")
-    w("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    w("| board, controller | pushes | region (trained) | class | magnitude RMS error | latency current p50 / p95 (ms) | IMU-only p50 / p95 (ms) | ratio p50 | bound: supply 1 count p50 (ms) | direction | false alarms current / IMU | extra events a pushed trial | fallen |")
+    w("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     if e:
         for r in est_rows(e.get("summary", {}), "thesis board (RC 47 ms)"):
             w(r)
@@ -605,6 +618,42 @@ if e or f:
       "error is over pushes below saturation (true ≤ 5 N·m, no channel at full scale).")
     w("")
 stamp("est", "fast")
+
+# The pooled trained file (step est_pooled): the same pushes, the magnitude regression fitted on
+# both controllers with their commanded motion as an input.
+ep = load("est_pooled.json")
+if ep:
+    w("With `config/estimators/tigerbot_trained_pooled.yaml` (docs/estimation.md, \"Training "
+      "across controllers\"), the same pushes:")
+    w("")
+    w("| board, controller | pushes | region (trained) | class | magnitude RMS error | latency current p50 / p95 (ms) | IMU-only p50 / p95 (ms) | ratio p50 | bound: supply 1 count p50 (ms) | direction | false alarms current / IMU | extra events a pushed trial | fallen |")
+    w("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in est_rows(ep.get("summary", {}), "thesis board, pooled file"):
+        w(r)
+    w("")
+stamp("est_pooled")
+
+# Own motion (steps own_motion_r1, own_motion_r5): poise's commands replayed without the push.
+oms = [(n, load(f"om_{n}.json")) for n in ("r1", "r5")]
+if any(o for _, o in oms):
+    w("### 4.2 Own motion: the sim's servo effort against the predictions")
+    w("")
+    w("poise answers the push; its commands are replayed on a fresh robot with no push. RMS over "
+      "1 s from the push's start of the true servo effort less each prediction, N·m "
+      "(docs/estimation.md, \"Own motion\"):")
+    w("")
+    w("| push, channel | gravity alone | own motion from the command | own motion on the true angles | effort's largest change |")
+    w("|---|---|---|---|---|")
+    for _, o in oms:
+        if not o:
+            continue
+        for r in o.get("replayed", []):
+            if r["channel"] in ("LAL", "LK", "LH", "RAL", "RK", "RH"):
+                w(f"| {o['push']}, {r['channel']} | {fmt(r['gravity_Nm'], 2)} | "
+                  f"{fmt(r['command_Nm'], 2)} | {fmt(r['true_angles_Nm'], 2)} | "
+                  f"{fmt(r['effort_change_max_Nm'], 2)} |")
+    w("")
+stamp("own_motion_r1", "own_motion_r5")
 
 w("### 4.1 The latency bound")
 w("")

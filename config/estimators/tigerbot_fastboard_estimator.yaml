@@ -69,6 +69,10 @@ not_a_push:
   slip_roll_Nm: 0.4
   slip_gyro_radps: 0.15
   off_centre_share: 0.65
+  rebound_fraction: 1.0      # until the body has settled (rates below settled_radps and the
+  settled_radps: 0.05        # onset statistic below its threshold for settled_s, or rebound_max_s
+  settled_s: 0.3             # after the last push's onset), an event no larger than this × the
+  rebound_max_s: 3.0         # last push is its rebound: withdrawn
 
 imu_only:                    # the baseline detector, tuned to the same false-alarm rate
   gyro_radps: 0.1

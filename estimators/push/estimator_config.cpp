@@ -189,6 +189,10 @@ EstimatorConfig load_estimator_config(const std::string& path, bool require_trai
   cfg.slip_roll_Nm = np.number("slip_roll_Nm", 0, 100);
   cfg.slip_gyro_radps = np.number("slip_gyro_radps", 0, 100);
   cfg.off_centre_share = np.number("off_centre_share", 0.5, 1.0);
+  cfg.rebound_fraction = np.number("rebound_fraction", 0, 10, cfg.rebound_fraction);
+  cfg.settled_radps = np.number("settled_radps", 0, 100, cfg.settled_radps);
+  cfg.settled_s = np.number("settled_s", 0, 100, cfg.settled_s);
+  cfg.rebound_max_s = np.number("rebound_max_s", 0, 1000, cfg.rebound_max_s);
 
   const Fields io = root.map("imu_only");
   cfg.imu_gyro_radps = io.number("gyro_radps", 0, 100);

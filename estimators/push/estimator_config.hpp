@@ -176,6 +176,14 @@ struct EstimatorConfig {
   double slip_roll_Nm = 0.4;       // one leg's roll channels jump by this ...
   double slip_gyro_radps = 0.15;   // ... while the body hardly turns
   double off_centre_share = 0.65;  // load share of one foot above this: off-centre stance
+  // The body's rebound after a push: until the body has settled (pitch and roll rate below
+  // settled_radps and the onset statistic below its threshold, for settled_s; or rebound_max_s
+  // after the last kept push's onset), an event estimated no larger than rebound_fraction × that
+  // push is its rebound, not a new push.
+  double rebound_fraction = 1.0;
+  double settled_radps = 0.05;  // Unit: [rad/s]
+  double settled_s = 0.3;       // Unit: [s]
+  double rebound_max_s = 3.0;   // Unit: [s]
 
   // The IMU-only baseline detector: |pitch or roll rate| (bias removed) above gyro_radps, or the
   // horizontal specific force's change from standing above accel_mps2, for samples in a row.

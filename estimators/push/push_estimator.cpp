@@ -552,6 +552,18 @@ void PushEstimator::detect(int64_t t_ns, double dt_s, Estimate& out) {
   update_sums(dt_s, out);
   update_ramp_fit();
   PushState& p = st_.push;
+  // The rebound of the last kept push is over once the body has been still, and the onset
+  // statistic below its threshold, for settled_s: after a push the currents keep moving (the
+  // sway, the servos' play taking up load again) for about a second while the gyro is quiet.
+  const bool below = cfg_.onset_detector == OnsetDetector::kRampFit
+                         ? st_.ramp.pitch_Nm <= cfg_.onset_Nm && st_.ramp.roll_Nm <= cfg_.onset_roll_Nm
+                         : st_.sums.total_Nm <= cfg_.onset_Nm;
+  const bool still =
+      below && std::hypot(st_.imu.pitch_rate, st_.imu.roll_rate) < cfg_.settled_radps;
+  p.still_s = still ? p.still_s + dt_s : 0.0;
+  if (p.still_s >= cfg_.settled_s ||
+      static_cast<double>(t_ns - p.last_kept_onset_ns) * 1e-9 > cfg_.rebound_max_s)
+    p.settled = true;
   if (p.phase == Phase::kIdle) {
     p.above = onset_seen(out) ? p.above + 1 : 0;
     if (p.above >= cfg_.onset_samples) start_push(t_ns, out);
@@ -618,9 +630,19 @@ void PushEstimator::classify() {
   } else {
     p.held.push_Nm = ankle_sum_peak_Nm();
   }
-  // Not a push: a slip, or an event no larger than what the detector calls one (the body's
-  // rebound after a push, the answer to one); both are retracted, and marked.
+  // Not a push: a slip, an event no larger than what the detector calls one, or one no larger
+  // than the push before it while the body still sways from that (its rebound, the answer to
+  // it); all are retracted, and marked.
   p.withdrawn = !p.slip && p.held.push_Nm <= cfg_.onset_Nm;
+  // The body's rebound: before it is still again, an event no larger than the push before it.
+  if (!p.slip && !p.settled && p.held.push_Nm <= cfg_.rebound_fraction * p.last_kept_Nm)
+    p.withdrawn = true;
+  if (!p.slip && !p.withdrawn) {
+    p.settled = false;
+    p.still_s = 0;
+    p.last_kept_Nm = p.held.push_Nm;
+    p.last_kept_onset_ns = p.onset_ns;
+  }
   if (p.withdrawn) p.held.region = PushRegion::kNone;
   if (p.slip || p.withdrawn) p.held.push_Nm = 0.0;
   p.held.magnitude = p.slip || p.withdrawn                  ? MagnitudeClass::kNone

@@ -145,6 +145,10 @@ class PushEstimator final : public EstimatorStage {
     PushRegion rule_region = PushRegion::kNone, lda_region = PushRegion::kNone;
     bool classified = false;  // in this cycle
     std::array<double, kMaxJoints> cmd_onset_rad{};  // the command at the onset
+    // The last kept push, and whether the body has been still since (its rebound is over).
+    bool settled = true;
+    double still_s = 0, last_kept_Nm = 0;
+    int64_t last_kept_onset_ns = 0;
     Estimate held{};          // what persists between cycles: region, class, N·m, direction
   };
   struct FallState {  // update_fall

@@ -460,6 +460,34 @@ TEST_F(PushEstimatorTest, an_event_no_larger_than_the_onset_threshold_is_withdra
   EXPECT_EQ(e.flags & kEstWithdrawn, 0u);
 }
 
+TEST_F(PushEstimatorTest, a_smaller_event_while_the_body_still_sways_is_the_rebound_not_a_push) {
+  run(1000);
+  // A push, then the body keeps rocking (gyro above settled_radps; at 20 Hz, so that the tilt it
+  // integrates stays too small to move the gravity torque) and 0.7 s after the push a smaller
+  // load on the ankles comes and goes: the rebound, withdrawn and marked.
+  auto event = [&](double peak_Nm, bool sway) {
+    bool kept = false, withdrawn = false;
+    for (int k = 0; k < 700; ++k, t += kMs) {
+      const double s = k < 100 ? std::sin(M_PI * k / 100.0) : 0.0;
+      robot->extra_Nm_[ch("LAL")] = robot->extra_Nm_[ch("RAL")] = peak_Nm * s;
+      robot->pitch_rate_ = sway ? 0.08 * std::sin(2.0 * M_PI * k / 50.0) : 0.0;
+      est.step(robot->frame(t), robot->command(), t, e);
+      if (est.classified()) {
+        withdrawn = (e.flags & kEstWithdrawn) != 0;
+        kept = !withdrawn && e.region != PushRegion::kNone;
+      }
+    }
+    EXPECT_NE(kept, withdrawn);
+    return kept;
+  };
+  EXPECT_TRUE(event(1.0, true));
+  EXPECT_FALSE(event(0.6, true));  // the rebound
+  EXPECT_TRUE(event(1.5, true));   // larger than the push before it: a new push
+  robot->pitch_rate_ = 0;
+  run(1000);                       // the body comes to rest
+  EXPECT_TRUE(event(0.6, false));  // now a smaller push is a push
+}
+
 TEST_F(PushEstimatorTest, the_window_records_how_far_the_controller_moved_the_legs) {
   // The magnitude regression's own-motion input: after the onset the command bends one knee by
   // 0.1 rad; at the classification the window's commanded motion is that 0.1 rad.

@@ -32,6 +32,9 @@ health:                         # what a sensor can hide (rt/sensor_health.hpp, 
   limp_idle_margin_A: 0.012     # within this of the idle draw a channel is at idle (4 counts)
   limp_partner_rise_A: 0.03     # ... while the other leg's same joint carries this much more
   limp_hold_s: 0.2              # both, this long: the servo is limp
+  noise_window: 8               # noise: RMS of the second differences over the last 8 frames ...
+  current_noise_counts: 16.0    # ... of the current channels beyond 16 counts (pushes: <= 7) ...
+  gyro_noise_radps: 0.25        # ... or of the gyro's axes beyond 0.25 rad/s (pushes: <= 0.03)
 telemetry_ring: 4096
 record_ring: 8192
 record_flush_ms: 100    # --record syncs to the disk this often: a power cut loses at most this

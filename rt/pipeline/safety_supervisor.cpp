@@ -15,6 +15,7 @@ std::vector<std::string> safe_reason_names(uint32_t r) {
   if (r & kSafeDriverFault) out.emplace_back("driver_fault");
   if (r & kSafeSensorFrozen) out.emplace_back("sensor_frozen");
   if (r & kSafeServoLimp) out.emplace_back("servo_limp");
+  if (r & kSafeSensorNoisy) out.emplace_back("sensor_noisy");
   return out;
 }
 
@@ -25,6 +26,8 @@ std::vector<std::string> health_names(uint32_t h) {
   if (h & kHealthServoLimp) out.emplace_back("servo_limp");
   if (h & kHealthJointsNonFinite) out.emplace_back("joints_non_finite");
   if (h & kHealthJointsUnusable) out.emplace_back("joints_unusable");
+  if (h & kHealthCurrentNoisy) out.emplace_back("current_noisy");
+  if (h & kHealthImuNoisy) out.emplace_back("imu_noisy");
   return out;
 }
 
@@ -39,6 +42,7 @@ uint32_t SafetySupervisor::step(int64_t t_ns, const Estimate& est, const PolicyO
   if (driver_fault) now |= kSafeDriverFault;
   if (health & (kHealthCurrentFrozen | kHealthImuFrozen)) now |= kSafeSensorFrozen;
   if (health & kHealthServoLimp) now |= kSafeServoLimp;
+  if (health & (kHealthCurrentNoisy | kHealthImuNoisy)) now |= kSafeSensorNoisy;
   for (int j = 0; j < pol.n_joints; ++j) {
     if (!std::isfinite(pol.q_target_rad[j])) {
       now |= kSafePolicyNonFinite;

@@ -24,6 +24,7 @@ enum SafeReason : uint32_t {
   kSafeDriverFault = 1u << 4,     // the driver reported a fault (e.g. the simulator diverged)
   kSafeSensorFrozen = 1u << 5,    // current counts or IMU values repeat exactly (SensorHealth)
   kSafeServoLimp = 1u << 6,       // a loaded servo's current fell to idle and stays (SensorHealth)
+  kSafeSensorNoisy = 1u << 7,     // current counts or IMU values jump like noise (SensorHealth)
 };
 
 struct SafetyConfig {

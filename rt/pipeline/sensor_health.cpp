@@ -5,9 +5,30 @@
 
 namespace poise::rt {
 
+double SensorHealth::NoiseTest::add(double sq, int count, int window, double bound) {
+  sum[static_cast<std::size_t>(head)] = sq;
+  n[static_cast<std::size_t>(head)] = count;
+  head = (head + 1) % window;
+  if (filled < window) ++filled;
+  level = 0;
+  if (filled == window) {
+    double s = 0;
+    int m = 0;
+    for (int i = 0; i < window; ++i) {
+      s += sum[static_cast<std::size_t>(i)];
+      m += n[static_cast<std::size_t>(i)];
+    }
+    if (m > 0) level = std::sqrt(s / m) / bound;
+  }
+  if (level > peak) peak = level;
+  return level;
+}
+
 void SensorHealth::init(const HealthConfig& config, const HealthChannels& channels) {
   *this = SensorHealth{};
   cfg_ = config;
+  if (cfg_.noise_window < 1) cfg_.noise_window = 1;
+  if (cfg_.noise_window > kMaxNoiseWindow) cfg_.noise_window = kMaxNoiseWindow;
   ch_ = channels;
   idle_since_ns_.fill(-1);
 }
@@ -21,8 +42,34 @@ uint32_t SensorHealth::step(const SensorFrame& in, int64_t t_ns, SensorFrame& ch
   // scale, where a saturated channel legitimately repeats) equal the previous frame's.
   const CurrentCounts& c = in.current;
   const bool usable_current = (c.flags & (kSampleMissing | kSampleCorrupt)) == 0;
+  const int w = cfg_.noise_window;
+  if (!usable_current || (c.flags & kSampleStale) != 0) current_noise_.reset();
   if (usable_current) {
     const bool fresh = !have_current_ || c.seq != last_seq_ || c.t_rx_ns != last_current_rx_ns_;
+    if (fresh && (c.flags & kSampleStale) == 0) {
+      // Noise: second differences over this frame and the two before it, on the channels off
+      // the rails in all three (a saturated channel's jump to full scale is not noise).
+      if (current_noise_.judge(c.t_rx_ns)) {
+        double sq = 0;
+        int judged = 0;
+        for (int k = 0; k < n; ++k) {
+          const auto kk = static_cast<std::size_t>(k);
+          const int a = c.counts[kk], b = last_counts_[kk], d = prev2_counts_[kk];
+          const int top = ch_.max_counts;
+          if (a == 0 || b == 0 || d == 0 || a >= top || b >= top || d >= top) continue;
+          const double d2 = static_cast<double>(a - 2 * b + d);
+          sq += d2 * d2;
+          ++judged;
+        }
+        current_noise_.add(sq, judged, w, cfg_.current_noise_counts);
+      }
+      current_noise_.shift(c.t_rx_ns);
+      prev2_counts_ = last_counts_;
+    }
+    if (current_noise_.level >= 1.0) {
+      bits |= kHealthCurrentNoisy;
+      checked.current.flags |= kSampleCorrupt;
+    }
     if (fresh) {
       int judged = 0;
       bool same = have_current_;
@@ -41,17 +88,34 @@ uint32_t SensorHealth::step(const SensorFrame& in, int64_t t_ns, SensorFrame& ch
     if (current_repeats_ >= cfg_.current_frozen_frames) {
       bits |= kHealthCurrentFrozen;
       checked.current.flags |= kSampleStale;
+      current_noise_.reset();
     }
   }
 
   // Frozen IMU: new samples (a new reception time) bit-identical to the previous one.
   const ImuReading& m = in.imu;
+  const bool usable_imu = (m.flags & (kSampleMissing | kSampleCorrupt | kSampleStale)) == 0;
+  if (!usable_imu) imu_noise_.reset();
   if ((m.flags & (kSampleMissing | kSampleCorrupt)) == 0) {
     if (!have_imu_ || m.t_rx_ns != last_imu_rx_ns_) {
       std::array<double, 6> v{m.gyro_radps[0], m.gyro_radps[1], m.gyro_radps[2],
                               m.accel_mps2[0], m.accel_mps2[1], m.accel_mps2[2]};
       bool finite = true;  // a NaN is corrupt (the estimator's check), not frozen
       for (double x : v) finite = finite && std::isfinite(x);
+      if (!finite) {
+        imu_noise_.reset();
+      } else if (usable_imu) {
+        if (imu_noise_.judge(m.t_rx_ns)) {  // the gyro's three axes (see the header: not the accel)
+          double g = 0;
+          for (std::size_t i = 0; i < 3; ++i) {
+            const double dg = v[i] - 2 * last_imu_[i] + prev2_imu_[i];
+            g += dg * dg;
+          }
+          imu_noise_.add(g, 3, w, cfg_.gyro_noise_radps);
+        }
+        imu_noise_.shift(m.t_rx_ns);
+        prev2_imu_ = last_imu_;
+      }
       const bool same =
           finite && have_imu_ && std::memcmp(v.data(), last_imu_.data(), sizeof v) == 0;
       imu_repeats_ = same ? imu_repeats_ + 1 : 0;
@@ -62,7 +126,12 @@ uint32_t SensorHealth::step(const SensorFrame& in, int64_t t_ns, SensorFrame& ch
     if (imu_repeats_ >= cfg_.imu_frozen_samples) {
       bits |= kHealthImuFrozen;
       checked.imu.flags |= kSampleStale;
+      imu_noise_.reset();
     }
+  }
+  if (imu_noise_.level >= 1.0) {
+    bits |= kHealthImuNoisy;
+    checked.imu.flags |= kSampleCorrupt;
   }
 
   // Joint feedback: flagged by the driver, or not finite.
@@ -85,7 +154,7 @@ uint32_t SensorHealth::step(const SensorFrame& in, int64_t t_ns, SensorFrame& ch
     t_start_ns_ = t_ns;
   }
   limp_channel_ = -1;
-  if (usable_current && (checked.current.flags & kSampleStale) == 0 && n > 0) {
+  if (usable_current && (checked.current.flags & (kSampleStale | kSampleCorrupt)) == 0 && n > 0) {
     if (!learned_) {
       for (int k = 0; k < n; ++k) load_sum_[static_cast<std::size_t>(k)] += c.counts[static_cast<std::size_t>(k)];
       ++learn_n_;

@@ -18,6 +18,18 @@
 // adc_noise_V and the board's) never gives the same counts on every channel off the rails for
 // current_frozen_frames frames in a row, nor an IMU the same six values for imu_frozen_samples
 // samples; docs/faults.md gives the longest runs measured on healthy frames.
+//
+// Why a large second difference means noise: the current counts come through the board's input
+// filter (47 ms RC on the thesis board) and the gyro's rates through its low-pass (98 Hz) and the
+// body's inertia, so a healthy sample is smooth from one frame to the next: its second
+// difference (x[k] - 2 x[k-1] + x[k-2]) holds the ADC's or the sensor's own noise and the small
+// curvature a push gives a filtered signal, while a burst of independent noise of sigma gives
+// sqrt(6) sigma on every channel at once. The test is the root mean square of the second
+// differences over all channels (off the rails) and the last noise_window frames, against a
+// bound in counts (current) or rad/s (gyro); docs/faults.md gives the largest value measured on
+// healthy frames under the estimation campaign's pushes. The accelerometer is not judged: the
+// feet's contacts in a hard push give it second differences of 2 m/s^2 RMS, as large as a
+// burst's.
 
 #include <array>
 #include <cstdint>
@@ -32,6 +44,8 @@ enum HealthBits : uint32_t {
   kHealthServoLimp = 1u << 2,        // a loaded channel fell to its idle draw and stays there
   kHealthJointsNonFinite = 1u << 3,  // joint feedback that is not a number
   kHealthJointsUnusable = 1u << 4,   // joint feedback flagged stale or corrupt by the driver
+  kHealthCurrentNoisy = 1u << 5,     // the current counts jump more than any filtered load can
+  kHealthImuNoisy = 1u << 6,         // the gyro's rates jump more than its low-pass lets through
 };
 
 struct HealthConfig {
@@ -42,7 +56,11 @@ struct HealthConfig {
   double limp_idle_margin_A = 0.012;  // within this of its idle draw a channel is "at idle"
   double limp_partner_rise_A = 0.03;  // the other leg's same joint has taken on this much more
   double limp_hold_s = 0.2;           // at idle (partner loaded) this long: limp
+  int noise_window = 8;               // new frames (samples) the second differences are taken over
+  double current_noise_counts = 16.0;  // their RMS over the channels beyond this: noisy [counts]
+  double gyro_noise_radps = 0.25;      // the gyro's three axes, beyond this: noisy [rad/s]
 };
+constexpr int kMaxNoiseWindow = 64;
 
 // The current channels as the pipeline sees them: each one's idle draw in counts (the servo's
 // idle current through the channel's calibration), its counts per ampere, the channel of the
@@ -63,8 +81,37 @@ class SensorHealth final {
   uint32_t step(const SensorFrame& in, int64_t t_ns, SensorFrame& checked);
 
   int limp_channel() const { return limp_channel_; }  // the first limp channel, -1: none
+  // The noise tests' statistics at the last step, as a fraction of their bounds (1: noisy), and
+  // their peaks since init: what a healthy run's margin is.
+  double current_noise() const { return current_noise_.level; }
+  double imu_noise() const { return imu_noise_.level; }
+  double current_noise_peak() const { return current_noise_.peak; }
+  double imu_noise_peak() const { return imu_noise_.peak; }
 
  private:
+  // The mean square of the second differences over the last `window` frames: a ring of each
+  // frame's sum and channel count. A gap (a frame missing, corrupt, stale, frozen) starts it
+  // again; a frame whose interval to the one before differs by more than half from the interval
+  // before that (a stalled loop, a late frame) is not judged, since its second difference spans
+  // unequal steps.
+  struct NoiseTest {
+    std::array<double, kMaxNoiseWindow> sum{};
+    std::array<int, kMaxNoiseWindow> n{};
+    int head = 0, filled = 0, history = 0;  // history: consecutive usable frames seen
+    int64_t t1_ns = 0, t2_ns = 0;           // the last two usable frames' reception times
+    double level = 0, peak = 0;
+    void reset() { head = filled = history = 0, level = 0; }
+    bool judge(int64_t t_ns) const {
+      if (history < 2) return false;
+      const int64_t a = t_ns - t1_ns, b = t1_ns - t2_ns;
+      return a > 0 && b > 0 && 2 * (a > b ? a - b : b - a) <= (a < b ? a : b);
+    }
+    void shift(int64_t t_ns) { t2_ns = t1_ns, t1_ns = t_ns, ++history; }
+    // One new frame's sum of squared second differences over n values; returns the level
+    // (RMS / bound) once the window holds `window` frames, else 0.
+    double add(double sq, int count, int window, double bound);
+  };
+
   HealthConfig cfg_;
   HealthChannels ch_;
   // Frozen current.
@@ -78,6 +125,10 @@ class SensorHealth final {
   int64_t last_imu_rx_ns_ = 0;
   std::array<double, 6> last_imu_{};
   int imu_repeats_ = 0;
+  // Noise: the previous two usable frames.
+  std::array<uint16_t, kMaxCurrentChannels> prev2_counts_{};
+  std::array<double, 6> prev2_imu_{};
+  NoiseTest current_noise_, imu_noise_;
   // Limp.
   bool started_ = false;
   int64_t t_start_ns_ = 0;

@@ -6,6 +6,30 @@
 
 namespace poise {
 
+rt::HealthChannels health_channels(const model::RobotModel& model, const est::EstimatorConfig& ecfg,
+                                   const policy::PolicyJoints& joints) {
+  rt::HealthChannels ch;
+  ch.n_channels = ecfg.current.n_channels;
+  for (int c = 0; c < ecfg.current.n_channels; ++c) {
+    // The count the ADC shows for the servo's idle draw (ChannelCalibration::amps inverted).
+    const est::ChannelCalibration& cal = ecfg.current.cal[static_cast<std::size_t>(c)];
+    const double per_A = cal.gain_V_per_V * cal.shunt_ohm / cal.volts_per_count();
+    ch.idle_counts[static_cast<std::size_t>(c)] =
+        cal.idle_A * per_A + cal.offset_counts - 0.5;
+    ch.counts_per_A[static_cast<std::size_t>(c)] = per_A;
+    ch.max_counts = cal.max_counts();
+  }
+  // Each channel's partner: the channel of its joint's mirror image (the other leg's).
+  ch.partner.fill(-1);
+  const auto& chans = model.current_channels;
+  for (std::size_t a = 0; a < chans.size() && a < kMaxCurrentChannels; ++a) {
+    const int m = joints.mirror[static_cast<std::size_t>(chans[a].joint)];
+    for (std::size_t b = 0; b < chans.size() && b < kMaxCurrentChannels; ++b)
+      if (b != a && chans[b].joint == m) ch.partner[a] = static_cast<int>(b);
+  }
+  return ch;
+}
+
 rt::PipelineConfig make_pipeline_config(const PoisedConfig& cfg, const model::RobotModel& model,
                                         const est::EstimatorConfig& ecfg,
                                         const policy::PolicyJoints& joints) {
@@ -21,24 +45,7 @@ rt::PipelineConfig make_pipeline_config(const PoisedConfig& cfg, const model::Ro
     pc.limits.v_max_radps[j] = model.joints[j].velocity_rad_s;
     pc.safe_stance_rad[j] = standing[j];
   }
-  pc.channels.n_channels = ecfg.current.n_channels;
-  for (int c = 0; c < ecfg.current.n_channels; ++c) {
-    // The count the ADC shows for the servo's idle draw (ChannelCalibration::amps inverted).
-    const est::ChannelCalibration& cal = ecfg.current.cal[static_cast<std::size_t>(c)];
-    const double per_A = cal.gain_V_per_V * cal.shunt_ohm / cal.volts_per_count();
-    pc.channels.idle_counts[static_cast<std::size_t>(c)] =
-        cal.idle_A * per_A + cal.offset_counts - 0.5;
-    pc.channels.counts_per_A[static_cast<std::size_t>(c)] = per_A;
-    pc.channels.max_counts = cal.max_counts();
-  }
-  // Each channel's partner: the channel of its joint's mirror image (the other leg's).
-  pc.channels.partner.fill(-1);
-  const auto& chans = model.current_channels;
-  for (std::size_t a = 0; a < chans.size() && a < kMaxCurrentChannels; ++a) {
-    const int m = joints.mirror[static_cast<std::size_t>(chans[a].joint)];
-    for (std::size_t b = 0; b < chans.size() && b < kMaxCurrentChannels; ++b)
-      if (b != a && chans[b].joint == m) pc.channels.partner[a] = static_cast<int>(b);
-  }
+  pc.channels = health_channels(model, ecfg, joints);
   return pc;
 }
 

@@ -15,6 +15,10 @@
 
 namespace poise {
 
+// The current channels as SensorHealth sees them (also the estimation campaign's trials).
+rt::HealthChannels health_channels(const model::RobotModel& model, const est::EstimatorConfig& ecfg,
+                                   const policy::PolicyJoints& joints);
+
 rt::PipelineConfig make_pipeline_config(const PoisedConfig& cfg, const model::RobotModel& model,
                                         const est::EstimatorConfig& ecfg,
                                         const policy::PolicyJoints& joints);

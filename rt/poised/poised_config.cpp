@@ -53,7 +53,8 @@ PoisedConfig load_poised_config(const std::string& path) {
   if (!(c.safety.recover_hold_s >= 0)) s.fail("recover_hold_s", "must not be negative");
   const yaml::Fields h = root.at("health");
   h.known({"current_frozen_frames", "imu_frozen_samples", "limp_learn_s", "limp_min_load_A",
-           "limp_idle_margin_A", "limp_partner_rise_A", "limp_hold_s"});
+           "limp_idle_margin_A", "limp_partner_rise_A", "limp_hold_s", "noise_window",
+           "current_noise_counts", "gyro_noise_radps"});
   c.health.current_frozen_frames =
       h.integer("current_frozen_frames", 2, 10000, c.health.current_frozen_frames);
   c.health.imu_frozen_samples = h.integer("imu_frozen_samples", 2, 10000, c.health.imu_frozen_samples);
@@ -63,6 +64,10 @@ PoisedConfig load_poised_config(const std::string& path) {
   c.health.limp_partner_rise_A =
       h.number("limp_partner_rise_A", 0, 100, c.health.limp_partner_rise_A);
   c.health.limp_hold_s = h.number("limp_hold_s", 0.001, 100, c.health.limp_hold_s);
+  c.health.noise_window = h.integer("noise_window", 1, rt::kMaxNoiseWindow, c.health.noise_window);
+  c.health.current_noise_counts =
+      h.number("current_noise_counts", 1e-6, 1e6, c.health.current_noise_counts);
+  c.health.gyro_noise_radps = h.number("gyro_noise_radps", 1e-9, 1e6, c.health.gyro_noise_radps);
   c.telemetry_ring = root.integer("telemetry_ring", 16, kIntMax, c.telemetry_ring);
   c.record_ring = root.integer("record_ring", 16, kIntMax, c.record_ring);
   c.record_flush_ms = root.integer("record_flush_ms", 1, 60000, c.record_flush_ms);

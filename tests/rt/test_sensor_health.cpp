@@ -2,6 +2,7 @@
 // false verdict on noisy healthy frames or on a short unloading; no allocation in step().
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -167,7 +168,10 @@ TEST(SensorHealth, a_loaded_channel_at_idle_while_its_partner_loads_up_is_limp) 
     if ((h.step(f, k * kMs, checked) & poise::rt::kHealthServoLimp) && limp_at < 0) limp_at = k - learn;
   }
   EXPECT_EQ(h.limp_channel(), 0);
-  EXPECT_NEAR(static_cast<double>(limp_at), cfg.limp_hold_s * 1000, 2);
+  // The load moves here in one frame, which no current through the board's input filter can do:
+  // the noise test holds the frames out while the jump is in its window (noise_window + 1
+  // frames), and the hold time runs from there.
+  EXPECT_NEAR(static_cast<double>(limp_at), cfg.limp_hold_s * 1000 + cfg.noise_window + 1, 2);
 }
 
 TEST(SensorHealth, a_short_unloading_or_an_unloaded_partner_is_not_limp) {
@@ -198,6 +202,116 @@ TEST(SensorHealth, a_short_unloading_or_an_unloaded_partner_is_not_limp) {
   for (int64_t end = k + 1000; k < end; ++k) {
     r.frame(k, f);
     EXPECT_EQ(h.step(f, k * kMs, checked) & poise::rt::kHealthServoLimp, 0u);
+  }
+}
+
+TEST(SensorHealth, a_current_noise_burst_is_noisy_within_three_frames_and_clears_after_it) {
+  HealthConfig cfg;
+  SensorHealth h;
+  h.init(cfg, channels());
+  Robot r;
+  poise::sim::SimRng burst(11);
+  SensorFrame f, checked;
+  for (int64_t k = 0; k < 200; ++k) {
+    r.frame(k, f);
+    ASSERT_EQ(h.step(f, k * kMs, checked), 0u);
+  }
+  EXPECT_LT(h.current_noise_peak(), 0.35);  // half a count of ADC noise: far below the bound
+  int first = -1, last = -1;
+  for (int64_t k = 200; k < 500; ++k) {
+    r.frame(k, f);
+    if (k < 300) {  // a burst of sigma 20 counts on every channel, as FaultyRobot adds it
+      for (int c = 0; c < kCh; ++c)
+        f.current.counts[c] = static_cast<uint16_t>(
+            std::clamp<long>(std::lround(f.current.counts[c] + 20.0 * burst.gaussian()), 0, 1023));
+    }
+    const uint32_t bits = h.step(f, k * kMs, checked);
+    EXPECT_EQ(bits & poise::rt::kHealthImuNoisy, 0u);
+    if (bits & poise::rt::kHealthCurrentNoisy) {
+      if (first < 0) first = static_cast<int>(k);
+      last = static_cast<int>(k);
+      EXPECT_NE(checked.current.flags & poise::kSampleCorrupt, 0u);
+    } else if (k >= 200 && k < 300 && first >= 0) {
+      ADD_FAILURE() << "the burst went unseen at cycle " << k;
+    }
+  }
+  EXPECT_GE(first, 200);
+  EXPECT_LE(first, 202);
+  // Clean frames again: the window empties of the burst within noise_window frames.
+  EXPECT_GE(last, 299);
+  EXPECT_LE(last, 299 + cfg.noise_window);
+}
+
+TEST(SensorHealth, an_imu_noise_burst_is_noisy_and_a_smooth_push_like_swing_is_not) {
+  HealthConfig cfg;
+  SensorHealth h;
+  h.init(cfg, channels());
+  Robot r;
+  poise::sim::SimRng burst(5);
+  SensorFrame f, checked;
+  // A push as the filtered sensors show it: a 0.1 s half-sine of 2 rad/s on the gyro, 4 m/s^2 on
+  // the accelerometer and 300 counts on the current channels, each through its low-pass.
+  double g = 0, a = 0, cur = 0;
+  for (int64_t k = 0; k < 1000; ++k) {
+    r.frame(k, f);
+    const double t = static_cast<double>(k - 300) * 1e-3;
+    const double in = (t >= 0 && t < 0.1) ? std::sin(M_PI * t / 0.1) : 0.0;
+    g += (2.0 * in - g) * (1 - std::exp(-2 * M_PI * 98 * 1e-3));
+    a += (4.0 * in - a) * (1 - std::exp(-2 * M_PI * 50 * 1e-3));
+    cur += (300.0 * in - cur) * (1 - std::exp(-1e-3 / 0.047));
+    f.imu.gyro_radps[1] += g;
+    f.imu.accel_mps2[0] += a;
+    for (int c = 0; c < kCh; ++c) f.current.counts[c] = static_cast<uint16_t>(f.current.counts[c] + std::lround(cur));
+    ASSERT_EQ(h.step(f, k * kMs, checked), 0u) << "cycle " << k;
+  }
+  int first = -1;
+  for (int64_t k = 1000; k < 1100; ++k) {
+    r.frame(k, f);
+    for (int i = 0; i < 3; ++i) {
+      f.imu.gyro_radps[i] += 0.5 * burst.gaussian();
+      f.imu.accel_mps2[i] += 0.5 * burst.gaussian();
+    }
+    const uint32_t bits = h.step(f, k * kMs, checked);
+    EXPECT_EQ(bits & poise::rt::kHealthCurrentNoisy, 0u);
+    if ((bits & poise::rt::kHealthImuNoisy) && first < 0) {
+      first = static_cast<int>(k - 1000);
+      EXPECT_NE(checked.imu.flags & poise::kSampleCorrupt, 0u);
+    }
+  }
+  EXPECT_GE(first, 0);
+  EXPECT_LE(first, 3);
+}
+
+TEST(SensorHealth, a_channel_jumping_to_full_scale_is_not_noise) {
+  SensorHealth h;
+  h.init(HealthConfig{}, channels());
+  Robot r;
+  SensorFrame f, checked;
+  for (int64_t k = 0; k < 400; ++k) {
+    r.frame(k, f);
+    if ((k / 5) % 2 == 1) f.current.counts[0] = 1023;  // saturated, then back, every 5 frames
+    EXPECT_EQ(h.step(f, k * kMs, checked) & poise::rt::kHealthCurrentNoisy, 0u) << "cycle " << k;
+  }
+}
+
+TEST(SensorHealth, a_stalled_loop_or_a_frozen_spell_in_a_moving_signal_is_not_noise) {
+  SensorHealth h;
+  h.init(HealthConfig{}, channels());
+  Robot r;
+  SensorFrame f, checked, held;
+  // Every channel rising two counts a millisecond (a push through the input filter); the loop
+  // stalls for 30 ms at cycle 200 (the frame after it is 60 counts on), and the counts freeze
+  // for 20 frames at cycle 380 and then catch up at once.
+  auto at = [&](int64_t k) {
+    r.frame(k, f);
+    for (int c = 0; c < kCh; ++c) f.current.counts[c] = static_cast<uint16_t>(f.current.counts[c] + 2 * k);
+  };
+  for (int64_t k = 0; k < 440; ++k) {
+    if (k >= 200 && k < 230) continue;
+    at(k);
+    if (k == 380) held = f;
+    if (k > 380 && k < 400) f.current.counts = held.current.counts;
+    EXPECT_EQ(h.step(f, k * kMs, checked) & poise::rt::kHealthCurrentNoisy, 0u) << "cycle " << k;
   }
 }
 

@@ -7,4 +7,22 @@ if(TARGET poise::campaign)
                              POISE_CAMPAIGN_BIN="$<TARGET_FILE:poise-campaign>")
   add_dependencies(test_tools_campaign poise-campaign)
   gtest_discover_tests(test_tools_campaign DISCOVERY_TIMEOUT 30)
+
+  # Under mpirun the trials are spread over the ranks and gathered: the JSON must be the same
+  # bytes as one process's. CI runs as root, hence --allow-run-as-root; --oversubscribe lets 2
+  # ranks run on 1 core.
+  find_program(POISE_MPIRUN NAMES mpirun mpiexec)
+  if(POISE_MPIRUN)
+    set(out ${CMAKE_CURRENT_BINARY_DIR})
+    set(args --config ${PROJECT_SOURCE_DIR}/config/estimators/tigerbot_campaign.yaml --trials 4
+        --quiet-trials 0 --controllers hold,poise --threads 1 --no-progress)
+    add_test(NAME poise_campaign_cli_mpi_two_ranks_equal_one_process
+      COMMAND ${CMAKE_COMMAND}
+      "-DRUN_A=$<TARGET_FILE:poise-campaign>;${args};--json;${out}/mpi1.json"
+      "-DRUN_B=${POISE_MPIRUN};-np;2;--oversubscribe;--allow-run-as-root;$<TARGET_FILE:poise-campaign>;${args};--json;${out}/mpi2.json"
+      -DJSON_A=${out}/mpi1.json -DJSON_B=${out}/mpi2.json
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/same_bytes.cmake)
+    set_tests_properties(poise_campaign_cli_mpi_two_ranks_equal_one_process PROPERTIES
+                         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  endif()
 endif()

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -12,6 +14,7 @@
 #include "tools/campaign/campaign_report.hpp"
 #include "tools/campaign/campaign_runner.hpp"
 #include "tools/campaign/trial.hpp"
+#include "tools/campaign/trial_wire.hpp"
 
 namespace poise::campaign {
 namespace {
@@ -52,6 +55,33 @@ TEST(Campaign, a_soft_chest_push_on_the_sim_is_detected_classified_and_its_direc
   EXPECT_EQ(r.current.sagittal_dir, -1);  // pushed from the front: falls backwards
   EXPECT_FALSE(r.fallen);
   EXPECT_GT(r.est_Nm, 0.0);
+}
+
+TEST(Campaign, a_trial_result_crosses_between_ranks_unchanged) {
+  // What run_trials sends between MPI ranks: every field, bit for bit (a recorded series, the
+  // features, a NaN included), so N ranks give the results of one process.
+  const TrialContext ctx = context();
+  TrialSpec s;
+  s.index = 3;
+  s.seed = 99;
+  s.region = 9;
+  s.magnitude_class = 2;
+  s.magnitude_Nm = 4.0;
+  s.from_deg = 90;
+  s.t_push_s = 0.8;
+  s.length_s = 1.6;
+  s.record = true;
+  TrialResult r = run_trial(ctx, s);
+  ASSERT_TRUE(r.classified);
+  ASSERT_FALSE(r.series.empty());
+  ASSERT_FALSE(r.features.empty());
+  r.quiet_peak_imu = std::numeric_limits<double>::quiet_NaN();
+  auto back = decode_results(encode_results({{7, r}}));
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].first, 7u);
+  EXPECT_TRUE(std::isnan(back[0].second.quiet_peak_imu));
+  r.quiet_peak_imu = back[0].second.quiet_peak_imu = 0;  // NaN != NaN
+  EXPECT_TRUE(back[0].second == r);
 }
 
 TEST(Campaign, the_same_seed_gives_the_same_trials_and_results) {

@@ -4,11 +4,11 @@ if(POISE_WITH_SIM AND TARGET poise::sim AND TARGET poise::est_push)
   find_package(nlohmann_json REQUIRED)
   add_library(poise_campaign STATIC campaign_config.cpp campaign_report.cpp campaign_runner.cpp
               controllers.cpp fault_campaign.cpp impulse_sweep.cpp svg_plot.cpp training.cpp
-              trial.cpp)
+              trial.cpp trial_wire.cpp)
   add_library(poise::campaign ALIAS poise_campaign)
   target_include_directories(poise_campaign PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(poise_campaign PUBLIC poise::est_push poise::sim poise::policy poise::rt_tools
-                        nlohmann_json::nlohmann_json Threads::Threads poise::faults poise_poised_setup
+                        nlohmann_json::nlohmann_json Threads::Threads poise::faults poise_poised_setup poise_mpi
                         PRIVATE poise::yaml_fields poise_svg
                         poise::warnings)
   add_executable(poise-campaign main.cpp)

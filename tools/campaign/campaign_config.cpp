@@ -69,7 +69,8 @@ std::string usage() {
          "fit\n"
          "  the magnitude regression (default: every controller's); --after-push-s overrides how\n"
          "  long a pushed trial runs after its push starts (the extra events after a push are\n"
-         "  counted within it).\n"
+         "  counted within it). Under mpirun (mpirun -np N poise-campaign ...) the trials are\n"
+         "  spread over the ranks, --threads on each, and rank 0 writes what one process would.\n"
          "\n"
          "       poise-campaign --faults standard|SPEC[;SPEC...] --json OUT [--poised FILE]\n"
          "                      [--seeds N] [--seed N] [--controllers NAME] [--threads N]\n"
@@ -77,7 +78,7 @@ std::string usage() {
          "  standing and 50 ms after a medium chest push, on --seeds seeds, against the same\n"
          "  trials without it, through poised's pipeline (--poised, default\n"
          "  config/tigerbot.yaml): detection time, falls, commands outside the limits,\n"
-         "  recovery (docs/faults.md).\n";
+         "  recovery (docs/faults.md). One process: not under mpirun.\n";
 }
 
 CampaignConfig load_campaign_config(int argc, char** argv) {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "estimators/push/estimate_names.hpp"
+#include "rt/pipeline/safety_supervisor.hpp"
 
 namespace poise::campaign {
 namespace {
@@ -118,6 +119,10 @@ json trial_row(const TrialResult& r) {
   j["fallen"] = r.fallen;
   j["max_tilt_deg"] = r.max_tilt_deg;
   j["steps"] = r.steps;
+  j["health"] = {{"verdict_cycles", r.health_verdict_cycles},
+                 {"verdicts", rt::health_names(r.health_bits)},
+                 {"current_noise_peak", r.health_current_noise_peak},
+                 {"imu_noise_peak", r.health_imu_noise_peak}};
   if (r.sim_fault) j["sim_fault"] = r.fault_where;
   if (!r.series.empty()) {
     json& ser = j["series"];
@@ -133,7 +138,6 @@ json trial_row(const TrialResult& r) {
       ser["roll_rate"].push_back(p.roll_rate);
     }
   }
-  j["wall_s"] = r.wall_s;
   return j;
 }
 
@@ -143,9 +147,15 @@ json summarize(const CampaignConfig& cfg, const std::vector<TrialResult>& result
     std::vector<const TrialResult*> pushed;
     double quiet_s = 0;
     int fa_cur = 0, fa_imu = 0, fallen = 0, faults = 0, extra_onsets = 0, extra_events = 0;
-    int steps = 0, stepped_trials = 0;
+    int steps = 0, stepped_trials = 0, health_trials = 0;
+    uint32_t health_bits = 0;
+    double cur_noise_peak = 0, imu_noise_peak = 0;
     for (const TrialResult& r : results) {
       if (r.spec.controller != ctl) continue;
+      health_trials += r.health_verdict_cycles > 0;
+      health_bits |= r.health_bits;
+      cur_noise_peak = std::max(cur_noise_peak, r.health_current_noise_peak);
+      imu_noise_peak = std::max(imu_noise_peak, r.health_imu_noise_peak);
       steps += r.steps;
       stepped_trials += r.steps > 0;
       quiet_s += r.quiet_s;
@@ -251,6 +261,11 @@ json summarize(const CampaignConfig& cfg, const std::vector<TrialResult>& result
                   {"onsets_per_trial", extra_onsets / n_pushed},
                   {"events_per_trial", extra_events / n_pushed},
                   {"after_push_s", cfg.after_push_s}};
+    // SensorHealth on healthy frames (quiet and pushed): any verdict is a false one.
+    s["sensor_health"] = {{"trials_with_a_verdict", health_trials},
+                          {"verdicts", rt::health_names(health_bits)},
+                          {"current_noise_peak", cur_noise_peak},
+                          {"imu_noise_peak", imu_noise_peak}};
     out[ctl] = s;
   }
   return out;
@@ -269,7 +284,9 @@ std::string summary_text(const json& summary) {
         "ratio (both detected) p50 %.2f p95 %.2f\n"
         "  bound: a supply current 1 count off p50 %.1f p95 %.1f ms\n"
         "  direction accuracy %.3f; false alarms in %.2f min: current %d, imu %d\n"
-        "  after the detected push (%.1f s): %d more onsets, %d kept as pushes (%.3f a trial)\n",
+        "  after the detected push (%.1f s): %d more onsets, %d kept as pushes (%.3f a trial)\n"
+        "  sensor health on these healthy frames: %d trials with a verdict; noise tests' peaks "
+        "%.2f (current), %.2f (imu) of their bounds\n",
         ctl.c_str(), s["pushed_trials"].get<int>(), s["fallen"].get<int>(),
         s["region"]["rules"]["accuracy"].get<double>(),
         s["region"]["rules"]["accuracy_without_R2_R3"].get<double>(),
@@ -289,7 +306,10 @@ std::string summary_text(const json& summary) {
         s["direction_accuracy"].get<double>(), s["false_alarms"]["quiet_minutes"].get<double>(),
         s["false_alarms"]["current"].get<int>(), s["false_alarms"]["imu"].get<int>(),
         s["extra"]["after_push_s"].get<double>(), s["extra"]["onsets"].get<int>(),
-        s["extra"]["events"].get<int>(), s["extra"]["events_per_trial"].get<double>());
+        s["extra"]["events"].get<int>(), s["extra"]["events_per_trial"].get<double>(),
+        s["sensor_health"]["trials_with_a_verdict"].get<int>(),
+        s["sensor_health"]["current_noise_peak"].get<double>(),
+        s["sensor_health"]["imu_noise_peak"].get<double>());
     os << b;
   }
   return os.str();

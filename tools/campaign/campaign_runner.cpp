@@ -9,6 +9,8 @@
 #include <random>
 #include <thread>
 
+#include "tools/campaign/trial_wire.hpp"
+
 namespace poise::campaign {
 
 std::vector<TrialSpec> make_trial_specs(const CampaignConfig& cfg) {
@@ -72,6 +74,14 @@ std::vector<TrialSpec> make_trial_specs(const CampaignConfig& cfg) {
 
 std::vector<TrialResult> run_trials(const TrialContext& ctx, const std::vector<TrialSpec>& specs,
                                     int threads, bool progress) {
+  // Under mpirun each rank takes every size-th spec (round-robin, so that each rank gets its
+  // share of every controller and region), then every rank gets every result.
+  const bool spread = ctx.mpi != nullptr && ctx.mpi->active() && ctx.mpi->size() > 1;
+  std::vector<std::size_t> mine;
+  for (std::size_t i = 0; i < specs.size(); ++i)
+    if (!spread || static_cast<int>(i % static_cast<std::size_t>(ctx.mpi->size())) == ctx.mpi->rank())
+      mine.push_back(i);
+  progress = progress && (!spread || ctx.mpi->rank() == 0);
   std::vector<TrialResult> results(specs.size());
   std::atomic<std::size_t> next{0}, done{0};
   std::exception_ptr error;
@@ -80,14 +90,14 @@ std::vector<TrialResult> run_trials(const TrialContext& ctx, const std::vector<T
       std::max(1, threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()));
   auto worker = [&] {
     for (;;) {
-      const std::size_t i = next.fetch_add(1);
-      if (i >= specs.size()) return;
+      const std::size_t k = next.fetch_add(1);
+      if (k >= mine.size()) return;
       try {
-        results[i] = run_trial(ctx, specs[i]);
+        results[mine[k]] = run_trial(ctx, specs[mine[k]]);
       } catch (...) {
         const std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();
-        next = specs.size();
+        next = mine.size();
       }
       done.fetch_add(1);
     }
@@ -99,15 +109,15 @@ std::vector<TrialResult> run_trials(const TrialContext& ctx, const std::vector<T
     if (!progress) return;
     constexpr int kWidth = 40;
     const double frac =
-        specs.empty() ? 1.0 : static_cast<double>(n) / static_cast<double>(specs.size());
+        mine.empty() ? 1.0 : static_cast<double>(n) / static_cast<double>(mine.size());
     const int fill = static_cast<int>(frac * kWidth);
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::fprintf(stderr, "\r[%.*s%*s] %zu/%zu trials, %d threads, %.1f s", fill,
-                 "########################################", kWidth - fill, "", n, specs.size(),
-                 n_threads, el);
+    std::fprintf(stderr, "\r[%.*s%*s] %zu/%zu trials, %d threads%s, %.1f s", fill,
+                 "########################################", kWidth - fill, "", n, mine.size(),
+                 n_threads, spread ? " (rank 0's share)" : "", el);
     std::fflush(stderr);
   };
-  while (done.load() < specs.size() && !error) {
+  while (done.load() < mine.size() && !error) {
     draw(done.load());
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     const std::lock_guard<std::mutex> lock(error_mutex);
@@ -117,6 +127,14 @@ std::vector<TrialResult> run_trials(const TrialContext& ctx, const std::vector<T
   draw(done.load());
   if (progress) std::fprintf(stderr, "\n");
   if (error) std::rethrow_exception(error);
+  if (spread) {
+    // A rank whose trial threw has rethrown above and never reaches this collective; mpirun
+    // then ends the job when that rank exits non-zero.
+    std::vector<std::pair<std::size_t, TrialResult>> share;
+    for (std::size_t i : mine) share.emplace_back(i, std::move(results[i]));
+    for (const std::string& part : ctx.mpi->all_gather(encode_results(share)))
+      for (auto& [i, r] : decode_results(part)) results.at(i) = std::move(r);
+  }
   return results;
 }
 

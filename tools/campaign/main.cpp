@@ -10,7 +10,9 @@
 #include "drivers/sim/sim_config.hpp"
 #include "estimators/model/robot_model.hpp"
 #include "estimators/push/estimator_config.hpp"
+#include "policy/balance/policy_joints.hpp"
 #include "rt/config_error.hpp"
+#include "rt/poised/pipeline_setup.hpp"
 #include "tools/campaign/campaign_config.hpp"
 #include "tools/campaign/campaign_report.hpp"
 #include "tools/campaign/campaign_runner.hpp"
@@ -21,13 +23,18 @@
 #include "tools/campaign/impulse_sweep.hpp"
 #include "tools/campaign/svg_plot.hpp"
 #include "tools/campaign/training.hpp"
+#include "tools/mpi/mpi_session.hpp"
 
 namespace {
 
 constexpr double kThresholdMargin = 1.3;  // both detectors: threshold = 1.3 × quiet peak
 
-int run_faults(int argc, char** argv) {
+int run_faults(int argc, char** argv, const poise::MpiSession& mpi) {
   using namespace poise;
+  if (mpi.size() > 1)
+    throw ConfigError("command line", "--faults",
+                      "the fault campaign runs in one process (its trials are not spread over MPI "
+                      "ranks): run it without mpirun, with --threads");
   const CliArgs args(argc, argv,
                      {.valued = {"--faults", "--poised", "--controllers", "--seeds", "--seed",
                                  "--threads", "--json"},
@@ -66,11 +73,11 @@ int run_faults(int argc, char** argv) {
   return kExitOk;
 }
 
-int run(int argc, char** argv) {
+int run(int argc, char** argv, const poise::MpiSession& mpi) {
   using namespace poise;
   // --faults: the fault campaign (fault_campaign.hpp), on poised's own pipeline.
   for (int i = 1; i < argc; ++i)
-    if (std::string(argv[i]) == "--faults") return run_faults(argc, argv);
+    if (std::string(argv[i]) == "--faults") return run_faults(argc, argv, mpi);
   campaign::CampaignConfig cfg = campaign::load_campaign_config(argc, argv);
   if (cfg.help) {
     std::cout << campaign::usage();
@@ -83,6 +90,11 @@ int run(int argc, char** argv) {
   ctx.model =
       std::make_shared<const model::RobotModel>(model::load_robot_model(ctx.est.robot_yaml));
   ctx.campaign = cfg;
+  ctx.mpi = &mpi;
+  // Under mpirun every rank runs its share of the trials and gets every result (run_trials);
+  // rank 0 alone prints, plots, trains and writes, so the files are those of one process.
+  const bool root = mpi.rank() == 0;
+  ctx.health_channels = health_channels(*ctx.model, ctx.est, policy::policy_joints(*ctx.model));
   for (const std::string& c : cfg.controllers) {
     campaign::make_controller(c, {ctx.est.robot_yaml, ctx.model->standing(), cfg.policy_yaml});
   }
@@ -90,6 +102,7 @@ int run(int argc, char** argv) {
 
   if (cfg.sweep == "impulse") {
     const std::vector<campaign::SweepCell> cells = campaign::run_impulse_sweep(ctx);
+    if (!root) return kExitOk;
     const nlohmann::json summary = campaign::sweep_summary(cfg, cells);
     std::cout << campaign::sweep_summary_text(summary);
     if (!cfg.plots_dir.empty())
@@ -122,6 +135,7 @@ int run(int argc, char** argv) {
   const std::vector<campaign::TrialSpec> specs = campaign::make_trial_specs(cfg);
   const std::vector<campaign::TrialResult> results =
       campaign::run_trials(ctx, specs, cfg.threads, cfg.progress);
+  if (!root) return kExitOk;
 
   const nlohmann::json summary = campaign::summarize(cfg, results);
   std::cout << campaign::summary_text(summary);
@@ -198,7 +212,8 @@ int run(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   try {
-    return run(argc, argv);
+    const poise::MpiSession mpi(&argc, &argv);
+    return run(argc, argv, mpi);
   } catch (const poise::ConfigError& e) {
     std::fprintf(stderr, "poise-campaign: %s\n%s", e.what(), poise::campaign::usage().c_str());
     return poise::kExitBadInput;

@@ -3,7 +3,6 @@
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 
@@ -36,7 +35,6 @@ unsigned feet_on_floor(const mjModel* m, const mjData* d, const int foot_body[2]
 }  // namespace
 
 TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec) {
-  const auto wall0 = std::chrono::steady_clock::now();
   TrialResult res;
   res.spec = spec;
 
@@ -57,6 +55,9 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec) {
   estimator.init(ctx.est, ctx.model);
   est::ImuOnlyDetector imu_detector;
   imu_detector.init(ctx.est);
+  rt::SensorHealth health;
+  health.init(ctx.health, ctx.health_channels);
+  SensorFrame checked;
   ControllerContext cc{ctx.est.robot_yaml, ctx.model->standing(), ctx.campaign.policy_yaml};
   std::unique_ptr<PolicyStage> controller = make_controller(spec.controller, cc);
 
@@ -117,6 +118,16 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec) {
     }
     estimator.step(frame, cmd, t, e_cur);
     imu_detector.step(frame, cmd, t, e_imu);
+    {
+      // The estimator sees the frame as it came: the campaign's figures do not depend on this.
+      const uint32_t bits = health.step(frame, t, checked);
+      if (static_cast<double>(t) * 1e-9 >= learn_s) {
+        res.health_verdict_cycles += bits != 0;
+        res.health_bits |= bits;
+        res.health_current_noise_peak = std::max(res.health_current_noise_peak, health.current_noise());
+        res.health_imu_noise_peak = std::max(res.health_imu_noise_peak, health.imu_noise());
+      }
+    }
     controller->step(e_cur, frame, t, pout);
     if (t < push_ns || spec.quiet) apart0 = feet_apart();
     if (pout.transition && !before_push_now(t, push_ns, spec.quiet)) {
@@ -259,7 +270,6 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec) {
   if (!robot.push_log().empty() && robot.push_log().front().applied)
     res.true_Nm = robot.push_log().front().magnitude_Nm;
   res.quiet_s = std::max(0.0, (spec.quiet ? spec.length_s : spec.t_push_s) - learn_s);
-  res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return res;
 }
 

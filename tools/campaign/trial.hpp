@@ -12,7 +12,9 @@
 #include "drivers/sim/sim_config.hpp"
 #include "estimators/model/robot_model.hpp"
 #include "estimators/push/estimator_config.hpp"
+#include "rt/pipeline/sensor_health.hpp"
 #include "tools/campaign/campaign_config.hpp"
+#include "tools/mpi/mpi_session.hpp"
 
 namespace poise::campaign {
 
@@ -30,6 +32,7 @@ struct TrialSpec {
   double length_s = 2.5;
   std::string controller = "hold";
   bool record = false;  // keep the time series (plots)
+  bool operator==(const TrialSpec&) const = default;
 };
 
 // One cycle of the recorded series (thesis Figs 13.2–13.9): counts over the standing baseline.
@@ -42,6 +45,7 @@ struct SeriesPoint {
   double pitch_rate = 0, roll_rate = 0;
   double detection_Nm = 0;  // the current detector's statistic (over its floor)
   double imu_ratio = 0;     // the IMU detector's statistic, in units of its threshold
+  bool operator==(const SeriesPoint&) const = default;
 };
 
 struct DetectorOutcome {
@@ -49,8 +53,10 @@ struct DetectorOutcome {
   double latency_ms = 0;  // onset − push start
   int false_alarms = 0;   // onsets in quiet standing (before the push, or in a quiet trial)
   int8_t sagittal_dir = 0, coronal_dir = 0;
+  bool operator==(const DetectorOutcome&) const = default;
 };
 
+// Every field is carried between MPI ranks by trial_wire.cpp: a new one goes there too.
 struct TrialResult {
   TrialSpec spec;
   bool sim_fault = false;
@@ -82,8 +88,13 @@ struct TrialResult {
   double quiet_peak_imu = 0;         // the IMU statistic's quiet peak, in units of its threshold
   double quiet_peak_current_Nm = 0;  // the current statistic's quiet peak
   double quiet_peak_current_roll_Nm = 0;  // kRampFit's roll statistic's quiet peak
+  // SensorHealth on the same (healthy) frames, after the estimator's learning time: any verdict
+  // is a false one. The cycles with one, their bits, and the noise tests' peaks as a fraction of
+  // their bounds (1: a verdict).
+  int health_verdict_cycles = 0;
+  uint32_t health_bits = 0;
+  double health_current_noise_peak = 0, health_imu_noise_peak = 0;
   std::vector<SeriesPoint> series;
-  double wall_s = 0;
   // For --sweep impulse (impulse_sweep.hpp): the base's tilt from the simulator's truth, against
   // its pre-push value. The first swing is the largest excursion; a second swing is an
   // excursion the other way beyond max(sweep_swing_deg, 20 % of the first).
@@ -101,6 +112,7 @@ struct TrialResult {
   double feet_apart_error_m = 0;
   bool returned_to_standing =
       false;  // survived, state standing, tilt back within 1°, no second swing
+  bool operator==(const TrialResult&) const = default;
 };
 
 struct TrialContext {
@@ -108,6 +120,11 @@ struct TrialContext {
   est::EstimatorConfig est;
   std::shared_ptr<const model::RobotModel> model;
   CampaignConfig campaign;
+  // Under mpirun (active): run_trials spreads the trials over the ranks. nullptr: one process.
+  const MpiSession* mpi = nullptr;
+  // poised's SensorHealth, judged on every trial's frames (health_verdict_cycles).
+  rt::HealthConfig health;
+  rt::HealthChannels health_channels;
 };
 
 // Not RT (allocates the simulator). Never throws for what happens in the trial (faults are in

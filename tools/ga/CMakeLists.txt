@@ -23,6 +23,7 @@ target_sources(poise_ga PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR}
   FILES batch_evaluator.hpp cli_number.hpp problem.hpp rng.hpp)
 target_link_libraries(poise_ga
   PUBLIC Eigen3::Eigen poise::rt
+  PUBLIC poise_mpi
   PRIVATE Pagmo::pagmo TBB::tbb MPI::MPI_CXX nlohmann_json::nlohmann_json poise::rt_tools
           poise::warnings)
 

@@ -10,31 +10,12 @@
 #include <vector>
 
 #include "tools/ga/batch_evaluator.hpp"
+#include "tools/mpi/mpi_session.hpp"
 #include "tools/ga/thread_evaluator.hpp"
 
 namespace poise::ga {
 
-// MPI for the lifetime of main(). Initialises MPI only when the process was started by an MPI
-// launcher (Open MPI's or a PMI/PMIx one), so a plain `poise-ga ...` never touches MPI.
-class MpiSession {
- public:
-  MpiSession(int* argc, char*** argv);
-  ~MpiSession();
-  MpiSession(const MpiSession&) = delete;
-  MpiSession& operator=(const MpiSession&) = delete;
-
-  bool active() const { return active_; }
-  // Collective: rank 0 gets every rank's string in rank order, the others an empty list.
-  // Without MPI: {mine}.
-  std::vector<std::string> gather_to_root(const std::string& mine) const;
-  int rank() const { return rank_; }
-  int size() const { return size_; }
-
- private:
-  bool active_ = false;
-  int rank_ = 0;
-  int size_ = 1;
-};
+using poise::MpiSession;  // tools/mpi/mpi_session.hpp
 
 class MpiEvaluator final : public BatchEvaluator {
  public:

@@ -1,0 +1,15 @@
+# Runs RUN_A and RUN_B (;-lists of a command each) and checks that their output files JSON_A and
+# JSON_B are the same bytes.
+foreach(which A B)
+  file(REMOVE ${JSON_${which}})
+  execute_process(COMMAND ${RUN_${which}} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "run ${which} failed (${rc}): ${RUN_${which}}\n${out}\n${err}")
+  endif()
+endforeach()
+execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${JSON_A} ${JSON_B} RESULT_VARIABLE same)
+if(NOT same EQUAL 0)
+  message(FATAL_ERROR "${JSON_A} and ${JSON_B} differ:\nA: ${RUN_A}\nB: ${RUN_B}")
+endif()
+file(SIZE ${JSON_A} bytes)
+message(STATUS "the same ${bytes} bytes")

@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <limits>
 #include <filesystem>
@@ -13,6 +15,7 @@
 #include "estimators/model/robot_model.hpp"
 #include "tools/campaign/campaign_report.hpp"
 #include "tools/campaign/campaign_runner.hpp"
+#include "tools/campaign/impulse_sweep.hpp"
 #include "tools/campaign/trial.hpp"
 #include "tools/campaign/trial_wire.hpp"
 
@@ -44,8 +47,21 @@ TEST(Campaign, a_soft_chest_push_on_the_sim_is_detected_classified_and_its_direc
   s.duration_s = 0.1;
   s.t_push_s = 1.0;
   s.length_s = 2.0;
+  s.record = true;
   const TrialResult r = run_trial(ctx, s);
   ASSERT_FALSE(r.sim_fault) << r.fault_where;
+  // The recorded step trace, standing before the push: the soles 0.1 m apart on either side of
+  // the ground frame's origin, both on the floor, the centre of mass and its capture point over
+  // the soles (a still robot: the two agree).
+  ASSERT_FALSE(r.series.empty());
+  const SeriesPoint& p0 = r.series.front();
+  ASSERT_LT(p0.t_s, s.t_push_s);
+  EXPECT_EQ(p0.feet_on, 3u);
+  EXPECT_NEAR(p0.foot_y[0], 0.05, 0.01);
+  EXPECT_NEAR(p0.foot_y[1], -0.05, 0.01);
+  EXPECT_NEAR(p0.foot_z[0], 0.0, 0.005);
+  EXPECT_LT(std::abs(p0.com_x), 0.05);
+  EXPECT_NEAR(p0.true_cp_x, p0.com_x, 0.005);
   EXPECT_NEAR(r.true_Nm, 1.5, 1e-6);
   ASSERT_TRUE(r.current.detected);
   EXPECT_EQ(r.current.false_alarms, 0);
@@ -158,6 +174,8 @@ TEST(CampaignCli, bad_input_exits_2) {
                     " --json /dev/null --controllers hold --magnitude-controllers poise"),
             2);
   EXPECT_EQ(run_cli("--config " + kCampaignYaml), 2);  // nothing to write
+  EXPECT_EQ(run_cli("--config " + kCampaignYaml + " --step-figure /tmp --step-push R9:front:5"), 2);
+  EXPECT_EQ(run_cli("--config " + kCampaignYaml + " --step-figure /tmp --step-push R1:front"), 2);
   EXPECT_EQ(run_cli("--help"), 0);
 }
 
@@ -199,6 +217,42 @@ TEST(CampaignCli, train_pools_every_listed_controller_and_series_keeps_every_tri
   std::string first_line;
   std::getline(tf, first_line);
   EXPECT_NE(first_line.find("--controllers hold,poise"), std::string::npos) << first_line;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ImpulseSweep, svgs_show_each_controllers_trials_by_outcome_and_its_survival_step) {
+  const std::string dir = ::testing::TempDir() + "/sweep_svg_" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  auto trial = [](double peak_Nm, bool fallen, bool returned) {
+    TrialResult t;
+    t.spec.magnitude_Nm = peak_Nm;
+    t.fallen = fallen;
+    t.returned_to_standing = returned;
+    return t;
+  };
+  SweepCell poise_cell{"poise", 1, 0.0, "front", 6.0, 7.0, true, {}};
+  poise_cell.trials = {trial(4.0, false, true), trial(6.0, false, false), trial(7.0, true, false)};
+  SweepCell passive_cell{"passive", 1, 0.0, "front", 4.0, 5.0, true, {}};
+  passive_cell.trials = {trial(4.0, false, true), trial(5.0, true, false)};
+  SweepCell back_cell{"poise", 1, 180.0, "back", 9.0, 10.0, true, {}};
+  back_cell.trials = {trial(9.0, false, true)};
+  write_sweep_svgs(dir, {poise_cell, passive_cell, back_cell}, 0.1);
+  std::ifstream in(dir + "/sweep_R1_front.svg");
+  ASSERT_TRUE(in) << "no sweep_R1_front.svg";
+  const std::string svg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto count = [&svg](const std::string& what) {
+    std::size_t n = 0;
+    for (std::size_t at = svg.find(what); at != std::string::npos; at = svg.find(what, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("<circle"), 5u);  // the front's five trials, the back's in its own file
+  EXPECT_NE(svg.find(">poise<"), std::string::npos);
+  EXPECT_NE(svg.find(">passive<"), std::string::npos);
+  EXPECT_EQ(count(">back to standing<"), 2u);  // a code axis per controller's panel
+  char poise_step[64];
+  std::snprintf(poise_step, sizeof poise_step, "survived up to %.3f", push_impulse_Nms(6.0, 0.1));
+  EXPECT_NE(svg.find(poise_step), std::string::npos) << svg;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/sweep_R1_back.svg"));
   std::filesystem::remove_all(dir);
 }
 

@@ -21,13 +21,13 @@
 #include "rt/cli_args.hpp"
 #include <sstream>
 #include "tools/campaign/impulse_sweep.hpp"
+#include "tools/campaign/step_figure.hpp"
 #include "tools/campaign/svg_plot.hpp"
 #include "tools/campaign/training.hpp"
 #include "tools/mpi/mpi_session.hpp"
 
 namespace {
 
-constexpr double kThresholdMargin = 1.3;  // both detectors: threshold = 1.3 × quiet peak
 
 int run_faults(int argc, char** argv, const poise::MpiSession& mpi) {
   using namespace poise;
@@ -99,6 +99,16 @@ int run(int argc, char** argv, const poise::MpiSession& mpi) {
     campaign::make_controller(c, {ctx.est.robot_yaml, ctx.model->standing(), cfg.policy_yaml});
   }
   if (!cfg.plots_dir.empty()) std::filesystem::create_directories(cfg.plots_dir);
+
+  if (!cfg.step_figure_dir.empty()) {
+    const campaign::TrialResult r = campaign::write_step_figure(ctx);
+    std::printf("%s R%d %.2f N·m from %.0f°: %s, %d step(s), decision %.0f ms, touchdown %.0f ms "
+                "after the push's start, ends %s -> %s\n",
+                r.spec.controller.c_str(), r.spec.region, r.spec.magnitude_Nm, r.spec.from_deg,
+                r.fallen ? "fell" : "stood", r.steps, r.step_decision_ms, r.step_touchdown_ms,
+                r.returned_to_standing ? "standing" : "not standing", cfg.step_figure_dir.c_str());
+    return kExitOk;
+  }
 
   if (cfg.sweep == "impulse") {
     const std::vector<campaign::SweepCell> cells = campaign::run_impulse_sweep(ctx);
@@ -176,7 +186,7 @@ int run(int argc, char** argv, const poise::MpiSession& mpi) {
     // controller's response shapes them (a balancing controller moves the joints during the
     // window), and the thresholds cover every controller's quiet standing.
     const campaign::TrainingReport rep = campaign::train_from_trials(
-        ctx.est, results, cfg.saturation_Nm, kThresholdMargin, cfg.magnitude_controllers);
+        ctx.est, results, cfg.saturation_Nm, campaign::kThresholdMargin, cfg.magnitude_controllers);
     std::string mag_list;
     for (const std::string& c : cfg.magnitude_controllers)
       mag_list += (mag_list.empty() ? " --magnitude-controllers " : ",") + c;

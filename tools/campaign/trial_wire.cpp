@@ -11,7 +11,9 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrialSpec, index, seed, quiet, region, magnit
                                    length_s, controller, record)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SeriesPoint, t_s, counts_over, supply_counts, sagittal_counts,
                                    coronal_counts, sagittal_dif, coronal_dif, sagittal_Nm,
-                                   coronal_Nm, pitch_rate, roll_rate, detection_Nm, imu_ratio)
+                                   coronal_Nm, pitch_rate, roll_rate, detection_Nm, imu_ratio,
+                                   state, cp_x, cp_y, true_cp_x, true_cp_y, com_x, com_y, foot_x,
+                                   foot_y, foot_z, feet_on)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(DetectorOutcome, detected, latency_ms, false_alarms,
                                    sagittal_dir, coronal_dir)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrialResult, spec, sim_fault, fault_where, fallen, max_tilt_deg,

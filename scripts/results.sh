@@ -73,12 +73,14 @@ if [ "$SIZE" = default ]; then
   SWEEP_IT=5; LOW_TRIALS=40; GA_REPEAT=5; GA_POSE_SEEDS="3"; GA_POSE_THESIS=450
   TEL_S=20; STANCE_ARGS=""; R1_EVALS=200; FUZZ_S=10; AVR_S=10; AVR_TRIALS=3
   CAL_SEEDS="1 2 3"; REC_TRIALS=60; REC_EVAL=60
+  FAULT_SEEDS=3; SOAK_MIN=1
 else
   TIMING_S=3; TIMING_ROUNDS=1; BENCH_MIN_TIME=0.01; RING_REPS=1
   EST_TRIALS=20; EST_QUIET=1; FAST_TRIALS=20; FAST_QUIET=1; BOUND_TRIALS=10
   SWEEP_IT=2; LOW_TRIALS=10; GA_REPEAT=2; GA_POSE_SEEDS="1"; GA_POSE_THESIS=150
   TEL_S=5; STANCE_ARGS="--quick"; R1_EVALS=60; FUZZ_S=3; AVR_S=3; AVR_TRIALS=1
   CAL_SEEDS="1"; REC_TRIALS=10; REC_EVAL=10
+  FAULT_SEEDS=1; SOAK_MIN=0.34
 fi
 
 T0=$(date +%s)
@@ -330,6 +332,12 @@ step calibration "poise-calibrate on a perturbed simulated robot" -- python3 \
 step recordings "training from poised recordings against campaign training" -- python3 \
   tools/campaign/train_from_recordings.py --build "$BUILD" --trials "$REC_TRIALS" \
   --eval-trials "$REC_EVAL" --json "$WORK/recordings.json"
+
+# --- faults: injected, detected, survived (docs/faults.md) --------------------------------------
+step faults "fault campaign, every standard fault standing and pushed" -- "$BIN/poise-campaign" \
+  --faults standard --seeds "$FAULT_SEEDS" --threads "$THREADS" --no-progress --json "$WORK/faults.json"
+step soak "soak: poised in real time with telemetry, --record and monitors killed" -- \
+  bash scripts/soak.sh "$SOAK_MIN" "$WORK/soak"
 
 T1=$(date +%s)
 
@@ -882,6 +890,51 @@ if "calibration" in steps or "recordings" in steps:
         w("Training from recordings: not measured (the step failed; see its command).")
         w("")
     stamp("recordings")
+
+# ---------------------------------------------------------------- faults
+if "faults" in steps or "soak" in steps:
+    w("## 12. Faults: injected, detected, survived")
+    w("")
+    fl = load("faults.json")
+    if fl:
+        seeds = fl["config"]["seeds"]
+        w(f"Every fault of the standard set standing (the fault 2 s into the run) and 50 ms after a "
+          f"medium chest push, {seeds} seed(s) each, through poised's pipeline, against the same "
+          f"trials without a fault (docs/faults.md). `det ms` is the largest `detected_after_ms`, "
+          f"`fell` the falls with the fault (`base`: without it), `outside` commands outside the "
+          f"limits, `left` trials that left safe mode after the fault, `recovery ms` the largest "
+          f"time from the fault's end to the release of the safe stance.")
+        w("")
+        w("| fault | scenario | trials | detected | det ms | fell | base | outside | left | recovery ms |")
+        w("|---|---|---|---|---|---|---|---|---|---|")
+        for r in fl["summary"]:
+            w(f"| `{r['fault']}` | {r['scenario']} | {r['trials']} | {r.get('detected', '—')} | "
+              f"{fmt(r.get('detected_after_ms_max'))} | {r['fell']} | {r['fell_without_fault']} | "
+              f"{r['commands_outside_limits']} | {r.get('safe_mode_left', '—')} | "
+              f"{fmt(r.get('recovery_ms_max'))} |")
+        w("")
+    elif "faults" in steps:
+        w("Fault campaign: not measured (the step failed; see its command).")
+        w("")
+    stamp("faults")
+    sk = load("soak/soak-summary.json")
+    if sk:
+        rss = sk.get("rss_kib_after_warmup") or {}
+        w(f"**Soak**, {sk['minutes']:.1f} min: {sk['cycles']} cycles, exit {sk['exit_code']}, "
+          f"{sk['monitor_kills']} monitor kills; RSS after the warm-up {rss.get('min')}–"
+          f"{rss.get('max')} KiB (growth {sk['rss_growth_kib']} KiB, goal ≤ 1024), open "
+          f"descriptors {sk['fds_after_warmup']} (goal: one value); ring drops: telemetry "
+          f"records {sk['telemetry_records_dropped']}, events {sk['telemetry_events_dropped']}, "
+          f"recording {sk['record_dropped']}; overruns {sk['overruns']}, "
+          f"{sk['overruns_per_s_near_kills']:.2f}/s within a second of a kill against "
+          f"{sk['overruns_per_s_away']:.2f}/s away; heap allocations in the loop "
+          f"{sk['heap_allocations_in_loop']}. Checks: "
+          + ", ".join(f"{k} {'met' if v else '**not met**'}" for k, v in sk["checks"].items()) + ".")
+        w("")
+    elif "soak" in steps:
+        w("Soak: not measured (the step failed; see its command).")
+        w("")
+    stamp("soak")
 
 w("## Run time")
 w("")

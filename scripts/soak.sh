@@ -3,7 +3,9 @@
 # telemetry and --record, for MINUTES minutes. A witness poise-monitor stays subscribed the
 # whole time and logs the loop's timing (overruns) to CSV; a second monitor is killed (SIGKILL)
 # and restarted every 10 s; poised's RSS and open file descriptors are sampled every second.
-# Then it checks: RSS within 1 MiB after warm-up, open descriptors constant, 0 ring drops
+# Then it checks, on the samples taken while the loop runs (from the end of a 10 s warm-up to the
+# loop's end; poised's shutdown frees its rings and closes the recording, which is no leak):
+# RSS within 1 MiB after warm-up, open descriptors constant, 0 ring drops
 # (telemetry and recording), overruns per second no higher in the seconds around a monitor's
 # kill than away from them. Prints one JSON summary and exits 1 if a check fails.
 # Needs build/bin/poised and build/bin/poise-monitor (scripts/test.sh builds them).
@@ -36,6 +38,20 @@ poised = spawn(poised_cmd, "poised")
 witness = spawn([mon, *dds, "--plain", "--topics", "timing", "--csv", os.path.join(out, "witness.csv"),
                  "--duration", f"{duration_s + 60:g}", "--until-publisher-stops"], "witness")
 victim, kills, samples = None, [], []
+smaps_log, fd_log, last_fds = [], [], {}
+
+def smaps(pid):
+    # Resident KiB per mapping kind: [heap], [stack], anonymous, and each file by name.
+    out, key = {}, None
+    with open(f"/proc/{pid}/smaps") as f:
+        for line in f:
+            parts = line.split()
+            if not parts[0].endswith(":"):
+                name = parts[5] if len(parts) > 5 else "[anon]"
+                key = name
+            elif parts[0] == "Rss:":
+                out[key] = out.get(key, 0) + int(parts[1])
+    return out
 loop_started = None
 try:
     next_sample = time.monotonic()
@@ -47,8 +63,21 @@ try:
             try:
                 with open(f"/proc/{poised.pid}/status") as f:
                     rss = next(int(l.split()[1]) for l in f if l.startswith("VmRSS:"))
-                fds = len(os.listdir(f"/proc/{poised.pid}/fd"))
+                fd_dir = f"/proc/{poised.pid}/fd"
+                fd_set = {}
+                for name in os.listdir(fd_dir):
+                    try:
+                        fd_set[int(name)] = os.readlink(os.path.join(fd_dir, name))
+                    except OSError:
+                        pass
+                fds = len(fd_set)
                 samples.append((mono(), rss, fds))
+                maps = smaps(poised.pid)
+                smaps_log.append((mono(), maps))
+                if fd_set != last_fds:
+                    fd_log.append((mono(), {k: v for k, v in fd_set.items() if last_fds.get(k) != v},
+                                   sorted(k for k in last_fds if k not in fd_set)))
+                    last_fds = fd_set
             except (FileNotFoundError, ProcessLookupError, StopIteration):
                 pass
         # The loop has started once the recording grows past its header.
@@ -83,6 +112,25 @@ with open(os.path.join(out, "samples.csv"), "w") as f:
     f.write("t_s,rss_kib,fds\n")
     for t, r, d in samples:
         f.write(f"{(t - (loop_started or t)) * 1e-9:.1f},{r},{d}\n")
+rel = lambda t: (t - (loop_started or t)) * 1e-9
+# What grew: each mapping's resident KiB at the end of the warm-up against the run's end.
+in_loop = lambda t: loop_started is not None and \
+    loop_started + warmup_s * 1e9 <= t <= loop_started + (duration_s - 1.0) * 1e9
+warm_maps = [m for t, m in smaps_log if in_loop(t)]
+growth = {}
+if warm_maps:
+    first, last = warm_maps[0], warm_maps[-1]
+    for k in set(first) | set(last):
+        if last.get(k, 0) != first.get(k, 0):
+            growth[k] = last.get(k, 0) - first.get(k, 0)
+with open(os.path.join(out, "smaps.csv"), "w") as f:
+    keys = sorted({k for _, m in smaps_log for k in m})
+    f.write("t_s," + ",".join(keys) + "\n")
+    for t, m in smaps_log:
+        f.write(f"{rel(t):.1f}," + ",".join(str(m.get(k, 0)) for k in keys) + "\n")
+with open(os.path.join(out, "fds.log"), "w") as f:
+    for t, opened, closed in fd_log:
+        f.write(f"{rel(t):.1f} opened {opened} closed {closed}\n")
 with open(os.path.join(out, "kills.txt"), "w") as f:
     for k in kills:
         f.write(f"{(k - loop_started) * 1e-9:.1f}\n")
@@ -101,7 +149,7 @@ near = {k // 1_000_000_000 + d for k in kills for d in (-1, 0, 1)}
 near_r = [v for s, v in rate.items() if s in near]
 away_r = [v for s, v in rate.items() if s not in near]
 mean = lambda v: sum(v) / len(v) if v else 0.0
-warm = [x for x in samples if loop_started and x[0] >= loop_started + warmup_s * 1e9]
+warm = [x for x in samples if in_loop(x[0])]
 rss = [x[1] for x in warm]
 fds = [x[2] for x in warm]
 summary = {
@@ -112,6 +160,9 @@ summary = {
     "rss_kib_after_warmup": {"min": min(rss), "max": max(rss)} if rss else None,
     "rss_growth_kib": (max(rss) - min(rss)) if rss else None,
     "fds_after_warmup": sorted(set(fds)),
+    "rss_growth_kib_by_mapping": dict(sorted(growth.items(), key=lambda kv: -abs(kv[1]))[:8]),
+    "fd_changes_after_warmup": sum(1 for t, _, _ in fd_log if in_loop(t)),
+    "samples_in_loop": len(warm),
     "telemetry_records_dropped": report.get("telemetry", {}).get("records_dropped"),
     "telemetry_events_dropped": report.get("telemetry", {}).get("events_dropped"),
     "record_dropped": report.get("record", {}).get("dropped"),

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds poise and runs every test: the Release build's full ctest suite, the Debian package
+# Builds poise and runs every test: the Release build's full ctest suite, a one-minute soak
+# (scripts/soak.sh), the Debian package
 # (built, installed, run and removed again), the lock-free structures' two-thread stress tests
 # again under ThreadSanitizer, then (where present) a short run of every fuzz target.
 # Run scripts/setup.sh first (the README's command does).
@@ -11,6 +12,9 @@ echo "== Release build and ctest"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs" --timeout 600
+
+echo "== Soak: one minute of poised in real time, telemetry, --record, a monitor killed every 10 s"
+bash scripts/soak.sh 1 build/soak
 
 echo "== Debian package: build, install, run, verify the unit, remove"
 bash scripts/package.sh --check

@@ -16,6 +16,9 @@ if(POISE_WITH_SIM AND TARGET poise::sim AND TARGET poise::est_push)
   find_package(mujoco REQUIRED)
   target_link_libraries(poise-campaign PRIVATE poise_campaign poise_ga_poses poise_svg
                         mujoco::mujoco poise::warnings)
+  # poise-own-motion: the own-motion prediction against the sim's true servo effort.
+  add_executable(poise-own-motion own_motion_check.cpp)
+  target_link_libraries(poise-own-motion PRIVATE poise_campaign poise::warnings)
   # poise-train: the same training from poised recordings and a labels file.
   add_executable(poise-train train_main.cpp)
   target_link_libraries(poise-train PRIVATE poise_campaign poise::warnings)

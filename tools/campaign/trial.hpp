@@ -91,6 +91,7 @@ struct TrialResult {
   struct Extra {
     double t_ms = 0, est_Nm = 0;
     bool kept = false;
+    bool operator==(const Extra&) const = default;
   };
   std::vector<Extra> extras;
   int rule_region = 0, lda_region = 0, reported_region = 0;

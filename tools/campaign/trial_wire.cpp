@@ -16,9 +16,10 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SeriesPoint, t_s, counts_over, supply_counts,
                                    foot_y, foot_z, feet_on)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(DetectorOutcome, detected, latency_ms, false_alarms,
                                    sagittal_dir, coronal_dir)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrialResult::Extra, t_ms, est_Nm, kept)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrialResult, spec, sim_fault, fault_where, fallen, max_tilt_deg,
                                    true_Nm, quiet_s, current, imu, supply_bound_ms, classified,
-                                   extra_onsets, extra_events, rule_region, lda_region,
+                                   extra_onsets, extra_events, extras, rule_region, lda_region,
                                    reported_region, est_Nm, est_class, saturated, slip,
                                    ankle_sum_peak_Nm, window_gyro_peak_radps, features,
                                    magnitude_inputs, quiet_peak_imu, quiet_peak_current_Nm,

@@ -102,6 +102,7 @@ int run(int argc, char** argv, const poise::MpiSession& mpi) {
   if (!cfg.plots_dir.empty()) std::filesystem::create_directories(cfg.plots_dir);
 
   if (!cfg.step_figure_dir.empty()) {
+    if (!root) return kExitOk;  // one trial: rank 0 draws it, the others have nothing to share
     const campaign::TrialResult r = campaign::write_step_figure(ctx);
     // The soles 0.2 s after touchdown (the simulator's), against where they stood.
     double moved_m[2] = {0, 0};

@@ -73,12 +73,14 @@ if [ "$SIZE" = default ]; then
   SWEEP_IT=5; LOW_TRIALS=40; GA_REPEAT=5; GA_POSE_SEEDS="3"; GA_POSE_THESIS=450
   TEL_S=20; STANCE_ARGS=""; R1_EVALS=200; FUZZ_S=10; AVR_S=10; AVR_TRIALS=3
   CAL_SEEDS="1 2 3"; REC_TRIALS=60; REC_EVAL=60
+  FAULT_SEEDS=3; SOAK_MIN=1
 else
   TIMING_S=3; TIMING_ROUNDS=1; BENCH_MIN_TIME=0.01; RING_REPS=1
   EST_TRIALS=20; EST_QUIET=1; FAST_TRIALS=20; FAST_QUIET=1; BOUND_TRIALS=10
   SWEEP_IT=2; LOW_TRIALS=10; GA_REPEAT=2; GA_POSE_SEEDS="1"; GA_POSE_THESIS=150
   TEL_S=5; STANCE_ARGS="--quick"; R1_EVALS=60; FUZZ_S=3; AVR_S=3; AVR_TRIALS=1
   CAL_SEEDS="1"; REC_TRIALS=10; REC_EVAL=10
+  FAULT_SEEDS=1; SOAK_MIN=0.34
 fi
 
 T0=$(date +%s)
@@ -229,6 +231,33 @@ step low "hard low pushes, poise and hold" -- "$BIN/poise-campaign" \
   --seed 5 --regions R4,R5,R6,R7,R8 --magnitudes hard --controllers poise,hold \
   --threads "$THREADS" --no-progress \
   --json "$WORK/low.json"
+# Capture steps (docs/policy.md, "Capture steps"): poise with its step switched on, every
+# baseline and imu_step on the same sweep; the soft and medium pushes a step must not answer; one
+# step drawn (a push the stance also holds, stepped early: recoverable_m 0).
+STEP_TRIALS=40; [ "$SIZE" = small ] && STEP_TRIALS=6
+sed 's/^  enabled: false /  enabled: true  /' config/policy/poise.yaml \
+  > config/policy/.results_step.yaml
+sed -e 's/^  enabled: false /  enabled: true  /' -e 's/^  recoverable_m: 0.03 /  recoverable_m: 0.0  /' \
+  config/policy/poise.yaml > config/policy/.results_step_early.yaml
+STEP_CMD="sed 's/^  enabled: false /  enabled: true  /' config/policy/poise.yaml > config/policy/poise_step.yaml
+$BIN/poise-campaign --config config/estimators/tigerbot_campaign.yaml --policy config/policy/poise_step.yaml --controllers poise,passive,ankle,hip,thesis,imu_step --regions R1,R9,R10 --sweep impulse --sweep-iterations $SWEEP_IT --seed 2 --no-progress --json step_sweep.json"
+step step_sweep "capture steps: impulse sweep, R1, R9, R10, poise with the step on" -- \
+  "$BIN/poise-campaign" --config config/estimators/tigerbot_campaign.yaml \
+  --policy config/policy/.results_step.yaml --controllers poise,passive,ankle,hip,thesis,imu_step \
+  --regions R1,R9,R10 --sweep impulse --sweep-iterations "$SWEEP_IT" --seed 2 --threads "$THREADS" \
+  --no-progress --json "$WORK/step_sweep.json"
+STEP_CMD="$BIN/poise-campaign --config config/estimators/tigerbot_campaign.yaml --policy config/policy/poise_step.yaml --trials $STEP_TRIALS --quiet-trials 0 --magnitudes soft,medium --controllers poise,imu_step --seed 2 --no-progress --json step_softmed.json"
+step step_softmed "capture steps: soft and medium pushes" -- "$BIN/poise-campaign" \
+  --config config/estimators/tigerbot_campaign.yaml --policy config/policy/.results_step.yaml \
+  --trials "$STEP_TRIALS" --quiet-trials 0 --magnitudes soft,medium --controllers poise,imu_step \
+  --seed 2 --threads "$THREADS" --no-progress --json "$WORK/step_softmed.json"
+STEP_CMD="sed -e 's/^  enabled: false /  enabled: true  /' -e 's/^  recoverable_m: 0.03 /  recoverable_m: 0.0  /' config/policy/poise.yaml > config/policy/poise_step_early.yaml
+$BIN/poise-campaign --config config/estimators/tigerbot_campaign.yaml --policy config/policy/poise_step_early.yaml --controllers poise --step-figure docs/img --step-push R1:front:6 --step-frame-s 0.1 --seed 1"
+step step_figure "capture steps: one step drawn" -- "$BIN/poise-campaign" \
+  --config config/estimators/tigerbot_campaign.yaml --policy config/policy/.results_step_early.yaml \
+  --controllers poise --step-figure "$WORK/step_figure" --step-push R1:front:6 --step-frame-s 0.1 \
+  --seed 1
+rm -f config/policy/.results_step.yaml config/policy/.results_step_early.yaml
 demo() {
   "$BIN/poised" --config config/tigerbot.yaml --driver sim --deterministic --duration 5 \
     --push R1:medium@1.0 --controller "$1" --no-telemetry --report "$WORK/demo_$1.json"
@@ -339,9 +368,19 @@ fi
 # shellcheck disable=SC2086
 step calibration "poise-calibrate on a perturbed simulated robot" -- python3 \
   tools/calibrate/calibration_recovery.py --build "$BUILD" --seeds $CAL_SEEDS --json "$WORK/calibration.json"
+# shellcheck disable=SC2086
+step calibration_cmd "poise-calibrate on a perturbed simulated robot, commanded angles (as the SSC-32)" \
+  -- python3 tools/calibrate/calibration_recovery.py --build "$BUILD" --seeds $CAL_SEEDS \
+  --no-joint-angles --json "$WORK/calibration_cmd.json"
 step recordings "training from poised recordings against campaign training" -- python3 \
   tools/campaign/train_from_recordings.py --build "$BUILD" --trials "$REC_TRIALS" \
   --eval-trials "$REC_EVAL" --json "$WORK/recordings.json"
+
+# --- faults: injected, detected, survived (docs/faults.md) --------------------------------------
+step faults "fault campaign, every standard fault standing and pushed" -- "$BIN/poise-campaign" \
+  --faults standard --seeds "$FAULT_SEEDS" --threads "$THREADS" --no-progress --json "$WORK/faults.json"
+step soak "soak: poised in real time with telemetry, --record and monitors killed" -- \
+  bash scripts/soak.sh "$SOAK_MIN" "$WORK/soak"
 
 T1=$(date +%s)
 
@@ -781,6 +820,63 @@ if rows:
     w("")
 stamp("r1", "r1_2x")
 
+w("### 5.6 Capture steps (poise with `step.enabled: true`)")
+w("")
+ss = load("step_sweep.json")
+if ss and "sweep" in ss:
+    s = ss["sweep"]
+    cells = s.get("cells", [])
+    keys = []
+    for c in cells:
+        k = f"{c['region']} {c['direction']}"
+        if k not in keys:
+            keys.append(k)
+    w("| largest survived (N·m) | " + " | ".join(keys) + " |")
+    w("|---|" + "---|" * len(keys))
+    for ctl in dict.fromkeys(c["controller"] for c in cells):
+        by = {f"{c['region']} {c['direction']}": c for c in cells if c["controller"] == ctl}
+        w(f"| `{ctl}` | " + " | ".join(
+            f"{by[k]['largest_survived_Nm']:.2f}{'+' if by[k].get('capped') else ''}"
+            if k in by else "—" for k in keys) + " |")
+    w("")
+    rat = s.get("ratios", {})
+    if rat:
+        w("| region / direction | poise ÷ passive | poise ÷ best of ankle, hip, thesis | poise ÷ imu_step |")
+        w("|---|---|---|---|")
+        for k, r in rat.items():
+            w(f"| {k} | {fmt(r.get('poise_over_passive'), 2)} | "
+              f"{fmt(r.get('poise_over_best_of_ankle_hip_thesis'), 2)} | "
+              f"{fmt(r.get('poise_over_imu_step'), 2)} |")
+        w("")
+    w("| controller | cell | trials stepped | stepped and survived | survived, back to standing | "
+      "decision p50 / p95 (ms) | touchdown p50 / p95 (ms) |")
+    w("|---|---|---|---|---|---|---|")
+    for c in cells:
+        if c["controller"] not in ("poise", "imu_step"):
+            continue
+        d, t = c.get("step_decision_ms") or {}, c.get("step_touchdown_ms") or {}
+        w(f"| `{c['controller']}` | {c['region']} {c['direction']} | {c['stepped']} | "
+          f"{c['stepped_and_survived']} | {c['returned_to_standing']} of {c['survived']} | "
+          f"{fmt(d.get('p50'), 0)} / {fmt(d.get('p95'), 0)} | "
+          f"{fmt(t.get('p50'), 0)} / {fmt(t.get('p95'), 0)} |")
+    w("")
+    w("Times from the push's start; touchdown from the simulator's contacts (both feet down "
+      "again after one left the floor). Seed 2; the step was tuned on seed 1.")
+    w("")
+stamp("step_sweep")
+sm = load("step_softmed.json")
+if sm:
+    w("Soft and medium pushes (the stance survives all of them): " + ", ".join(
+        f"`{c}` stepped in {s.get('trials_with_a_step')} of {s.get('pushed_trials')} "
+        f"({s.get('fallen')} fell)" for c, s in sm.get("summary", {}).items()) + ".")
+    w("")
+stamp("step_softmed")
+fig = "; ".join(log("step_figure").strip().splitlines())
+if fig:
+    w("The step drawn (docs/img/step_R1_front_6Nm.svg and its PNG frames): " + fig)
+    w("")
+stamp("step_figure")
+
 # ---------------------------------------------------------------- GA
 w("## 6. The pose optimiser (poise-ga)")
 w("")
@@ -884,32 +980,39 @@ if "avr_timing" in steps or "push_latency" in steps:
     stamp("avr_timing", "avr_timing_fifo", "push_latency")
 
 # ---------------------------------------------------------------- robot set-up
-if "calibration" in steps or "recordings" in steps:
+if "calibration" in steps or "calibration_cmd" in steps or "recordings" in steps:
     w("## 11. Robot set-up: calibration and training from recordings")
     w("")
-    cal = load("calibration.json")
-    if cal:
-        w("**Calibration recovery** (docs/robot-setup.md): `poise-calibrate --driver sim` on the "
-          "simulated robot built with other K (4 channels), idle currents (2), amplifier offsets "
-          "(6) and IMU mounting (rpy 0.14, −0.10, 0.26 rad) than its description says; the "
-          "written file against the truth, per seed (sensor noise, IMU bias):")
+    w("**Calibration recovery** (docs/robot-setup.md): `poise-calibrate --driver sim` on the "
+      "simulated robot built with other K (4 channels), idle currents (2), amplifier offsets (6) "
+      "and IMU mounting (rpy 0.14, −0.10, 0.26 rad) than its description says; the written file "
+      "against the truth, per seed (sensor noise, IMU bias). Goal: within 5 %. The simulated "
+      "robot has the URDF's masses exactly, so K's figure does not include what a real robot's "
+      "mass errors add to it (docs/robot-setup.md).")
+    w("")
+    for name, angles in (("calibration", "the joint angles the sim measures"),
+                         ("calibration_cmd", "the commanded angles only, as on the SSC-32 "
+                          "(`--no-joint-angles`: the servos' sag under gravity fitted)")):
+        if name not in steps:
+            continue
+        cal = load(name + ".json")
+        w(f"With {angles}:")
         w("")
-        w("| seed | K, max relative error | offset, max relative error | idle current, max error | "
-          "K of unperturbed channels, max relative error | IMU mounting, error / its angle | "
-          "K's largest standard error | servo signs checked |")
-        w("|---|---|---|---|---|---|---|---|")
-        for r in cal["runs"]:
-            w(f"| {r['seed']} | {100 * r['k_rel_err_max']:.2f} % | {100 * r['offset_rel_err_max']:.2f} % | "
-              f"{1000 * r['idle_abs_err_max_A']:.2f} mA | {100 * r['nominal_k_rel_err_max']:.2f} % | "
-              f"{100 * r['mount_rel_err']:.3f} % | {100 * r['k_rel_se_max']:.3f} % | {r['signs_checked']} of 13 |")
-        w("")
-        w("Goal: within 5 %. The simulated robot has the URDF's masses exactly, so K's figure does "
-          "not include what a real robot's mass errors add to it (docs/robot-setup.md).")
-        w("")
-    elif "calibration" in steps:
-        w("Calibration recovery: not measured (the step failed; see its command).")
-        w("")
-    stamp("calibration")
+        if cal:
+            w("| seed | K, max relative error | offset, max relative error | idle current, max error | "
+              "K of unperturbed channels, max relative error | IMU mounting, error / its angle | "
+              "K's largest standard error | fitted sag (rad/N·m) | servo signs checked |")
+            w("|---|---|---|---|---|---|---|---|---|")
+            for r in cal["runs"]:
+                w(f"| {r['seed']} | {100 * r['k_rel_err_max']:.2f} % | {100 * r['offset_rel_err_max']:.2f} % | "
+                  f"{1000 * r['idle_abs_err_max_A']:.2f} mA | {100 * r['nominal_k_rel_err_max']:.2f} % | "
+                  f"{100 * r['mount_rel_err']:.3f} % | {100 * r['k_rel_se_max']:.3f} % | "
+                  f"{r['servo_compliance_rad_per_Nm']:.4f} | {r['signs_checked']} of 13 |")
+            w("")
+        else:
+            w("Not measured (the step failed; see its command).")
+            w("")
+        stamp(name)
     rec = load("recordings.json")
     if rec:
         w(f"**Training from recordings**: the campaign's {rec['train_trials']} pushed trials of "
@@ -931,6 +1034,51 @@ if "calibration" in steps or "recordings" in steps:
         w("Training from recordings: not measured (the step failed; see its command).")
         w("")
     stamp("recordings")
+
+# ---------------------------------------------------------------- faults
+if "faults" in steps or "soak" in steps:
+    w("## 12. Faults: injected, detected, survived")
+    w("")
+    fl = load("faults.json")
+    if fl:
+        seeds = fl["config"]["seeds"]
+        w(f"Every fault of the standard set standing (the fault 2 s into the run) and 50 ms after a "
+          f"medium chest push, {seeds} seed(s) each, through poised's pipeline, against the same "
+          f"trials without a fault (docs/faults.md). `det ms` is the largest `detected_after_ms`, "
+          f"`fell` the falls with the fault (`base`: without it), `outside` commands outside the "
+          f"limits, `left` trials that left safe mode after the fault, `recovery ms` the largest "
+          f"time from the fault's end to the release of the safe stance.")
+        w("")
+        w("| fault | scenario | trials | detected | det ms | fell | base | outside | left | recovery ms |")
+        w("|---|---|---|---|---|---|---|---|---|---|")
+        for r in fl["summary"]:
+            w(f"| `{r['fault']}` | {r['scenario']} | {r['trials']} | {r.get('detected', '—')} | "
+              f"{fmt(r.get('detected_after_ms_max'))} | {r['fell']} | {r['fell_without_fault']} | "
+              f"{r['commands_outside_limits']} | {r.get('safe_mode_left', '—')} | "
+              f"{fmt(r.get('recovery_ms_max'))} |")
+        w("")
+    elif "faults" in steps:
+        w("Fault campaign: not measured (the step failed; see its command).")
+        w("")
+    stamp("faults")
+    sk = load("soak/soak-summary.json")
+    if sk:
+        rss = sk.get("rss_kib_after_warmup") or {}
+        w(f"**Soak**, {sk['minutes']:.1f} min: {sk['cycles']} cycles, exit {sk['exit_code']}, "
+          f"{sk['monitor_kills']} monitor kills; RSS after the warm-up {rss.get('min')}–"
+          f"{rss.get('max')} KiB (growth {sk['rss_growth_kib']} KiB, goal ≤ 1024), open "
+          f"descriptors {sk['fds_after_warmup']} (goal: one value); ring drops: telemetry "
+          f"records {sk['telemetry_records_dropped']}, events {sk['telemetry_events_dropped']}, "
+          f"recording {sk['record_dropped']}; overruns {sk['overruns']}, "
+          f"{sk['overruns_per_s_near_kills']:.2f}/s within a second of a kill against "
+          f"{sk['overruns_per_s_away']:.2f}/s away; heap allocations in the loop "
+          f"{sk['heap_allocations_in_loop']}. Checks: "
+          + ", ".join(f"{k} {'met' if v else '**not met**'}" for k, v in sk["checks"].items()) + ".")
+        w("")
+    elif "soak" in steps:
+        w("Soak: not measured (the step failed; see its command).")
+        w("")
+    stamp("soak")
 
 w("## Run time")
 w("")

@@ -1,6 +1,7 @@
 // poise-campaign: many seeded simulated pushes, the current-based estimator and the IMU-only
 // detector on the same pushes, every controller on the same pushes, per-trial rows and summary
 // tables (docs/estimation.md). Exit 0 ok, 1 runtime failure, 2 bad command line or config.
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -10,7 +11,9 @@
 #include "drivers/sim/sim_config.hpp"
 #include "estimators/model/robot_model.hpp"
 #include "estimators/push/estimator_config.hpp"
+#include "policy/balance/policy_joints.hpp"
 #include "rt/config_error.hpp"
+#include "rt/poised/pipeline_setup.hpp"
 #include "tools/campaign/campaign_config.hpp"
 #include "tools/campaign/campaign_report.hpp"
 #include "tools/campaign/campaign_runner.hpp"
@@ -22,12 +25,17 @@
 #include "tools/campaign/step_figure.hpp"
 #include "tools/campaign/svg_plot.hpp"
 #include "tools/campaign/training.hpp"
+#include "tools/mpi/mpi_session.hpp"
 
 namespace {
 
 
-int run_faults(int argc, char** argv) {
+int run_faults(int argc, char** argv, const poise::MpiSession& mpi) {
   using namespace poise;
+  if (mpi.size() > 1)
+    throw ConfigError("command line", "--faults",
+                      "the fault campaign runs in one process (its trials are not spread over MPI "
+                      "ranks): run it without mpirun, with --threads");
   const CliArgs args(argc, argv,
                      {.valued = {"--faults", "--poised", "--controllers", "--seeds", "--seed",
                                  "--threads", "--json"},
@@ -66,11 +74,11 @@ int run_faults(int argc, char** argv) {
   return kExitOk;
 }
 
-int run(int argc, char** argv) {
+int run(int argc, char** argv, const poise::MpiSession& mpi) {
   using namespace poise;
   // --faults: the fault campaign (fault_campaign.hpp), on poised's own pipeline.
   for (int i = 1; i < argc; ++i)
-    if (std::string(argv[i]) == "--faults") return run_faults(argc, argv);
+    if (std::string(argv[i]) == "--faults") return run_faults(argc, argv, mpi);
   campaign::CampaignConfig cfg = campaign::load_campaign_config(argc, argv);
   if (cfg.help) {
     std::cout << campaign::usage();
@@ -83,13 +91,35 @@ int run(int argc, char** argv) {
   ctx.model =
       std::make_shared<const model::RobotModel>(model::load_robot_model(ctx.est.robot_yaml));
   ctx.campaign = cfg;
+  ctx.mpi = &mpi;
+  // Under mpirun every rank runs its share of the trials and gets every result (run_trials);
+  // rank 0 alone prints, plots, trains and writes, so the files are those of one process.
+  const bool root = mpi.rank() == 0;
+  ctx.health_channels = health_channels(*ctx.model, ctx.est, policy::policy_joints(*ctx.model));
   for (const std::string& c : cfg.controllers) {
     campaign::make_controller(c, {ctx.est.robot_yaml, ctx.model->standing(), cfg.policy_yaml});
   }
   if (!cfg.plots_dir.empty()) std::filesystem::create_directories(cfg.plots_dir);
 
   if (!cfg.step_figure_dir.empty()) {
+    if (!root) return kExitOk;  // one trial: rank 0 draws it, the others have nothing to share
     const campaign::TrialResult r = campaign::write_step_figure(ctx);
+    // The soles 0.2 s after touchdown (the simulator's), against where they stood.
+    double moved_m[2] = {0, 0};
+    if (r.step_touchdown_ms >= 0 && !r.series.empty()) {
+      const double t = r.spec.t_push_s + 1e-3 * r.step_touchdown_ms + 0.2;
+      const campaign::SeriesPoint* p = &r.series.back();
+      for (const campaign::SeriesPoint& q : r.series)
+        if (q.t_s >= t) {
+          p = &q;
+          break;
+        }
+      const campaign::SeriesPoint& p0 = r.series.front();
+      for (int leg = 0; leg < 2; ++leg)
+        moved_m[leg] = std::hypot(p->foot_x[leg] - p0.foot_x[leg], p->foot_y[leg] - p0.foot_y[leg]);
+    }
+    std::printf("soles moved 0.2 s after touchdown: left %.3f m, right %.3f m\n", moved_m[0],
+                moved_m[1]);
     std::printf("%s R%d %.2f N·m from %.0f°: %s, %d step(s), decision %.0f ms, touchdown %.0f ms "
                 "after the push's start, ends %s -> %s\n",
                 r.spec.controller.c_str(), r.spec.region, r.spec.magnitude_Nm, r.spec.from_deg,
@@ -100,6 +130,7 @@ int run(int argc, char** argv) {
 
   if (cfg.sweep == "impulse") {
     const std::vector<campaign::SweepCell> cells = campaign::run_impulse_sweep(ctx);
+    if (!root) return kExitOk;
     const nlohmann::json summary = campaign::sweep_summary(cfg, cells);
     std::cout << campaign::sweep_summary_text(summary);
     if (!cfg.plots_dir.empty())
@@ -132,6 +163,7 @@ int run(int argc, char** argv) {
   const std::vector<campaign::TrialSpec> specs = campaign::make_trial_specs(cfg);
   const std::vector<campaign::TrialResult> results =
       campaign::run_trials(ctx, specs, cfg.threads, cfg.progress);
+  if (!root) return kExitOk;
 
   const nlohmann::json summary = campaign::summarize(cfg, results);
   std::cout << campaign::summary_text(summary);
@@ -208,7 +240,8 @@ int run(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   try {
-    return run(argc, argv);
+    const poise::MpiSession mpi(&argc, &argv);
+    return run(argc, argv, mpi);
   } catch (const poise::ConfigError& e) {
     std::fprintf(stderr, "poise-campaign: %s\n%s", e.what(), poise::campaign::usage().c_str());
     return poise::kExitBadInput;

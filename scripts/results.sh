@@ -72,14 +72,14 @@ if [ "$SIZE" = default ]; then
   EST_TRIALS=100; EST_QUIET=2; FAST_TRIALS=60; FAST_QUIET=1; BOUND_TRIALS=40
   SWEEP_IT=5; LOW_TRIALS=40; GA_REPEAT=5; GA_POSE_SEEDS="3"; GA_POSE_THESIS=450
   TEL_S=20; STANCE_ARGS=""; R1_EVALS=200; FUZZ_S=10; AVR_S=10; AVR_TRIALS=3
-  CAL_SEEDS="1 2 3"; REC_TRIALS=60; REC_EVAL=60
+  CAL_SEEDS="1 2 3"; REC_TRIALS=60; REC_EVAL=60; QUIET_TRIALS=13
   FAULT_SEEDS=3; SOAK_MIN=1
 else
   TIMING_S=3; TIMING_ROUNDS=1; BENCH_MIN_TIME=0.01; RING_REPS=1
   EST_TRIALS=20; EST_QUIET=1; FAST_TRIALS=20; FAST_QUIET=1; BOUND_TRIALS=10
   SWEEP_IT=2; LOW_TRIALS=10; GA_REPEAT=2; GA_POSE_SEEDS="1"; GA_POSE_THESIS=150
   TEL_S=5; STANCE_ARGS="--quick"; R1_EVALS=60; FUZZ_S=3; AVR_S=3; AVR_TRIALS=1
-  CAL_SEEDS="1"; REC_TRIALS=10; REC_EVAL=10
+  CAL_SEEDS="1"; REC_TRIALS=10; REC_EVAL=10; QUIET_TRIALS=1
   FAULT_SEEDS=1; SOAK_MIN=0.34
 fi
 
@@ -202,6 +202,10 @@ step est_pooled "estimation campaign, thesis board, hold and poise, the pooled t
   --trained config/estimators/tigerbot_trained_pooled.yaml --no-progress --json "$WORK/est_pooled.json"
 # The own-motion prediction against the sim's servo effort during poise's answer (docs/estimation.md,
 # "Own motion"): one large answer (chest) and one small (shin), a few seconds each.
+# Quiet standing alone, at least 2 min per controller (the false-alarm goal's length).
+step quiet "quiet standing, hold and poise" -- "$BIN/poise-campaign" \
+  --config config/estimators/tigerbot_campaign.yaml --trials 0 --quiet-trials "$QUIET_TRIALS" \
+  --seed 2 --controllers hold,poise --threads "$THREADS" --no-progress --json "$WORK/quiet.json"
 step own_motion_r1 "own motion, poise's answer to a chest push" -- "$BIN/poise-own-motion" \
   --config config/estimators/tigerbot_campaign.yaml --push R1:4.5Nm@1.2 --json "$WORK/om_r1.json"
 step own_motion_r5 "own motion, poise's answer to a shin push" -- "$BIN/poise-own-motion" \
@@ -671,6 +675,16 @@ if ep:
         w(r)
     w("")
 stamp("est_pooled")
+
+# Quiet standing alone (step quiet).
+qj = load("quiet.json")
+if qj:
+    for ctl, s in qj.get("summary", {}).items():
+        fa = s.get("false_alarms", {})
+        w(f"Quiet standing, `{ctl}`: false alarms current {fa.get('current')} / IMU "
+          f"{fa.get('imu')} in {fmt(fa.get('quiet_minutes'), 2)} min.")
+        w("")
+stamp("quiet")
 
 # Own motion (steps own_motion_r1, own_motion_r5): poise's commands replayed without the push.
 oms = [(n, load(f"om_{n}.json")) for n in ("r1", "r5")]

@@ -3,7 +3,7 @@
 # each for poise-ga).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(poise_cli_programs poised poise-bench poise-calibrate poise-campaign poise-emu poise-export poise-model poise-monitor
-    poise-plot poise-train
+    poise-plot poise-train poise-own-motion
     poise-stance poise-telemetry-demo poise-timing)
 foreach(prog IN LISTS poise_cli_programs)
   if(TARGET ${prog})

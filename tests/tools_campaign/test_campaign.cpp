@@ -182,7 +182,7 @@ TEST(CampaignCli, bad_input_exits_2) {
 }
 
 TEST(CampaignCli, a_small_campaign_writes_rows_summary_and_plots) {
-  const std::string dir = testing::TempDir() + "/campaign_test";
+  const std::string dir = testing::TempDir() + "/campaign_test_" + std::to_string(getpid());
   std::filesystem::create_directories(dir);
   ASSERT_EQ(run_cli("--config " + kCampaignYaml + " --json " + dir + "/out.json --trials 2 " +
                     "--quiet-trials 0 --regions R4,R10 --magnitudes soft --plots " + dir +
@@ -200,7 +200,7 @@ TEST(CampaignCli, a_small_campaign_writes_rows_summary_and_plots) {
 // --train pools every listed controller's trials (the classifier trained across controllers);
 // --series keeps every trial's time series, with the sim's true supply currents.
 TEST(CampaignCli, train_pools_every_listed_controller_and_series_keeps_every_trial) {
-  const std::string dir = testing::TempDir() + "/campaign_train_test";
+  const std::string dir = testing::TempDir() + "/campaign_train_test_" + std::to_string(getpid());
   std::filesystem::create_directories(dir);
   ASSERT_EQ(run_cli("--config " + kCampaignYaml + " --json " + dir + "/out.json --trials 2 " +
                     "--quiet-trials 0 --regions R1,R5 --magnitudes soft --controllers hold,poise " +

@@ -3,10 +3,12 @@
 // gives the poses the optimiser found, mirrored where the loader mirrors, and the base table's
 // entries elsewhere.
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
 #include <fstream>
+#include <string>
 #include <nlohmann/json.hpp>
 
 #include "estimators/model/robot_model.hpp"
@@ -33,7 +35,7 @@ std::string policy_config_for(const std::string& table, const std::string& dir) 
 }
 
 TEST(PosesTable, a_table_written_by_poses_loads_through_the_policy_with_the_optimised_poses) {
-  const std::string dir = testing::TempDir() + "/poses_table_test";
+  const std::string dir = testing::TempDir() + "/poses_table_test_" + std::to_string(getpid());
   std::filesystem::create_directories(dir);
   const std::string out = dir + "/poses.yaml";
   std::filesystem::remove(out);
@@ -125,7 +127,7 @@ std::string mirrored_config(const std::vector<std::string>& joints, const std::s
 }
 
 TEST(PosesConfig, mirror_legs_moves_the_right_leg_as_the_left_mirrored_in_the_sim_and_the_table) {
-  const std::string dir = ::testing::TempDir() + "/poses_mirror";
+  const std::string dir = ::testing::TempDir() + "/poses_mirror_" + std::to_string(getpid());
   std::filesystem::create_directories(dir);
   const PosesConfig cfg =
       load_poses_config(mirrored_config({"l_hip_roll", "l_hip_pitch", "l_knee"}, dir));
@@ -160,7 +162,7 @@ TEST(PosesConfig, mirror_legs_moves_the_right_leg_as_the_left_mirrored_in_the_si
 }
 
 TEST(PosesConfig, an_unknown_key_is_a_config_error_naming_it) {
-  const std::string dir = ::testing::TempDir() + "/poses_unknown";
+  const std::string dir = ::testing::TempDir() + "/poses_unknown_" + std::to_string(getpid());
   std::filesystem::create_directories(dir);
   for (const char* key : {"mirror_leg", "timeline.react", "score.window"}) {
     YAML::Node root = YAML::LoadFile(kConfig);
@@ -186,7 +188,7 @@ TEST(PosesConfig, an_unknown_key_is_a_config_error_naming_it) {
 }
 
 TEST(PosesConfig, mirror_legs_takes_left_leg_joints_only) {
-  const std::string dir = ::testing::TempDir() + "/poses_mirror_bad";
+  const std::string dir = ::testing::TempDir() + "/poses_mirror_bad_" + std::to_string(getpid());
   std::filesystem::create_directories(dir);
   EXPECT_THROW(load_poses_config(mirrored_config({"l_knee", "r_knee"}, dir)), ConfigError);
   EXPECT_THROW(load_poses_config(mirrored_config({"r_hip_pitch"}, dir)), ConfigError);

@@ -72,13 +72,15 @@ if [ "$SIZE" = default ]; then
   EST_TRIALS=100; EST_QUIET=2; FAST_TRIALS=60; FAST_QUIET=1; BOUND_TRIALS=40
   SWEEP_IT=5; LOW_TRIALS=40; GA_REPEAT=5; GA_POSE_SEEDS="3"; GA_POSE_THESIS=450
   TEL_S=20; STANCE_ARGS=""; R1_EVALS=200; FUZZ_S=10; AVR_S=10; AVR_TRIALS=3
-  CAL_SEEDS="1 2 3"; REC_TRIALS=60; REC_EVAL=60
+  CAL_SEEDS="1 2 3"; REC_TRIALS=60; REC_EVAL=60; QUIET_TRIALS=13
+  FAULT_SEEDS=3; SOAK_MIN=1
 else
   TIMING_S=3; TIMING_ROUNDS=1; BENCH_MIN_TIME=0.01; RING_REPS=1
   EST_TRIALS=20; EST_QUIET=1; FAST_TRIALS=20; FAST_QUIET=1; BOUND_TRIALS=10
   SWEEP_IT=2; LOW_TRIALS=10; GA_REPEAT=2; GA_POSE_SEEDS="1"; GA_POSE_THESIS=150
   TEL_S=5; STANCE_ARGS="--quick"; R1_EVALS=60; FUZZ_S=3; AVR_S=3; AVR_TRIALS=1
-  CAL_SEEDS="1"; REC_TRIALS=10; REC_EVAL=10
+  CAL_SEEDS="1"; REC_TRIALS=10; REC_EVAL=10; QUIET_TRIALS=1
+  FAULT_SEEDS=1; SOAK_MIN=0.34
 fi
 
 T0=$(date +%s)
@@ -145,7 +147,7 @@ wait_beside() {
 
 # --- build: once, every program a step runs ---------------------------------------------------
 TARGETS="poised poise-bench poise-timing poise-model poise-campaign poise-stance poise-ga \
-poise-monitor poise-telemetry-demo poise-export poise-calibrate poise-train"
+poise-monitor poise-telemetry-demo poise-export poise-calibrate poise-train poise-own-motion"
 if [ ! -f "$BUILD/CMakeCache.txt" ]; then
   cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release > "$WORK/configure.log" 2>&1 ||
     { echo "results.sh: cmake configure failed (see $WORK/configure.log)" >&2; exit 1; }
@@ -192,6 +194,22 @@ step est "estimation campaign, thesis board, hold and poise" -- "$BIN/poise-camp
   --config config/estimators/tigerbot_campaign.yaml --trials "$EST_TRIALS" \
   --quiet-trials "$EST_QUIET" --seed 2 --controllers hold,poise --threads "$THREADS" \
   --no-progress --json "$WORK/est.json"
+# The magnitude regression pooled over hold and poise with the commanded motion as an input
+# (docs/estimation.md, "Training across controllers"), on the same pushes.
+step est_pooled "estimation campaign, thesis board, hold and poise, the pooled trained file" -- \
+  "$BIN/poise-campaign" --config config/estimators/tigerbot_campaign.yaml --trials "$EST_TRIALS" \
+  --quiet-trials "$EST_QUIET" --seed 2 --controllers hold,poise --threads "$THREADS" \
+  --trained config/estimators/tigerbot_trained_pooled.yaml --no-progress --json "$WORK/est_pooled.json"
+# The own-motion prediction against the sim's servo effort during poise's answer (docs/estimation.md,
+# "Own motion"): one large answer (chest) and one small (shin), a few seconds each.
+# Quiet standing alone, at least 2 min per controller (the false-alarm goal's length).
+step quiet "quiet standing, hold and poise" -- "$BIN/poise-campaign" \
+  --config config/estimators/tigerbot_campaign.yaml --trials 0 --quiet-trials "$QUIET_TRIALS" \
+  --seed 2 --controllers hold,poise --threads "$THREADS" --no-progress --json "$WORK/quiet.json"
+step own_motion_r1 "own motion, poise's answer to a chest push" -- "$BIN/poise-own-motion" \
+  --config config/estimators/tigerbot_campaign.yaml --push R1:4.5Nm@1.2 --json "$WORK/om_r1.json"
+step own_motion_r5 "own motion, poise's answer to a shin push" -- "$BIN/poise-own-motion" \
+  --config config/estimators/tigerbot_campaign.yaml --push R5:4Nm@1.2 --json "$WORK/om_r5.json"
 step fast "estimation campaign, fast board, hold" -- "$BIN/poise-campaign" \
   --config config/estimators/tigerbot_fastboard_campaign.yaml --trials "$FAST_TRIALS" \
   --quiet-trials "$FAST_QUIET" --seed 2 --threads "$THREADS" --no-progress --json "$WORK/fast.json"
@@ -361,6 +379,12 @@ step calibration_cmd "poise-calibrate on a perturbed simulated robot, commanded 
 step recordings "training from poised recordings against campaign training" -- python3 \
   tools/campaign/train_from_recordings.py --build "$BUILD" --trials "$REC_TRIALS" \
   --eval-trials "$REC_EVAL" --json "$WORK/recordings.json"
+
+# --- faults: injected, detected, survived (docs/faults.md) --------------------------------------
+step faults "fault campaign, every standard fault standing and pushed" -- "$BIN/poise-campaign" \
+  --faults standard --seeds "$FAULT_SEEDS" --threads "$THREADS" --no-progress --json "$WORK/faults.json"
+step soak "soak: poised in real time with telemetry, --record and monitors killed" -- \
+  bash scripts/soak.sh "$SOAK_MIN" "$WORK/soak"
 
 T1=$(date +%s)
 
@@ -617,13 +641,14 @@ def est_rows(summary, label):
                f"{fmt(g(det, 'supply_one_count', 'p50_ms'))} | "
                f"{pct(s.get('direction_accuracy'))} | "
                f"{fa.get('current')} / {fa.get('imu')} in {fmt(fa.get('quiet_minutes'), 2)} min | "
+               f"{fmt(g(s, 'extra', 'events_per_trial'), 2)} | "
                f"{s.get('fallen')} |")
 
 
 e, f = load("est.json"), load("fast.json")
 if e or f:
-    w("| board, controller | pushes | region (trained) | class | magnitude RMS error | latency current p50 / p95 (ms) | IMU-only p50 / p95 (ms) | ratio p50 | bound: supply 1 count p50 (ms) | direction | false alarms current / IMU | fallen |")
-    w("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    w("| board, controller | pushes | region (trained) | class | magnitude RMS error | latency current p50 / p95 (ms) | IMU-only p50 / p95 (ms) | ratio p50 | bound: supply 1 count p50 (ms) | direction | false alarms current / IMU | extra events a pushed trial | fallen |")
+    w("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     if e:
         for r in est_rows(e.get("summary", {}), "thesis board (RC 47 ms)"):
             w(r)
@@ -636,6 +661,52 @@ if e or f:
       "error is over pushes below saturation (true ≤ 5 N·m, no channel at full scale).")
     w("")
 stamp("est", "fast")
+
+# The pooled trained file (step est_pooled): the same pushes, the magnitude regression fitted on
+# both controllers with their commanded motion as an input.
+ep = load("est_pooled.json")
+if ep:
+    w("With `config/estimators/tigerbot_trained_pooled.yaml` (docs/estimation.md, \"Training "
+      "across controllers\"), the same pushes:")
+    w("")
+    w("| board, controller | pushes | region (trained) | class | magnitude RMS error | latency current p50 / p95 (ms) | IMU-only p50 / p95 (ms) | ratio p50 | bound: supply 1 count p50 (ms) | direction | false alarms current / IMU | extra events a pushed trial | fallen |")
+    w("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in est_rows(ep.get("summary", {}), "thesis board, pooled file"):
+        w(r)
+    w("")
+stamp("est_pooled")
+
+# Quiet standing alone (step quiet).
+qj = load("quiet.json")
+if qj:
+    for ctl, s in qj.get("summary", {}).items():
+        fa = s.get("false_alarms", {})
+        w(f"Quiet standing, `{ctl}`: false alarms current {fa.get('current')} / IMU "
+          f"{fa.get('imu')} in {fmt(fa.get('quiet_minutes'), 2)} min.")
+        w("")
+stamp("quiet")
+
+# Own motion (steps own_motion_r1, own_motion_r5): poise's commands replayed without the push.
+oms = [(n, load(f"om_{n}.json")) for n in ("r1", "r5")]
+if any(o for _, o in oms):
+    w("### 4.2 Own motion: the sim's servo effort against the predictions")
+    w("")
+    w("poise answers the push; its commands are replayed on a fresh robot with no push. RMS over "
+      "1 s from the push's start of the true servo effort less each prediction, N·m "
+      "(docs/estimation.md, \"Own motion\"):")
+    w("")
+    w("| push, channel | gravity alone | own motion from the command | own motion on the true angles | effort's largest change |")
+    w("|---|---|---|---|---|")
+    for _, o in oms:
+        if not o:
+            continue
+        for r in o.get("replayed", []):
+            if r["channel"] in ("LAL", "LK", "LH", "RAL", "RK", "RH"):
+                w(f"| {o['push']}, {r['channel']} | {fmt(r['gravity_Nm'], 2)} | "
+                  f"{fmt(r['command_Nm'], 2)} | {fmt(r['true_angles_Nm'], 2)} | "
+                  f"{fmt(r['effort_change_max_Nm'], 2)} |")
+    w("")
+stamp("own_motion_r1", "own_motion_r5")
 
 w("### 4.1 The latency bound")
 w("")
@@ -977,6 +1048,51 @@ if "calibration" in steps or "calibration_cmd" in steps or "recordings" in steps
         w("Training from recordings: not measured (the step failed; see its command).")
         w("")
     stamp("recordings")
+
+# ---------------------------------------------------------------- faults
+if "faults" in steps or "soak" in steps:
+    w("## 12. Faults: injected, detected, survived")
+    w("")
+    fl = load("faults.json")
+    if fl:
+        seeds = fl["config"]["seeds"]
+        w(f"Every fault of the standard set standing (the fault 2 s into the run) and 50 ms after a "
+          f"medium chest push, {seeds} seed(s) each, through poised's pipeline, against the same "
+          f"trials without a fault (docs/faults.md). `det ms` is the largest `detected_after_ms`, "
+          f"`fell` the falls with the fault (`base`: without it), `outside` commands outside the "
+          f"limits, `left` trials that left safe mode after the fault, `recovery ms` the largest "
+          f"time from the fault's end to the release of the safe stance.")
+        w("")
+        w("| fault | scenario | trials | detected | det ms | fell | base | outside | left | recovery ms |")
+        w("|---|---|---|---|---|---|---|---|---|---|")
+        for r in fl["summary"]:
+            w(f"| `{r['fault']}` | {r['scenario']} | {r['trials']} | {r.get('detected', '—')} | "
+              f"{fmt(r.get('detected_after_ms_max'))} | {r['fell']} | {r['fell_without_fault']} | "
+              f"{r['commands_outside_limits']} | {r.get('safe_mode_left', '—')} | "
+              f"{fmt(r.get('recovery_ms_max'))} |")
+        w("")
+    elif "faults" in steps:
+        w("Fault campaign: not measured (the step failed; see its command).")
+        w("")
+    stamp("faults")
+    sk = load("soak/soak-summary.json")
+    if sk:
+        rss = sk.get("rss_kib_after_warmup") or {}
+        w(f"**Soak**, {sk['minutes']:.1f} min: {sk['cycles']} cycles, exit {sk['exit_code']}, "
+          f"{sk['monitor_kills']} monitor kills; RSS after the warm-up {rss.get('min')}–"
+          f"{rss.get('max')} KiB (growth {sk['rss_growth_kib']} KiB, goal ≤ 1024), open "
+          f"descriptors {sk['fds_after_warmup']} (goal: one value); ring drops: telemetry "
+          f"records {sk['telemetry_records_dropped']}, events {sk['telemetry_events_dropped']}, "
+          f"recording {sk['record_dropped']}; overruns {sk['overruns']}, "
+          f"{sk['overruns_per_s_near_kills']:.2f}/s within a second of a kill against "
+          f"{sk['overruns_per_s_away']:.2f}/s away; heap allocations in the loop "
+          f"{sk['heap_allocations_in_loop']}. Checks: "
+          + ", ".join(f"{k} {'met' if v else '**not met**'}" for k, v in sk["checks"].items()) + ".")
+        w("")
+    elif "soak" in steps:
+        w("Soak: not measured (the step failed; see its command).")
+        w("")
+    stamp("soak")
 
 w("## Run time")
 w("")

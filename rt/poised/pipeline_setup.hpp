@@ -19,6 +19,10 @@ namespace poise {
 // velocity limits. poised's pipeline and poise-campaign's trials limit with these.
 rt::JointLimits joint_limits(const model::RobotModel& model);
 
+// The current channels as SensorHealth sees them (also the estimation campaign's trials).
+rt::HealthChannels health_channels(const model::RobotModel& model, const est::EstimatorConfig& ecfg,
+                                   const policy::PolicyJoints& joints);
+
 rt::PipelineConfig make_pipeline_config(const PoisedConfig& cfg, const model::RobotModel& model,
                                         const est::EstimatorConfig& ecfg,
                                         const policy::PolicyJoints& joints);

@@ -74,6 +74,8 @@ std::string usage() {
          "  pushed as --step-push says (region, front|back|left|right, peak N·m; half-sine\n"
          "  0.1 s at 1.5 s, the sweep's push), drawn as DIR/step_<push>.svg (capture point and\n"
          "  soles against time) and DIR/step_<push>_NN.png frames every --step-frame-s (0.05).\n"
+         "  Under mpirun (mpirun -np N poise-campaign ...) the trials are spread over the\n"
+         "  ranks, --threads on each, and rank 0 writes what one process would.\n"
          "\n"
          "       poise-campaign --faults standard|SPEC[;SPEC...] --json OUT [--poised FILE]\n"
          "                      [--seeds N] [--seed N] [--controllers NAME] [--threads N]\n"
@@ -81,7 +83,7 @@ std::string usage() {
          "  standing and 50 ms after a medium chest push, on --seeds seeds, against the same\n"
          "  trials without it, through poised's pipeline (--poised, default\n"
          "  config/tigerbot.yaml): detection time, falls, commands outside the limits,\n"
-         "  recovery (docs/faults.md).\n";
+         "  recovery (docs/faults.md). One process: not under mpirun.\n";
 }
 
 CampaignConfig load_campaign_config(int argc, char** argv) {

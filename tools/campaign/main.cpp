@@ -12,8 +12,10 @@
 #include "drivers/sim/sim_config.hpp"
 #include "estimators/model/robot_model.hpp"
 #include "estimators/push/estimator_config.hpp"
+#include "policy/balance/policy_joints.hpp"
 #include "rt/cli_args.hpp"
 #include "rt/config_error.hpp"
+#include "rt/poised/pipeline_setup.hpp"
 #include "rt/yaml_fields.hpp"
 #include "tools/campaign/campaign_config.hpp"
 #include "tools/campaign/campaign_report.hpp"
@@ -24,12 +26,17 @@
 #include "tools/campaign/step_figure.hpp"
 #include "tools/campaign/svg_plot.hpp"
 #include "tools/campaign/training.hpp"
+#include "tools/mpi/mpi_session.hpp"
 
 namespace {
 
 
-int run_faults(int argc, char** argv) {
+int run_faults(int argc, char** argv, const poise::MpiSession& mpi) {
   using namespace poise;
+  if (mpi.size() > 1)
+    throw ConfigError("command line", "--faults",
+                      "the fault campaign runs in one process (its trials are not spread over MPI "
+                      "ranks): run it without mpirun, with --threads");
   const CliArgs args(argc, argv,
                      {.valued = {"--faults", "--poised", "--controllers", "--seeds", "--seed",
                                  "--threads", "--json"},
@@ -68,11 +75,11 @@ int run_faults(int argc, char** argv) {
   return kExitOk;
 }
 
-int run(int argc, char** argv) {
+int run(int argc, char** argv, const poise::MpiSession& mpi) {
   using namespace poise;
   // --faults: the fault campaign (fault_campaign.hpp), on poised's own pipeline.
   for (int i = 1; i < argc; ++i)
-    if (std::string(argv[i]) == "--faults") return run_faults(argc, argv);
+    if (std::string(argv[i]) == "--faults") return run_faults(argc, argv, mpi);
   campaign::CampaignConfig cfg = campaign::load_campaign_config(argc, argv);
   if (cfg.help) {
     std::cout << campaign::usage();
@@ -88,12 +95,18 @@ int run(int argc, char** argv) {
   yaml::require_same_robot(cfg.sim_yaml, "robot", ctx.sim.robot.file, cfg.estimator_yaml,
                            ctx.est.robot_yaml);
   ctx.campaign = cfg;
+  ctx.mpi = &mpi;
+  // Under mpirun every rank runs its share of the trials and gets every result (run_trials);
+  // rank 0 alone prints, plots, trains and writes, so the files are those of one process.
+  const bool root = mpi.rank() == 0;
+  ctx.health_channels = health_channels(*ctx.model, ctx.est, policy::policy_joints(*ctx.model));
   for (const std::string& c : cfg.controllers) {
     campaign::make_controller(c, {ctx.est.robot_yaml, ctx.model->standing(), cfg.policy_yaml});
   }
   if (!cfg.plots_dir.empty()) std::filesystem::create_directories(cfg.plots_dir);
 
   if (!cfg.step_figure_dir.empty()) {
+    if (!root) return kExitOk;  // one trial: rank 0 draws it, the others have nothing to share
     const campaign::TrialResult r = campaign::write_step_figure(ctx);
     // The soles 0.2 s after touchdown (the simulator's), against where they stood.
     double moved_m[2] = {0, 0};
@@ -121,6 +134,7 @@ int run(int argc, char** argv) {
 
   if (cfg.sweep == "impulse") {
     const std::vector<campaign::SweepCell> cells = campaign::run_impulse_sweep(ctx);
+    if (!root) return kExitOk;
     const nlohmann::json summary = campaign::sweep_summary(cfg, cells);
     std::cout << campaign::sweep_summary_text(summary);
     if (!cfg.plots_dir.empty())
@@ -153,6 +167,7 @@ int run(int argc, char** argv) {
   const std::vector<campaign::TrialSpec> specs = campaign::make_trial_specs(cfg);
   const std::vector<campaign::TrialResult> results =
       campaign::run_trials(ctx, specs, cfg.threads, cfg.progress);
+  if (!root) return kExitOk;
 
   const nlohmann::json summary = campaign::summarize(cfg, results);
   std::cout << campaign::summary_text(summary);
@@ -225,6 +240,16 @@ int run(int argc, char** argv) {
   return kExitOk;
 }
 
+// The ranks' session, opened by main before anything else (MPI_Init takes argc and argv).
+const poise::MpiSession* g_mpi = nullptr;
+
+int run_cli(int argc, char** argv) { return run(argc, argv, *g_mpi); }
+
 }  // namespace
 
-int main(int argc, char** argv) { return poise::run_program("poise-campaign", run, argc, argv); }
+int main(int argc, char** argv) {
+  const poise::MpiSession mpi(&argc, &argv);
+  g_mpi = &mpi;
+  // Every rank fails alike; rank 0 says why.
+  return poise::run_program("poise-campaign", run_cli, argc, argv, mpi.rank() == 0);
+}

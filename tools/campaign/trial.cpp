@@ -3,7 +3,6 @@
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 
@@ -40,7 +39,6 @@ unsigned feet_on_floor(const mjModel* m, const mjData* d, const int foot_body[2]
 }  // namespace
 
 TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const TrialHook& hook) {
-  const auto wall0 = std::chrono::steady_clock::now();
   TrialResult res;
   res.spec = spec;
 
@@ -61,6 +59,9 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
   estimator.init(ctx.est, ctx.model);
   est::ImuOnlyDetector imu_detector;
   imu_detector.init(ctx.est);
+  rt::SensorHealth health;
+  health.init(ctx.health, ctx.health_channels);
+  SensorFrame checked;
   ControllerContext cc{ctx.est.robot_yaml, ctx.model->standing(), ctx.campaign.policy_yaml};
   std::unique_ptr<PolicyStage> controller = make_controller(spec.controller, cc);
   // Every command through the limiter poised's pipeline ends with, at the same limits, so a
@@ -141,6 +142,16 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
     }
     estimator.step(frame, cmd, t, e_cur);
     imu_detector.step(frame, cmd, t, e_imu);
+    {
+      // The estimator sees the frame as it came: the campaign's figures do not depend on this.
+      const uint32_t bits = health.step(frame, t, checked);
+      if (static_cast<double>(t) * 1e-9 >= learn_s) {
+        res.health_verdict_cycles += bits != 0;
+        res.health_bits |= bits;
+        res.health_current_noise_peak = std::max(res.health_current_noise_peak, health.current_noise());
+        res.health_imu_noise_peak = std::max(res.health_imu_noise_peak, health.imu_noise());
+      }
+    }
     controller->step(e_cur, frame, t, pout);
     if (t < push_ns || spec.quiet) apart0 = feet_apart();
     if (pout.transition && !before_push_now(t, push_ns, spec.quiet)) {
@@ -311,7 +322,6 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
   if (!robot.push_log().empty() && robot.push_log().front().applied)
     res.true_Nm = robot.push_log().front().magnitude_Nm;
   res.quiet_s = std::max(0.0, (spec.quiet ? spec.length_s : spec.t_push_s) - learn_s);
-  res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return res;
 }
 

@@ -22,6 +22,7 @@ add_library(poise::ga ALIAS poise_ga)
 target_sources(poise_ga PRIVATE batch_evaluator.hpp problem.hpp rng.hpp)
 target_link_libraries(poise_ga
   PUBLIC Eigen3::Eigen poise::rt
+  PUBLIC poise_mpi
   PRIVATE Pagmo::pagmo TBB::tbb MPI::MPI_CXX nlohmann_json::nlohmann_json poise::rt_tools
           poise::warnings)
 

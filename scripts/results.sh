@@ -441,7 +441,10 @@ def stamp(*names):
         if not s:
             continue
         status = "" if s["rc"] == 0 else f" — **failed, exit {s['rc']}**"
-        w(f"*{s['title']}: {s['wall_s']:.0f} s wall, {s['cpu_s']:.0f} s CPU, load average "
+        alone = not any(m != n and "start" in s and "start" in y and y["start"] < s["end"] - 1
+                        and s["start"] < y["end"] - 1 for m, y in steps.items())
+        cpu = f", {s['cpu_s']:.0f} s CPU" if alone else ""
+        w(f"*{s['title']}: {s['wall_s']:.0f} s wall{cpu}, load average "
           f"{s['load_before']} → {s['load_after']}; {machine}; commit {commit}{dirty}{status}.*")
         w("")
         w("```sh")
@@ -1105,12 +1108,14 @@ w("|---|---|---|---|---|")
 for n, x in steps.items():
     beside = [m for m, y in steps.items() if m != n and "start" in x and "start" in y
               and y["start"] < x["end"] - 1 and x["start"] < y["end"] - 1]
-    w(f"| `{n}` {x['title']} | {x['wall_s']:.0f} | {x['cpu_s']:.0f} | "
+    # A step run beside another: bash's `times` cannot part their CPU, so none is stated.
+    cpu = "—" if beside else f"{x['cpu_s']:.0f}"
+    w(f"| `{n}` {x['title']} | {x['wall_s']:.0f} | {cpu} | "
       f"{x['load_before'].split()[0]} → {x['load_after'].split()[0]} | "
       f"{', '.join(f'`{m}`' for m in beside)} |")
 for n, x in skipped.items():
     w(f"| `{n}` {x['title']} | not run | | | |")
-w(f"| all (build included) | {t1 - t0} | {sum(x.get('cpu_s', 0) for x in steps.values()):.0f} | | |")
+w(f"| all (build included) | {t1 - t0} | | | |")
 w("")
 
 failed = [s["title"] for s in steps.values() if s["rc"] != 0]

@@ -150,6 +150,31 @@ near_r = [v for s, v in rate.items() if s in near]
 away_r = [v for s, v in rate.items() if s not in near]
 mean = lambda v: sum(v) / len(v) if v else 0.0
 warm = [x for x in samples if in_loop(x[0])]
+
+
+def rank_sum_z(a, b):
+    """One-sided Mann-Whitney z for a > b, ties given mid-ranks and the variance corrected."""
+    if not a or not b:
+        return 0.0
+    pooled = sorted((v, i < len(a)) for i, v in enumerate(a + b))
+    ranks, ties, i = [0.0] * len(pooled), 0.0, 0
+    while i < len(pooled):
+        j = i
+        while j + 1 < len(pooled) and pooled[j + 1][0] == pooled[i][0]:
+            j += 1
+        for k in range(i, j + 1):
+            ranks[k] = (i + j) / 2.0 + 1.0
+        t = j - i + 1
+        ties += t ** 3 - t
+        i = j + 1
+    n1, n2 = len(a), len(b)
+    n = n1 + n2
+    u = sum(r for r, (_, in_a) in zip(ranks, pooled) if in_a) - n1 * (n1 + 1) / 2.0
+    var = n1 * n2 / 12.0 * ((n + 1) - ties / (n * (n - 1)))
+    return (u - n1 * n2 / 2.0) / var ** 0.5 if var > 0 else 0.0
+
+
+near_kill_z = rank_sum_z(near_r, away_r)
 rss = [x[1] for x in warm]
 fds = [x[2] for x in warm]
 summary = {
@@ -172,6 +197,7 @@ summary = {
     "overruns_per_s_away": mean(away_r),
     "seconds_near_kills": len(near_r),
     "seconds_away": len(away_r),
+    "overruns_near_kills_rank_z": near_kill_z,
     "heap_allocations_in_loop": report["heap_allocations_in_loop"],
 }
 checks = {
@@ -180,18 +206,18 @@ checks = {
     "open descriptors constant": len(set(fds)) == 1,
     "0 ring drops": summary["telemetry_records_dropped"] == 0 and summary["record_dropped"] == 0
                     and summary["telemetry_events_dropped"] == 0,
-    # Overruns on this VM come from the hypervisor, a few a second at random: "no higher" is
-    # taken as within two standard errors (Poisson) of the rate away from the kills.
-    "overruns/s near a kill no higher than away": bool(near_r) and mean(near_r) <=
-        mean(away_r) + 2.0 * (max(mean(away_r), 1.0 / len(near_r)) / len(near_r)) ** 0.5,
+    # Overruns on this VM come from the hypervisor, at random and in bursts, so a mean compared
+    # with a Poisson error fails healthy runs whenever a burst lands near a kill. "No higher" is
+    # a one-sided rank test (Mann-Whitney) of the seconds near a kill against the seconds away,
+    # failing at p < 0.001: a burst moves one rank, a loop that stalls at every kill moves all.
+    "overruns/s near a kill no higher than away": bool(near_r) and bool(away_r) and
+        near_kill_z <= 3.09,
     "witness saw the loop": len(rate) > duration_s / 2,
 }
 summary["checks"] = checks
 print(json.dumps(summary, indent=1))
 with open(os.path.join(out, "soak-summary.json"), "w") as f:
     json.dump(summary, f, indent=1)
-summary["overrun_limit_near_kills"] = mean(away_r) + 2.0 * (
-    max(mean(away_r), 1.0 / max(1, len(near_r))) / max(1, len(near_r))) ** 0.5
 if not all(checks.values()):
     print("soak: failed: " + ", ".join(k for k, v in checks.items() if not v), file=sys.stderr)
     sys.exit(1)

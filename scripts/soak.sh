@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # scripts/soak.sh MINUTES [OUT_DIR]: poised in real time at 1 kHz on the simulated robot, with
-# telemetry and --record, for MINUTES minutes. A witness poise-monitor stays subscribed the
-# whole time and logs the loop's timing (overruns) to CSV; a second monitor is killed (SIGKILL)
+# telemetry and --record, for MINUTES minutes, on a DDS domain of its own (no other poised or
+# monitor on the machine is discovered by it or its monitors). A witness poise-monitor stays
+# subscribed the whole time and logs the loop's timing (overruns) to CSV; a second monitor is killed (SIGKILL)
 # and restarted every 10 s; poised's RSS and open file descriptors are sampled every second.
 # Then it checks, on the samples taken while the loop runs (from the end of a 10 s warm-up to the
 # loop's end; poised's shutdown frees its rings and closes the recording, which is no leak):
@@ -15,17 +16,70 @@ minutes=${1:?usage: scripts/soak.sh MINUTES [OUT_DIR]}
 out=${2:-build/soak}
 mkdir -p "$out"
 exec python3 - "$minutes" "$out" <<'PY'
-import csv, json, os, signal, subprocess, sys, time
+import csv, json, os, re, signal, subprocess, sys, time
 
 minutes, out = float(sys.argv[1]), sys.argv[2]
 duration_s = max(20.0, minutes * 60.0)
 warmup_s = 10.0
-poised_cmd = ["build/bin/poised", "--config", "config/tigerbot.yaml", "--driver", "sim",
+
+
+def bound_udp_ports():
+    ports = set()
+    for name in ("/proc/net/udp", "/proc/net/udp6"):
+        try:
+            with open(name) as f:
+                next(f)
+                ports.update(int(line.split()[1].rsplit(":", 1)[1], 16) for line in f)
+        except OSError:
+            pass
+    return ports
+
+
+def private_domain():
+    # A DDS domain of the soak's own, so that no other poised or monitor on the machine (the test
+    # suite's, a user's, another soak's) is discovered by the soak's poised or its monitors: each
+    # participant it discovers costs poised memory and work that are not its own. The RTPS port
+    # arithmetic (Cyclone's defaults: 7400 + 250 d, and two ports per participant index from
+    # offset 10, up to MaxAutoParticipantIndex 40 in config/dds/loopback.xml) gives domain d the
+    # ports [7400 + 250 d, 7400 + 250 d + 92). The telemetry tests take 1..230 from their pid, so
+    # 231 and 232 (the largest the arithmetic allows) are the soak's; a domain with any of its
+    # ports bound is taken (another soak) and the next one is tried.
+    bound = bound_udp_ports()
+    for d in (231, 232, *range(230, 0, -1)):
+        if not any(7400 + 250 * d + k in bound for k in range(92)):
+            return d
+    sys.exit("soak: no DDS domain with free ports")
+
+
+domain = private_domain()
+# poised's configuration with that domain: config/tigerbot.yaml with absolute paths, its
+# telemetry section the shipped one with domain_id and the loopback-only Cyclone configuration.
+config_dir = os.path.abspath("config")
+loopback_xml = os.path.join(config_dir, "dds", "loopback.xml")
+telemetry_yaml = os.path.join(out, "telemetry.yaml")
+with open(os.path.join(config_dir, "dds", "telemetry.yaml")) as f:
+    tel = f.read()
+tel, n_domain = re.subn(r"(?m)^(  domain_id:).*$", rf"\g<1> {domain}", tel)
+tel, n_dds = re.subn(r"(?m)^(  dds_config:).*$", rf'\g<1> "{loopback_xml}"', tel)
+if n_domain != 1 or n_dds != 1:
+    sys.exit("soak: config/dds/telemetry.yaml has no domain_id or dds_config line to set")
+with open(telemetry_yaml, "w") as f:
+    f.write(tel)
+poised_yaml = os.path.join(out, "poised.yaml")
+with open(os.path.join(config_dir, "tigerbot.yaml")) as f, open(poised_yaml, "w") as g:
+    for line in f:
+        m = re.match(r"^(robot|sim|hw|estimator|policy|telemetry):\s*(\S+)(.*)$", line)
+        if m:
+            path = os.path.abspath(telemetry_yaml) if m[1] == "telemetry" else \
+                os.path.join(config_dir, m[2])
+            line = f"{m[1]}: {path}{m[3]}\n"
+        g.write(line)
+poised_cmd = ["build/bin/poised", "--config", poised_yaml, "--driver", "sim",
               "--rate", "1000", "--duration", f"{duration_s:g}",
               "--record", os.path.join(out, "soak.rec"), "--report", os.path.join(out, "soak.json")]
-# The monitors join poised's DDS domain over the shipped loopback-only configuration.
+# The monitors join poised's domain over the same loopback-only configuration.
 mon = "build/bin/poise-monitor"
-dds = ["--dds-config", "config/dds/loopback.xml"]
+dds = ["--domain", str(domain), "--dds-config", loopback_xml]
 mono = lambda: time.clock_gettime_ns(time.CLOCK_MONOTONIC)
 
 logs = []
@@ -41,16 +95,22 @@ victim, kills, samples = None, [], []
 smaps_log, fd_log, last_fds = [], [], {}
 
 def smaps(pid):
-    # Resident KiB per mapping kind: [heap], [stack], anonymous, and each file by name.
-    out, key = {}, None
+    # Resident KiB per mapping kind: [heap], [stack], anonymous, and each file by name; and each
+    # anonymous mapping by its start address ("[anon]@7f3c..."), so that growth names the one
+    # mapping that took it (a malloc arena of a thread other than the main one is anonymous:
+    # 64 MiB reserved, its used part readable, the rest not).
+    out, keys = {}, ()
     with open(f"/proc/{pid}/smaps") as f:
         for line in f:
             parts = line.split()
             if not parts[0].endswith(":"):
-                name = parts[5] if len(parts) > 5 else "[anon]"
-                key = name
+                if len(parts) > 5:
+                    keys = (parts[5],)
+                else:
+                    keys = ("[anon]", "[anon]@" + parts[0].split("-")[0] + " " + parts[1])
             elif parts[0] == "Rss:":
-                out[key] = out.get(key, 0) + int(parts[1])
+                for key in keys:
+                    out[key] = out.get(key, 0) + int(parts[1])
     return out
 loop_started = None
 try:
@@ -175,6 +235,12 @@ def rank_sum_z(a, b):
 
 
 near_kill_z = rank_sum_z(near_r, away_r)
+# The same test with the kills' times moved halfway to the next kill, where nothing happens: its
+# z is what the hypervisor's bursts alone give (near 0, a standard normal's spread) and shows the
+# test's own calibration on this run.
+mid = {k // 1_000_000_000 + 5 + d for k in kills for d in (-1, 0, 1)}
+placebo_z = rank_sum_z([v for s, v in rate.items() if s in mid],
+                       [v for s, v in rate.items() if s not in mid and s not in near])
 rss = [x[1] for x in warm]
 fds = [x[2] for x in warm]
 summary = {
@@ -198,6 +264,8 @@ summary = {
     "seconds_near_kills": len(near_r),
     "seconds_away": len(away_r),
     "overruns_near_kills_rank_z": near_kill_z,
+    "overruns_halfway_rank_z": placebo_z,
+    "dds_domain": domain,
     "heap_allocations_in_loop": report["heap_allocations_in_loop"],
 }
 checks = {

@@ -119,17 +119,31 @@ void CaptureStep::track_standing(const Estimate& est, double dt_s) {
   ref_s_ += dt_s;
 }
 
+double CaptureStep::tilt_pitch(const Estimate& est) const {
+  return use_truth_ ? truth_.pitch_rad : pitch_tilt_rad(est) - ref_.pitch_rad;
+}
+
+double CaptureStep::tilt_roll(const Estimate& est) const {
+  return use_truth_ ? truth_.roll_rad : roll_tilt_rad(est) - ref_.roll_rad;
+}
+
 bool CaptureStep::check(const Estimate& est) {
-  const double th = pitch_tilt_rad(est) - ref_.pitch_rad;
-  const double ph = roll_tilt_rad(est) - ref_.roll_rad;
+  const double th = tilt_pitch(est);
+  const double ph = tilt_roll(est);
   CapturePoint cp;
-  cp.cx_m = com0_G_.x() + z_com_ * std::sin(th);
-  cp.cy_m = com0_G_.y() - z_com_ * std::sin(ph);
-  const double vx = z_com_ * std::cos(th) * pitch_rate_radps(est);
-  const double vy = -z_com_ * std::cos(ph) * roll_rate_radps(est);
-  cp.x_m = cp.cx_m + vx / omega_;
-  cp.y_m = cp.cy_m + vy / omega_;
-  if (use_currents_ && est.push_active) {
+  if (use_truth_) {
+    cp.cx_m = truth_.com_x_m, cp.cy_m = truth_.com_y_m;
+    cp.x_m = cp.cx_m + truth_.com_vx_mps / omega_;
+    cp.y_m = cp.cy_m + truth_.com_vy_mps / omega_;
+  } else {
+    cp.cx_m = com0_G_.x() + z_com_ * std::sin(th);
+    cp.cy_m = com0_G_.y() - z_com_ * std::sin(ph);
+    const double vx = z_com_ * std::cos(th) * pitch_rate_radps(est);
+    const double vy = -z_com_ * std::cos(ph) * roll_rate_radps(est);
+    cp.x_m = cp.cx_m + vx / omega_;
+    cp.y_m = cp.cy_m + vy / omega_;
+  }
+  if (use_currents_ && est.push_active && !use_truth_) {
     // The push still acting: its torque for push_horizon_s more, as momentum about the soles.
     const double k = s_.push_horizon_s / (mass_kg_ * z_com_ * omega_);
     cp.x_m += est.sagittal_dir * finite_or_zero(est.sagittal_Nm) * k;
@@ -141,6 +155,7 @@ bool CaptureStep::check(const Estimate& est) {
   cp_ = cp;
   // No step before the standing tilt is known (a second of standing): the capture point is taken
   // against it.
+  if (use_truth_ && truth_.step_now) return ref_s_ >= kRefSettle_s;
   return ref_s_ >= kRefSettle_s && cp.beyond_m > s_.recoverable_m;
 }
 
@@ -303,8 +318,8 @@ StepEvent CaptureStep::update(const Estimate& est, bool start, double dt_s, Join
   } else {
     t_phase_s_ += dt_s;
   }
-  const double th = pitch_tilt_rad(est) - ref_.pitch_rad;
-  const double ph = roll_tilt_rad(est) - ref_.roll_rad;
+  const double th = tilt_pitch(est);
+  const double ph = tilt_roll(est);
   StepEvent ev = started ? StepEvent::kStarted : StepEvent::kNone;
   JointVec scratch = q_d;
   switch (phase_) {
@@ -373,6 +388,13 @@ StepEvent CaptureStep::update(const Estimate& est, bool start, double dt_s, Join
         // The foot is taken where the servos have brought it, not where it was commanded:
         // both feet are on the floor now, and legs commanded further apart than they stand
         // would push one foot off it.
+        if (use_truth_) {
+          // The soles where they are; the ankles' offset from them as at the standing pose
+          // (feet flat, not turned).
+          const Vec3 d0 = (ankle0_G_[swing_] - ankle0_G_[stance_]) - (sole0_G_[swing_] - sole0_G_[stance_]);
+          swing_rel_est_G_.x() = truth_.sole_x_m[swing_] - truth_.sole_x_m[stance_] + d0.x();
+          swing_rel_est_G_.y() = truth_.sole_y_m[swing_] - truth_.sole_y_m[stance_] + d0.y();
+        }
         ankle_G_[swing_] = ankle0_G_[stance_] + swing_rel_est_G_;
         ankle_G_[swing_].z() = swing_start_G_.z() - s_.press_m;
         for (int leg = 0; leg < 2; ++leg) foot_G_[leg] = ankle_G_[leg] + sole_F_;

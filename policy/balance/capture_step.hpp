@@ -64,6 +64,18 @@ const char* to_string(StepPhase p);
 // Events of one update (at most one a cycle).
 enum class StepEvent : uint8_t { kNone = 0, kStarted, kPlaced, kLanded, kLandedTimeout, kDone };
 
+// A body state given from outside in place of the step's own estimate: the simulator's truth, for
+// poise-campaign --step-oracle, which measures what the same planner and swing could catch with a
+// perfect state and no detection delay (docs/policy.md, "The ceiling"). Never set by poised.
+// Ground frame G; the tilt is the pelvis's against its standing tilt (imu_axes.hpp senses).
+struct BodyTruth {
+  double com_x_m = 0, com_y_m = 0;        // the centre of mass over the ground
+  double com_vx_mps = 0, com_vy_mps = 0;  // its velocity
+  double pitch_rad = 0, roll_rad = 0;
+  std::array<double, 2> sole_x_m{}, sole_y_m{};  // the sole centres where they are
+  bool step_now = false;  // step whatever the capture point says (the push has started)
+};
+
 struct CapturePoint {
   double x_m = 0, y_m = 0;    // the capture point in G
   double cx_m = 0, cy_m = 0;  // the centre of mass over the ground in G
@@ -90,6 +102,13 @@ class CaptureStep final {
   // (phase() not idle). q_d comes in with the controller's balancing command, which the stance
   // leg keeps during the swing.
   StepEvent update(const Estimate& est, bool start, double dt_s, JointVec& q_d);
+  // Diagnostics (BodyTruth): from now on check() and update() take the body's state from the last
+  // truth given, and touchdown takes the stepped foot where the truth has it. RT-safe (a copy).
+  void set_truth(const BodyTruth& t) {
+    truth_ = t;
+    use_truth_ = true;
+  }
+  bool uses_truth() const { return use_truth_; }
   // Back to idle after kDone (the controller owns the legs again).
   void release() { phase_ = StepPhase::kIdle; }
 
@@ -171,6 +190,11 @@ class CaptureStep final {
   bool second_step_ = false;  // the return moves the stepped foot (it landed away)
   JointVec q_hold_{};         // the legs' last solved command
   int ik_failures_ = 0;
+  BodyTruth truth_;
+  bool use_truth_ = false;
+  // The body's tilt against standing: the estimate's, or the truth's.
+  double tilt_pitch(const Estimate& est) const;
+  double tilt_roll(const Estimate& est) const;
 };
 
 }  // namespace poise::policy

@@ -33,6 +33,8 @@ class ImuPdController final : public PolicyStage {
   void step(const Estimate& est, const SensorFrame& in, int64_t t_ns, PolicyOutput& out) override;
   const JointLimiter& limiter() const { return limiter_; }
   const CaptureStep* capture_step() const { return step_.get(); }
+  // For diagnostics that give the step a state of their own (CaptureStep::set_truth).
+  CaptureStep* capture_step() { return step_.get(); }
 
  private:
   PolicyJoints pj_;

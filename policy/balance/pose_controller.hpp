@@ -40,6 +40,8 @@ class PoseController final : public PolicyStage {
   bool settling() const { return settling_; }
   const JointVec& approach_point() const { return approach_; }
   const CaptureStep* capture_step() const { return step_.get(); }
+  // For diagnostics that give the step a state of their own (CaptureStep::set_truth).
+  CaptureStep* capture_step() { return step_.get(); }
 
  private:
   void desired(JointVec& q_d) const;

@@ -90,6 +90,46 @@ TEST(CaptureStep, capture_point_is_the_linear_inverted_pendulums_from_the_standi
   EXPECT_LT(with_currents.last_cp().x_m, imu_only - 0.01);
 }
 
+TEST(CaptureStep, a_given_truth_replaces_the_estimate_and_can_decide_at_the_push_start) {
+  // poise-campaign --step-oracle / --step-oracle-onset: the simulator's state drives the step.
+  const auto& s = setup();
+  CaptureStep cs(*s.robot, s.joints, s.cfg.step, 9.5, true);
+  Estimate e = test::quiet();
+  for (int i = 0; i < 1200; ++i) cs.track_standing(e, 0.001);
+  // The estimate says falling backwards; the truth says standing still: the truth wins.
+  e.tilt_pitch_rad = -0.1;
+  e.pitch_rate_radps = -1.0;
+  e.push_active = true;
+  e.sagittal_Nm = 10.0;
+  e.sagittal_dir = -1;
+  ASSERT_TRUE(cs.check(e));
+  EXPECT_FALSE(cs.uses_truth());
+  BodyTruth t;
+  t.com_x_m = -0.01, t.com_y_m = 0.002;
+  cs.set_truth(t);
+  EXPECT_TRUE(cs.uses_truth());
+  EXPECT_FALSE(cs.check(e));
+  EXPECT_DOUBLE_EQ(cs.last_cp().x_m, -0.01);
+  EXPECT_DOUBLE_EQ(cs.last_cp().y_m, 0.002);
+  // ξ = c + v/ω from the truth alone (the push estimate adds nothing to it).
+  t.com_vx_mps = -0.5;
+  t.com_vy_mps = 0.1;
+  cs.set_truth(t);
+  const bool out = cs.check(e);
+  EXPECT_NEAR(cs.last_cp().x_m, -0.01 - 0.5 / cs.omega_radps(), 1e-12);
+  EXPECT_NEAR(cs.last_cp().y_m, 0.002 + 0.1 / cs.omega_radps(), 1e-12);
+  EXPECT_EQ(out, cs.last_cp().beyond_m > s.cfg.step.recoverable_m);
+  EXPECT_LT(cs.last_cp().x_m, cs.support_x_min());
+  // step_now: a step whatever the capture point, once the standing tilt is known.
+  t = BodyTruth{};
+  t.step_now = true;
+  cs.set_truth(t);
+  EXPECT_TRUE(cs.check(test::quiet()));
+  CaptureStep fresh(*s.robot, s.joints, s.cfg.step, 9.5, true);
+  fresh.set_truth(t);
+  EXPECT_FALSE(fresh.check(test::quiet()));  // no standing second yet
+}
+
 struct StepRun {
   std::vector<BalanceState> states;
   std::vector<TransitionReason> reasons;

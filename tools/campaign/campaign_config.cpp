@@ -58,6 +58,7 @@ std::string usage() {
          "                      [--policy FILE] [--series] [--settle-s S] [--trained FILE]\n"
          "                      [--magnitude-controllers hold,...] [--after-push-s S]\n"
          "                      [--step-figure DIR --step-push R1:front:14 [--step-frame-s S]]\n"
+         "                      [--step-oracle | --step-oracle-onset]\n"
          "  Runs seeded simulated pushes (trials spread round-robin over regions x magnitudes)\n"
          "  and quiet-standing trials; writes per-trial rows and summary tables to --json, SVG\n"
          "  plots of one trial per region to --plots, and with --train the classifier and\n"
@@ -74,6 +75,9 @@ std::string usage() {
          "  pushed as --step-push says (region, front|back|left|right, peak N·m; half-sine\n"
          "  0.1 s at 1.5 s, the sweep's push), drawn as DIR/step_<push>.svg (capture point and\n"
          "  soles against time) and DIR/step_<push>_NN.png frames every --step-frame-s (0.05).\n"
+         "  --step-oracle (a diagnostic): every capture step is driven by the simulator's true\n"
+         "  centre of mass, its velocity, the pelvis's tilt and the soles instead of its estimate;\n"
+         "  --step-oracle-onset also decides the step at every push's start.\n"
          "  Under mpirun (mpirun -np N poise-campaign ...) the trials are spread over the\n"
          "  ranks, --threads on each, and rank 0 writes what one process would.\n"
          "\n"
@@ -93,7 +97,8 @@ CampaignConfig load_campaign_config(int argc, char** argv) {
        "--controllers", "--threads", "--plots", "--train", "--sweep", "--sweep-iterations",
        "--sweep-max-Nm", "--policy", "--settle-s", "--trained", "--magnitude-controllers",
        "--after-push-s", "--step-figure", "--step-push", "--step-frame-s"},
-       .switches = {"--no-progress", "--fixed-points", "--series"}});
+       .switches = {"--no-progress", "--fixed-points", "--series", "--step-oracle",
+                    "--step-oracle-onset"}});
   CampaignConfig c;
   if (args.help()) {
     c.help = true;
@@ -158,6 +163,8 @@ CampaignConfig load_campaign_config(int argc, char** argv) {
   c.progress = !args.has("--no-progress");
   c.fixed_points = args.has("--fixed-points");
   c.all_series = args.has("--series");
+  c.step_oracle = args.has("--step-oracle") || args.has("--step-oracle-onset");
+  c.step_oracle_onset = args.has("--step-oracle-onset");
   c.settle_s = args.real("--settle-s", 0.0, 0.0, 600.0);
   c.trained_file = args.str("--trained", "");
   c.json_out = args.str("--json", "");

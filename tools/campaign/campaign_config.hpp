@@ -66,6 +66,14 @@ struct CampaignConfig {
   int step_region = 1;
   double step_from_deg = 0, step_Nm = 0;
   double step_frame_s = 0.05;  // --step-frame-s: one PNG frame every this long
+  // --step-oracle: a diagnostic, not a controller. The capture step of every controller that has
+  // one is given the simulator's true centre of mass, its velocity, the pelvis's tilt and the
+  // soles (CaptureStep::set_truth) instead of its own estimate: what the same planner and swing
+  // can catch with a perfect state and no detection delay.
+  bool step_oracle = false;
+  // --step-oracle-onset (with --step-oracle): the step is also decided at the push's start, for
+  // every push: no detection delay at all.
+  bool step_oracle_onset = false;
 };
 
 // Reads the YAML, then applies the command line (argv). Throws ConfigError.

@@ -112,6 +112,16 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
     const Eigen::Vector3d& s = ctx.model->legs[leg].p_F_sole;
     for (int i = 0; i < 3; ++i) out[i] = p[i] + R[3 * i] * s.x() + R[3 * i + 1] * s.y() + R[3 * i + 2] * s.z();
   };
+  // --step-oracle: the controller's capture step is given the simulator's truth each cycle.
+  policy::CaptureStep* oracle_step = nullptr;
+  if (ctx.campaign.step_oracle) {
+    if (auto* pc = dynamic_cast<policy::PoseController*>(controller.get()))
+      oracle_step = pc->capture_step();
+    else if (auto* ic = dynamic_cast<policy::ImuPdController*>(controller.get()))
+      oracle_step = ic->capture_step();
+  }
+  double o_g0[3] = {0, 0, 0}, o_com_prev[2] = {0, 0}, o_pitch0 = 0, o_roll0 = 0;
+  bool o_seen = false;
   double g0[3] = {0, 0, 0}, com_prev[3] = {0, 0, 0}, com_v[2] = {0, 0}, omega_true = 0;
   bool com_seen = false;
   bool lifted = false;       // the stepping foot left the floor since
@@ -139,6 +149,42 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
         if (dev > peak) peak = dev, peak_x = dx, peak_y = dy;
         if (peak > 0) opposite = std::max(opposite, -(dx * peak_x + dy * peak_y) / peak);
       }
+    }
+    if (oracle_step) {
+      // The truth in the step's ground frame: origin midway between the soles before the push,
+      // the world's axes; the pelvis's tilt against its tilt before the push; the centre of
+      // mass's velocity differenced over one cycle (no filter: no delay beyond half a cycle).
+      double sl[3], sr[3];
+      sole_W(0, sl), sole_W(1, sr);
+      const double* com = robot.data()->subtree_com;
+      const double* qr = robot.data()->qpos + 3;
+      const double zx = 2 * (qr[1] * qr[3] + qr[0] * qr[2]),
+                   zy = 2 * (qr[2] * qr[3] - qr[0] * qr[1]),
+                   zz = 1 - 2 * (qr[1] * qr[1] + qr[2] * qr[2]);
+      const double pitch = std::atan2(zx, zz), roll = -std::asin(std::clamp(zy, -1.0, 1.0));
+      if (t < push_ns || spec.quiet) {
+        for (int i = 0; i < 3; ++i) o_g0[i] = 0.5 * (sl[i] + sr[i]);
+        o_pitch0 = pitch, o_roll0 = roll;
+      }
+      policy::BodyTruth b;
+      b.com_x_m = com[0] - o_g0[0];
+      b.com_y_m = com[1] - o_g0[1];
+      const double dt = 1.0 / ctx.campaign.rate_hz;
+      if (o_seen) {
+        b.com_vx_mps = (com[0] - o_com_prev[0]) / dt;
+        b.com_vy_mps = (com[1] - o_com_prev[1]) / dt;
+      }
+      o_seen = true;
+      o_com_prev[0] = com[0], o_com_prev[1] = com[1];
+      b.pitch_rad = pitch - o_pitch0;
+      b.roll_rad = roll - o_roll0;
+      const double* s2[2] = {sl, sr};
+      for (int leg = 0; leg < 2; ++leg) {
+        b.sole_x_m[leg] = s2[leg][0] - o_g0[0];
+        b.sole_y_m[leg] = s2[leg][1] - o_g0[1];
+      }
+      b.step_now = ctx.campaign.step_oracle_onset && !spec.quiet && t >= push_ns;
+      oracle_step->set_truth(b);
     }
     estimator.step(frame, cmd, t, e_cur);
     imu_detector.step(frame, cmd, t, e_imu);

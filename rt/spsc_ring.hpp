@@ -3,21 +3,31 @@
 //
 // The producer is typically the RT thread (telemetry out) and must never wait: a push into a
 // full ring fails at once and is counted in dropped(). Storage is allocated once in the
-// constructor; push and pop never allocate.
+// constructor; push, peek, release and pop never allocate.
 //
 // Each slot carries a sequence word that says whose turn it is (Vyukov's bounded queue,
 // specialised to one producer and one consumer). Slot i holds position p = i (mod capacity):
 // its sequence is p while it waits for the producer, p + 1 once written, p + capacity once
-// read. So each side looks only at the slot it is about to use, a line it must touch anyway
-// to move the element: there is no shared index line bouncing between the cores on every
-// element, which is what an index-based ring (boost::lockfree::spsc_queue, or a ring with
-// cached indices) pays, and what dominates for small elements (measured against boost:
-// figures in docs/results.md §1.2). The acquire load of the sequence makes the other side's last
-// use of the slot visible; the release store hands the slot over.
+// handed back. So each side looks only at the slot it is about to use, a line it must touch
+// anyway to move the element: there is no shared index line bouncing between the cores on
+// every element, which is what an index-based ring (boost::lockfree::spsc_queue, or a ring
+// with cached indices) pays. The acquire load of the sequence makes the other side's last use
+// of the slot visible; the release store hands the slot over.
 //
-// Each side's position lives on a cache line of its own, as does the drop counter; the
-// counts each side publishes there are read only by size_approx(), off the hot path.
+// The consumer hands slots back in batches (as B-Queue does): release() ends the read of a
+// slot at once, but the sequence stores that give slots back to the producer are made for
+// release_batch() slots together, or as soon as peek() finds the ring empty. Handing back one
+// slot at a time lets the producer, when it is the faster side, write the line right next to
+// the one the consumer is reading, so the two cores pass lines to and fro on every element;
+// a batch keeps the producer a batch behind. A consumer that drains the ring (every consumer
+// in poise does) therefore holds nothing back once it is idle; while it is reading, up to
+// release_batch() - 1 slots it has finished with are not yet free for the producer.
+//
+// Each side's position (and the producer's drop count) lives on cache lines of its own, two
+// lines apart: the adjacent-line prefetcher of x86 cores fetches lines in aligned pairs, so one
+// line of padding is not enough to keep a write by one side off the other side's line.
 
+#include <algorithm>
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -29,12 +39,19 @@
 namespace poise::rt {
 
 inline constexpr std::size_t kCacheLine = 64;
+// What one side writes and the other must not share: the pair of lines the prefetcher moves.
+inline constexpr std::size_t kFalseSharingSpan = 2 * kCacheLine;
 
 template <typename T>
 class SpscRing final {
   static_assert(std::is_trivially_copyable_v<T>, "ring elements are copied as bytes");
 
  public:
+  // Slots handed back together: at most this many, and at most a sixteenth of the capacity,
+  // so that a small ring stays exact (a ring of 16 slots or fewer hands back every slot at
+  // once) and a large one holds back at most 1/16 of its slots.
+  static constexpr std::size_t kMaxReleaseBatch = 16;
+
   // Not RT-safe (allocates). capacity is rounded up to a power of two, at least 2.
   explicit SpscRing(std::size_t capacity) {
     if (capacity < 2) capacity = 2;
@@ -42,6 +59,7 @@ class SpscRing final {
     while (c < capacity) c <<= 1;
     if (c > (std::size_t{1} << 30)) throw std::invalid_argument("SpscRing: capacity too large");
     mask_ = c - 1;
+    release_batch_ = std::clamp<std::size_t>(c / 16, 1, kMaxReleaseBatch);
     slots_.reset(
         static_cast<Slot*>(::operator new[](c * sizeof(Slot), std::align_val_t{kCacheLine})));
     for (std::size_t i = 0; i < c; ++i) {
@@ -55,20 +73,23 @@ class SpscRing final {
   SpscRing& operator=(SpscRing&&) = delete;
 
   std::size_t capacity() const { return mask_ + 1; }
+  // Slots the consumer hands back together (see above): 1 up to kMaxReleaseBatch.
+  std::size_t release_batch() const { return release_batch_; }
 
-  // RT-safe, producer only. False (and one more drop counted) when the ring is full.
+  // RT-safe, wait-free, producer only. False (and one more drop counted) when the slot the
+  // push needs has not been handed back: capacity elements unread, or fewer with read slots
+  // still in the consumer's batch.
   [[nodiscard]] bool try_push(const T& value) {
-    const uint64_t head = producer_.position;
+    const uint64_t head = producer_.position.load(std::memory_order_relaxed);
     Slot& slot = slots_[head & mask_];
-    // Not yet read since the producer's previous lap: full.
     if (slot.seq.load(std::memory_order_acquire) != head) {
-      dropped_.store(dropped_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+      producer_.dropped.store(producer_.dropped.load(std::memory_order_relaxed) + 1,
+                              std::memory_order_relaxed);
       return false;
     }
     slot.value = value;
     slot.seq.store(head + 1, std::memory_order_release);
-    producer_.position = head + 1;
-    producer_.count.store(head + 1, std::memory_order_release);
+    producer_.position.store(head + 1, std::memory_order_release);
     return true;
   }
 
@@ -81,37 +102,53 @@ class SpscRing final {
     return true;
   }
 
-  // Zero-copy consumer: the oldest element in place, or nullptr when the ring is empty. The
-  // element stays the consumer's (the producer cannot overwrite it) until release(); read it
-  // straight from the slot instead of copying it out first. Consumer only, RT-safe.
-  [[nodiscard]] const T* peek() const {
-    const uint64_t tail = consumer_.position;
+  // Zero-copy consumer: the oldest element in place, or nullptr when the ring is empty (and
+  // then every slot already read is handed back to the producer). The element stays the
+  // consumer's (the producer cannot overwrite it) until release(); read it straight from the
+  // slot instead of copying it out first. Consumer only, RT-safe.
+  [[nodiscard]] const T* peek() {
+    const uint64_t tail = consumer_.position.load(std::memory_order_relaxed);
     const Slot& slot = slots_[tail & mask_];
-    if (slot.seq.load(std::memory_order_acquire) != tail + 1) return nullptr;
+    if (slot.seq.load(std::memory_order_acquire) != tail + 1) {
+      hand_back(tail);
+      return nullptr;
+    }
     return &slot.value;
   }
 
-  // Hands the slot peek() returned back to the producer. Only after a peek() that returned
-  // an element, and once per such peek(). Consumer only, RT-safe.
+  // Ends the read of the slot peek() returned; the slot goes back to the producer with its
+  // batch. Only after a peek() that returned an element, and once per such peek(). Consumer
+  // only, RT-safe.
   void release() {
-    const uint64_t tail = consumer_.position;
-    slots_[tail & mask_].seq.store(tail + capacity(), std::memory_order_release);
-    consumer_.position = tail + 1;
-    consumer_.count.store(tail + 1, std::memory_order_release);
+    const uint64_t tail = consumer_.position.load(std::memory_order_relaxed) + 1;
+    consumer_.position.store(tail, std::memory_order_release);
+    if (tail - consumer_.handed_back >= release_batch_) hand_back(tail);
   }
 
   // Either side: pushes refused because the ring was full, since construction.
-  uint64_t dropped() const { return dropped_.load(std::memory_order_relaxed); }
+  uint64_t dropped() const { return producer_.dropped.load(std::memory_order_relaxed); }
 
-  // Either side: the number of queued elements, exact when both sides are idle. Reads the
-  // pops first: pushes only grow, so the result is never negative.
+  // Either side: the number of elements pushed and not yet released, exact when both sides
+  // are idle. Reads the consumer's position first: positions only grow, so the result is
+  // never negative.
   std::size_t size_approx() const {
-    const uint64_t popped = consumer_.count.load(std::memory_order_acquire);
-    const uint64_t pushed = producer_.count.load(std::memory_order_acquire);
+    const uint64_t popped = consumer_.position.load(std::memory_order_acquire);
+    const uint64_t pushed = producer_.position.load(std::memory_order_acquire);
     return static_cast<std::size_t>(pushed - popped);
   }
 
  private:
+  // Gives the slots of positions [handed_back, tail) back to the producer. Every read of them
+  // is done: each slot's release store publishes the end of its read to the producer's
+  // acquire load of that slot's sequence.
+  void hand_back(uint64_t tail) {
+    const uint64_t lap = capacity();
+    for (uint64_t p = consumer_.handed_back; p != tail; ++p) {
+      slots_[p & mask_].seq.store(p + lap, std::memory_order_release);
+    }
+    consumer_.handed_back = tail;
+  }
+
   // A large element is moved line by line; starting its slot on a line of its own keeps the
   // producer, writing the next slot, off the line the consumer is still reading. A small one
   // is left packed: padding it to a line would multiply the lines moved per element.
@@ -124,19 +161,24 @@ class SpscRing final {
   struct AlignedDelete {
     void operator()(Slot* p) const { ::operator delete[](p, std::align_val_t{kCacheLine}); }
   };
-  // One side's private position and the count it publishes for size_approx(); a line each.
-  struct alignas(kCacheLine) Side {
-    uint64_t position = 0;
-    std::atomic<uint64_t> count{0};
+  // Written by the producer only; position is read by size_approx(), dropped by dropped().
+  struct alignas(kFalseSharingSpan) Producer {
+    std::atomic<uint64_t> position{0};  // next position to write
+    std::atomic<uint64_t> dropped{0};
+  };
+  // Written by the consumer only; position is read by size_approx().
+  struct alignas(kFalseSharingSpan) Consumer {
+    std::atomic<uint64_t> position{0};  // next position to read
+    uint64_t handed_back = 0;           // positions below it are the producer's again
   };
 
-  // Read-only after construction, read by both sides: a line of its own, never invalidated.
-  alignas(kCacheLine) std::size_t mask_ = 0;
+  // Read-only after construction, read by both sides: lines of their own, never invalidated.
+  alignas(kFalseSharingSpan) std::size_t mask_ = 0;
+  std::size_t release_batch_ = 1;
   std::unique_ptr<Slot[], AlignedDelete> slots_;
-  Side producer_;  // head: next position to write
-  Side consumer_;  // tail: next position to read
-  alignas(kCacheLine) std::atomic<uint64_t> dropped_{0};
-  char pad_[kCacheLine - sizeof(std::atomic<uint64_t>)]{};  // keep neighbours off our line
+  Producer producer_;
+  Consumer consumer_;
+  char pad_[kFalseSharingSpan]{};  // keep a neighbour's writes off the consumer's pair of lines
 };
 
 }  // namespace poise::rt

@@ -1,9 +1,9 @@
-#include "rt/spsc_ring.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cstdint>
 #include <thread>
+
+#include "rt/spsc_ring.hpp"
 
 namespace poise::rt {
 namespace {
@@ -70,6 +70,81 @@ TEST(SpscRing, many_laps_keep_order_size_and_drops_exact) {
   }
   EXPECT_EQ(r.dropped(), drops);
   EXPECT_GT(next_out, 4000u);  // many laps really happened
+}
+
+TEST(SpscRing, release_batch_is_a_sixteenth_of_the_capacity_up_to_its_maximum) {
+  EXPECT_EQ(SpscRing<int>(16).release_batch(), 1u);
+  EXPECT_EQ(SpscRing<int>(64).release_batch(), 4u);
+  EXPECT_EQ(SpscRing<int>(1024).release_batch(), SpscRing<int>::kMaxReleaseBatch);
+  EXPECT_EQ(SpscRing<int>(1 << 16).release_batch(), SpscRing<int>::kMaxReleaseBatch);
+}
+
+// Read slots go back to the producer a batch at a time, or all at once when peek() finds the
+// ring empty; until then a push that needs one is refused and counted as a drop.
+TEST(SpscRing, read_slots_go_back_in_batches_or_when_the_consumer_finds_the_ring_empty) {
+  SpscRing<int> r(64);
+  const int batch = static_cast<int>(r.release_batch());
+  ASSERT_EQ(batch, 4);
+  for (int i = 0; i < 64; ++i) ASSERT_TRUE(r.try_push(i));
+  int v = -1;
+  for (int i = 0; i < batch - 1; ++i) {
+    ASSERT_TRUE(r.try_pop(v));
+    EXPECT_EQ(v, i);
+  }
+  EXPECT_EQ(r.size_approx(), 64u - 3u);  // read is read, handed back or not
+  EXPECT_FALSE(r.try_push(100));         // three slots read, none handed back yet
+  EXPECT_EQ(r.dropped(), 1u);
+  ASSERT_TRUE(r.try_pop(v));  // the fourth release hands back the batch of four
+  EXPECT_EQ(v, 3);
+  for (int i = 0; i < batch; ++i) EXPECT_TRUE(r.try_push(64 + i));
+  EXPECT_FALSE(r.try_push(101));
+  EXPECT_EQ(r.dropped(), 2u);
+  // Drain: every element in order, and the empty peek at the end hands back the rest.
+  for (int i = batch; i < 64 + batch; ++i) {
+    ASSERT_TRUE(r.try_pop(v));
+    ASSERT_EQ(v, i);
+  }
+  EXPECT_EQ(r.peek(), nullptr);
+  for (int i = 0; i < 64; ++i) EXPECT_TRUE(r.try_push(i)) << i;
+  EXPECT_FALSE(r.try_push(102));
+  EXPECT_EQ(r.dropped(), 3u);
+}
+
+// Many laps round a ring that hands back in batches, against a model of the batch rule: a
+// push succeeds exactly while pushed - handed_back < capacity, where handed_back catches up
+// with the reads every release_batch() reads and whenever a pop finds the ring empty.
+TEST(SpscRing, many_laps_with_batched_hand_back_match_the_model_exactly) {
+  SpscRing<uint64_t> r(64);
+  const uint64_t cap = r.capacity(), batch = r.release_batch();
+  ASSERT_GT(batch, 1u);
+  uint64_t next_in = 0, next_out = 0, handed = 0, drops = 0;
+  for (int step = 0; step < 20000; ++step) {
+    const int pushes = (step * 13) % 23;  // 0..22: sometimes more than fit
+    const int pops = (step * 7) % 19;     // 0..18
+    for (int k = 0; k < pushes; ++k) {
+      if (next_in - handed < cap) {
+        ASSERT_TRUE(r.try_push(next_in++)) << "step " << step;
+      } else {
+        ASSERT_FALSE(r.try_push(12345)) << "step " << step;
+        ++drops;
+      }
+    }
+    for (int k = 0; k < pops; ++k) {
+      uint64_t v = 0;
+      if (next_out < next_in) {
+        ASSERT_TRUE(r.try_pop(v));
+        ASSERT_EQ(v, next_out++);
+        if (next_out - handed >= batch) handed = next_out;
+      } else {
+        ASSERT_FALSE(r.try_pop(v));
+        handed = next_out;
+      }
+    }
+    ASSERT_EQ(r.size_approx(), next_in - next_out);
+  }
+  EXPECT_EQ(r.dropped(), drops);
+  EXPECT_GT(drops, 1000u);         // full often
+  EXPECT_GT(next_out, 100 * cap);  // many laps really happened
 }
 
 // Two threads, small ring so that it is full and empty often: every element that was pushed
@@ -173,6 +248,26 @@ TEST(SpscRing, a_peeked_slot_is_not_overwritten_before_release) {
   EXPECT_EQ(v, 11);
   ASSERT_TRUE(r.try_pop(v));
   EXPECT_EQ(v, 12);
+}
+
+// The same in a ring that hands back in batches: a slot read and released is still not
+// overwritten before its batch goes back, and the one peeked never is.
+TEST(SpscRing, a_peeked_slot_in_a_batching_ring_is_not_overwritten_before_release) {
+  SpscRing<int> r(64);
+  for (int i = 0; i < 64; ++i) ASSERT_TRUE(r.try_push(i));
+  int v = 0;
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(r.try_pop(v));
+  const int* p = r.peek();
+  ASSERT_NE(p, nullptr);
+  EXPECT_EQ(*p, 3);
+  EXPECT_FALSE(r.try_push(99));
+  EXPECT_EQ(*p, 3);
+  r.release();  // the batch of four goes back
+  for (int i = 0; i < 4; ++i) EXPECT_TRUE(r.try_push(64 + i));
+  EXPECT_FALSE(r.try_push(99));
+  p = r.peek();
+  ASSERT_NE(p, nullptr);
+  EXPECT_EQ(*p, 4);
 }
 
 // Two threads, the consumer reading every element in its slot (peek) and handing it back

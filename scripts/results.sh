@@ -170,8 +170,8 @@ if command -v cyclictest > /dev/null; then
   step timing "poise-timing against cyclictest" -- python3 tools/timing/compare_cyclictest.py \
     --seconds "$TIMING_S" --rounds "$TIMING_ROUNDS" --bin "$BIN" --json "$WORK/timing.json"
 fi
-RING_CMD=("$BIN/poise-bench" --benchmark_filter=throughput --benchmark_repetitions="$RING_REPS"
-  --benchmark_report_aggregates_only=true --benchmark_min_time="$BENCH_MIN_TIME"
+RING_CMD=("$BIN/poise-bench" --benchmark_filter=rings_paired --benchmark_repetitions="$RING_REPS"
+  --benchmark_report_aggregates_only=true
   --benchmark_format=json --benchmark_out="$WORK/rings.json")
 if chrt -f 50 true 2> /dev/null; then
   step rings "rings against a cached-index ring and boost::lockfree, SCHED_FIFO 50" -- \
@@ -182,7 +182,7 @@ else
 fi
 
 # --- every hot path ----------------------------------------------------------------------------
-step bench "poise-bench, every benchmark" -- "$BIN/poise-bench" --benchmark_filter='-throughput' \
+step bench "poise-bench, every benchmark" -- "$BIN/poise-bench" --benchmark_filter='-throughput|rings_paired' \
   --benchmark_min_time="$BENCH_MIN_TIME" --benchmark_format=json --benchmark_out="$WORK/bench.json"
 
 # --- the robot model ---------------------------------------------------------------------------
@@ -528,42 +528,41 @@ stamp("timing")
 
 w("### 1.2 Rings: poise's against a cached-index ring and boost::lockfree::spsc_queue")
 w("")
-w("Items per second through 1024 slots, producer on CPU 1, consumer on CPU 0, median of the "
-  "repetitions. *poise*: `rt/spsc_ring.hpp` with its copying `try_pop`; *peek*: the same ring "
-  "read in place (`peek` / `release`); *cached index*: the design of rigtorp/SPSCQueue, written "
-  "in the benchmark; *boost*: `boost::lockfree::spsc_queue`. Goals: poise ≥ 1.0× the cached-"
-  "index ring and ≥ 1.5× boost at every size.")
+w("Items per second through 1024 slots, producer on CPU 1, consumer on CPU 0 "
+  "(`rings_paired`, docs/realtime.md): every queue moves 2 Mi elements once per round, in an "
+  "order rotated round by round, and a ratio is poise's rate over the other's in the same "
+  "round; medians over the rounds and the repetitions, lo–hi the lowest and highest round "
+  "(median over the repetitions). *poise*: `rt/spsc_ring.hpp` with its copying `try_pop`; "
+  "*peek*: the same ring read in place (`peek` / `release`); *cached*: the design of "
+  "rigtorp/SPSCQueue, written in the benchmark; *boost*: `boost::lockfree::spsc_queue`. "
+  "Goals: poise ≥ 1.0× the cached-index ring and ≥ 1.5× boost at every size.")
 w("")
 rb = load("rings.json")
 if rb:
-    med = {}
-    for b in rb.get("benchmarks", []):
-        if b.get("aggregate_name", "median") != "median" and b.get("run_type") == "aggregate":
-            continue
-        name = b.get("run_name", b["name"]).split("/repeats")[0]
-        if "items_per_second" in b:
-            med[name] = b["items_per_second"]
-    kinds = (("poise_spsc_ring_peek", "peek"), ("poise_spsc_ring", "poise"),
-             ("cached_index_ring", "cached"), ("boost_spsc_queue", "boost"))
     rows = {}
-    for name, v in med.items():
-        kind = next((k for prefix, k in kinds if name.startswith(prefix + "_throughput")), None)
-        sz = re.search(r"/(\d+)B", name)
-        if kind and sz:
-            rows.setdefault(sz.group(1), {})[kind] = v
+    for b in rb.get("benchmarks", []):
+        sz = re.search(r"rings_paired/(\d+)B", b.get("run_name", b["name"]))
+        if not sz or "poise_M" not in b:
+            continue
+        # The median aggregate when there were repetitions, else the one run.
+        if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
+            continue
+        if b.get("run_type") != "aggregate" and sz.group(1) in rows:
+            continue
+        rows[sz.group(1)] = b
     if rows:
-        w("| element (bytes) | poise | peek | cached index | boost | poise ÷ cached | poise ÷ boost |")
+        w("| element (bytes) | poise | peek | cached | boost | poise ÷ cached (lo–hi) | "
+          "poise ÷ boost (lo–hi) |")
         w("|---|---|---|---|---|---|---|")
         for sz in sorted(rows, key=int):
             r = rows[sz]
-            cell = lambda k: f"{r[k] / 1e6:.1f} M" if r.get(k) else "—"
-            ratio = lambda k: f"{r['poise'] / r[k]:.2f}" if r.get("poise") and r.get(k) else "—"
-            w(f"| {sz} | {cell('poise')} | {cell('peek')} | {cell('cached')} | {cell('boost')} | "
-              f"{ratio('cached')} | {ratio('boost')} |")
+            cell = lambda k: f"{r[k]:.1f} M" if r.get(k) else "—"
+            ratio = lambda k: f"{r[k]:.2f} ({r[k + '_lo']:.2f}–{r[k + '_hi']:.2f})"
+            w(f"| {sz} | {cell('poise_M')} | {cell('peek_M')} | {cell('cached_M')} | "
+              f"{cell('boost_M')} | {ratio('x_cached')} | {ratio('x_boost')} |")
         w("")
     else:
-        for name, v in sorted(med.items()):
-            w(f"- `{name}`: {v / 1e6:.1f} M items/s")
+        w("Not measured (no rings_paired result).")
         w("")
 stamp("rings")
 

@@ -10,6 +10,11 @@ if(TARGET poised)
               $<TARGET_FILE:poised> ${PROJECT_SOURCE_DIR}/config/tigerbot.yaml)
     set_tests_properties(poised.${name} PROPERTIES TIMEOUT 300)
   endforeach()
+  # scripts/soak.sh's rank test of overruns near a monitor's kill: exact, calibrated, able to fail.
+  add_test(NAME soak.rank_test_is_calibrated
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_soak_rank.py
+            ${PROJECT_SOURCE_DIR}/scripts/soak.sh)
+  set_tests_properties(soak.rank_test_is_calibrated PROPERTIES TIMEOUT 120)
   # The hardware link made visible: poised --driver hw against poise-emu with a tenth of the
   # board's frames garbled; every counter in the report, link health on stderr.
   if(TARGET poise-emu AND TARGET poise_hw_robot)

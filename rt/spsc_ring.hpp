@@ -14,14 +14,15 @@
 // with cached indices) pays. The acquire load of the sequence makes the other side's last use
 // of the slot visible; the release store hands the slot over.
 //
-// The consumer hands slots back in batches (as B-Queue does): release() ends the read of a
-// slot at once, but the sequence stores that give slots back to the producer are made for
-// release_batch() slots together, or as soon as peek() finds the ring empty. Handing back one
-// slot at a time lets the producer, when it is the faster side, write the line right next to
-// the one the consumer is reading, so the two cores pass lines to and fro on every element;
-// a batch keeps the producer a batch behind. A consumer that drains the ring (every consumer
-// in poise does) therefore holds nothing back once it is idle; while it is reading, up to
-// release_batch() - 1 slots it has finished with are not yet free for the producer.
+// Where a cache line holds several slots (elements up to 24 B), the consumer hands slots back
+// in batches (as B-Queue does): release() ends the read of a slot at once, but the sequence
+// stores that give slots back to the producer are made for release_batch() slots together,
+// or as soon as peek() finds the ring empty. Handing back one slot at a time there lets the
+// producer write the line the consumer is still reading the next slots of, so the line goes
+// to and fro between the cores for every slot in it. A consumer that drains the ring (every
+// consumer in poise does) holds nothing back once it is idle; while it is reading, up to
+// release_batch() - 1 slots it has finished with are not yet free for the producer. Larger
+// slots are handed back one by one, at release().
 //
 // Each side's position (and the producer's drop count) lives on cache lines of its own, two
 // lines apart: the adjacent-line prefetcher of x86 cores fetches lines in aligned pairs, so one
@@ -46,11 +47,25 @@ template <typename T>
 class SpscRing final {
   static_assert(std::is_trivially_copyable_v<T>, "ring elements are copied as bytes");
 
+  // A large element is moved line by line; starting its slot on a line of its own keeps the
+  // producer, writing the next slot, off the line the consumer is still reading. A small one
+  // is left packed: padding it to a line would multiply the lines moved per element.
+  static constexpr std::size_t kSlotAlign =
+      sizeof(T) >= 4 * kCacheLine ? kCacheLine : alignof(std::atomic<uint64_t>);
+  struct alignas(kSlotAlign) Slot {
+    std::atomic<uint64_t> seq;  // 64-bit: never wraps in practice
+    T value;
+  };
+
  public:
   // Slots handed back together: at most this many, and at most a sixteenth of the capacity,
   // so that a small ring stays exact (a ring of 16 slots or fewer hands back every slot at
-  // once) and a large one holds back at most 1/16 of its slots.
-  static constexpr std::size_t kMaxReleaseBatch = 16;
+  // once) and a large one holds back at most 1/16 of its slots. Only slots of at most half a
+  // line are handed back in batches: there a line holds several slots, and handing them back
+  // one by one passes the line to the producer and back for each. A larger slot is handed back
+  // as soon as it is read, while the consumer still holds its line; delaying that was
+  // measured slower for 64 B elements (docs/realtime.md).
+  static constexpr std::size_t kMaxReleaseBatch = 2 * sizeof(Slot) <= kCacheLine ? 16 : 1;
 
   // Not RT-safe (allocates). capacity is rounded up to a power of two, at least 2.
   explicit SpscRing(std::size_t capacity) {
@@ -149,15 +164,6 @@ class SpscRing final {
     consumer_.handed_back = tail;
   }
 
-  // A large element is moved line by line; starting its slot on a line of its own keeps the
-  // producer, writing the next slot, off the line the consumer is still reading. A small one
-  // is left packed: padding it to a line would multiply the lines moved per element.
-  static constexpr std::size_t kSlotAlign =
-      sizeof(T) >= 4 * kCacheLine ? kCacheLine : alignof(std::atomic<uint64_t>);
-  struct alignas(kSlotAlign) Slot {
-    std::atomic<uint64_t> seq;  // 64-bit: never wraps in practice
-    T value;
-  };
   struct AlignedDelete {
     void operator()(Slot* p) const { ::operator delete[](p, std::align_val_t{kCacheLine}); }
   };

@@ -14,6 +14,12 @@ struct Element {
   double payload[6];
 };
 
+// Small enough that a line holds two slots: handed back in batches.
+struct SmallElement {
+  uint64_t seq;
+  uint64_t check;
+};
+
 uint64_t check_of(uint64_t seq) { return seq * 0x9E3779B97F4A7C15ull ^ 0xD1B54A32D192ED03ull; }
 
 TEST(SpscRing, rounds_capacity_up_to_a_power_of_two) {
@@ -77,6 +83,9 @@ TEST(SpscRing, release_batch_is_a_sixteenth_of_the_capacity_up_to_its_maximum) {
   EXPECT_EQ(SpscRing<int>(64).release_batch(), 4u);
   EXPECT_EQ(SpscRing<int>(1024).release_batch(), SpscRing<int>::kMaxReleaseBatch);
   EXPECT_EQ(SpscRing<int>(1 << 16).release_batch(), SpscRing<int>::kMaxReleaseBatch);
+  EXPECT_EQ(SpscRing<int>::kMaxReleaseBatch, 16u);
+  EXPECT_EQ(SpscRing<SmallElement>::kMaxReleaseBatch, 16u);  // 24 B slots: two in a line
+  EXPECT_EQ(SpscRing<Element>(1024).release_batch(), 1u);    // 72 B slots: one at a time
 }
 
 // Read slots go back to the producer a batch at a time, or all at once when peek() finds the
@@ -212,6 +221,31 @@ TEST(SpscRing, two_threads_lossless_with_retry_checks_every_element) {
   EXPECT_EQ(expected, kCount);
 }
 
+// The same with elements whose slots are handed back in batches of 16 (and whenever the
+// consumer finds the ring empty): the producer must never write a slot the consumer has not
+// handed back. Run under ThreadSanitizer by scripts/test.sh.
+TEST(SpscRing, two_threads_small_elements_handed_back_in_batches_arrive_intact) {
+  constexpr uint64_t kCount = 1'000'000;
+  SpscRing<SmallElement> ring(1024);
+  ASSERT_EQ(ring.release_batch(), 16u);
+  std::thread producer([&] {
+    for (uint64_t s = 0; s < kCount; ++s) {
+      while (!ring.try_push(SmallElement{s, check_of(s)})) std::this_thread::yield();
+    }
+  });
+  uint64_t expected = 0, bad = 0;
+  SmallElement e{};
+  while (expected < kCount) {
+    if (ring.try_pop(e)) {
+      if (e.seq != expected || e.check != check_of(e.seq)) ++bad;
+      ++expected;
+    }
+  }
+  producer.join();
+  EXPECT_EQ(bad, 0u);
+  EXPECT_EQ(expected, kCount);
+}
+
 TEST(SpscRing, peek_shows_the_oldest_element_in_place_until_release) {
   SpscRing<int> r(4);
   EXPECT_EQ(r.peek(), nullptr);
@@ -300,6 +334,39 @@ TEST(SpscRing, two_threads_peek_release_reads_every_element_intact_in_place) {
     }
     // Read again after the checks: had the producer been let into the slot, this would differ.
     if (e->seq != expected) ++bad;
+    ring.release();
+    ++expected;
+  }
+  producer.join();
+  EXPECT_EQ(bad, 0u);
+  EXPECT_EQ(ring.peek(), nullptr);
+  EXPECT_EQ(ring.dropped(), refused);
+}
+
+// Reading in place with batched hand-back, on a ring small enough (64 slots, batches of 4)
+// that the producer waits on the consumer's batches all the time. Run under ThreadSanitizer.
+TEST(SpscRing, two_threads_small_elements_peek_release_in_batches_read_in_place) {
+  constexpr uint64_t kCount = 200'000;
+  SpscRing<SmallElement> ring(64);
+  ASSERT_EQ(ring.release_batch(), 4u);
+  uint64_t refused = 0;
+  std::thread producer([&] {
+    for (uint64_t s = 0; s < kCount; ++s) {
+      while (!ring.try_push(SmallElement{s, check_of(s)})) {
+        ++refused;
+        std::this_thread::yield();
+      }
+    }
+  });
+  uint64_t expected = 0, bad = 0;
+  while (expected < kCount) {
+    const SmallElement* e = ring.peek();
+    if (e == nullptr) {
+      std::this_thread::yield();
+      continue;
+    }
+    if (e->seq != expected || e->check != check_of(e->seq)) ++bad;
+    if (e->seq != expected) ++bad;  // read again: the producer must not have been let in
     ring.release();
     ++expected;
   }

@@ -33,7 +33,10 @@ health:                         # what a sensor can hide (rt/sensor_health.hpp, 
   limp_min_load_A: 0.06         # only channels standing this far over their idle draw are judged
   limp_idle_margin_A: 0.012     # within this of the idle draw a channel is at idle (4 counts)
   limp_partner_rise_A: 0.03     # ... while the other leg's same joint carries this much more
-  limp_hold_s: 0.2              # both, this long: the servo is limp
+  limp_hold_s: 0.6              # at idle this long, the partner loaded in ...
+  limp_partner_share: 0.5       # ... this share of its frames at least: the servo is limp
+  limp_gap_s: 0.02              # (a break this short does not end the spell)
+  limp_model_load_A: 0.03       # ... and the model's gravity torque on the joint asks this much
   noise_window: 8               # noise: RMS of the second differences over the last 8 frames ...
   current_noise_counts: 16.0    # ... of the current channels beyond 16 counts (pushes: <= 7) ...
   gyro_noise_radps: 0.25        # ... or of the gyro's axes beyond 0.25 rad/s (pushes: <= 0.03)

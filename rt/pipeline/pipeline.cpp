@@ -41,8 +41,12 @@ void Pipeline::step(const CycleInfo& cycle, bool overran, CycleRecord& out) {
     driver_faults_ |= out.in.fault;
   }
   // The record keeps what the driver read; the estimator and the policy see it checked.
-  out.health = health_.step(out.in, t, checked_);
+  // The model's torque per joint is the estimator's of the cycle before (it runs after).
+  out.health = health_.step(out.in, std::span<const double>(tau_model_Nm_.data(), n_tau_model_),
+                            t, checked_);
   estimator_->step(checked_, last_cmd_, t, out.est);
+  n_tau_model_ = out.est.n_joints;
+  tau_model_Nm_ = out.est.tau_gravity_Nm;
   policy_->step(out.est, checked_, t, out.pol);
 
   out.safe_reasons = safety_.step(t, out.est, out.pol, overran, out.in.fault != 0, out.health);

@@ -58,6 +58,8 @@ class Pipeline final {
   SensorFrame checked_;  // the frame as the estimator sees it (SensorHealth's flags added)
   OutputLimiter limiter_;
   JointCommand last_cmd_;
+  std::array<double, kMaxJoints> tau_model_Nm_{};  // the last estimate's gravity torque
+  std::size_t n_tau_model_ = 0;                    // its joints (0: none yet)
   double dt_s_ = 0.001;
   uint32_t driver_faults_ = 0;
   int64_t first_fault_ns_ = -1;

@@ -33,7 +33,8 @@ void SensorHealth::init(const HealthConfig& config, const HealthChannels& channe
   idle_since_ns_.fill(-1);
 }
 
-uint32_t SensorHealth::step(const SensorFrame& in, int64_t t_ns, SensorFrame& checked) {
+uint32_t SensorHealth::step(const SensorFrame& in, std::span<const double> tau_model_Nm,
+                            int64_t t_ns, SensorFrame& checked) {
   checked = in;
   uint32_t bits = 0;
   const int n = in.current.n_channels < ch_.n_channels ? in.current.n_channels : ch_.n_channels;
@@ -154,6 +155,7 @@ uint32_t SensorHealth::step(const SensorFrame& in, int64_t t_ns, SensorFrame& ch
     t_start_ns_ = t_ns;
   }
   limp_channel_ = -1;
+  limp_spell_s_ = 0;
   if (usable_current && (checked.current.flags & (kSampleStale | kSampleCorrupt)) == 0 && n > 0) {
     if (!learned_) {
       for (int k = 0; k < n; ++k) load_sum_[static_cast<std::size_t>(k)] += c.counts[static_cast<std::size_t>(k)];
@@ -165,6 +167,7 @@ uint32_t SensorHealth::step(const SensorFrame& in, int64_t t_ns, SensorFrame& ch
       }
     } else {
       const auto hold_ns = static_cast<int64_t>(cfg_.limp_hold_s * 1e9);
+      const auto gap_ns = static_cast<int64_t>(cfg_.limp_gap_s * 1e9);
       for (int k = 0; k < n; ++k) {
         const auto kk = static_cast<std::size_t>(k);
         const int p = ch_.partner[kk];
@@ -178,13 +181,31 @@ uint32_t SensorHealth::step(const SensorFrame& in, int64_t t_ns, SensorFrame& ch
                              cfg_.limp_idle_margin_A * per_A;
         const bool partner_loaded = static_cast<double>(c.counts[pp]) - baseline_[pp] >=
                                     cfg_.limp_partner_rise_A * ch_.counts_per_A[pp];
-        if (!(at_idle && partner_loaded)) {
+        const int j = ch_.joint[kk];
+        const double model_A = j >= 0 && static_cast<std::size_t>(j) < tau_model_Nm.size() &&
+                                       ch_.Nm_per_A[kk] > 0
+                                   ? std::abs(tau_model_Nm[static_cast<std::size_t>(j)]) / ch_.Nm_per_A[kk]
+                                   : 0.0;
+        const bool model_loaded = model_A >= cfg_.limp_model_load_A;
+        if (at_idle && model_loaded) {
+          // A spell goes on across a break no longer than limp_gap_s (a count of noise above the
+          // margin). The partner need not carry the load throughout: the body's sway after a
+          // push moves it off the partner for a while (0.15 s under a limp hip), never off a
+          // limp servo.
+          if (idle_since_ns_[kk] < 0 || t_ns - idle_last_ns_[kk] > gap_ns) {
+            idle_since_ns_[kk] = t_ns;
+            spell_frames_[kk] = spell_partner_frames_[kk] = 0;
+          }
+          idle_last_ns_[kk] = t_ns;
+          ++spell_frames_[kk];
+          if (partner_loaded) ++spell_partner_frames_[kk];
+          if (spell_partner_frames_[kk] >= cfg_.limp_partner_share * spell_frames_[kk]) {
+            const double spell_s = static_cast<double>(t_ns - idle_since_ns_[kk]) * 1e-9;
+            if (spell_s > limp_spell_s_) limp_spell_s_ = spell_s;
+            if (t_ns - idle_since_ns_[kk] >= hold_ns && limp_channel_ < 0) limp_channel_ = k;
+          }
+        } else if (idle_since_ns_[kk] >= 0 && t_ns - idle_last_ns_[kk] > gap_ns) {
           idle_since_ns_[kk] = -1;
-        } else if (idle_since_ns_[kk] < 0) {
-          idle_since_ns_[kk] = t_ns;
-        }
-        if (idle_since_ns_[kk] >= 0 && t_ns - idle_since_ns_[kk] >= hold_ns && limp_channel_ < 0) {
-          limp_channel_ = k;
         }
       }
       if (limp_channel_ >= 0) bits |= kHealthServoLimp;

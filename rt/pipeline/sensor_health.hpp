@@ -11,8 +11,14 @@
 //
 // Why idle and a loaded partner mean limp: a joint that stops carrying its share passes it to
 // the same joint of the other leg (the model's symmetric stance), and a push that unloads one
-// leg's joint does so for a fraction of a second (docs/faults.md gives the longest such idle
-// run measured under pushes), a limp servo for good.
+// leg's joint does so for a fraction of a second, a limp servo for good. The hold is what tells
+// them apart: on healthy pushes the model's static gravity torque on the unloaded joint is as
+// large as on a limp one (the push's own force and the legs' squeeze carry the joint, which a
+// static model cannot see), so the model only rules out the joints it says carry nothing
+// (a leg the lever rule puts off the floor). The partner need carry the load in only a share of
+// the spell: after a push the body's sway takes it off the partner for a while, never off a limp
+// servo. docs/faults.md gives the longest idle spell measured under pushes and the model's
+// torques on both.
 //
 // Why repeats mean frozen: the ADC's noise (about half a count on every channel, the sim YAML's
 // adc_noise_V and the board's) never gives the same counts on every channel off the rails for
@@ -33,6 +39,7 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 
 #include "drivers/io/sensor_frame.hpp"
 
@@ -55,7 +62,10 @@ struct HealthConfig {
   double limp_min_load_A = 0.06;      // only a channel standing this far over idle is judged
   double limp_idle_margin_A = 0.012;  // within this of its idle draw a channel is "at idle"
   double limp_partner_rise_A = 0.03;  // the other leg's same joint has taken on this much more
-  double limp_hold_s = 0.2;           // at idle (partner loaded) this long: limp
+  double limp_hold_s = 0.6;           // at idle this long, the partner loaded in ...
+  double limp_partner_share = 0.5;    // ... this share of those frames at least: limp
+  double limp_gap_s = 0.02;           // a break this short does not end the spell
+  double limp_model_load_A = 0.03;    // ... while the model's torque on the joint asks this much
   int noise_window = 8;               // new frames (samples) the second differences are taken over
   double current_noise_counts = 16.0;  // their RMS over the channels beyond this: noisy [counts]
   double gyro_noise_radps = 0.25;      // the gyro's three axes, beyond this: noisy [rad/s]
@@ -70,6 +80,8 @@ struct HealthChannels {
   std::array<double, kMaxCurrentChannels> idle_counts{};
   std::array<double, kMaxCurrentChannels> counts_per_A{};
   std::array<int, kMaxCurrentChannels> partner{};
+  std::array<int, kMaxCurrentChannels> joint{};  // the joint its servo drives (robot order), -1: none
+  std::array<double, kMaxCurrentChannels> Nm_per_A{};  // the servo's torque constant
   int max_counts = 1023;
 };
 
@@ -77,8 +89,12 @@ class SensorHealth final {
  public:
   void init(const HealthConfig& config, const HealthChannels& channels);
 
-  // RT-safe. checked: in, with what this found flagged. Returns HealthBits.
-  uint32_t step(const SensorFrame& in, int64_t t_ns, SensorFrame& checked);
+  // RT-safe. checked: in, with what this found flagged. Returns HealthBits. tau_model_Nm: what
+  // the robot model says each joint's servo carries now, in the robot description's joint order
+  // (the estimator's gravity torque of the cycle before, Estimate::tau_gravity_Nm); empty: no
+  // model, and then no channel is judged limp.
+  uint32_t step(const SensorFrame& in, std::span<const double> tau_model_Nm, int64_t t_ns,
+                SensorFrame& checked);
 
   int limp_channel() const { return limp_channel_; }  // the first limp channel, -1: none
   // The noise tests' statistics at the last step, as a fraction of their bounds (1: noisy), and
@@ -87,6 +103,10 @@ class SensorHealth final {
   double imu_noise() const { return imu_noise_.level; }
   double current_noise_peak() const { return current_noise_.peak; }
   double imu_noise_peak() const { return imu_noise_.peak; }
+  // The limp test's statistic at the last step: the longest spell going on, in seconds, of any
+  // channel at idle with its partner loaded in limp_partner_share of its frames (limp at
+  // limp_hold_s): what a healthy run's margin is. 0: none.
+  double limp_spell_s() const { return limp_spell_s_; }
 
  private:
   // The mean square of the second differences over the last `window` frames: a ring of each
@@ -136,7 +156,10 @@ class SensorHealth final {
   int learn_n_ = 0;
   std::array<double, kMaxCurrentChannels> load_sum_{}, baseline_{};
   std::array<int64_t, kMaxCurrentChannels> idle_since_ns_{};  // -1: not at idle
+  std::array<int64_t, kMaxCurrentChannels> idle_last_ns_{};   // the spell's last idle frame
+  std::array<int32_t, kMaxCurrentChannels> spell_frames_{}, spell_partner_frames_{};
   int limp_channel_ = -1;
+  double limp_spell_s_ = 0;
 };
 
 }  // namespace poise::rt

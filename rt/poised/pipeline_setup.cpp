@@ -28,6 +28,8 @@ rt::HealthChannels health_channels(const model::RobotModel& model, const est::Es
     ch.idle_counts[static_cast<std::size_t>(c)] =
         cal.idle_A * per_A + cal.offset_counts - 0.5;
     ch.counts_per_A[static_cast<std::size_t>(c)] = per_A;
+    ch.joint[static_cast<std::size_t>(c)] = ecfg.channel_joint[static_cast<std::size_t>(c)];
+    ch.Nm_per_A[static_cast<std::size_t>(c)] = cal.torque_constant_Nm_per_A;
     ch.max_counts = cal.max_counts();
   }
   // Each channel's partner: the channel of its joint's mirror image (the other leg's).

@@ -53,7 +53,7 @@ PoisedConfig load_poised_config(const std::string& path) {
   if (!(c.safety.recover_hold_s >= 0)) s.fail("recover_hold_s", "must not be negative");
   const yaml::Fields h = root.at("health");
   h.known({"current_frozen_frames", "imu_frozen_samples", "limp_learn_s", "limp_min_load_A",
-           "limp_idle_margin_A", "limp_partner_rise_A", "limp_hold_s", "noise_window",
+           "limp_idle_margin_A", "limp_partner_rise_A", "limp_hold_s", "limp_partner_share", "limp_gap_s", "limp_model_load_A", "noise_window",
            "current_noise_counts", "gyro_noise_radps"});
   c.health.current_frozen_frames =
       h.integer("current_frozen_frames", 2, 10000, c.health.current_frozen_frames);
@@ -64,6 +64,10 @@ PoisedConfig load_poised_config(const std::string& path) {
   c.health.limp_partner_rise_A =
       h.number("limp_partner_rise_A", 0, 100, c.health.limp_partner_rise_A);
   c.health.limp_hold_s = h.number("limp_hold_s", 0.001, 100, c.health.limp_hold_s);
+  c.health.limp_partner_share =
+      h.number("limp_partner_share", 0, 1, c.health.limp_partner_share);
+  c.health.limp_gap_s = h.number("limp_gap_s", 0, 100, c.health.limp_gap_s);
+  c.health.limp_model_load_A = h.number("limp_model_load_A", 0, 100, c.health.limp_model_load_A);
   c.health.noise_window = h.integer("noise_window", 1, rt::kMaxNoiseWindow, c.health.noise_window);
   c.health.current_noise_counts =
       h.number("current_noise_counts", 1e-6, 1e6, c.health.current_noise_counts);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 
 #include "drivers/sim/sim_rng.hpp"
 #include "rt/alloc_counter.hpp"
@@ -28,8 +29,16 @@ HealthChannels channels() {
     c.counts_per_A[k] = 327.7;  // 10-bit ADC, 0.08 ohm, gain 20
   }
   c.partner = {1, 0, 3, 2};  // channels 0/1 and 2/3: the same joint in each leg
+  for (int k = 0; k < kCh; ++k) {
+    c.joint[k] = k;
+    c.Nm_per_A[k] = 0.69;
+  }
   return c;
 }
+
+// The robot model's gravity torque per joint: each servo carries 0.1 N·m (0.14 A over idle).
+constexpr std::array<double, kCh> kModelTau{0.1, 0.1, 0.1, 0.1};
+const std::span<const double> kModel(kModelTau.data(), kModelTau.size());
 
 // A healthy frame at cycle k: counts around a standing load with half a count of noise, an
 // IMU with noise, fresh time stamps.
@@ -61,7 +70,7 @@ TEST(SensorHealth, healthy_noisy_frames_are_never_frozen) {
   SensorFrame f, checked;
   for (int64_t k = 0; k < 20000; ++k) {
     r.frame(k, f);
-    ASSERT_EQ(h.step(f, k * kMs, checked), 0u) << "cycle " << k;
+    ASSERT_EQ(h.step(f, kModel, k * kMs, checked), 0u) << "cycle " << k;
     ASSERT_EQ(checked.current.flags, 0u);
   }
 }
@@ -74,14 +83,14 @@ TEST(SensorHealth, stuck_counts_with_fresh_stamps_are_frozen_after_the_configure
   SensorFrame f, checked, held;
   for (int64_t k = 0; k < 100; ++k) {
     r.frame(k, f);
-    EXPECT_EQ(h.step(f, k * kMs, checked), 0u);
+    EXPECT_EQ(h.step(f, kModel, k * kMs, checked), 0u);
     held = f;
   }
   int flagged_at = -1;
   for (int64_t k = 100; k < 150; ++k) {
     r.frame(k, f);
     f.current.counts = held.current.counts;  // stuck: the same counts, a new frame
-    const uint32_t bits = h.step(f, k * kMs, checked);
+    const uint32_t bits = h.step(f, kModel, k * kMs, checked);
     if ((bits & poise::rt::kHealthCurrentFrozen) && flagged_at < 0) {
       flagged_at = static_cast<int>(k - 100);
       EXPECT_NE(checked.current.flags & poise::kSampleStale, 0u);
@@ -91,7 +100,7 @@ TEST(SensorHealth, stuck_counts_with_fresh_stamps_are_frozen_after_the_configure
   EXPECT_EQ(flagged_at, cfg.current_frozen_frames - 1);
   // Fresh values again: no longer frozen.
   r.frame(150, f);
-  EXPECT_EQ(h.step(f, 150 * kMs, checked) & poise::rt::kHealthCurrentFrozen, 0u);
+  EXPECT_EQ(h.step(f, kModel, 150 * kMs, checked) & poise::rt::kHealthCurrentFrozen, 0u);
 }
 
 TEST(SensorHealth, a_repeated_old_frame_is_not_counted_as_frozen) {
@@ -103,7 +112,7 @@ TEST(SensorHealth, a_repeated_old_frame_is_not_counted_as_frozen) {
   SensorFrame f, checked;
   r.frame(0, f);
   for (int64_t k = 0; k < 100; ++k)
-    EXPECT_EQ(h.step(f, k * kMs, checked) & poise::rt::kHealthCurrentFrozen, 0u);
+    EXPECT_EQ(h.step(f, kModel, k * kMs, checked) & poise::rt::kHealthCurrentFrozen, 0u);
 }
 
 TEST(SensorHealth, frozen_imu_is_flagged_and_nan_is_left_to_the_corrupt_check) {
@@ -114,7 +123,7 @@ TEST(SensorHealth, frozen_imu_is_flagged_and_nan_is_left_to_the_corrupt_check) {
   SensorFrame f, checked, held;
   for (int64_t k = 0; k < 50; ++k) {
     r.frame(k, f);
-    h.step(f, k * kMs, checked);
+    h.step(f, kModel, k * kMs, checked);
     held = f;
   }
   uint32_t bits = 0;
@@ -122,7 +131,7 @@ TEST(SensorHealth, frozen_imu_is_flagged_and_nan_is_left_to_the_corrupt_check) {
     r.frame(k, f);
     f.imu.gyro_radps = held.imu.gyro_radps;
     f.imu.accel_mps2 = held.imu.accel_mps2;
-    bits = h.step(f, k * kMs, checked);
+    bits = h.step(f, kModel, k * kMs, checked);
   }
   EXPECT_NE(bits & poise::rt::kHealthImuFrozen, 0u);
   EXPECT_NE(checked.imu.flags & poise::kSampleStale, 0u);
@@ -132,7 +141,7 @@ TEST(SensorHealth, frozen_imu_is_flagged_and_nan_is_left_to_the_corrupt_check) {
   for (int64_t k = 0; k < 50; ++k) {
     r.frame(k, f);
     if (k >= 20) f.imu.gyro_radps = {nan, nan, nan};
-    EXPECT_EQ(h.step(f, k * kMs, checked) & poise::rt::kHealthImuFrozen, 0u);
+    EXPECT_EQ(h.step(f, kModel, k * kMs, checked) & poise::rt::kHealthImuFrozen, 0u);
   }
 }
 
@@ -145,7 +154,7 @@ TEST(SensorHealth, non_finite_joint_feedback_is_flagged_corrupt_for_the_estimato
   f.joints.flags = 0;
   f.joints.n_joints = 3;
   f.joints.q_rad[1] = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_NE(h.step(f, 0, checked) & poise::rt::kHealthJointsNonFinite, 0u);
+  EXPECT_NE(h.step(f, kModel, 0, checked) & poise::rt::kHealthJointsNonFinite, 0u);
   EXPECT_NE(checked.joints.flags & poise::kSampleCorrupt, 0u);
 }
 
@@ -158,14 +167,14 @@ TEST(SensorHealth, a_loaded_channel_at_idle_while_its_partner_loads_up_is_limp) 
   const int64_t learn = static_cast<int64_t>(cfg.limp_learn_s * 1000) + 10;
   for (int64_t k = 0; k < learn; ++k) {
     r.frame(k, f);
-    ASSERT_EQ(h.step(f, k * kMs, checked), 0u);
+    ASSERT_EQ(h.step(f, kModel, k * kMs, checked), 0u);
   }
   // Channel 0 goes to idle, channel 1 (its partner) takes the load.
   r.load = {2, 200, 4, 4};
   int64_t limp_at = -1;
-  for (int64_t k = learn; k < learn + 400; ++k) {
+  for (int64_t k = learn; k < learn + static_cast<int64_t>(cfg.limp_hold_s * 1000) + 200; ++k) {
     r.frame(k, f);
-    if ((h.step(f, k * kMs, checked) & poise::rt::kHealthServoLimp) && limp_at < 0) limp_at = k - learn;
+    if ((h.step(f, kModel, k * kMs, checked) & poise::rt::kHealthServoLimp) && limp_at < 0) limp_at = k - learn;
   }
   EXPECT_EQ(h.limp_channel(), 0);
   // The load moves here in one frame, which no current through the board's input filter can do:
@@ -183,25 +192,133 @@ TEST(SensorHealth, a_short_unloading_or_an_unloaded_partner_is_not_limp) {
   int64_t k = 0;
   for (; k < 1100; ++k) {
     r.frame(k, f);
-    h.step(f, k * kMs, checked);
+    h.step(f, kModel, k * kMs, checked);
   }
   // A push unloads channel 0 onto channel 1 for less than the hold time.
   r.load = {2, 200, 4, 4};
   for (int64_t end = k + static_cast<int64_t>(cfg.limp_hold_s * 1000) - 20; k < end; ++k) {
     r.frame(k, f);
-    EXPECT_EQ(h.step(f, k * kMs, checked) & poise::rt::kHealthServoLimp, 0u);
+    EXPECT_EQ(h.step(f, kModel, k * kMs, checked) & poise::rt::kHealthServoLimp, 0u);
+  }
+  // Standing again, long enough to end the spell.
+  r.load = {100, 100, 4, 4};
+  for (int64_t end = k + 200; k < end; ++k) {
+    r.frame(k, f);
+    EXPECT_EQ(h.step(f, kModel, k * kMs, checked) & poise::rt::kHealthServoLimp, 0u);
   }
   // Channel 0 at idle for long, but nothing took its load (the robot sat down, say): not limp.
   r.load = {2, 100, 4, 4};
   for (int64_t end = k + 1000; k < end; ++k) {
     r.frame(k, f);
-    EXPECT_EQ(h.step(f, k * kMs, checked) & poise::rt::kHealthServoLimp, 0u);
+    EXPECT_EQ(h.step(f, kModel, k * kMs, checked) & poise::rt::kHealthServoLimp, 0u);
   }
   // Channels 2 and 3 never carried load: they are not judged at all.
   r.load = {100, 100, 2, 200};
   for (int64_t end = k + 1000; k < end; ++k) {
     r.frame(k, f);
-    EXPECT_EQ(h.step(f, k * kMs, checked) & poise::rt::kHealthServoLimp, 0u);
+    EXPECT_EQ(h.step(f, kModel, k * kMs, checked) & poise::rt::kHealthServoLimp, 0u);
+  }
+}
+
+// A push can leave a healthy servo at idle with its partner loaded for up to 0.41 s
+// (docs/faults.md); a limp one stays there. Without the model's torque, or where the model says
+// the joint carries nothing, idle is what a healthy servo draws, and nothing is judged.
+TEST(SensorHealth, no_verdict_without_the_model_or_where_it_says_the_joint_carries_nothing) {
+  HealthConfig cfg;
+  for (int variant = 0; variant < 2; ++variant) {
+    SensorHealth h;
+    h.init(cfg, channels());
+    Robot r;
+    SensorFrame f, checked;
+    std::array<double, kCh> tau = kModelTau;
+    tau[0] = 0.01;  // 0.014 A: below limp_model_load_A
+    const std::span<const double> model =
+        variant == 0 ? std::span<const double>() : std::span<const double>(tau.data(), kCh);
+    int64_t k = 0;
+    for (; k < 1100; ++k) {
+      r.frame(k, f);
+      ASSERT_EQ(h.step(f, model, k * kMs, checked), 0u);
+    }
+    r.load = {2, 200, 4, 4};
+    for (int64_t end = k + 2000; k < end; ++k) {
+      r.frame(k, f);
+      EXPECT_EQ(h.step(f, model, k * kMs, checked) & poise::rt::kHealthServoLimp, 0u)
+          << (variant == 0 ? "no model" : "the model says it carries nothing") << ", cycle " << k;
+    }
+  }
+}
+
+// A break of limp_gap_s or less (a frame of noise above the margin) does not start the hold
+// again; a longer one does.
+TEST(SensorHealth, a_short_break_keeps_the_limp_spell_a_longer_one_starts_it_again) {
+  HealthConfig cfg;
+  const auto hold = static_cast<int64_t>(cfg.limp_hold_s * 1000);
+  const auto gap = static_cast<int64_t>(cfg.limp_gap_s * 1000);
+  for (const int64_t brk : {gap - 5, gap + 20}) {
+    SensorHealth h;
+    h.init(cfg, channels());
+    Robot r;
+    SensorFrame f, checked;
+    int64_t k = 0;
+    for (; k < 1100; ++k) {
+      r.frame(k, f);
+      h.step(f, kModel, k * kMs, checked);
+    }
+    // Down to idle in steps the noise test does not mind (a filtered fall), onto the partner.
+    for (int i = 0; i < 93; ++i, ++k) {  // to 8 counts: 6 over idle, not yet at idle
+      r.load = {100.0 - i, 102.0 + i, 4, 4};
+      r.frame(k, f);
+      ASSERT_EQ(h.step(f, kModel, k * kMs, checked), 0u) << "cycle " << k;
+    }
+    r.load = {2, 200, 4, 4};
+    const int64_t start = k;
+    int64_t limp_at = -1;
+    for (int64_t end = start + 2 * hold; k < end; ++k) {
+      // 8 counts over idle (beyond limp_idle_margin_A's 4) for brk frames, 100 ms in.
+      r.load[0] = (k >= start + 100 && k < start + 100 + brk) ? 10 : 2;
+      r.frame(k, f);
+      if ((h.step(f, kModel, k * kMs, checked) & poise::rt::kHealthServoLimp) && limp_at < 0)
+        limp_at = k - start;
+    }
+    const int64_t expected = brk <= gap ? hold : 100 + brk + hold;
+    EXPECT_NEAR(static_cast<double>(limp_at), static_cast<double>(expected), 3) << "break " << brk;
+  }
+}
+
+// The body's sway after a push moves the load off the partner for a while, never off a limp
+// servo: the partner loaded in limp_partner_share of the spell is enough, less is not.
+TEST(SensorHealth, the_partner_need_carry_the_load_in_only_a_share_of_the_spell) {
+  HealthConfig cfg;
+  const auto hold = static_cast<int64_t>(cfg.limp_hold_s * 1000);
+  for (const double share : {0.7, 0.3}) {
+    SensorHealth h;
+    h.init(cfg, channels());
+    Robot r;
+    SensorFrame f, checked;
+    int64_t k = 0;
+    for (; k < 1100; ++k) {
+      r.frame(k, f);
+      h.step(f, kModel, k * kMs, checked);
+    }
+    for (int i = 0; i < 93; ++i, ++k) {  // down to 8 counts, onto the partner, gently
+      r.load = {100.0 - i, 102.0 + i, 4, 4};
+      r.frame(k, f);
+      h.step(f, kModel, k * kMs, checked);
+    }
+    const int64_t start = k, loaded = static_cast<int64_t>(share * static_cast<double>(hold));
+    int64_t limp_at = -1;
+    for (int64_t end = start + 3 * hold; k < end; ++k) {
+      // At idle from here on; the partner loaded for the first `loaded` frames, then not.
+      r.load = {2, k - start < loaded ? 200.0 : 100.0, 4, 4};
+      r.frame(k, f);
+      if ((h.step(f, kModel, k * kMs, checked) & poise::rt::kHealthServoLimp) && limp_at < 0)
+        limp_at = k - start;
+    }
+    if (share >= cfg.limp_partner_share) {
+      EXPECT_NEAR(static_cast<double>(limp_at), static_cast<double>(hold), 3) << "share " << share;
+    } else {
+      EXPECT_EQ(limp_at, -1) << "share " << share;
+    }
   }
 }
 
@@ -214,7 +331,7 @@ TEST(SensorHealth, a_current_noise_burst_is_noisy_within_three_frames_and_clears
   SensorFrame f, checked;
   for (int64_t k = 0; k < 200; ++k) {
     r.frame(k, f);
-    ASSERT_EQ(h.step(f, k * kMs, checked), 0u);
+    ASSERT_EQ(h.step(f, kModel, k * kMs, checked), 0u);
   }
   EXPECT_LT(h.current_noise_peak(), 0.35);  // half a count of ADC noise: far below the bound
   int first = -1, last = -1;
@@ -225,7 +342,7 @@ TEST(SensorHealth, a_current_noise_burst_is_noisy_within_three_frames_and_clears
         f.current.counts[c] = static_cast<uint16_t>(
             std::clamp<long>(std::lround(f.current.counts[c] + 20.0 * burst.gaussian()), 0, 1023));
     }
-    const uint32_t bits = h.step(f, k * kMs, checked);
+    const uint32_t bits = h.step(f, kModel, k * kMs, checked);
     EXPECT_EQ(bits & poise::rt::kHealthImuNoisy, 0u);
     if (bits & poise::rt::kHealthCurrentNoisy) {
       if (first < 0) first = static_cast<int>(k);
@@ -262,7 +379,7 @@ TEST(SensorHealth, an_imu_noise_burst_is_noisy_and_a_smooth_push_like_swing_is_n
     f.imu.gyro_radps[1] += g;
     f.imu.accel_mps2[0] += a;
     for (int c = 0; c < kCh; ++c) f.current.counts[c] = static_cast<uint16_t>(f.current.counts[c] + std::lround(cur));
-    ASSERT_EQ(h.step(f, k * kMs, checked), 0u) << "cycle " << k;
+    ASSERT_EQ(h.step(f, kModel, k * kMs, checked), 0u) << "cycle " << k;
   }
   int first = -1;
   for (int64_t k = 1000; k < 1100; ++k) {
@@ -271,7 +388,7 @@ TEST(SensorHealth, an_imu_noise_burst_is_noisy_and_a_smooth_push_like_swing_is_n
       f.imu.gyro_radps[i] += 0.5 * burst.gaussian();
       f.imu.accel_mps2[i] += 0.5 * burst.gaussian();
     }
-    const uint32_t bits = h.step(f, k * kMs, checked);
+    const uint32_t bits = h.step(f, kModel, k * kMs, checked);
     EXPECT_EQ(bits & poise::rt::kHealthCurrentNoisy, 0u);
     if ((bits & poise::rt::kHealthImuNoisy) && first < 0) {
       first = static_cast<int>(k - 1000);
@@ -290,7 +407,7 @@ TEST(SensorHealth, a_channel_jumping_to_full_scale_is_not_noise) {
   for (int64_t k = 0; k < 400; ++k) {
     r.frame(k, f);
     if ((k / 5) % 2 == 1) f.current.counts[0] = 1023;  // saturated, then back, every 5 frames
-    EXPECT_EQ(h.step(f, k * kMs, checked) & poise::rt::kHealthCurrentNoisy, 0u) << "cycle " << k;
+    EXPECT_EQ(h.step(f, kModel, k * kMs, checked) & poise::rt::kHealthCurrentNoisy, 0u) << "cycle " << k;
   }
 }
 
@@ -311,7 +428,7 @@ TEST(SensorHealth, a_stalled_loop_or_a_frozen_spell_in_a_moving_signal_is_not_no
     at(k);
     if (k == 380) held = f;
     if (k > 380 && k < 400) f.current.counts = held.current.counts;
-    EXPECT_EQ(h.step(f, k * kMs, checked) & poise::rt::kHealthCurrentNoisy, 0u) << "cycle " << k;
+    EXPECT_EQ(h.step(f, kModel, k * kMs, checked) & poise::rt::kHealthCurrentNoisy, 0u) << "cycle " << k;
   }
 }
 
@@ -324,7 +441,7 @@ TEST(SensorHealth, step_does_not_allocate) {
   for (int64_t k = 0; k < 3000; ++k) {
     r.frame(k, f);
     if (k > 1500) f.current.counts[0] = 2;
-    h.step(f, k * kMs, checked);
+    h.step(f, kModel, k * kMs, checked);
   }
   EXPECT_EQ(scope.allocations(), 0u);
 }

@@ -92,7 +92,8 @@ RecordingTrials trials_from_recording(const ReplaySetup& setup, const rt::Record
   for (const rt::CycleRecord& c : rec.cycles) {
     const int64_t t = c.t_ns;
     const double t_s = static_cast<double>(t - t0) * 1e-9;
-    health.step(c.in, t, checked);
+    health.step(c.in, std::span<const double>(e_cur.tau_gravity_Nm.data(), e_cur.n_joints), t,
+                checked);
     estimator.step(checked, last_cmd, t, e_cur);
     imu_detector.step(checked, last_cmd, t, e_imu);
     last_cmd = c.cmd;

@@ -186,18 +186,22 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
       b.step_now = ctx.campaign.step_oracle_onset && !spec.quiet && t >= push_ns;
       oracle_step->set_truth(b);
     }
-    estimator.step(frame, cmd, t, e_cur);
-    imu_detector.step(frame, cmd, t, e_imu);
     {
-      // The estimator sees the frame as it came: the campaign's figures do not depend on this.
-      const uint32_t bits = health.step(frame, t, checked);
+      // As in poised's pipeline: before the estimator, with the model's torque of its estimate of
+      // the cycle before. The estimator sees the frame as it came: the campaign's figures do not
+      // depend on this.
+      const uint32_t bits = health.step(
+          frame, std::span<const double>(e_cur.tau_gravity_Nm.data(), e_cur.n_joints), t, checked);
       if (static_cast<double>(t) * 1e-9 >= learn_s) {
         res.health_verdict_cycles += bits != 0;
         res.health_bits |= bits;
         res.health_current_noise_peak = std::max(res.health_current_noise_peak, health.current_noise());
         res.health_imu_noise_peak = std::max(res.health_imu_noise_peak, health.imu_noise());
+        res.health_limp_spell_peak_s = std::max(res.health_limp_spell_peak_s, health.limp_spell_s());
       }
     }
+    estimator.step(frame, cmd, t, e_cur);
+    imu_detector.step(frame, cmd, t, e_imu);
     controller->step(e_cur, frame, t, pout);
     if (t < push_ns || spec.quiet) apart0 = feet_apart();
     if (pout.transition && !before_push_now(t, push_ns, spec.quiet)) {

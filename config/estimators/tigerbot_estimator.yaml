@@ -83,6 +83,7 @@ classifier:
     logistic_l2: 0.001       # kind logistic: L2 penalty on the standardised weights ...
     logistic_iterations: 3000  # ... full-batch gradient steps from zero ...
     logistic_step: 0.5       # ... of this size (deterministic)
+    magnitude_ridge: 0.1     # the magnitude regression's ridge, on standardised inputs
   rules:                     # docs/method.md §7.3's trends, ratios tuned on training seeds
     coronal_ratio: 0.5
     one_leg_ratio: 1.2

@@ -20,6 +20,26 @@ using yaml::Fields;
 
 constexpr double kBig = 1e9;
 
+// The magnitude regression's rows: one per region, kMagnitudeInputs numbers each.
+TrainedParams::MagnitudeRows read_magnitude_rows(const Fields& m) {
+  if (!m.node().IsSequence() || m.size() != 10) m.fail("", "must list 10 regions");
+  TrainedParams::MagnitudeRows rows{};
+  for (std::size_t r = 0; r < 10; ++r) {
+    const Fields row = m[r];
+    if (!row.node().IsSequence() || row.size() != kMagnitudeInputs)
+      row.fail("", "must be a list of " + std::to_string(kMagnitudeInputs) +
+                       " numbers (an older file: retrain with poise-campaign --train)");
+    for (std::size_t k = 0; k < kMagnitudeInputs; ++k) rows[r][k] = row[k].finite();
+  }
+  return rows;
+}
+
+void emit_magnitude_rows(YAML::Emitter& e, const TrainedParams::MagnitudeRows& rows) {
+  e << YAML::BeginSeq;
+  for (const auto& row : rows) e << YAML::Flow << std::vector<double>(row.begin(), row.end());
+  e << YAML::EndSeq;
+}
+
 // The estimator's view of the robot model: the current channels' joints, their nominal
 // calibration, and each channel's role (the model's leg-joint ordering).
 void robot_part(const model::RobotModel& m, EstimatorConfig& cfg) {
@@ -212,6 +232,7 @@ EstimatorConfig load_estimator_config(const std::string& path, bool require_trai
     tp.logistic_l2 = t.number("logistic_l2", 0, 100, tp.logistic_l2);
     tp.logistic_iterations = t.integer("logistic_iterations", 1, 1000000, tp.logistic_iterations);
     tp.logistic_step = t.number("logistic_step", 1e-6, 10, tp.logistic_step);
+    tp.magnitude_ridge = t.number("magnitude_ridge", 0, 1e6, tp.magnitude_ridge);
   }
   if (cl.has("rules")) {
     const Fields r = cl.at("rules");
@@ -264,15 +285,18 @@ TrainedParams load_trained_params(const std::string& path) {
   for (std::size_t i = 0; i < nf; ++i)
     if (p.feature_scale[i] <= 0)
       throw ConfigError(path, yaml::item("feature_scale", i), "must be > 0");
-  if (root.has("magnitude")) {
-    const Fields m = root.at("magnitude");
-    if (!m.node().IsSequence() || m.size() != 10) m.fail("", "must list 10 regions");
-    for (std::size_t r = 0; r < 10; ++r) {
-      const Fields row = m[r];
-      if (!row.node().IsSequence() || row.size() != kMagnitudeInputs)
-        row.fail("", "must be a list of " + std::to_string(kMagnitudeInputs) +
-                         " numbers (an older file: retrain with poise-campaign --train)");
-      for (std::size_t k = 0; k < kMagnitudeInputs; ++k) p.magnitude[r][k] = row[k].finite();
+  if (root.has("magnitude")) p.magnitude = read_magnitude_rows(root.at("magnitude"));
+  if (root.has("magnitude_by_controller")) {
+    const Fields list = root.list("magnitude_by_controller");
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const Fields e = list[k];
+      e.known({"controller", "magnitude"});
+      TrainedParams::ControllerMagnitude c;
+      c.controller = e.get<std::string>("controller");
+      for (const TrainedParams::ControllerMagnitude& other : p.magnitude_by_controller)
+        if (other.controller == c.controller) e.fail("controller", "'" + c.controller + "' listed twice");
+      c.magnitude = read_magnitude_rows(e.at("magnitude"));
+      p.magnitude_by_controller.push_back(std::move(c));
     }
   }
   if (root.has("tuned")) {
@@ -300,10 +324,18 @@ void save_trained_params(const std::string& path, const TrainedParams& p,
   e << YAML::Key << "n_features" << YAML::Value << p.n_features;
   e << YAML::Key << "feature_mean" << YAML::Value << YAML::Flow << p.feature_mean;
   e << YAML::Key << "feature_scale" << YAML::Value << YAML::Flow << p.feature_scale;
-  e << YAML::Key << "magnitude" << YAML::Value << YAML::BeginSeq;
-  for (const auto& row : p.magnitude)
-    e << YAML::Flow << std::vector<double>(row.begin(), row.end());
-  e << YAML::EndSeq;
+  e << YAML::Key << "magnitude" << YAML::Value;
+  emit_magnitude_rows(e, p.magnitude);
+  if (!p.magnitude_by_controller.empty()) {
+    e << YAML::Key << "magnitude_by_controller" << YAML::Value << YAML::BeginSeq;
+    for (const TrainedParams::ControllerMagnitude& c : p.magnitude_by_controller) {
+      e << YAML::BeginMap << YAML::Key << "controller" << YAML::Value << c.controller;
+      e << YAML::Key << "magnitude" << YAML::Value;
+      emit_magnitude_rows(e, c.magnitude);
+      e << YAML::EndMap;
+    }
+    e << YAML::EndSeq;
+  }
   e << YAML::Key << "tuned" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "onset_Nm" << YAML::Value << p.onset_Nm;
   if (p.onset_roll_Nm > 0) e << YAML::Key << "onset_roll_Nm" << YAML::Value << p.onset_roll_Nm;

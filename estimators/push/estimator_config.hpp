@@ -14,6 +14,7 @@
 #include "estimators/model/robot_model.hpp"
 #include "estimators/current/current_converter.hpp"
 #include "estimators/current/standing_baseline.hpp"
+#include "estimators/push/push_features.hpp"
 
 namespace poise::est {
 
@@ -52,6 +53,9 @@ struct TrainingParams {
   double logistic_l2 = 1e-3;    // L2 penalty on the standardised weights
   int logistic_iterations = 3000;
   double logistic_step = 0.5;  // gradient step on the mean log-loss
+  // The magnitude regression's ridge penalty, on the inputs standardised over the region's
+  // training pushes (the intercept is not penalised).
+  double magnitude_ridge = 0.1;
 };
 
 // The thesis's rule trends (docs/method.md §7.3), as ratios of external-torque increments. Defaults
@@ -70,24 +74,36 @@ struct RuleParams {
 // classifier, score_k = w_k · x + b_k over the feature vector (push_features.hpp), largest wins,
 // trained either as a linear discriminant or by multinomial logistic regression (method); and the
 // per-region regression from the window's features to the push's torque about the feet.
-inline constexpr std::size_t kMagnitudeInputs = 7;
+inline constexpr auto kMagnitudeInputs = static_cast<std::size_t>(5 + 2 * kFeatureSegments);
 struct TrainedParams {
-  // [region − 1]: push_Nm = m0·(leg channels' peak sum) + m1·(ankle sums' peak) + m2·(gyro peak)
-  // + m3·(first segment's external torque) + m4·(second segment's) + m5·(the commanded motion
-  // in the window, PushFeatures::cmd_move_rad) + m6, least squares on the relative error of the
-  // training pushes. The early segments carry the size of a hard push before the feet tip and
-  // the ankles plateau; the commanded motion takes out what a controller's answer adds to the
-  // currents. Untrained: the ankle sum alone.
-  std::array<std::array<double, kMagnitudeInputs>, 10> magnitude{{{0, 1, 0, 0, 0, 0, 0},
-                                                                  {0, 1, 0, 0, 0, 0, 0},
-                                                                  {0, 1, 0, 0, 0, 0, 0},
-                                                                  {0, 1, 0, 0, 0, 0, 0},
-                                                                  {0, 1, 0, 0, 0, 0, 0},
-                                                                  {0, 1, 0, 0, 0, 0, 0},
-                                                                  {0, 1, 0, 0, 0, 0, 0},
-                                                                  {0, 1, 0, 0, 0, 0, 0},
-                                                                  {0, 1, 0, 0, 0, 0, 0},
-                                                                  {0, 1, 0, 0, 0, 0, 0}}};
+  // [region − 1]: push_Nm = m · u, u = PushFeatures::magnitude_inputs: the leg channels' peak
+  // sum, the ankle sums' peak, the gyro's peak, the joints' load in each of the window's
+  // segments, the commanded motion in the window (PushFeatures::cmd_move_rad), the body's turn
+  // in each segment, and 1. Fitted by ridge least squares on the relative error of the training
+  // pushes (TrainingParams::magnitude_ridge). The time course carries the size of a hard push
+  // before the feet tip and the ankles plateau, and under a controller that answers the push
+  // the part of it before the answer; the commanded motion takes out what the answer adds to
+  // the currents. Untrained: the ankle sum alone.
+  using MagnitudeRows = std::array<std::array<double, kMagnitudeInputs>, 10>;
+  static constexpr MagnitudeRows ankle_sum_only() {
+    MagnitudeRows m{};
+    for (auto& row : m) row[1] = 1.0;
+    return m;
+  }
+  MagnitudeRows magnitude = ankle_sum_only();
+  // Per controller, its own regression, trained on its own trials (the same push draws other
+  // currents under a controller that answers it); a controller not listed uses `magnitude`.
+  struct ControllerMagnitude {
+    std::string controller;
+    MagnitudeRows magnitude{};
+  };
+  std::vector<ControllerMagnitude> magnitude_by_controller;
+  // The rows for a controller (not RT: init picks them once).
+  const MagnitudeRows& magnitude_for(const std::string& controller) const {
+    for (const ControllerMagnitude& c : magnitude_by_controller)
+      if (c.controller == controller) return c.magnitude;
+    return magnitude;
+  }
   // Detection thresholds tuned to one false-alarm margin over quiet standing (both detectors
   // alike); 0 = not tuned, the estimator YAML's values stand.
   double onset_Nm = 0, imu_gyro_radps = 0, imu_accel_mps2 = 0;
@@ -196,6 +212,10 @@ struct EstimatorConfig {
   TrainingParams training{};
   TrainedParams trained{};
   std::string trained_file;  // resolved path, "" when not given
+  // The controller that runs beside the estimator (poised's `controller:`, a campaign trial's):
+  // the magnitude regression is its own when the trained file has one
+  // (TrainedParams::magnitude_for). Not read from the estimator YAML: the caller sets it.
+  std::string controller;
 };
 
 // Reads path and the robot YAML it names. Throws ConfigError(file, field, reason). A trained

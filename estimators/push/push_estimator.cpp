@@ -38,6 +38,7 @@ void PushEstimator::init(const EstimatorConfig& cfg,
                          std::shared_ptr<const model::RobotModel> model) {
   cfg_ = cfg;
   model_ = std::move(model);
+  magnitude_ = cfg_.trained.magnitude_for(cfg_.controller);
   data_ = model::make_robot_data(*model_);
   inertial_.init(*model_);
   conv_.init(cfg_.current);
@@ -620,8 +621,9 @@ void PushEstimator::classify() {
   p.held.coronal_dir = static_cast<int8_t>(-sign_of(f.roll_int_rad, 1e-4));
   const int ri = static_cast<int>(r);
   if (ri >= 1 && ri <= 10) {
-    // Per region, linear in the window's peaks and its early load (TrainedParams::magnitude).
-    const std::array<double, kMagnitudeInputs>& m = cfg_.trained.magnitude[ri - 1];
+    // Per region, linear in the window's peaks and time course, the controller's own regression
+    // when the trained file has one (TrainedParams::magnitude_for).
+    const std::array<double, kMagnitudeInputs>& m = magnitude_[static_cast<std::size_t>(ri - 1)];
     std::array<double, kMagnitudeInputs> u{};
     f.magnitude_inputs(cfg_.waist_channel, u);
     double est = 0;

@@ -197,6 +197,8 @@ class PushEstimator final : public EstimatorStage {
   CurrentConverter conv_;
   StandingBaseline base_i_, base_raw_, base_r_;
   RampShape ramp_shape_{};
+  // The magnitude regression of cfg_.controller (TrainedParams::magnitude_for), picked at init.
+  TrainedParams::MagnitudeRows magnitude_{};
   model::InertialTorque inertial_;
   State st_{};
 };

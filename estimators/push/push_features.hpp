@@ -55,16 +55,27 @@ struct PushFeatures {
       if (c != skip) sum += std::abs(seg_sum_Nm[q][c]) / n_q;
     return sum;
   }
-  // What the magnitude regression (TrainedParams::magnitude) multiplies.
+  // How far the body turned in segment q: |∫ pitch rate| + |∫ roll rate|. Unit: [rad]
+  double segment_turn_rad(int q) const {
+    return std::abs(seg_gyro_rad[q][0]) + std::abs(seg_gyro_rad[q][1]);
+  }
+  // What the magnitude regression (TrainedParams::magnitude) multiplies: the window's peaks (leg
+  // channels' sum, ankle sums, gyro rate), the joints' load in each segment, the commanded
+  // motion, the body's turn in each segment, and 1. The time course carries the push where the
+  // peaks cannot: a servo at full duty draws its stall current whatever the push, so under a
+  // controller that drives the servos (poise's squat) the ankles' peaks are the same for a
+  // 3.5 and a 7 N·m push, while the body's turn in each segment still follows the push's
+  // impulse before the answer has moved the body (docs/estimation.md, "Training across
+  // controllers").
   template <typename Out>
   void magnitude_inputs(int skip, Out& u) const {
     u[0] = leg_sum_Nm;
     u[1] = std::hypot(ankle_sagittal_Nm, ankle_coronal_Nm);
     u[2] = gyro_peak_radps;
-    u[3] = segment_load_Nm(0, skip);
-    u[4] = segment_load_Nm(1, skip);
-    u[5] = cmd_move_rad;
-    u[6] = 1.0;
+    for (int q = 0; q < kFeatureSegments; ++q) u[3 + q] = segment_load_Nm(q, skip);
+    u[3 + kFeatureSegments] = cmd_move_rad;
+    for (int q = 0; q < kFeatureSegments; ++q) u[4 + kFeatureSegments + q] = segment_turn_rad(q);
+    u[4 + 2 * kFeatureSegments] = 1.0;
   }
 
   // Number of entries in the vector for n channels.

@@ -217,6 +217,7 @@ Stages make_stages(const PoisedConfig& cfg, const std::shared_ptr<const model::R
   Stages st;
   if (cfg.estimator.empty()) throw ConfigError(cfg.file, "estimator", "is missing");
   st.ecfg = est::load_estimator_config(cfg.estimator);
+  st.ecfg.controller = cfg.controller;  // its own magnitude regression, when trained for it
   yaml::require_same_robot(cfg.estimator, "robot", st.ecfg.robot_yaml, cfg.file, cfg.robot);
   if (cfg.estimator_kind == "current") {
     auto e = std::make_unique<est::PushEstimator>();

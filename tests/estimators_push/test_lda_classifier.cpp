@@ -77,12 +77,20 @@ TEST(LdaClassifier, parameters_survive_a_save_and_load) {
   std::mt19937 rng(2);
   TrainedParams p = train_lda(samples(rng, 30, {1, 5, 9}), 0.1);
   p.magnitude[4] = {0.5, 1.7, 0.2, 0.3, 0.4, 0.1};
+  TrainedParams::ControllerMagnitude own{"poise", p.magnitude};
+  own.magnitude[2][kMagnitudeInputs - 1] = -0.25;
+  p.magnitude_by_controller.push_back(own);
   const std::string path = testing::TempDir() + "/trained_test.yaml";
   save_trained_params(path, p, "test");
   const TrainedParams q = load_trained_params(path);
   std::filesystem::remove(path);
   EXPECT_DOUBLE_EQ(q.magnitude[4][1], 1.7);
   EXPECT_DOUBLE_EQ(q.magnitude[4][5], 0.1);
+  // A controller's own rows, and the pooled ones for a controller without.
+  ASSERT_EQ(q.magnitude_by_controller.size(), 1u);
+  EXPECT_DOUBLE_EQ(q.magnitude_for("poise")[2][kMagnitudeInputs - 1], -0.25);
+  EXPECT_DOUBLE_EQ(q.magnitude_for("poise")[4][1], 1.7);
+  EXPECT_DOUBLE_EQ(q.magnitude_for("hold")[2][kMagnitudeInputs - 1], 0.0);
   EXPECT_EQ(q.method, "lda");
   for (int k = 0; k < 20; ++k) {
     const PushFeatures f = pattern(1 + 4 * (k % 3), rng);

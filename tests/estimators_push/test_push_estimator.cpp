@@ -293,8 +293,13 @@ TEST_F(PushEstimatorTest, features_keep_the_time_course_of_each_channel_over_the
   f.magnitude_inputs(cfg.waist_channel, u);
   EXPECT_NEAR(u[3], f.segment_load_Nm(0, cfg.waist_channel), 1e-12);
   EXPECT_GT(u[3], 0.3);
-  EXPECT_DOUBLE_EQ(u[5], 0.0);  // the synthetic robot's command holds the pose
-  EXPECT_DOUBLE_EQ(u[6], 1.0);
+  for (int q = 0; q < kFeatureSegments; ++q) {
+    EXPECT_NEAR(u[3 + q], f.segment_load_Nm(q, cfg.waist_channel), 1e-12);
+    EXPECT_NEAR(u[4 + kFeatureSegments + q],
+                std::abs(f.seg_gyro_rad[q][0]) + std::abs(f.seg_gyro_rad[q][1]), 1e-12);
+  }
+  EXPECT_DOUBLE_EQ(u[3 + kFeatureSegments], 0.0);  // the synthetic robot's command holds the pose
+  EXPECT_DOUBLE_EQ(u[kMagnitudeInputs - 1], 1.0);
 }
 
 TEST_F(PushEstimatorTest, rules_tell_shin_thigh_shoulder_and_coronal_pushes_apart) {
@@ -505,7 +510,7 @@ TEST_F(PushEstimatorTest, the_window_records_how_far_the_controller_moved_the_le
       EXPECT_NEAR(est.features().cmd_move_rad, 0.1, 1e-9);
       std::array<double, kMagnitudeInputs> u{};
       est.features().magnitude_inputs(cfg.waist_channel, u);
-      EXPECT_NEAR(u[5], 0.1, 1e-9);
+      EXPECT_NEAR(u[3 + kFeatureSegments], 0.1, 1e-9);
     }
   }
   EXPECT_TRUE(seen);

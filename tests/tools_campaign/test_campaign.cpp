@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <random>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -20,6 +21,7 @@
 #include "tools/campaign/impulse_sweep.hpp"
 #include "tools/campaign/trial.hpp"
 #include "tools/campaign/trial_wire.hpp"
+#include "tools/campaign/training.hpp"
 
 namespace poise::campaign {
 namespace {
@@ -220,6 +222,63 @@ TEST(CampaignCli, train_pools_every_listed_controller_and_series_keeps_every_tri
   std::getline(tf, first_line);
   EXPECT_NE(first_line.find("--controllers hold,poise"), std::string::npos) << first_line;
   std::filesystem::remove_all(dir);
+}
+
+// The magnitude regression: per region, pooled over the listed controllers and, when the trials
+// hold more than one controller, one per controller from its own trials; an input constant over
+// a region's trials (the commanded motion under hold) gets coefficient 0.
+TEST(Training, fits_a_magnitude_regression_per_controller_and_a_pooled_one) {
+  est::EstimatorConfig cfg = est::load_estimator_config(context().campaign.estimator_yaml);
+  cfg.training.logistic_iterations = 50;
+  cfg.training.magnitude_ridge = 0.0;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u01(0.5, 1.5);
+  constexpr std::size_t kCmd = 3 + est::kFeatureSegments;  // the commanded motion's input
+  // The true torque: 2·u0 + 1 under hold, 1·u0 + 3·u_cmd under poise (whose command moves).
+  auto trials = [&](const std::string& controller, int n) {
+    std::vector<TrialResult> out;
+    for (int i = 0; i < n; ++i) {
+      TrialResult r;
+      r.spec.controller = controller;
+      r.spec.region = 1 + i % 2;
+      r.spec.from_deg = 0;
+      r.classified = true;
+      r.features.assign(72, 0.0);
+      for (double& f : r.features) f = u01(rng);
+      for (std::size_t k = 0; k + 1 < est::kMagnitudeInputs; ++k) r.magnitude_inputs[k] = u01(rng);
+      r.magnitude_inputs[est::kMagnitudeInputs - 1] = 1.0;
+      if (controller == "hold") r.magnitude_inputs[kCmd] = 0.0;
+      const auto& m = r.magnitude_inputs;
+      r.true_Nm = controller == "hold" ? 2.0 * m[0] + 1.0 : m[0] + 3.0 * m[kCmd];
+      out.push_back(r);
+    }
+    return out;
+  };
+  std::vector<TrialResult> all = trials("hold", 80);
+  for (const TrialResult& r : trials("poise", 80)) all.push_back(r);
+  const TrainingReport rep = train_from_trials(cfg, all, 5.0, kThresholdMargin, {"hold"});
+  ASSERT_EQ(rep.params.magnitude_by_controller.size(), 2u);
+  for (std::size_t region = 0; region < 2; ++region) {
+    const auto& hold = rep.params.magnitude_for("hold")[region];
+    const auto& poise = rep.params.magnitude_for("poise")[region];
+    EXPECT_NEAR(hold[0], 2.0, 1e-6);
+    EXPECT_NEAR(hold[est::kMagnitudeInputs - 1], 1.0, 1e-6);
+    EXPECT_EQ(hold[kCmd], 0.0);  // constant over hold's trials
+    EXPECT_NEAR(poise[0], 1.0, 1e-6);
+    EXPECT_NEAR(poise[kCmd], 3.0, 1e-6);
+    EXPECT_NEAR(poise[est::kMagnitudeInputs - 1], 0.0, 1e-6);
+    // The pooled rows: hold's alone (--magnitude-controllers hold), for any other controller.
+    EXPECT_NEAR(rep.params.magnitude_for("thesis")[region][0], 2.0, 1e-6);
+  }
+  // A ridge shrinks the standardised coefficients towards zero.
+  cfg.training.magnitude_ridge = 10.0;
+  const TrainingReport ridged = train_from_trials(cfg, all, 5.0, kThresholdMargin, {"hold"});
+  const double shrunk = ridged.params.magnitude_for("poise")[0][kCmd];
+  EXPECT_GT(shrunk, 0.5);
+  EXPECT_LT(shrunk, 3.0 - 1e-3);
+  // One controller in the trials: its regression is the pooled one, no own rows.
+  const TrainingReport one = train_from_trials(cfg, trials("hold", 80), 5.0, kThresholdMargin);
+  EXPECT_TRUE(one.params.magnitude_by_controller.empty());
 }
 
 TEST(ImpulseSweep, svgs_show_each_controllers_trials_by_outcome_and_its_survival_step) {

@@ -164,6 +164,7 @@ std::vector<FaultTrial> run_fault_campaign(const FaultCampaignConfig& cfg) {
   s.pipeline = make_pipeline_config(s.poised, *s.model, s.est, s.policy.joints);
   s.timing = fault_timing(s.poised, *s.model, s.pipeline.channels.max_counts);
   s.controller = cfg.controller.empty() ? s.poised.controller : cfg.controller;
+  s.est.controller = s.controller;  // its own magnitude regression, when trained for it
   for (const auto& j : s.model->joints) s.joint_names.push_back(j.short_name);
   policy::make_controller(s.controller, s.policy.joints, s.policy.table, s.policy.cfg);
   for (const std::string& f : cfg.faults) faults::parse_fault_spec(f, s.joint_names, "--faults");

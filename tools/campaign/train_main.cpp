@@ -62,6 +62,7 @@ int run(int argc, char** argv) {
 
   campaign::ReplaySetup setup;
   setup.est = est::load_estimator_config(cfg.estimator, false, args.str("--trained", ""));
+  setup.est.controller = cfg.controller;
   setup.model = std::make_shared<const model::RobotModel>(model::load_robot_model(setup.est.robot_yaml));
   if (cfg.policy.empty()) throw ConfigError(cfg.file, "policy", "is missing");
   const policy::PolicySetup ps = policy::load_policy_setup(cfg.policy);

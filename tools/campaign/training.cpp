@@ -17,6 +17,49 @@ int direction_index(const TrialSpec& s) {
   return coronal ? (std::sin(a) > 0 ? 0 : 1) : (std::cos(a) > 0 ? 0 : 1);
 }
 
+// One region's magnitude regression: ridge least squares of the relative error, on the inputs
+// standardised over the region's rows (an input constant over them, as the commanded motion under
+// a controller that holds still, gets coefficient 0), the intercept unpenalised; the
+// standardisation folded back so the estimator multiplies the raw inputs.
+using MagnitudeRow = std::array<double, est::kMagnitudeInputs + 1>;  // inputs, then the target
+bool fit_magnitude_row(const std::vector<MagnitudeRow>& rk, double ridge,
+                       std::array<double, est::kMagnitudeInputs>& out) {
+  constexpr std::size_t M = est::kMagnitudeInputs;
+  constexpr std::size_t kConst = M - 1;  // the input that is always 1
+  if (rk.size() < 2 * M) return false;
+  const auto n = static_cast<double>(rk.size());
+  std::array<double, M> mean{}, scale{};
+  for (const MagnitudeRow& row : rk)
+    for (std::size_t c = 0; c < kConst; ++c) mean[c] += row[c] / n;
+  for (const MagnitudeRow& row : rk)
+    for (std::size_t c = 0; c < kConst; ++c) scale[c] += (row[c] - mean[c]) * (row[c] - mean[c]) / n;
+  for (std::size_t c = 0; c < kConst; ++c) scale[c] = std::sqrt(scale[c]);
+  const auto Mi = static_cast<Eigen::Index>(M);
+  Eigen::MatrixXd A(static_cast<Eigen::Index>(rk.size()), Mi);
+  for (std::size_t i = 0; i < rk.size(); ++i) {
+    const double w = 1.0 / rk[i][M];  // weight 1/target: the relative error
+    for (std::size_t c = 0; c < kConst; ++c)
+      A(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c)) =
+          scale[c] > 1e-12 ? w * (rk[i][c] - mean[c]) / scale[c] : 0.0;
+    A(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(kConst)) = w;
+  }
+  const Eigen::VectorXd b = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(rk.size()));
+  Eigen::MatrixXd AtA = A.transpose() * A;
+  for (std::size_t c = 0; c < kConst; ++c)
+    AtA(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(c)) += ridge;
+  // A little more keeps the intercept's equation sane when every input is constant.
+  AtA += 1e-9 * Eigen::MatrixXd::Identity(Mi, Mi);
+  const Eigen::VectorXd x = AtA.ldlt().solve(A.transpose() * b);
+  double intercept = x(static_cast<Eigen::Index>(kConst));
+  for (std::size_t c = 0; c < kConst; ++c) {
+    const double beta = scale[c] > 1e-12 ? x(static_cast<Eigen::Index>(c)) / scale[c] : 0.0;
+    out[c] = beta;
+    intercept -= beta * mean[c];
+  }
+  out[kConst] = intercept;
+  return true;
+}
+
 }  // namespace
 
 TrainingReport train_from_trials(const est::EstimatorConfig& cfg,
@@ -26,9 +69,10 @@ TrainingReport train_from_trials(const est::EstimatorConfig& cfg,
   TrainingReport rep;
   std::vector<est::LdaSample> samples;
   // Per region: rows of the magnitude inputs (PushFeatures::magnitude_inputs) and the target,
-  // weighted by the target's inverse so that the fit minimises the relative error (the
-  // campaign's figure).
-  std::array<std::vector<std::array<double, est::kMagnitudeInputs + 1>>, 10> rows;
+  // pooled over magnitude_controllers, and per controller over its own trials.
+  using RegionRows = std::array<std::vector<MagnitudeRow>, 10>;
+  RegionRows pooled;
+  std::vector<std::pair<std::string, RegionRows>> own;
   for (const TrialResult& r : results) {
     rep.quiet_peak_current_Nm = std::max(rep.quiet_peak_current_Nm, r.quiet_peak_current_Nm);
     rep.quiet_peak_current_roll_Nm =
@@ -38,41 +82,37 @@ TrainingReport train_from_trials(const est::EstimatorConfig& cfg,
     // The classifier gets one class per region and push direction (a push from the back
     // loads other joints than one from the front), reported as the region.
     samples.push_back({r.features, r.spec.region + 100 * direction_index(r.spec)});
-    const bool for_magnitude = magnitude_controllers.empty() ||
-                               std::find(magnitude_controllers.begin(), magnitude_controllers.end(),
-                                         r.spec.controller) != magnitude_controllers.end();
-    if (for_magnitude && r.true_Nm > 0 && !r.saturated) {
-      std::array<double, est::kMagnitudeInputs + 1> row{};
-      for (std::size_t k = 0; k < est::kMagnitudeInputs; ++k) row[k] = r.magnitude_inputs[k];
-      row[est::kMagnitudeInputs] = r.true_Nm;
-      rows[static_cast<std::size_t>(r.spec.region - 1)].push_back(row);
-    }
+    if (r.true_Nm <= 0 || r.saturated) continue;
+    MagnitudeRow row{};
+    for (std::size_t k = 0; k < est::kMagnitudeInputs; ++k) row[k] = r.magnitude_inputs[k];
+    row[est::kMagnitudeInputs] = r.true_Nm;
+    const auto region = static_cast<std::size_t>(r.spec.region - 1);
+    const bool for_pooled = magnitude_controllers.empty() ||
+                            std::find(magnitude_controllers.begin(), magnitude_controllers.end(),
+                                      r.spec.controller) != magnitude_controllers.end();
+    if (for_pooled) pooled[region].push_back(row);
+    auto it = std::find_if(own.begin(), own.end(),
+                           [&](const auto& e) { return e.first == r.spec.controller; });
+    if (it == own.end()) it = own.insert(own.end(), {r.spec.controller, RegionRows{}});
+    it->second[region].push_back(row);
   }
   rep.samples = static_cast<int>(samples.size());
   rep.params = cfg.classifier == est::ClassifierKind::kLogistic
                    ? est::train_logistic(samples, cfg.training)
                    : est::train_lda(samples, cfg.training.lda_shrinkage);
   for (int& c : rep.params.classes) c %= 100;
-  constexpr auto M = static_cast<Eigen::Index>(est::kMagnitudeInputs);
-  for (std::size_t k = 0; k < 10; ++k) {
-    const auto& rk = rows[k];
-    if (rk.size() < 2 * est::kMagnitudeInputs) {
+  // A region with too few rows keeps what it had: the pooled one the running file's, a
+  // controller's the pooled one.
+  const double ridge = cfg.training.magnitude_ridge;
+  for (std::size_t k = 0; k < 10; ++k)
+    if (!fit_magnitude_row(pooled[k], ridge, rep.params.magnitude[k]))
       rep.params.magnitude[k] = cfg.trained.magnitude[k];
-      continue;
-    }
-    Eigen::MatrixXd A(static_cast<Eigen::Index>(rk.size()), M);
-    Eigen::VectorXd b(static_cast<Eigen::Index>(rk.size()));
-    for (std::size_t i = 0; i < rk.size(); ++i) {
-      const double w = 1.0 / rk[i][est::kMagnitudeInputs];
-      for (Eigen::Index c = 0; c < M; ++c)
-        A(static_cast<Eigen::Index>(i), c) = w * rk[i][static_cast<std::size_t>(c)];
-      b(static_cast<Eigen::Index>(i)) = 1.0;  // w · target
-    }
-    // A little ridge keeps the fit sane on few samples.
-    const Eigen::MatrixXd AtA = A.transpose() * A + 1e-6 * Eigen::MatrixXd::Identity(M, M);
-    const Eigen::VectorXd x = AtA.ldlt().solve(A.transpose() * b);
-    for (Eigen::Index c = 0; c < M; ++c)
-      rep.params.magnitude[k][static_cast<std::size_t>(c)] = x(c);
+  // With one controller in the trials the pooled regression is its own, and every controller's.
+  for (const auto& [controller, rows] : own) {
+    if (own.size() < 2) break;
+    est::TrainedParams::ControllerMagnitude c{controller, rep.params.magnitude};
+    for (std::size_t k = 0; k < 10; ++k) fit_magnitude_row(rows[k], ridge, c.magnitude[k]);
+    rep.params.magnitude_by_controller.push_back(std::move(c));
   }
   rep.params.onset_Nm = margin * rep.quiet_peak_current_Nm;
   // The ramp fit's roll channels have their own statistic and the same margin over it.

@@ -55,8 +55,11 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
     robot.schedule_push(sim::parse_push_spec(text));
   }
 
+  // The estimator uses the trial's controller's magnitude regression (TrainedParams::magnitude_for).
+  est::EstimatorConfig ecfg = ctx.est;
+  ecfg.controller = spec.controller;
   est::PushEstimator estimator;
-  estimator.init(ctx.est, ctx.model);
+  estimator.init(ecfg, ctx.model);
   est::ImuOnlyDetector imu_detector;
   imu_detector.init(ctx.est);
   rt::SensorHealth health;

@@ -6,14 +6,15 @@ estimator: estimators/tigerbot_estimator.yaml
 estimator_kind: current                   # current | imu (the IMU-only baseline)
 policy: policy/poise.yaml                 # pose table and response laws
 # poise | thesis | passive | ankle | hip. The default holds the stance. poise survives larger
-# chest and shoulder pushes (R1-R3) than passive from the front and from behind, returns
-# without a second swing, and falls no more often on hard low pushes (docs/policy.md). But its
-# own motion during the estimator's 200 ms classification window throws the push's magnitude
-# off: seed 2, 100 pushes, class 79 % and 87 % RMS error under poise against 98 % and 9 % under
-# hold; with the commanded motion as a regression input (estimators/tigerbot_trained_pooled.yaml)
-# 84 % and 21 %, still short of 95 % and 15 %, and subtracting the predicted own motion is worse
-# than not (docs/estimation.md, "Own motion"). So passive is the default; choose poise with
-# --controller.
+# chest and shoulder pushes (R1-R3) than passive from the front and from behind and returns
+# without a second swing (docs/policy.md), and its push estimate holds under its own motion:
+# seed 2, 100 pushes, thesis board, class 99 % and 9.2 % RMS magnitude error under poise
+# (98 %, 6.4 % under hold) with each controller's own magnitude regression
+# (docs/estimation.md, "Training across controllers"). Still short of making it the default:
+# the current detector's latency is 1.26 x the IMU-only one's on the thesis board (goal 1.2),
+# poise fell on 20 of 40 hard low pushes against hold's 19 (docs/results.md §5.2), and poise
+# driven by the IMU-only detector, the value of current sensing, is not measured. Choose
+# poise with --controller.
 controller: passive
 telemetry: dds/telemetry.yaml             # DDS topics, QoS, decimation
 

@@ -194,12 +194,6 @@ step est "estimation campaign, thesis board, hold and poise" -- "$BIN/poise-camp
   --config config/estimators/tigerbot_campaign.yaml --trials "$EST_TRIALS" \
   --quiet-trials "$EST_QUIET" --seed 2 --controllers hold,poise --threads "$THREADS" \
   --no-progress --json "$WORK/est.json"
-# The magnitude regression pooled over hold and poise with the commanded motion as an input
-# (docs/estimation.md, "Training across controllers"), on the same pushes.
-step est_pooled "estimation campaign, thesis board, hold and poise, the pooled trained file" -- \
-  "$BIN/poise-campaign" --config config/estimators/tigerbot_campaign.yaml --trials "$EST_TRIALS" \
-  --quiet-trials "$EST_QUIET" --seed 2 --controllers hold,poise --threads "$THREADS" \
-  --trained config/estimators/tigerbot_trained_pooled.yaml --no-progress --json "$WORK/est_pooled.json"
 # The own-motion prediction against the sim's servo effort during poise's answer (docs/estimation.md,
 # "Own motion"): one large answer (chest) and one small (shin), a few seconds each.
 # Quiet standing alone, at least 2 min per controller (the false-alarm goal's length).
@@ -210,9 +204,10 @@ step own_motion_r1 "own motion, poise's answer to a chest push" -- "$BIN/poise-o
   --config config/estimators/tigerbot_campaign.yaml --push R1:4.5Nm@1.2 --json "$WORK/om_r1.json"
 step own_motion_r5 "own motion, poise's answer to a shin push" -- "$BIN/poise-own-motion" \
   --config config/estimators/tigerbot_campaign.yaml --push R5:4Nm@1.2 --json "$WORK/om_r5.json"
-step fast "estimation campaign, fast board, hold" -- "$BIN/poise-campaign" \
+step fast "estimation campaign, fast board, hold and poise" -- "$BIN/poise-campaign" \
   --config config/estimators/tigerbot_fastboard_campaign.yaml --trials "$FAST_TRIALS" \
-  --quiet-trials "$FAST_QUIET" --seed 2 --threads "$THREADS" --no-progress --json "$WORK/fast.json"
+  --quiet-trials "$FAST_QUIET" --seed 2 --controllers hold,poise --threads "$THREADS" \
+  --no-progress --json "$WORK/fast.json"
 # The bound's pushes: the first of the thesis board's (same seed), hold only (it does not answer
 # the push, so the currents are the push's alone); its series are about 2 MB a trial.
 step series "hold's supply currents of the same pushes, for the latency bound" -- \
@@ -664,19 +659,6 @@ if e or f:
     w("")
 stamp("est", "fast")
 
-# The pooled trained file (step est_pooled): the same pushes, the magnitude regression fitted on
-# both controllers with their commanded motion as an input.
-ep = load("est_pooled.json")
-if ep:
-    w("With `config/estimators/tigerbot_trained_pooled.yaml` (docs/estimation.md, \"Training "
-      "across controllers\"), the same pushes:")
-    w("")
-    w("| board, controller | pushes | region (trained) | class | magnitude RMS error | latency current p50 / p95 (ms) | IMU-only p50 / p95 (ms) | ratio p50 | bound: supply 1 count p50 (ms) | direction | false alarms current / IMU | extra events a pushed trial | fallen |")
-    w("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
-    for r in est_rows(ep.get("summary", {}), "thesis board, pooled file"):
-        w(r)
-    w("")
-stamp("est_pooled")
 
 # Quiet standing alone (step quiet).
 qj = load("quiet.json")

@@ -92,6 +92,8 @@ step:
   press_m: 0.005
   swing_min_s: 0.12
   stance_drop_m: 0.0         # the stance knee bends: the hips come down, the swing foot reaches further
+  pre_shift_m: 0.0           # before the lift the pelvis moves this far towards the stance foot,
+  pre_shift_s: 0.0           # over this long (both feet down): the weight over the stance sole
   replan_until: 0.7          # the landing point follows the capture point for this share of the swing
   carry_until: 0.4           # the foot is commanded over the landing point by this share of the swing
   servo_lag_s: 0.07          # where the foot is at touchdown: its command lagged by this

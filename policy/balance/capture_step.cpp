@@ -290,7 +290,7 @@ void CaptureStep::decide(const Estimate& est) {
   swing_rel_G_ = swing_rel_est_G_ = ankle0_G_[swing_] - ankle0_G_[stance_];
   // The swing's length: the servos' speed for the largest joint move to the first landing plan,
   // with the smooth profile's peak speed (1.5× the mean) and a 1/3 reserve.
-  const Vec3 land = plan_landing(cp, s_.swing_min_s);
+  const Vec3 land = plan_landing(cp, s_.swing_min_s + s_.pre_shift_s);
   Vec3 a[2];
   a[stance_] = ankle0_G_[stance_];
   a[swing_] = land - sole_F_;
@@ -327,11 +327,15 @@ StepEvent CaptureStep::update(const Estimate& est, bool start, double dt_s, Join
     case StepPhase::kDone:
       break;
     case StepPhase::kSwing: {
-      const double s = t_phase_s_ / swing_T_s_;
+      // The swing's own clock starts after the weight shift (pre_shift_s; feet down until then).
+      const double t_sw = std::max(0.0, t_phase_s_ - s_.pre_shift_s);
+      const double s = t_sw / swing_T_s_;
       if (s < s_.replan_until) {
         // Re-planned from the current ξ, but never shorter: the torso's rate wobbles while the
         // push lasts, and a landing point that comes back makes a step that catches nothing.
-        const Vec3 now = plan_landing(cp_, swing_T_s_ - t_phase_s_);
+        const Vec3 now = plan_landing(cp_, swing_T_s_ - t_sw + (t_phase_s_ < s_.pre_shift_s
+                                                                     ? s_.pre_shift_s - t_phase_s_
+                                                                     : 0.0));
         const Vec3& home = sole0_G_[swing_];
         for (int k = 0; k < 2; ++k)
           if (std::abs(now[k] - home[k]) > std::abs(land_G_[k] - home[k])) land_G_[k] = now[k];
@@ -353,6 +357,12 @@ StepEvent CaptureStep::update(const Estimate& est, bool start, double dt_s, Join
       model::Pose X_PS = model::leg_forward(robot_, stance_, q_st);
       const Eigen::Matrix3d R_PG = tilt_rotation(th, ph).transpose();
       X_PS.p += R_PG * Vec3(0, 0, s_.stance_drop_m * smoothstep(s / 0.5));
+      if (s_.pre_shift_s > 0 || s_.pre_shift_m > 0) {
+        // The pelvis towards the stance foot: the stance ankle moves the other way under it.
+        const double side_st = stance_ == kLegLeft ? 1.0 : -1.0;
+        const double w = s_.pre_shift_s > 0 ? smoothstep(t_phase_s_ / s_.pre_shift_s) : 1.0;
+        X_PS.p += R_PG * Vec3(0, -side_st * s_.pre_shift_m * w, 0);
+      }
       solve_leg(stance_, X_PS, q_d);
       // The swing ankle relative to the stance ankle, in G. Beyond the leg's reach it goes as far
       // towards the plan as the IK allows (bisection from the last reached point), so the foot

@@ -26,7 +26,8 @@
 // orientation in the pelvis frame is the inverse of the body's tilt), each cycle by the
 // closed-form leg IK (estimators/model/leg_ik.hpp), re-planned every cycle from the current ξ;
 // its length is the longer of swing_min_s and what the servos' speed needs for the largest joint
-// move. The stance leg keeps its balancing command (the controller's feedback).
+// move. The stance leg keeps its balancing command (the controller's feedback). With pre_shift_s,
+// the lift waits while the pelvis moves pre_shift_m towards the stance foot, both feet down.
 //
 // After touchdown (landing) the pelvis is brought level and over the middle of the feet
 // (recentre_s), then, once the body is still (or settle_max_s), the return: the pelvis moves over

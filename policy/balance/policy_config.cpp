@@ -135,6 +135,8 @@ PolicyConfig load_policy_config(const std::string& path) {
         .num("press_m", st.press_m, 0, 0.03)
         .num("swing_min_s", st.swing_min_s, 0.02, 2)
         .num("stance_drop_m", st.stance_drop_m, 0, 0.1)
+        .num("pre_shift_m", st.pre_shift_m, 0, 0.1)
+        .num("pre_shift_s", st.pre_shift_s, 0, 1)
         .num("replan_until", st.replan_until, 0, 1)
         .num("carry_until", st.carry_until, 0.2, 1)
         .num("servo_lag_s", st.servo_lag_s, 0, 0.5)

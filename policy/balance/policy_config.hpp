@@ -104,6 +104,10 @@ struct StepSettings {
   double press_m = 0.005;        // the placed foot is commanded this far below the floor
   double swing_min_s = 0.12;     // the swing lasts at least this long
   double stance_drop_m = 0.0;    // the stance leg bends this much in the swing (reach)
+  // Before the lift, both feet still down, the pelvis moves this far sideways towards the stance
+  // foot over pre_shift_s: the weight goes over the stance sole first (0: lift at once).
+  double pre_shift_m = 0.0;
+  double pre_shift_s = 0.0;
   double replan_until = 0.7;     // share of the swing during which the landing point follows ξ
   double carry_until = 0.6;      // share of the swing by which the foot is over the landing point
   double servo_lag_s = 0.04;     // the foot follows its command with this first-order lag

@@ -223,6 +223,56 @@ TEST(CaptureStep, the_swing_keeps_the_sole_parallel_to_the_floor_within_the_join
   EXPECT_GT(worst_cos, std::cos(0.01));  // a cycle whose target is out of reach holds the last solution
 }
 
+TEST(CaptureStep, the_weight_shift_moves_the_pelvis_over_the_stance_foot_before_the_lift) {
+  // pre_shift_m / pre_shift_s: both feet stay down while the pelvis goes towards the stance foot.
+  const auto& s = setup();
+  StepSettings st = s.cfg.step;
+  st.pre_shift_m = 0.03;
+  st.pre_shift_s = 0.06;
+  CaptureStep cs(*s.robot, s.joints, st, 9.5, false);
+  for (int i = 0; i < 1200; ++i) cs.track_standing(test::quiet(), 0.001);
+  BodyTruth t;  // level and still: only the shift moves the legs
+  t.step_now = true;
+  cs.set_truth(t);
+  const auto ankle_in_pelvis = [&](int leg, const JointVec& q) {
+    model::LegAngles a{};
+    for (int k = 0; k < kLegSlots; ++k) a[k] = q[s.joints.leg[leg][k]];
+    return model::leg_forward(*s.robot, leg, a).p;
+  };
+  const JointVec q0 = s.joints.standing_rad;
+  const Eigen::Vector3d st0 = ankle_in_pelvis(kLegLeft, q0), sw0 = ankle_in_pelvis(kLegRight, q0);
+  bool started = false;
+  Eigen::Vector3d st_end = st0, sw_end = sw0;
+  for (int i = 0; i < 60; ++i) {
+    ASSERT_TRUE(cs.check(test::quiet()));
+    JointVec q = s.joints.standing_rad;
+    cs.update(test::quiet(), !cs.active(), 0.001, q);
+    ASSERT_EQ(cs.phase(), StepPhase::kSwing);
+    if (!started) {
+      started = true;
+      ASSERT_EQ(cs.swing_leg(), kLegLeft) << "the lighter leg (load share 0.5: left)";
+    }
+    const int stance = 1 - cs.swing_leg();
+    const Eigen::Vector3d a_st = ankle_in_pelvis(stance, q), a_sw = ankle_in_pelvis(cs.swing_leg(), q);
+    // Feet down: both ankles at the same height below the pelvis as standing, the same distance
+    // apart.
+    EXPECT_NEAR(a_sw.z() - a_st.z(), sw0.z() - st0.z(), 1e-6);
+    EXPECT_NEAR((a_sw - a_st).norm(), (sw0 - st0).norm(), 1e-6);
+    st_end = a_st, sw_end = a_sw;
+  }
+  // The pelvis went 3 cm towards the stance (right) foot: its ankle is 3 cm nearer under it.
+  EXPECT_NEAR(st_end.y() - ankle_in_pelvis(kLegRight, q0).y(), 0.03, 1e-3);
+  // Then the lift.
+  double lift = 0;
+  for (int i = 0; i < 100; ++i) {
+    JointVec q = s.joints.standing_rad;
+    cs.update(test::quiet(), false, 0.001, q);
+    if (cs.phase() != StepPhase::kSwing) break;
+    lift = std::max(lift, ankle_in_pelvis(kLegLeft, q).z() - ankle_in_pelvis(kLegRight, q).z());
+  }
+  EXPECT_GT(lift, 0.5 * st.lift_m);
+}
+
 TEST(CaptureStep, a_fall_to_the_right_steps_with_the_right_leg_outwards_without_crossing) {
   const auto& s = setup();
   ImuPdController ctl(s.joints, s.cfg, PdStrategy::kAnkle, &*s.robot);

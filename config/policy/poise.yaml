@@ -64,9 +64,10 @@ feedback:
 # senses (pitch about +y, roll about +x): positive gains are stabilising.
 # ankle: a pure damper. A P term on the tilt (kp_pitch 1.0) turns the torso it measures one
 # for one, and with the servos' lag and play the settled robot falls over by itself within
-# 2 s; the damper is the stable setting that survives the most in the R1 sweep
-# (docs/results.md §5.1).
-ankle: {kp_pitch: 0.0, kd_pitch: 0.2, kp_roll: 0.0, kd_roll: 0.05, max_rad: 0.35}
+# 2 s. kd_pitch 0.2 survives half a N·m more in the R1 sweep but is not still: in quiet standing
+# it sways at 0.07 rad/s and after 4-6 s at 1.5 rad/s; 0.1 stays as still as holding, and comes
+# back to standing after the pushes it survives (docs/policy.md, Baselines).
+ankle: {kp_pitch: 0.0, kd_pitch: 0.1, kp_roll: 0.0, kd_roll: 0.05, max_rad: 0.35}
 hip: {kp_pitch: 1.5, kd_pitch: 0.08, kp_roll: 1.0, kd_roll: 0.05, max_rad: 0.5}
 
 # Back to the same stance every time despite backlash: last approach from approach_side.

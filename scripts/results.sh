@@ -261,7 +261,35 @@ step step_figure "capture steps: one step drawn" -- "$BIN/poise-campaign" \
   --config config/estimators/tigerbot_campaign.yaml --policy config/policy/.results_step_early.yaml \
   --controllers poise --step-figure "$WORK/step_figure" --step-push R1:front:6 --step-frame-s 0.1 \
   --seed 1
-rm -f config/policy/.results_step.yaml config/policy/.results_step_early.yaml
+# The step's ceiling (docs/policy.md, "The ceiling"): the same step given the simulator's true
+# state (--step-oracle), the landing held to the end (the catch alone); and on servos twice as
+# strong and fast.
+sed -E -e 's/^(  still_radps:) [^ ]+/\1 0.0/' -e 's/^(  settle_max_s:) [^ ]+/\1 10/' \
+  config/policy/.results_step.yaml > config/policy/.results_step_hold.yaml
+sed 's/^  servo_speed_radps: 9.5 /  servo_speed_radps: 19.0/' config/policy/.results_step_hold.yaml \
+  > config/policy/.results_step_hold_2x.yaml
+sed -e 's/^  stall_torque_Nm: 3.43/  stall_torque_Nm: 6.86/' \
+  -e 's/^  noload_speed_radps: 9.5/  noload_speed_radps: 19.0/' config/sim/tigerbot_sim.yaml \
+  > config/sim/.results_sim_2x.yaml
+sed 's#^sim: ../sim/tigerbot_sim.yaml#sim: ../sim/.results_sim_2x.yaml#' \
+  config/estimators/tigerbot_campaign.yaml > config/estimators/.results_campaign_2x.yaml
+STEP_CMD="sed -E -e 's/^(  still_radps:) [^ ]+/\\1 0.0/' -e 's/^(  settle_max_s:) [^ ]+/\\1 10/' config/policy/poise_step.yaml > config/policy/poise_step_hold.yaml
+$BIN/poise-campaign --config config/estimators/tigerbot_campaign.yaml --policy config/policy/poise_step_hold.yaml --controllers poise,passive --regions R1,R9,R10 --sweep impulse --sweep-iterations $SWEEP_IT --sweep-max-Nm 32 --seed 2 --step-oracle --no-progress --json step_ceiling.json"
+step step_ceiling "capture steps: the ceiling, the true state, landing held" -- \
+  "$BIN/poise-campaign" --config config/estimators/tigerbot_campaign.yaml \
+  --policy config/policy/.results_step_hold.yaml --controllers poise,passive \
+  --regions R1,R9,R10 --sweep impulse --sweep-iterations "$SWEEP_IT" --sweep-max-Nm 32 --seed 2 \
+  --step-oracle --threads "$THREADS" --no-progress --json "$WORK/step_ceiling.json"
+STEP_CMD="(the sim, campaign and policy files with twice the servos' torque and speed: docs/policy.md, \"The ceiling\")
+$BIN/poise-campaign --config config/estimators/tigerbot_campaign_2x.yaml --policy config/policy/poise_step_hold_2x.yaml --controllers poise,passive --regions R1,R9,R10 --sweep impulse --sweep-iterations $SWEEP_IT --sweep-max-Nm 32 --seed 2 --step-oracle --no-progress --json step_ceiling_2x.json"
+step step_ceiling_2x "capture steps: the ceiling on servos twice as strong and fast" -- \
+  "$BIN/poise-campaign" --config config/estimators/.results_campaign_2x.yaml \
+  --policy config/policy/.results_step_hold_2x.yaml --controllers poise,passive \
+  --regions R1,R9,R10 --sweep impulse --sweep-iterations "$SWEEP_IT" --sweep-max-Nm 32 --seed 2 \
+  --step-oracle --threads "$THREADS" --no-progress --json "$WORK/step_ceiling_2x.json"
+rm -f config/policy/.results_step.yaml config/policy/.results_step_early.yaml \
+  config/policy/.results_step_hold.yaml config/policy/.results_step_hold_2x.yaml \
+  config/sim/.results_sim_2x.yaml config/estimators/.results_campaign_2x.yaml
 demo() {
   "$BIN/poised" --config config/tigerbot.yaml --driver sim --deterministic --duration 5 \
     --push R1:medium@1.0 --controller "$1" --no-telemetry --report "$WORK/demo_$1.json"
@@ -892,6 +920,28 @@ if fig:
     w("The step drawn (docs/img/step_R1_front_6Nm.svg and its PNG frames): " + fig)
     w("")
 stamp("step_figure")
+
+w("### 5.7 The capture step's ceiling (the simulator's true state, the landing held)")
+w("")
+for name, label in (("step_ceiling", "RS-1270 servos"),
+                    ("step_ceiling_2x", "servos twice as strong and fast")):
+    cs = load(name + ".json")
+    if not (cs and "sweep" in cs):
+        continue
+    cells = cs["sweep"].get("cells", [])
+    keys = list(dict.fromkeys(f"{c['region']} {c['direction']}" for c in cells))
+    w(f"| {label}: largest survived (N·m) | " + " | ".join(keys) + " | stepped and survived |")
+    w("|---|" + "---|" * (len(keys) + 1))
+    for ctl in dict.fromkeys(c["controller"] for c in cells):
+        by = {f"{c['region']} {c['direction']}": c for c in cells if c["controller"] == ctl}
+        stepped = sum(c["stepped"] for c in by.values())
+        kept = sum(c["stepped_and_survived"] for c in by.values())
+        w(f"| `{ctl}` | " + " | ".join(
+            f"{by[k]['largest_survived_Nm']:.2f}{'+' if by[k].get('capped') else ''}"
+            if k in by else "—" for k in keys) +
+          (f" | {kept} of {stepped} |" if ctl != "passive" else " | |"))
+    w("")
+    stamp(name)
 
 # ---------------------------------------------------------------- GA
 w("## 6. The pose optimiser (poise-ga)")

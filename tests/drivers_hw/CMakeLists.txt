@@ -17,7 +17,7 @@ gtest_discover_tests(poise_drivers_hw_tests DISCOVERY_TIMEOUT 30)
 # The drivers against the real poise-emu process (the simulated robot over ptys).
 if(POISE_WITH_SIM AND TARGET poise-emu)
   add_executable(poise_drivers_hw_emu_tests test_emu_integration.cpp)
-  target_link_libraries(poise_drivers_hw_emu_tests PRIVATE poise::hw_robot yaml-cpp
+  target_link_libraries(poise_drivers_hw_emu_tests PRIVATE poise::hw_robot poise::firmware_logic yaml-cpp
                         GTest::gtest_main poise::warnings)
   target_compile_definitions(poise_drivers_hw_emu_tests PRIVATE
     POISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" POISE_EMU_BIN="$<TARGET_FILE:poise-emu>")

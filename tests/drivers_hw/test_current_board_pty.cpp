@@ -1,9 +1,13 @@
 // The current board driver over a real pseudo-terminal, against the emulated board that
 // runs the firmware's protocol code; every bad-input case the issue lists.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <atomic>
 #include <numbers>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "drivers/current_board/current_board.hpp"
@@ -271,6 +275,42 @@ TEST(CurrentBoardPty, unplug_is_counted_and_replug_behind_same_path_resumes) {
   ASSERT_TRUE(wait_for_count(board, 50, got));
   EXPECT_EQ(link.stats().opens, 2u);
   link.stop();
+}
+
+// Nobody reads the line (the host has gone; the pair holds the slave open): a megabyte sent
+// overflows the pty's buffer many times over. The emulator drops what does not fit, as a
+// UART would, instead of blocking with its lock held, and goes on streaming frames and taking
+// new counts.
+TEST(CurrentBoardPty, emulator_never_blocks_on_a_line_nobody_reads) {
+  PtyPair pty;
+  BoardEmu emu(pty.master(), 2, 1);
+  {  // a host that starts the stream and leaves
+    const int fd = ::open(pty.slave_path().c_str(), O_RDWR | O_NOCTTY);
+    ASSERT_GE(fd, 0);
+    const uint8_t start = fw::kCmdStartFramed;
+    ASSERT_EQ(::write(fd, &start, 1), 1);
+    ::close(fd);
+  }
+  ASSERT_TRUE(wait_until([&] { return emu.frames_sent() > 0; }));
+  std::atomic<bool> sent{false};
+  std::thread sender([&] {
+    emu.send_raw(std::vector<uint8_t>(1 << 20, 0x55));
+    sent.store(true);
+  });
+  const bool returned = wait_until([&] { return sent.load(); }, std::chrono::seconds(10));
+  if (!returned) {  // drain the line, so that the blocked write ends and the test with it
+    const int fd = ::open(pty.slave_path().c_str(), O_RDONLY | O_NOCTTY | O_NONBLOCK);
+    uint8_t buf[4096];
+    while (!sent.load()) {
+      if (::read(fd, buf, sizeof buf) <= 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    ::close(fd);
+  }
+  sender.join();
+  ASSERT_TRUE(returned) << "send_raw blocked on a full line";
+  emu.set_counts({1, 2});  // takes the lock the streaming thread shares
+  const uint64_t frames = emu.frames_sent();
+  EXPECT_TRUE(wait_until([&] { return emu.frames_sent() >= frames + 5; }));
 }
 
 }  // namespace

@@ -4,11 +4,14 @@
 // fresh current counts and IMU readings arrive in both board protocols, and commands sent
 // through the SSC-32 keep the simulated robot standing.
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -18,6 +21,7 @@
 
 #include "drivers/hw/hw_robot.hpp"
 #include "drivers/hw/hw_robot_config.hpp"
+#include "drivers/firmware/frame_format.hpp"
 #include "drivers/serial/monotonic_clock.hpp"
 #include "estimators/model/robot_model.hpp"
 #include "yaml-cpp/yaml.h"
@@ -32,7 +36,8 @@ class EmuProcess {
  public:
   // firmware: the board's image for --firmware (the board in simavr); empty: the protocol
   // code's emulator.
-  explicit EmuProcess(const std::string& firmware = "") {
+  // extra: more flags (a --duration there replaces the default 60 s).
+  explicit EmuProcess(const std::string& firmware = "", const std::vector<std::string>& extra = {}) {
     int fds[2];
     if (pipe(fds) != 0) throw std::runtime_error("pipe");
     posix_spawn_file_actions_t fa;
@@ -41,8 +46,12 @@ class EmuProcess {
     posix_spawn_file_actions_addclose(&fa, fds[0]);
     const std::string config = std::string(POISE_SOURCE_DIR) + "/config/tigerbot.yaml";
     std::vector<char*> argv = {const_cast<char*>(POISE_EMU_BIN), const_cast<char*>("--config"),
-                               const_cast<char*>(config.c_str()), const_cast<char*>("--duration"),
-                               const_cast<char*>("60")};
+                               const_cast<char*>(config.c_str())};
+    if (std::find(extra.begin(), extra.end(), "--duration") == extra.end()) {
+      argv.push_back(const_cast<char*>("--duration"));
+      argv.push_back(const_cast<char*>("60"));
+    }
+    for (const std::string& a : extra) argv.push_back(const_cast<char*>(a.c_str()));
     if (!firmware.empty()) {
       argv.push_back(const_cast<char*>("--firmware"));
       argv.push_back(const_cast<char*>(firmware.c_str()));
@@ -67,12 +76,32 @@ class EmuProcess {
   ~EmuProcess() {
     if (pid_ > 0) {
       kill(pid_, SIGTERM);
-      int status = 0;
-      waitpid(pid_, &status, 0);
+      // SIGKILL if it did not stop: a test that failed on a stuck emulator still ends.
+      if (wait_exit(std::chrono::seconds(10)) == -1 && pid_ > 0) {
+        kill(pid_, SIGKILL);
+        waitpid(pid_, nullptr, 0);
+      }
     }
     if (out_) std::fclose(out_);
   }
   bool ready() const { return ready_; }
+  // Waits up to timeout for the process to end; its exit status, or -1 if it still runs.
+  int wait_exit(std::chrono::milliseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (pid_ > 0) {
+      int status = 0;
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        pid_ = -1;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+      if (std::chrono::steady_clock::now() >= deadline) return -1;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return -1;
+  }
+  void signal(int sig) const {
+    if (pid_ > 0) kill(pid_, sig);
+  }
   std::string path(const std::string& device) const {
     const auto it = paths_.find(device);
     return it == paths_.end() ? "" : it->second;
@@ -191,6 +220,42 @@ TEST(EmuIntegration, legacy_board_protocol_against_the_simulated_robot) {
   const CurrentBoardStats s = robot.current_board()->stats();
   EXPECT_GT(s.samples, 50u);
   EXPECT_EQ(s.bad_digit + s.overlong + s.out_of_range, 0u);
+}
+
+}  // namespace
+}  // namespace poise::hw
+
+namespace poise::hw {
+namespace {
+
+// A client that started the board streaming and went away: the board's frames (every 1 ms
+// here) fill the pty's buffer within seconds, as nobody reads them. poise-emu still ends at
+// its --duration, and at SIGTERM, instead of stalling on the full line.
+void start_streaming_and_leave(const EmuProcess& emu) {
+  const int fd = ::open(emu.path("current_board").c_str(), O_RDWR | O_NOCTTY);
+  ASSERT_GE(fd, 0);
+  const uint8_t start = fw::kCmdStartFramed;
+  ASSERT_EQ(::write(fd, &start, 1), 1);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ::close(fd);
+}
+
+TEST(EmuIntegration, ends_at_its_duration_after_its_client_has_gone) {
+  EmuProcess emu("", {"--frame-period-ms", "1", "--duration", "8"});
+  ASSERT_TRUE(emu.ready());
+  start_streaming_and_leave(emu);
+  // 8 s of serving, then the end; generous for a loaded machine, far below "never".
+  EXPECT_EQ(emu.wait_exit(std::chrono::seconds(30)), 0);
+}
+
+TEST(EmuIntegration, ends_at_sigterm_after_its_client_has_gone) {
+  EmuProcess emu("", {"--frame-period-ms", "1"});
+  ASSERT_TRUE(emu.ready());
+  start_streaming_and_leave(emu);
+  std::this_thread::sleep_for(std::chrono::seconds(8));  // the line is full by now
+  ASSERT_EQ(emu.wait_exit(std::chrono::milliseconds(0)), -1) << "ended before its 60 s";
+  emu.signal(SIGTERM);
+  EXPECT_EQ(emu.wait_exit(std::chrono::seconds(5)), 0);
 }
 
 }  // namespace

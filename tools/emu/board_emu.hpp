@@ -4,6 +4,7 @@
 // against the real protocol logic. Tests can also make it silent and inject raw bytes
 // (garbage, corrupted or truncated frames) to exercise every error path.
 
+#include <fcntl.h>
 #include <poll.h>
 #include <unistd.h>
 
@@ -23,6 +24,11 @@ class BoardEmu {
  public:
   BoardEmu(int master_fd, uint8_t n_channels, uint16_t frame_period_ms, bool with_imu = false)
       : fd_(master_fd), n_(n_channels), proto_(n_channels, frame_period_ms), imu_(with_imu) {
+    // A board's UART sends whether or not anyone listens: once the host has gone and the
+    // pty's buffer is full, bytes are dropped (write_all) instead of blocking this thread
+    // while it holds mu_, which would stall every caller of set_counts (poise-emu's loop,
+    // and with it --duration and SIGTERM).
+    ::fcntl(fd_, F_SETFL, ::fcntl(fd_, F_GETFL) | O_NONBLOCK);
     for (uint8_t i = 0; i < n_; ++i) counts_[i] = static_cast<uint16_t>(100 + 37 * i);
     thread_ = std::thread([this] { run(); });
   }
@@ -63,7 +69,7 @@ class BoardEmu {
   void write_all(const uint8_t* p, std::size_t n) {
     while (n > 0) {
       const ssize_t w = ::write(fd_, p, n);
-      if (w <= 0) return;  // the test closed the master, or the line is full: drop
+      if (w <= 0) return;  // the master closed, or the line is full (EAGAIN): drop the rest
       p += w;
       n -= static_cast<std::size_t>(w);
     }

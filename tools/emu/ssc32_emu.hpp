@@ -5,6 +5,7 @@
 // "QP <ch> ..." with one byte per channel, the present pulse / 10. Malformed commands are
 // counted and ignored, as the real board ignores them.
 
+#include <fcntl.h>
 #include <poll.h>
 #include <unistd.h>
 
@@ -22,6 +23,10 @@ namespace poise::emu {
 class Ssc32Emu {
  public:
   explicit Ssc32Emu(int master_fd) : fd_(master_fd) {
+    // A reply nobody reads is dropped once the pty's buffer is full, as a UART's would be,
+    // rather than blocking this thread inside handle() with mu_ held (which would stall
+    // pulse(), and so poise-emu's loop).
+    ::fcntl(fd_, F_SETFL, ::fcntl(fd_, F_GETFL) | O_NONBLOCK);
     pulse_.fill(0);
     thread_ = std::thread([this] { run(); });
   }

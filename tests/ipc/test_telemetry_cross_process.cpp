@@ -4,14 +4,18 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
+#include <thread>
 #include <string>
 #include <vector>
 
 #include "ipc/telemetry/telemetry_subscriber.hpp"
 #include "tests/ipc/child_process.hpp"
 #include "tests/ipc/telemetry_test_support.hpp"
+#include "tools/labels/push_labels.hpp"
 #include "tools/monitor/demo_record.hpp"
 
 namespace poise {
@@ -209,12 +213,83 @@ TEST(PoiseMonitor, records_csv_rows_that_match_what_was_published) {
   std::remove(out.c_str());
 }
 
+// --labels: lines typed on the monitor's stdin while a publisher runs become labels in the
+// file poise-train reads, each stamped with the loop time of a sample the monitor received.
+TEST(PoiseMonitor, typed_labels_are_stamped_with_the_loop_time_of_a_received_sample) {
+  test::use_loopback();
+  const std::string dir = ::testing::TempDir();
+  const std::string stem = dir + "/poise_monitor_labels_" + std::to_string(getpid());
+  const std::string csv = stem + ".csv", out = stem + ".txt", labels = stem + ".yaml";
+  std::remove(labels.c_str());
+  test::ChildProcess monitor(
+      {POISE_MONITOR_BIN, "--domain", std::to_string(test::test_domain()), "--dds-config",
+       test::kLoopbackXml, "--csv", csv, "--topics", "timing,status", "--plain",
+       "--until-publisher-stops", "--duration", "40", "--labels", labels, "--recording",
+       "/tmp/pushes_7.rec"},
+      out, /*pipe_stdin=*/true);
+  ASSERT_TRUE(monitor.started());
+  std::vector<std::string> args = demo_args("6000", "0", "0");
+  args.insert(args.end(), {"--wait-topics", "timing,status"});
+  test::ChildProcess demo_proc(args, "/dev/null");
+  // Samples are arriving once a periodic line reports a cycle past 0.
+  const auto samples_arriving = [&] {
+    std::ifstream in(out);
+    for (std::string line; std::getline(in, line);) {
+      const auto k = line.find(" cycle ");
+      if (line.rfind("t=", 0) == 0 && k != std::string::npos && std::stoull(line.substr(k + 7)) > 0)
+        return true;
+    }
+    return false;
+  };
+  const auto deadline = std::chrono::steady_clock::now() + seconds(25);
+  while (!samples_arriving() && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(samples_arriving());
+  ASSERT_TRUE(monitor.write_stdin("R1 front 5\n"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_TRUE(monitor.write_stdin("R77 front\nR9 left\n"));  // a bad line, then a good one
+  ASSERT_TRUE(demo_proc.wait(seconds(30)));
+  ASSERT_TRUE(monitor.wait(seconds(15)));
+  EXPECT_EQ(monitor.exit_code(), 0);
+
+  const std::vector<labels::PushLabel> got = labels::load_push_labels(labels);
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0].recording, "pushes_7.rec");
+  EXPECT_EQ(got[0].region, 1);
+  EXPECT_EQ(got[0].magnitude_Nm, 5.0);
+  EXPECT_EQ(got[1].region, 9);
+  EXPECT_EQ(got[1].from_deg, 90.0);
+  ASSERT_TRUE(got[0].loop_time_s && got[1].loop_time_s);
+  EXPECT_GT(*got[1].loop_time_s, *got[0].loop_time_s);
+  // Each stamp is the loop time of a sample the monitor received (its CSV's t_ns column).
+  std::set<int64_t> t_ns;
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    const auto a = line.find(',');
+    t_ns.insert(std::stoll(line.substr(a + 1, line.find(',', a + 1) - a - 1)));
+  }
+  for (const labels::PushLabel& l : got) {
+    const auto ns = static_cast<int64_t>(std::llround(*l.loop_time_s * 1e9));
+    const auto it = t_ns.lower_bound(ns - 1000);
+    EXPECT_TRUE(it != t_ns.end() && *it <= ns + 1000) << *l.loop_time_s;
+  }
+  std::ifstream o(out);
+  const std::string text((std::istreambuf_iterator<char>(o)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("label not written: region 'R77'"), std::string::npos) << text;
+  EXPECT_NE(text.find("labels: 2 added, 2 in "), std::string::npos) << text;
+  for (const std::string& f : {csv, out, labels}) std::remove(f.c_str());
+}
+
 TEST(PoiseMonitor, exits_2_with_a_message_on_bad_flags) {
   const std::vector<std::vector<std::string>> bad = {
       {POISE_MONITOR_BIN, "--bogus"},          {POISE_MONITOR_BIN, "--duration", "abc"},
       {POISE_MONITOR_BIN, "--duration", "-1"}, {POISE_MONITOR_BIN, "--topics", "nosuch"},
       {POISE_MONITOR_BIN, "--topics"},         {POISE_MONITOR_BIN, "--csv"},
       {POISE_MONITOR_BIN, "--domain", "999"},
+      {POISE_MONITOR_BIN, "--labels", "x.yaml"},  // without the recording it labels
+      {POISE_MONITOR_BIN, "--recording", "x.rec"},
   };
   for (const auto& argv : bad) {
     test::ChildProcess p(argv, "/dev/null");

@@ -258,35 +258,5 @@ TEST(ImpulseSweep, svgs_show_each_controllers_trials_by_outcome_and_its_survival
   std::filesystem::remove_all(dir);
 }
 
-TEST(PushLabels, a_labels_file_reads_regions_directions_and_magnitudes_and_names_a_bad_field) {
-  const auto path = std::filesystem::temp_directory_path() / "poise_labels_test.yaml";
-  std::ofstream(path) << "pushes:\n"
-                         "  - {recording: a.rec, t_s: 2.5, region: R9, from: left, magnitude_Nm: 1.5}\n"
-                         "  - {recording: a.rec, t_s: 7.25, region: R10, from: 200}\n";
-  const std::vector<PushLabel> l = load_push_labels(path.string());
-  ASSERT_EQ(l.size(), 2u);
-  EXPECT_EQ(l[0].region, 9);
-  EXPECT_DOUBLE_EQ(l[0].from_deg, 90.0);
-  EXPECT_DOUBLE_EQ(l[0].magnitude_Nm, 1.5);
-  EXPECT_EQ(l[1].region, 10);
-  EXPECT_DOUBLE_EQ(l[1].from_deg, 200.0);
-  EXPECT_DOUBLE_EQ(l[1].magnitude_Nm, 0.0);  // not measured
-  const auto refused = [&](const std::string& entry, const std::string& field) {
-    std::ofstream(path) << "pushes:\n  - " << entry << "\n";
-    try {
-      load_push_labels(path.string());
-      ADD_FAILURE() << "accepted " << entry;
-    } catch (const ConfigError& e) {
-      EXPECT_EQ(e.file(), path.string());
-      EXPECT_NE(e.field().find(field), std::string::npos) << e.what();
-    }
-  };
-  refused("{recording: a.rec, t_s: 1, region: R11, from: front}", "pushes[0].region");
-  refused("{recording: a.rec, t_s: 1, region: R1}", "pushes[0].from");
-  refused("{recording: a.rec, t_s: 1, region: R1, from: sideways}", "pushes[0].from");
-  refused("{recording: a.rec, t_s: 1, region: R1, from: front, force: 3}", "force");
-  std::filesystem::remove(path);
-}
-
 }  // namespace
 }  // namespace poise::campaign

@@ -8,6 +8,7 @@ if(POISE_WITH_SIM AND TARGET poise::sim AND TARGET poise::est_push)
   add_library(poise::campaign ALIAS poise_campaign)
   target_link_libraries(poise_campaign PUBLIC poise::est_push poise::sim poise::policy poise::rt_tools
                         nlohmann_json::nlohmann_json Threads::Threads poise::faults poise_poised_setup poise_mpi
+                        poise::push_labels
                         PRIVATE poise::yaml_fields poise_svg
                         poise::warnings)
   add_executable(poise-campaign main.cpp step_figure.cpp)

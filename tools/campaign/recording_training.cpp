@@ -7,54 +7,18 @@
 #include "estimators/push/imu_only_detector.hpp"
 #include "estimators/push/push_estimator.hpp"
 #include "rt/config_error.hpp"
-#include "rt/yaml_fields.hpp"
 
 namespace poise::campaign {
-
-std::vector<PushLabel> load_push_labels(const std::string& path) {
-  const yaml::Fields root = yaml::Fields::load(path);
-  root.known({"pushes"});
-  const yaml::Fields list = root.list("pushes", 1);
-  std::vector<PushLabel> out;
-  for (std::size_t k = 0; k < list.size(); ++k) {
-    const yaml::Fields e = list[k];
-    e.known({"recording", "t_s", "region", "from", "magnitude_Nm"});
-    PushLabel l;
-    l.where = path + ": pushes[" + std::to_string(k) + "]";
-    l.recording = e.get<std::string>("recording");
-    l.t_s = e.number("t_s", 0, 1e7);
-    const auto region = e.get<std::string>("region");
-    const bool digits = region.size() >= 2 && region.size() <= 3 && region[0] == 'R' &&
-                        std::all_of(region.begin() + 1, region.end(),
-                                    [](char ch) { return ch >= '0' && ch <= '9'; });
-    if (digits) l.region = std::atoi(region.c_str() + 1);
-    if (l.region < 1 || l.region > 10) e.fail("region", "must be R1 .. R10, got '" + region + "'");
-    if (!e.has("from")) e.fail("from", "is missing");
-    const yaml::Fields from = e.at("from");
-    const auto s = from.value<std::string>();
-    if (s == "front") {
-      l.from_deg = 0;
-    } else if (s == "left") {
-      l.from_deg = 90;
-    } else if (s == "back") {
-      l.from_deg = 180;
-    } else if (s == "right") {
-      l.from_deg = 270;
-    } else {
-      l.from_deg = e.number("from", -360, 720);
-    }
-    l.magnitude_Nm = e.number("magnitude_Nm", 0, 1000, 0.0);
-    out.push_back(l);
-  }
-  return out;
-}
 
 RecordingTrials trials_from_recording(const ReplaySetup& setup, const rt::Recording& rec,
                                       const std::string& name, const std::vector<PushLabel>& all) {
   RecordingTrials out;
+  // This recording's labels, each with its time after the first cycle.
+  const std::vector<PushLabel> own = labels::labels_of_recording(
+      all, name, rec.cycles.empty() ? 0.0 : static_cast<double>(rec.cycles.front().t_ns) * 1e-9,
+      rec.cycles.empty() ? 0.0 : static_cast<double>(rec.cycles.back().t_ns) * 1e-9);
   std::vector<const PushLabel*> labels;
-  for (const PushLabel& l : all)
-    if (l.recording == name) labels.push_back(&l);
+  for (const PushLabel& l : own) labels.push_back(&l);
   out.labels.resize(labels.size());
   for (std::size_t i = 0; i < labels.size(); ++i) out.labels[i].t_label_s = labels[i]->t_s;
   std::vector<TrialResult> pushed(labels.size());

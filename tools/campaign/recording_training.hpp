@@ -15,26 +15,14 @@
 #include "estimators/push/estimator_config.hpp"
 #include "rt/pipeline/recording_format.hpp"
 #include "rt/pipeline/sensor_health.hpp"
+#include "tools/labels/push_labels.hpp"
 #include "tools/campaign/trial.hpp"
 
 namespace poise::campaign {
 
-// One labelled push.
-struct PushLabel {
-  std::string recording;     // the recording's file name (no folder)
-  double t_s = 0;            // its start, seconds after the recording's first cycle
-  int region = 0;            // 1..10
-  double from_deg = 0;       // where it came from (0 front, 90 left, 180 back, 270 right)
-  double magnitude_Nm = 0;   // peak torque about the feet where measured; 0: not measured
-  std::string where;         // "labels.yaml: pushes[3]", for messages
-};
-
-// Reads a labels file:
-//   pushes:
-//     - {recording: pushes_1.rec, t_s: 2.41, region: R1, from: front, magnitude_Nm: 1.5}
-// `from`: front | back | left | right or degrees; `magnitude_Nm` optional. Every error is a
-// ConfigError(file, field, reason).
-std::vector<PushLabel> load_push_labels(const std::string& path);
+// The labels file (tools/labels/push_labels.hpp) has its one reader there.
+using labels::PushLabel;
+using labels::load_push_labels;
 
 struct RecordingMatch {
   double t_label_s = 0;
@@ -59,7 +47,9 @@ struct ReplaySetup {
   double after_push_s = 3.0;     // standing after a push is not quiet standing for this long
 };
 
-// Replays one recording with its labels (those whose recording is this file's name).
+// Replays one recording with its labels (those whose recording is this file's name). A label
+// stamped in loop time is taken relative to the recording's first cycle; one outside the
+// recording's span is a ConfigError naming the label (a label meant for another recording).
 RecordingTrials trials_from_recording(const ReplaySetup& setup, const rt::Recording& rec,
                                       const std::string& name, const std::vector<PushLabel>& labels);
 

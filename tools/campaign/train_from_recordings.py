@@ -8,7 +8,8 @@
    magnitude, direction, length, start, point).
 2. Each trial is run again by poised itself (--driver sim --deterministic, the trial's seed and
    push), recorded with --record; a labels file names each push as a person would (recording,
-   start, region, direction, magnitude).
+   start, region, direction, magnitude), every other one with its start in the loop's own time
+   (loop_time_s, as poise-monitor --labels stamps it) instead of after the first cycle.
 3. poise-train trains B from those recordings and labels.
 4. poise-campaign evaluates A and B on M held-out trials of seed 2 (--trained), and the region
    accuracy of the trained classifier is compared. Also: how far the features poise-train took
@@ -23,6 +24,7 @@ import concurrent.futures
 import json
 import math
 import os
+import struct
 import subprocess
 import sys
 import tempfile
@@ -35,6 +37,16 @@ def run(cmd):
     if p.returncode != 0:
         raise SystemExit(f"{' '.join(cmd)}: exit {p.returncode}\n{p.stdout[-2000:]}{p.stderr[-2000:]}")
     return p
+
+
+HEADER_BYTES = 248  # rt/pipeline/recording_format.hpp: RecordingHeader
+
+
+def first_record_t_ns(path):
+    """Loop time of a recording's first cycle (CycleRecord: cycle, then t_ns)."""
+    with open(path, "rb") as f:
+        data = f.read(HEADER_BYTES + 16)
+    return struct.unpack_from("<q", data, HEADER_BYTES + 8)[0]
 
 
 def trained_accuracy(path):
@@ -95,10 +107,18 @@ def main():
         jobs.append([poised, "--config", poised_yaml, "--driver", "sim", "--deterministic",
                      "--no-telemetry", "--seed", str(t["seed"]), "--duration", f"{length_s:.3f}",
                      "--push", spec, "--record", os.path.join(tmp, name)])
-        labels.append(f"  - {{recording: {name}, t_s: {t['t_push_s']:.4f}, region: {t['region']}, "
-                      f"from: {t['from_deg']:.4f}, magnitude_Nm: {t['magnitude_Nm']:.4f}}}\n")
     with concurrent.futures.ThreadPoolExecutor(max_workers=2) as ex:
         list(ex.map(run, jobs))
+    # Every other push labelled in the loop's own time, as poise-monitor --labels stamps it
+    # live (the recording's first cycle plus the push's time), the rest as a person would.
+    for k, (t, job) in enumerate(zip(trials, jobs)):
+        name = os.path.basename(job[-1])
+        if k % 2:
+            when = f"loop_time_s: {first_record_t_ns(job[-1]) * 1e-9 + t['t_push_s']:.9f}"
+        else:
+            when = f"t_s: {t['t_push_s']:.4f}"
+        labels.append(f"  - {{recording: {name}, {when}, region: {t['region']}, "
+                      f"from: {t['from_deg']:.4f}, magnitude_Nm: {t['magnitude_Nm']:.4f}}}\n")
     labels_yaml = os.path.join(tmp, "labels.yaml")
     with open(labels_yaml, "w") as f:
         f.write("pushes:\n" + "".join(labels))

@@ -36,7 +36,9 @@ classifier, the magnitude regression, both detectors' thresholds) into OUT, in t
   --recordings R...   recordings (poised --record)
   --labels FILE       the pushes: pushes: [{recording: NAME, t_s: T, region: R1..R10,
                       from: front|back|left|right|DEG, magnitude_Nm: X (optional)}]
-                      (t_s: seconds after the recording's first cycle; NAME: its file name)
+                      (t_s: seconds after the recording's first cycle, or instead
+                      loop_time_s: the loop's own time, as poise-monitor --labels stamps
+                      it; NAME: the recording's file name)
   --train OUT         the trained file to write
   --trained FILE      run the estimator with this trained file instead of the estimator
                       YAML's (its thresholds set where the feature window starts)
@@ -76,7 +78,7 @@ int run(int argc, char** argv) {
     for (const std::string& r : recordings)
       found = found || std::filesystem::path(r).filename().string() == l.recording;
     if (!found) {
-      throw ConfigError(labels_path, l.where.substr(labels_path.size() + 2) + ".recording",
+      throw ConfigError(l.file, l.field + ".recording",
                         "'" + l.recording + "' is not among --recordings");
     }
   }

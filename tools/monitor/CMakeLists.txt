@@ -2,10 +2,11 @@
 # feeds the publisher, for measurements and the cross-process tests).
 add_library(poise_monitor_lib STATIC
   cycle_csv_writer.cpp
+  live_labels.cpp
   monitor_options.cpp
   monitor_view.cpp)
 target_sources(poise_monitor_lib PRIVATE monitor_state.hpp)
-target_link_libraries(poise_monitor_lib PUBLIC poise::telemetry_sub
+target_link_libraries(poise_monitor_lib PUBLIC poise::telemetry_sub poise::push_labels
   PRIVATE poise::rt_tools poise::warnings)
 
 add_executable(poise-monitor monitor_main.cpp)

@@ -1,7 +1,9 @@
 // poise-monitor: a telemetry subscriber in its own process. A live view of the controller
 // (redrawn a few times a second on a terminal, plain periodic lines otherwise), optional CSV
-// recording of the per-cycle topics, and a summary of what arrived and what was lost.
+// recording of the per-cycle topics, labels typed live while poised records (--labels), and a
+// summary of what arrived and what was lost.
 
+#include <poll.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,6 +21,7 @@
 #include "rt/cli_args.hpp"
 #include "rt/config_error.hpp"
 #include "tools/monitor/cycle_csv_writer.hpp"
+#include "tools/monitor/live_labels.hpp"
 #include "tools/monitor/monitor_options.hpp"
 #include "tools/monitor/monitor_state.hpp"
 #include "tools/monitor/monitor_view.hpp"
@@ -49,36 +52,53 @@ int run(const poise::MonitorOptions& o) {
   std::unique_ptr<poise::CycleCsvWriter> csv;
   if (!o.csv_file.empty()) csv = std::make_unique<poise::CycleCsvWriter>(o.csv_file, subscribed);
 
+  // Before subscribing: a labels file that is not one is bad input (exit 2).
+  std::unique_ptr<poise::LiveLabeller> labeller;
+  if (!o.labels_file.empty()) {
+    labeller = std::make_unique<poise::LiveLabeller>(o.labels_file, o.recording);
+    std::printf("labels: type 'REGION FROM [N_M]' (e.g. R1 front 5), Enter as you push; %zu in %s\n",
+                labeller->labels().size(), o.labels_file.c_str());
+    std::fflush(stdout);
+  }
+  bool stdin_open = labeller != nullptr;
+  std::string typed;  // stdin's bytes since the last newline
+
   poise::MonitorState state;
   poise::SubscriberHandlers h;
   poise::CycleCsvWriter* w = csv.get();
   h.currents = [&](const poise_telemetry_Currents& s) {
     state.currents = s;
     state.have_currents = true;
+    state.on_sample_time(s.t_ns);
     if (w) w->add(s);
   };
   h.commands = [&](const poise_telemetry_Commands& s) {
     state.commands = s;
     state.have_commands = true;
+    state.on_sample_time(s.t_ns);
     if (w) w->add(s);
   };
   h.imu = [&](const poise_telemetry_Imu& s) {
     state.imu = s;
     state.have_imu = true;
+    state.on_sample_time(s.t_ns);
     if (w) w->add(s);
   };
   h.estimates = [&](const poise_telemetry_Estimates& s) {
     state.estimates = s;
     state.have_estimates = true;
+    state.on_sample_time(s.t_ns);
     if (w) w->add(s);
   };
   h.state = [&](const poise_telemetry_State& s) {
     state.state = s;
     state.have_state = true;
+    state.on_sample_time(s.t_ns);
     if (w) w->add(s);
   };
   h.timing = [&](const poise_telemetry_Timing& s) {
     state.on_timing(s);
+    state.on_sample_time(s.t_ns);
     if (w) w->add(s);
   };
   h.decoded_event = [&](const poise::TelemetryEvent& e) {
@@ -108,6 +128,28 @@ int run(const poise::MonitorOptions& o) {
          !(o.until_stop && state.status && state.status->final_status)) {
     sub.poll(std::chrono::milliseconds(20));
     if (csv) csv->write_ready();
+    // A typed line is stamped with the latest sample's loop time as it arrives, so the poll
+    // above (at most 20 ms) bounds how late the stamp can be.
+    while (stdin_open) {
+      pollfd p{STDIN_FILENO, POLLIN, 0};
+      if (::poll(&p, 1, 0) <= 0) break;
+      char buf[256];
+      const ssize_t n = ::read(STDIN_FILENO, buf, sizeof buf);
+      if (n <= 0) {
+        stdin_open = false;  // end of input: the monitor goes on without labels
+        break;
+      }
+      for (ssize_t i = 0; i < n; ++i) {
+        if (buf[i] != '\n') {
+          typed.push_back(buf[i]);
+          continue;
+        }
+        const std::string reply = labeller->on_line(typed, state.latest_t_ns);
+        typed.clear();
+        if (!reply.empty()) std::printf("%s\n", reply.c_str());
+        std::fflush(stdout);
+      }
+    }
     if (Clock::now() >= next_refresh) {
       next_refresh += refresh;
       if (tty) {
@@ -144,6 +186,10 @@ int run(const poise::MonitorOptions& o) {
         static_cast<unsigned long long>(st->ring_drops),
         static_cast<unsigned long long>(st->event_drops),
         st->final_status ? " (final)" : " (last status seen)");
+  }
+  if (labeller) {
+    std::printf("labels: %zu added, %zu in %s\n", labeller->added(), labeller->labels().size(),
+                labeller->path().c_str());
   }
   if (csv) {
     std::printf("csv: %llu rows written to %s\n",

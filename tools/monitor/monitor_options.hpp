@@ -2,7 +2,7 @@
 // poise-monitor's command line.
 //   poise-monitor [--duration S] [--csv FILE] [--topics T...] [--domain N]
 //                 [--dds-config FILE] [--prefix P] [--ros-ns NS] [--refresh HZ] [--plain]
-//                 [--until-publisher-stops]
+//                 [--until-publisher-stops] [--labels FILE --recording NAME]
 // --topics takes short names (currents commands imu estimates state timing events status
 // ros_joint_states ros_imu ros_external_torque), space- or comma-separated.
 
@@ -26,6 +26,8 @@ struct MonitorOptions {
   double refresh_hz = 4.0;
   bool plain = false;       // no screen redraws even on a terminal
   bool until_stop = false;  // exit once the publisher's final status arrives
+  std::string labels_file;  // non-empty: labels typed on stdin go to this file (live_labels.hpp)
+  std::string recording;    // the recording they label (poised --record NAME)
   bool help = false;
 };
 

@@ -29,12 +29,18 @@ struct MonitorState {
   std::deque<TelemetryEvent> events;  // newest last
   uint64_t events_seen = 0;
   std::optional<ReceivedStatus> status;  // the latest, once one has arrived
+  // The loop time of the latest per-cycle sample received, any topic (live labels' stamp).
+  std::optional<int64_t> latest_t_ns;
 
   // Timing over everything received since start.
   int64_t max_wake_latency_ns = 0;
   int64_t max_compute_ns = 0;
   double sum_wake_latency_ns = 0.0;
   uint64_t timing_samples = 0;
+
+  void on_sample_time(int64_t t_ns) {
+    if (!latest_t_ns || t_ns > *latest_t_ns) latest_t_ns = t_ns;
+  }
 
   void on_timing(const poise_telemetry_Timing& t) {
     timing = t;

@@ -11,7 +11,8 @@ policy: policy/poise.yaml                 # pose table and response laws
 # seed 2, 100 pushes, thesis board, class 99 % and 9.2 % RMS magnitude error under poise
 # (98 %, 6.4 % under hold) with each controller's own magnitude regression
 # (docs/estimation.md, "Training across controllers"). Still short of making it the default:
-# the current detector's latency is 1.26 x the IMU-only one's on the thesis board (goal 1.2),
+# on the fast board the region is right for 91 % of poise's pushes (goal 95 %; 98 % under
+# hold), the current detector's latency is 1.26 x the IMU-only one's on the thesis board (goal 1.2),
 # poise fell on 20 of 40 hard low pushes against hold's 19 (docs/results.md §5.2), and poise
 # driven by the IMU-only detector, the value of current sensing, is not measured. Choose
 # poise with --controller.

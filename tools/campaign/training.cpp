@@ -82,7 +82,11 @@ TrainingReport train_from_trials(const est::EstimatorConfig& cfg,
     // The classifier gets one class per region and push direction (a push from the back
     // loads other joints than one from the front), reported as the region.
     samples.push_back({r.features, r.spec.region + 100 * direction_index(r.spec)});
-    if (r.true_Nm <= 0 || r.saturated) continue;
+    // Windows with a channel at full scale are trained on too: there the channel is a lower
+    // bound, but the estimator meets such windows as they are (a controller that drives its
+    // servos to full duty saturates most of its chest pushes on a board whose ADC ends below
+    // the stall current), and the time course still carries the push.
+    if (r.true_Nm <= 0) continue;
     MagnitudeRow row{};
     for (std::size_t k = 0; k < est::kMagnitudeInputs; ++k) row[k] = r.magnitude_inputs[k];
     row[est::kMagnitudeInputs] = r.true_Nm;

@@ -16,7 +16,7 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 # The robot's own build needs neither MuJoCo nor the offline tools.
-option(POISE_WITH_SIM "Build the simulated robot and the tools that use it (MuJoCo)" ON)
+option(POISE_WITH_SIM "Build the simulated robot and the offline tools (MuJoCo, the GA, MPI)" ON)
 option(POISE_WITH_TESTS "Build tests" ON)
 option(POISE_WITH_BENCH "Build poise-bench (Google Benchmark)" ON)
 option(POISE_TSAN "Build with ThreadSanitizer (for the lock-free stress tests)" OFF)

@@ -60,3 +60,7 @@ if [ $missing_node -ne 0 ]; then
   npm install --prefix "$node_dir" --no-audit --no-fund --no-save "${node_packages[@]}"
 fi
 echo "setup.sh: npm test tools present in $node_dir"
+
+# The robot's own build for its arm64 computer: cross compiler, qemu-user and the arm64
+# libraries beside the host's (scripts/test.sh runs that build's tests under qemu).
+bash "$(dirname "$0")/setup_arm64.sh"

@@ -2,7 +2,8 @@
 # Builds poise and runs every test: the Release build's full ctest suite, a one-minute soak
 # (scripts/soak.sh), the Debian package
 # (built, installed, run and removed again), the lock-free structures' two-thread stress tests
-# again under ThreadSanitizer, then (where present) a short run of every fuzz target.
+# again under ThreadSanitizer, the robot's own arm64 build with its tests under qemu-user
+# (scripts/test_arm64.sh), then (where present) a short run of every fuzz target.
 # Run scripts/setup.sh first (the README's command does).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,6 +26,9 @@ cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPOISE_TSAN=ON -DPOI
 cmake --build build-tsan -j"$jobs" --target test_rt
 TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
   ./build-tsan/bin/test_rt --gtest_filter='SpscRing.*:Mailbox.*:FixedRateLoop.*'
+
+echo "== arm64, the robot's computer: cross build without the simulator, its tests under qemu"
+bash scripts/test_arm64.sh build-arm64
 
 if [ -f tests/fuzz/run.sh ]; then
   echo "== fuzz targets (short runs)"

@@ -7,7 +7,7 @@
 
 namespace poise::hw {
 
-// RT-safe (vDSO, no system call on Linux x86).
+// RT-safe (vDSO, no system call on Linux x86-64 and arm64).
 inline int64_t monotonic_ns() {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);

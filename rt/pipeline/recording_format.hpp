@@ -1,6 +1,6 @@
 #pragma once
 // The on-disk format of `poised --record FILE`: a fixed header, then one CycleRecord per
-// cycle, native byte order (x86-64 and the robot's x86 both little-endian), no gaps. A reader
+// cycle, native byte order (x86-64 and the robot's arm64 both little-endian), no gaps. A reader
 // checks magic, version and record size before trusting a byte of it.
 
 #include <cstdint>

@@ -174,7 +174,8 @@ TEST(Ssc32Pty, out_of_range_command_is_clamped_and_counted) {
   cmd.q_rad[0] = 10.0;  // far beyond the +90° limit
   s.servo.commands().publish(cmd);
   ASSERT_TRUE(test::wait_until([&] { return s.emu.pulse(4) == 2500; }));
-  EXPECT_GT(s.servo.stats().clamped, 0u);
+  // The driver publishes its counters after the write, which the emulator may read first.
+  EXPECT_TRUE(test::wait_until([&] { return s.servo.stats().clamped > 0; }));
   EXPECT_EQ(s.emu.malformed(), 0u);
 }
 

@@ -1,10 +1,15 @@
 # End-to-end tests of the poised program: runs, reports, recording and replay, bad input.
 if(TARGET poised)
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
-  foreach(name IN ITEMS sim_stands_and_reports replay_reproduces_recording bad_input_exits_2
-                        push_is_reported report_has_timing_fields killed_recording_replays
-                        full_disk_is_counted faults_are_detected_and_survived
-                        lost_device_ends_the_run_with_exit_1)
+  # Only the first runs without the simulated robot; the others drive poised with it, which
+  # the robot's own build (POISE_WITH_SIM OFF, only the hw and replay drivers) does not have.
+  set(names lost_device_ends_the_run_with_exit_1)
+  if(POISE_WITH_SIM)
+    list(APPEND names sim_stands_and_reports replay_reproduces_recording bad_input_exits_2
+                      push_is_reported report_has_timing_fields killed_recording_replays
+                      full_disk_is_counted faults_are_detected_and_survived)
+  endif()
+  foreach(name IN LISTS names)
     add_test(NAME poised.${name}
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_poised.py ${name}
               $<TARGET_FILE:poised> ${PROJECT_SOURCE_DIR}/config/tigerbot.yaml)

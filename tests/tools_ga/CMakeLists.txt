@@ -1,3 +1,7 @@
+# The GA is an offline tool: not in the robot's own build (POISE_WITH_SIM OFF).
+if(NOT POISE_WITH_SIM)
+  return()
+endif()
 add_executable(tools_ga_tests
   test_fitness_plot.cpp
   test_ga_operators.cpp

@@ -21,7 +21,7 @@ class CdrWriter final {
     static_assert(std::is_arithmetic_v<T>);
     align(sizeof(T));
     unsigned char raw[sizeof(T)];
-    std::memcpy(raw, &v, sizeof(T));  // x86-64: already little-endian
+    std::memcpy(raw, &v, sizeof(T));  // x86-64 and arm64: already little-endian
     b_.insert(b_.end(), raw, raw + sizeof(T));
   }
   void put_bool(bool v) { put(static_cast<uint8_t>(v ? 1 : 0)); }

@@ -1,5 +1,9 @@
 # poise_ga: the thesis's GA, pagmo2's optimisers on the same problems, evaluation over threads
 # and MPI ranks; poise-ga: its command line.
+# An offline tool: not in the robot's own build (POISE_WITH_SIM OFF; no pagmo2, TBB or MPI there).
+if(NOT POISE_WITH_SIM)
+  return()
+endif()
 find_package(pagmo REQUIRED)
 find_package(TBB REQUIRED)
 find_package(MPI REQUIRED COMPONENTS CXX)

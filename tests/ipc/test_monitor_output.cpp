@@ -113,6 +113,15 @@ SubscriberConfig view_subscriber(TopicId topic) {
   return sc;
 }
 
+TEST(MonitorView, keeps_the_live_labellers_last_answer_on_the_redrawn_view) {
+  TelemetrySubscriber sub(view_subscriber(TopicId::kCurrents));
+  MonitorState s;
+  EXPECT_EQ(render_monitor_view(s, sub, 1.0).find("labels "), std::string::npos);
+  s.label_reply = "label 2: R9 from left, no magnitude at loop time 8130.112 s -> l.yaml";
+  EXPECT_NE(render_monitor_view(s, sub, 1.0).find("labels " + s.label_reply + "\n"),
+            std::string::npos);
+}
+
 TEST(MonitorView, labels_joints_channels_and_states_with_the_status_names) {
   TelemetrySubscriber sub(view_subscriber(TopicId::kCurrents));
   MonitorState s;

@@ -146,8 +146,13 @@ int run(const poise::MonitorOptions& o) {
         }
         const std::string reply = labeller->on_line(typed, state.latest_t_ns);
         typed.clear();
-        if (!reply.empty()) std::printf("%s\n", reply.c_str());
-        std::fflush(stdout);
+        if (reply.empty()) continue;
+        // On a terminal the next redraw would wipe a printed line: the view keeps it instead.
+        state.label_reply = reply;
+        if (!tty) {
+          std::printf("%s\n", reply.c_str());
+          std::fflush(stdout);
+        }
       }
     }
     if (Clock::now() >= next_refresh) {

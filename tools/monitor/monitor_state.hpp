@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <deque>
 #include <optional>
+#include <string>
 
 #include "ipc/telemetry/received_status.hpp"
 #include "ipc/telemetry/telemetry_event.hpp"
@@ -31,6 +32,8 @@ struct MonitorState {
   std::optional<ReceivedStatus> status;  // the latest, once one has arrived
   // The loop time of the latest per-cycle sample received, any topic (live labels' stamp).
   std::optional<int64_t> latest_t_ns;
+  // The live labeller's last answer ("label 3: R1 from front ..."), kept on the redrawn view.
+  std::string label_reply;
 
   // Timing over everything received since start.
   int64_t max_wake_latency_ns = 0;

@@ -177,6 +177,7 @@ std::string render_monitor_view(const MonitorState& s, const TelemetrySubscriber
       out += (j % 2 == 1 || j + 1 == n) ? "\n" : "   ";
     }
   }
+  if (!s.label_reply.empty()) out += "labels " + s.label_reply + "\n";
   if (!s.events.empty()) {
     appendf(out, "events (%llu seen)\n", static_cast<unsigned long long>(s.events_seen));
     for (const TelemetryEvent& e : s.events) {

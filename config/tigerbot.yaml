@@ -6,16 +6,16 @@ estimator: estimators/tigerbot_estimator.yaml
 estimator_kind: current                   # current | imu (the IMU-only baseline)
 policy: policy/poise.yaml                 # pose table and response laws
 # poise | thesis | passive | ankle | hip. The default holds the stance. poise survives larger
-# chest and shoulder pushes (R1-R3) than passive from the front and from behind and returns
-# without a second swing (docs/policy.md), and its push estimate holds under its own motion:
-# seed 2, 100 pushes, thesis board, class 99 % and 9.2 % RMS magnitude error under poise
-# (98 %, 6.4 % under hold) with each controller's own magnitude regression
-# (docs/estimation.md, "Training across controllers"). Still short of making it the default:
-# on the fast board the region is right for 91 % of poise's pushes (goal 95 %; 98 % under
-# hold), the current detector's latency is 1.26 x the IMU-only one's on the thesis board (goal 1.2),
-# poise fell on 20 of 40 hard low pushes against hold's 19 (docs/results.md §5.2), and poise
-# driven by the IMU-only detector, the value of current sensing, is not measured. Choose
-# poise with --controller.
+# chest and shoulder pushes (R1-R3) than passive from the front and from behind, returns
+# without a second swing (docs/policy.md), fell on 119 of 300 hard low pushes against hold's
+# 131, and its push estimate holds under its own motion: seed 2, 100 pushes, class 99 % and
+# 9.2 % RMS magnitude error under poise on the thesis board (98 %, 6.4 % under hold), 99 % and
+# 6.8 % on the fast board, with each controller's own magnitude regression (docs/estimation.md,
+# "Training across controllers"). Still short of the default: the region under poise is 91 %
+# on the fast board and 94.7-96 % on the thesis board (goal 95 %), the current detector's
+# latency is 1.26-1.31 x the IMU-only one's on the thesis board (goal 1.2), and poise driven by
+# the IMU-only detector (the value of current sensing) is not measured. Choose poise with
+# --controller.
 controller: passive
 telemetry: dds/telemetry.yaml             # DDS topics, QoS, decimation
 

@@ -4,7 +4,8 @@ it links, as CMake propagates usage requirements (its direct links, then their P
 INTERFACE links, recursively; a static library's PRIVATE links carry no headers).
 
 Inputs: the manifest tests/layers.cmake writes at configure time (targets, their sources and
-links) and the compiler's dependency files (*.o.d) from the build, so only the includes a
+links) and the compiler's dependency files from the build (the *.o.d files a make build keeps,
+or Ninja's own record of them, `ninja -t deps`, as Ninja removes the files), so only the includes a
 build really compiled count (an #ifdef'd-out include does not). Two rules, both on project
 files (the source tree and generated files in the build tree):
 
@@ -23,6 +24,7 @@ of that folder. Exit 0 when clean, 1 listing every violation, 2 on bad input.
 import argparse
 import os
 import re
+import subprocess
 import sys
 from collections import defaultdict
 
@@ -162,8 +164,8 @@ def read_depfile(path):
 
 
 def object_depfiles(build_dir):
-    """{target name: [depfile, ...]} from build/<dir>/CMakeFiles/<target>.dir/**/*.o.d."""
-    found = defaultdict(list)
+    """{target name: {depfile: [file, ...]}} from build/<dir>/CMakeFiles/<target>.dir/**/*.o.d."""
+    found = defaultdict(dict)
     for root, dirs, files in os.walk(build_dir):
         for f in files:
             if not f.endswith(".o.d"):
@@ -171,8 +173,33 @@ def object_depfiles(build_dir):
             path = os.path.join(root, f)
             m = re.search(r"CMakeFiles/([^/]+)\.dir/", path)
             if m:
-                found[m.group(1)].append(path)
+                found[m.group(1)][path] = read_depfile(path)
     return found
+
+
+def parse_ninja_deps(text, build_dir):
+    """{target name: {object: [file, ...]}} from the text of `ninja -t deps`: an object's line
+    ('OBJ: #deps N, deps mtime T (VALID)'), then its files indented, one a line."""
+    found = defaultdict(dict)
+    deps = None
+    for line in text.splitlines():
+        if line and not line[0].isspace():
+            deps = None
+            obj, sep, _ = line.partition(": #deps")
+            m = re.search(r"CMakeFiles/([^/]+)\.dir/", obj) if sep else None
+            if m:
+                deps = found[m.group(1)].setdefault(os.path.join(build_dir, obj), [])
+        elif deps is not None and line.strip():
+            deps.append(line.strip())
+    return found
+
+
+def ninja_deps(build_dir):
+    """Ninja reads each compiler depfile into its .ninja_deps and deletes it, so a Ninja build
+    has no *.o.d to read: its record is asked for instead."""
+    out = subprocess.run(["ninja", "-C", build_dir, "-t", "deps"], capture_output=True,
+                         text=True, check=True).stdout
+    return parse_ninja_deps(out, build_dir)
 
 
 def check(targets, depfiles, source_dir, build_dir, base_dir_of):
@@ -201,10 +228,9 @@ def check(targets, depfiles, source_dir, build_dir, base_dir_of):
         if tname not in targets:
             continue
         vis = visible(targets, tname, cache)
-        for depfile in sorted(files):
+        for depfile, listed in sorted(files.items()):
             # Through the include roots' links to the files they stand for.
-            deps = [os.path.realpath(os.path.join(base_dir_of(depfile), d))
-                    for d in read_depfile(depfile)]
+            deps = [os.path.realpath(os.path.join(base_dir_of(depfile), d)) for d in listed]
             unit = deps[0] if deps else None  # the translation unit: compiled by tname
             if unit is None or not os.path.exists(unit):
                 continue  # an object left from a source no longer in the tree
@@ -249,14 +275,22 @@ def main():
         print(f"check_layers: {e}", file=sys.stderr)
         return 2
     depfiles = object_depfiles(a.build_dir)
+    ninja = not depfiles and os.path.exists(os.path.join(a.build_dir, "build.ninja"))
+    if ninja:
+        try:
+            depfiles = ninja_deps(a.build_dir)
+        except (OSError, subprocess.CalledProcessError) as e:
+            print(f"check_layers: {a.build_dir}: ninja -t deps: {e}", file=sys.stderr)
+            return 2
     if not depfiles:
-        print(f"check_layers: no dependency files (*.o.d) under {a.build_dir}: build first",
-              file=sys.stderr)
+        print(f"check_layers: no dependency files (*.o.d, or Ninja's record) under "
+              f"{a.build_dir}: build first", file=sys.stderr)
         return 2
     # Relative depfile paths (ccache's base_dir makes them so) are relative to where the
-    # compiler ran: the folder holding CMakeFiles/<target>.dir. Absolute ones stay as they are.
+    # compiler ran: under make the folder holding CMakeFiles/<target>.dir, under Ninja the
+    # build directory. Absolute ones stay as they are.
     def base_dir_of(depfile):
-        return depfile.split(os.sep + "CMakeFiles" + os.sep)[0]
+        return a.build_dir if ninja else depfile.split(os.sep + "CMakeFiles" + os.sep)[0]
     violations = check(targets, depfiles, a.source_dir, a.build_dir, base_dir_of)
     for v in violations:
         print(v)

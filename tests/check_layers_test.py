@@ -74,6 +74,32 @@ class LayersCheck(unittest.TestCase):
     def tearDown(self):
         self.tmp.cleanup()
 
+    def test_ninjas_record_reads_as_the_depfiles_do(self):
+        # The same objects as make's depfiles would list, as `ninja -t deps` prints them:
+        # paths relative to the build directory, where Ninja runs the compiler.
+        self.t.target("app", "EXECUTABLE", "app", ["main.cpp"], ["base"])
+        rel = lambda f: os.path.relpath(os.path.join(self.t.src, f), self.t.build)
+        text = "".join(
+            f"{obj}: #deps {len(files)}, deps mtime 1 (VALID)\n" +
+            "".join(f"    {rel(f)}\n" for f in files) + "    /usr/include/stdio.h\n\n"
+            for obj, files in [
+                ("part/CMakeFiles/part.dir/part.cpp.o",
+                 ["part/part.cpp", "part/part.hpp", "base/word.hpp"]),
+                ("app/CMakeFiles/app.dir/main.cpp.o",
+                 ["app/main.cpp", "part/part.hpp", "base/word.hpp"])])
+        deps = check_layers.parse_ninja_deps(text, self.t.build)
+        self.assertEqual(sorted(deps), ["app", "part"])
+        mpath = os.path.join(self.t.build, "manifest.txt")
+        os.makedirs(self.t.build, exist_ok=True)
+        with open(mpath, "w", encoding="utf-8") as f:
+            f.write("\n".join(self.t.manifest) + "\n")
+        targets = check_layers.read_manifest(mpath)
+        violations = check_layers.check(targets, deps, self.t.src, self.t.build,
+                                        lambda d: self.t.build)
+        self.assertEqual(violations, [
+            "app/main.cpp (of app) includes part/part.hpp (of part), but app does not link part",
+            "app: compiles part/part.hpp (of part) but does not link part"])
+
     def test_a_clean_build_passes(self):
         self.t.target("app", "EXECUTABLE", "app", ["main.cpp"], ["part"])
         self.t.compiled("app", "app", ["app/main.cpp", "part/part.hpp", "base/word.hpp"])

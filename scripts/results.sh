@@ -1137,8 +1137,11 @@ w("")
 w("| step | wall (s) | CPU (s) | load average start → end | ran beside |")
 w("|---|---|---|---|---|")
 for n, x in steps.items():
+    # Any overlap counts: a background step reaped while a one-second step runs hands that
+    # step its whole CPU time. Steps run one after the other never overlap (a step's end is
+    # taken before the next one's start).
     beside = [m for m, y in steps.items() if m != n and "start" in x and "start" in y
-              and y["start"] < x["end"] - 1 and x["start"] < y["end"] - 1]
+              and y["start"] < x["end"] and x["start"] < y["end"]]
     # A step run beside another: bash's `times` cannot part their CPU, so none is stated.
     cpu = "—" if beside else f"{x['cpu_s']:.0f}"
     w(f"| `{n}` {x['title']} | {x['wall_s']:.0f} | {cpu} | "

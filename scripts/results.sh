@@ -92,10 +92,12 @@ STEPS="$WORK/steps.jsonl"
 FAILED=0
 
 # The CPU time (user + system) of this shell's finished children, in seconds, in CPU_NOW.
-# (`times` runs in this shell: in a command substitution it would time the subshell.)
+# (`times` runs in this shell: in a command substitution it would time the subshell.) Each shell
+# writes a file of its own: a step run beside others runs in a subshell, and with one file the
+# two shells would read each other's totals.
 children_cpu() {
-  times > "$WORK/.times"
-  CPU_NOW=$(tail -1 "$WORK/.times" | python3 -c 'import re,sys
+  times > "$WORK/.times.$BASHPID"
+  CPU_NOW=$(tail -1 "$WORK/.times.$BASHPID" | python3 -c 'import re,sys
 print(sum(float(m)*60+float(s) for m,s in re.findall(r"(\d+)m([\d.]+)s", sys.stdin.read())))')
 }
 

@@ -96,8 +96,9 @@ FAILED=0
 # writes a file of its own: a step run beside others runs in a subshell, and with one file the
 # two shells would read each other's totals.
 children_cpu() {
-  times > "$WORK/.times.$BASHPID"
-  CPU_NOW=$(tail -1 "$WORK/.times.$BASHPID" | python3 -c 'import re,sys
+  local f="$WORK/.times.$BASHPID"  # named here: inside $(...) BASHPID is that subshell's
+  times > "$f"
+  CPU_NOW=$(tail -1 "$f" | python3 -c 'import re,sys
 print(sum(float(m)*60+float(s) for m,s in re.findall(r"(\d+)m([\d.]+)s", sys.stdin.read())))')
 }
 

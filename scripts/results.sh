@@ -704,7 +704,7 @@ stamp("quiet")
 # Own motion (steps own_motion_r1, own_motion_r5): poise's commands replayed without the push.
 oms = [(n, load(f"om_{n}.json")) for n in ("r1", "r5")]
 if any(o for _, o in oms):
-    w("### 4.2 Own motion: the sim's servo effort against the predictions")
+    w("### 4.1 Own motion: the sim's servo effort against the predictions")
     w("")
     w("poise answers the push; its commands are replayed on a fresh robot with no push. RMS over "
       "1 s from the push's start of the true servo effort less each prediction, N·m "
@@ -723,7 +723,7 @@ if any(o for _, o in oms):
     w("")
 stamp("own_motion_r1", "own_motion_r5")
 
-w("### 4.1 The latency bound")
+w("### 4.2 The latency bound")
 w("")
 w("The earliest time any current-based detector could call a push on a given board "
   "(docs/estimation.md, \"The bound\"), from the simulator's true supply currents of the "

@@ -198,19 +198,20 @@ TEST(SpscRing, two_threads_deliver_every_accepted_element_in_order) {
 }
 
 // Lossless hand-off: the producer retries until accepted, so every sequence number must
-// arrive, consecutively.
-TEST(SpscRing, two_threads_lossless_with_retry_checks_every_element) {
-  constexpr uint64_t kCount = 1'000'000;
-  SpscRing<Element> ring(1024);
+// arrive, consecutively, each with its check word.
+template <class E>
+void expect_lossless_hand_off(SpscRing<E>& ring, uint64_t count) {
   std::thread producer([&] {
-    for (uint64_t s = 0; s < kCount; ++s) {
-      Element e{s, check_of(s), {}};
+    for (uint64_t s = 0; s < count; ++s) {
+      E e{};
+      e.seq = s;
+      e.check = check_of(s);
       while (!ring.try_push(e)) std::this_thread::yield();
     }
   });
   uint64_t expected = 0, bad = 0;
-  Element e{};
-  while (expected < kCount) {
+  E e{};
+  while (expected < count) {
     if (ring.try_pop(e)) {
       if (e.seq != expected || e.check != check_of(e.seq)) ++bad;
       ++expected;
@@ -218,32 +219,21 @@ TEST(SpscRing, two_threads_lossless_with_retry_checks_every_element) {
   }
   producer.join();
   EXPECT_EQ(bad, 0u);
-  EXPECT_EQ(expected, kCount);
+  EXPECT_EQ(expected, count);
+}
+
+TEST(SpscRing, two_threads_lossless_with_retry_checks_every_element) {
+  SpscRing<Element> ring(1024);
+  expect_lossless_hand_off(ring, 1'000'000);
 }
 
 // The same with elements whose slots are handed back in batches of 16 (and whenever the
 // consumer finds the ring empty): the producer must never write a slot the consumer has not
 // handed back. Run under ThreadSanitizer by scripts/test.sh.
 TEST(SpscRing, two_threads_small_elements_handed_back_in_batches_arrive_intact) {
-  constexpr uint64_t kCount = 1'000'000;
   SpscRing<SmallElement> ring(1024);
   ASSERT_EQ(ring.release_batch(), 16u);
-  std::thread producer([&] {
-    for (uint64_t s = 0; s < kCount; ++s) {
-      while (!ring.try_push(SmallElement{s, check_of(s)})) std::this_thread::yield();
-    }
-  });
-  uint64_t expected = 0, bad = 0;
-  SmallElement e{};
-  while (expected < kCount) {
-    if (ring.try_pop(e)) {
-      if (e.seq != expected || e.check != check_of(e.seq)) ++bad;
-      ++expected;
-    }
-  }
-  producer.join();
-  EXPECT_EQ(bad, 0u);
-  EXPECT_EQ(expected, kCount);
+  expect_lossless_hand_off(ring, 1'000'000);
 }
 
 TEST(SpscRing, peek_shows_the_oldest_element_in_place_until_release) {

@@ -13,6 +13,13 @@
 // the gyro's pitch, roll and yaw integrals in each (over the same gyro sum). Peaks alone lose the
 // order in which the joints load: a push low on the leg loads that leg's ankle first and the
 // body's sway reaches the other joints later, a push high up tips the whole body at once.
+// Last, each segment's pattern over its own load: each channel's mean signed external torque in
+// the segment over L_q, the sum of all channels' |mean| in it, then ln L_q. Over the window's peak
+// sum the first segment, where the push alone loads the joints, shrinks when a controller's answer
+// later drives the servos to full duty: a soft thigh or shin push that poise answers with a squat
+// saturating the ankles has a peak sum of 10–11 N·m against hold's 1.4–1.8 N·m, its first
+// segment's load the same 0.6–0.7 N·m under both, and a thigh push then reads like a shin push.
+// Over its own load the first segment reads the same under every controller.
 
 #include <array>
 #include <cmath>
@@ -78,8 +85,19 @@ struct PushFeatures {
     u[4 + 2 * kFeatureSegments] = 1.0;
   }
 
+  // Σ over all channels of |mean signed external torque| in segment q: the segment's own load
+  // (to_vector's last entries). Unit: [N·m]
+  double segment_own_load_Nm(int q) const {
+    const double n_q = seg_n[q] > 0 ? static_cast<double>(seg_n[q]) : 1.0;
+    double sum = 0;
+    for (int c = 0; c < n_channels; ++c) sum += std::abs(seg_sum_Nm[q][c]) / n_q;
+    return sum;
+  }
+
   // Number of entries in the vector for n channels.
-  static constexpr int size(int n) { return n + 5 + kFeatureSegments * (n + 3); }
+  static constexpr int size(int n) {
+    return n + 5 + kFeatureSegments * (n + 3) + kFeatureSegments * (n + 1);
+  }
 
   // RT-safe. Writes size(n_channels) values into x.
   template <typename Out>
@@ -98,6 +116,12 @@ struct PushFeatures {
       const double n_q = seg_n[q] > 0 ? static_cast<double>(seg_n[q]) : 1.0;
       for (int c = 0; c < n_channels; ++c) x[k++] = seg_sum_Nm[q][c] / n_q / s;
       for (int a = 0; a < 3; ++a) x[k++] = seg_gyro_rad[q][a] / g;
+    }
+    for (int q = 0; q < kFeatureSegments; ++q) {
+      const double n_q = seg_n[q] > 0 ? static_cast<double>(seg_n[q]) : 1.0;
+      const double l_q = segment_own_load_Nm(q) + 1e-6;
+      for (int c = 0; c < n_channels; ++c) x[k++] = seg_sum_Nm[q][c] / n_q / l_q;
+      x[k++] = std::log(l_q);
     }
   }
 };

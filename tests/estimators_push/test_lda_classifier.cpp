@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
 #include <filesystem>
 #include <initializer_list>
 #include <random>
@@ -150,6 +152,93 @@ TEST(LogisticTraining, fits_a_boundary_a_shared_covariance_cannot) {
     right += cls == s.region;
   }
   EXPECT_GT(right, 90);  // of 100: x1 alone separates them to ~98 %
+}
+
+// A push's early pattern (segment 0: the right ankle, and the right hip for a thigh push) and a
+// later load that is the same for both classes and up to 50 times larger (a controller's answer
+// driving every servo), which sets the window's peaks.
+PushFeatures early_and_late(int region, std::mt19937& rng) {
+  std::normal_distribution<double> noise(0.0, 0.01);
+  std::uniform_real_distribution<double> push(0.5, 2.0), late(0.5, 10.0);
+  PushFeatures f;
+  f.n_channels = 11;
+  const double s = push(rng), a = late(rng);
+  std::array<double, 11> mean0{};
+  mean0[5] = 0.2;
+  mean0[8] = region == 4 ? 0.08 : 0.02;
+  for (int q = 0; q < kFeatureSegments; ++q) {
+    f.seg_n[q] = 50;
+    for (int c = 0; c < 11; ++c) {
+      const double m = q == 0 ? s * (mean0[c] + noise(rng)) : a * (0.5 + 0.1 * c + noise(rng));
+      f.seg_sum_Nm[q][c] = 50 * m;
+      f.peak_Nm[c] = std::max(f.peak_Nm[c], std::abs(m));
+    }
+  }
+  f.peak_signed_Nm = f.peak_Nm;
+  for (int c = 0; c < 10; ++c) f.leg_sum_Nm += f.peak_Nm[c];
+  f.gyro_peak_radps = 0.1;
+  f.pitch_int_rad = -0.01;
+  return f;
+}
+
+TEST(PushFeatures, a_segment_reads_over_its_own_load_whatever_a_later_segment_carries) {
+  std::mt19937 rng(5);
+  const PushFeatures f = early_and_late(4, rng);
+  PushFeatures g = f;  // the same push, the later load five times larger
+  for (int q = 1; q < kFeatureSegments; ++q)
+    for (int c = 0; c < 11; ++c) g.seg_sum_Nm[q][c] *= 5;
+  for (int c = 0; c < 11; ++c) g.peak_Nm[c] *= 5;
+  g.peak_signed_Nm = g.peak_Nm;
+  g.leg_sum_Nm *= 5;
+  const std::vector<double> x = vec(f), y = vec(g);
+  ASSERT_EQ(x.size(), 120u);
+  const int own = 11 + 5 + kFeatureSegments * 14;  // where the segments over their own load begin
+  // Over the window's peak sum the first segment shrinks five times ...
+  EXPECT_NEAR(y[16 + 5], x[16 + 5] / 5, 1e-9);
+  // ... over its own load it reads the same, and is that channel's share of the segment's load.
+  for (int c = 0; c < 11; ++c) EXPECT_NEAR(y[own + c], x[own + c], 1e-9);
+  EXPECT_NEAR(y[own + 11], x[own + 11], 1e-9);
+  EXPECT_NEAR(x[own + 5], f.seg_sum_Nm[0][5] / 50 / (f.segment_own_load_Nm(0) + 1e-6), 1e-12);
+  EXPECT_NEAR(std::exp(x[own + 11]), f.segment_own_load_Nm(0) + 1e-6, 1e-9);
+  // The later segment's load grows by ln 5, its pattern does not change.
+  const int last = own + (kFeatureSegments - 1) * 12;
+  EXPECT_NEAR(y[last + 11] - x[last + 11], std::log(5.0), 1e-6);
+  EXPECT_NEAR(y[last + 3], x[last + 3], 1e-9);
+}
+
+TEST(LogisticTraining, tells_a_thigh_push_from_a_shin_push_under_a_later_load_that_sets_the_peaks) {
+  std::mt19937 rng(6);
+  std::vector<LdaSample> train, test;
+  for (int k = 0; k < 400; ++k) {
+    const int r = 4 + k % 2;
+    (k < 300 ? train : test).push_back({vec(early_and_late(r, rng)), r});
+  }
+  const int own = 11 + 5 + kFeatureSegments * 14;
+  // The same classifier on the vector without the segments over their own load.
+  auto without_own = [&](std::vector<LdaSample> v) {
+    for (LdaSample& s : v) s.x.resize(static_cast<std::size_t>(own));
+    return v;
+  };
+  const TrainingParams tp;
+  auto right_of = [](const TrainedParams& p, const std::vector<LdaSample>& v) {
+    int right = 0;
+    for (const LdaSample& s : v) {
+      double best = -1e300;
+      int cls = 0;
+      for (std::size_t k = 0; k < p.classes.size(); ++k) {
+        double z = p.b[k];
+        for (std::size_t i = 0; i < s.x.size(); ++i)
+          z += p.w[k][i] * (s.x[i] - p.feature_mean[i]) / p.feature_scale[i];
+        if (z > best) best = z, cls = p.classes[k];
+      }
+      right += cls == s.region;
+    }
+    return right;
+  };
+  const int with = right_of(train_logistic(train, tp), test);
+  const int without = right_of(train_logistic(without_own(train), tp), without_own(test));
+  EXPECT_GE(with, 97) << "without " << without;  // of 100
+  EXPECT_LT(without, with - 5) << "with " << with << ", without " << without;
 }
 
 TEST(LogisticTraining, refuses_one_class_and_mixed_sizes) {

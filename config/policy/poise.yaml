@@ -84,6 +84,8 @@ return:
 step:
   enabled: false             # poise steps (imu_step always does); off: its steps do not yet
                              # catch a fall (docs/policy.md, "Capture steps")
+  capture: true              # the closed-form capture step for falls the step table (a top-level
+                             # step_table: FILE, written by poise-ga steps) has no answer for
   recoverable_m: 0.03        # ξ this far beyond the soles before a step: the stance holds the rest
   push_horizon_s: 0.05
   margin_m: 0.02             # the stepping sole's centre lands this far beyond the capture point

@@ -15,7 +15,8 @@ add_library(poise_policy STATIC
   pose_controller.cpp
   push_height.cpp
   pose_table.cpp
-  response_law.cpp)
+  response_law.cpp
+  step_table.cpp)
 add_library(poise::policy ALIAS poise_policy)
 target_sources(poise_policy PRIVATE imu_axes.hpp)
 target_link_libraries(poise_policy

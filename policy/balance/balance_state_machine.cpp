@@ -8,9 +8,10 @@ void BalanceStateMachine::step(const BalanceSignals& s, int64_t t_ns, PolicyOutp
   if (state_ != BalanceState::kSafe && (s.fallen || s.unsafe)) {
     next = BalanceState::kSafe;
     why = s.fallen ? TransitionReason::kFallen : TransitionReason::kEstimateInvalid;
-  } else if (s.step && state_ != BalanceState::kSafe && state_ != BalanceState::kStepping &&
-             state_ != BalanceState::kLanding) {
-    next = BalanceState::kStepping, why = TransitionReason::kCaptureOutside;
+  } else if ((s.step || s.answer) && state_ != BalanceState::kSafe &&
+             state_ != BalanceState::kStepping && state_ != BalanceState::kLanding) {
+    next = BalanceState::kStepping;
+    why = s.answer ? TransitionReason::kHardPush : TransitionReason::kCaptureOutside;
   } else {
     switch (state_) {
       case BalanceState::kStepping:
@@ -21,6 +22,8 @@ void BalanceStateMachine::step(const BalanceSignals& s, int64_t t_ns, PolicyOutp
           next = BalanceState::kReturning, why = TransitionReason::kLandedStill;
         else if (s.landed_timeout)
           next = BalanceState::kReturning, why = TransitionReason::kLandedTimeout;
+        else if (s.played)
+          next = BalanceState::kReturning, why = TransitionReason::kLandingPlayed;
         break;
       case BalanceState::kSafe:
         if (s.recovered) next = BalanceState::kStanding, why = TransitionReason::kEstimateRecovered;

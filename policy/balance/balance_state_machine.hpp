@@ -22,6 +22,9 @@ struct BalanceSignals {
   bool at_stance = false;  // the command is back at the standing pose (approach done)
   // The capture step (capture_step.hpp): started, foot placed, landed (still or timed out).
   bool step = false, placed = false, landed = false, landed_timeout = false;
+  // A step-table answer (step_table.hpp): it starts (stepping), its landing key is reached
+  // (landing → returning); its lunge reached is `placed`.
+  bool answer = false, played = false;
 };
 
 class BalanceStateMachine final {

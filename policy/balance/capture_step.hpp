@@ -1,5 +1,5 @@
 #pragma once
-// The capture step (issue 15): when the body's capture point leaves what the feet-down response
+// The capture step: when the body's capture point leaves what the feet-down response
 // can hold, one leg steps to catch it, then the robot walks itself back into the standing stance.
 //
 // The capture point is the linear inverted pendulum's (Pratt et al. 2006): the body pivots on the

@@ -14,8 +14,10 @@ const std::vector<std::string>& controller_names() {
 
 std::unique_ptr<PolicyStage> make_controller(const std::string& name, const PolicyJoints& pj,
                                              const PoseTable& table, const PolicyConfig& cfg,
-                                             const model::RobotModel* robot) {
-  if (name == "poise") return std::make_unique<PoseController>(pj, table, cfg, false, robot);
+                                             const model::RobotModel* robot,
+                                             const StepTable* steps) {
+  if (name == "poise")
+    return std::make_unique<PoseController>(pj, table, cfg, false, robot, steps);
   if (name == "thesis") return std::make_unique<PoseController>(pj, table, cfg, true);
   if (name == "passive") return std::make_unique<PassiveController>(pj, cfg);
   if (name == "ankle") return std::make_unique<ImuPdController>(pj, cfg, PdStrategy::kAnkle);
@@ -37,6 +39,7 @@ PolicySetup load_policy_setup(const std::string& config_path) {
   s.robot = model::load_robot_model(s.cfg.robot_yaml);
   s.joints = policy_joints(*s.robot);
   s.table = load_pose_table(s.cfg.pose_table_yaml, s.joints, &*s.robot);
+  if (!s.cfg.step_table_yaml.empty()) s.steps = load_step_table(s.cfg.step_table_yaml, s.joints);
   return s;
 }
 

@@ -56,8 +56,9 @@ PolicyConfig load_policy_config(const std::string& path) {
   c.path = path;
   c.robot_yaml = root.file_path("robot");
   c.pose_table_yaml = root.file_path("pose_table");
+  if (root.has("step_table")) c.step_table_yaml = root.file_path("step_table");
   root.opt("controller", c.controller);
-  root.known({"robot", "pose_table", "controller", "limits", "thesis", "damped", "feedback",
+  root.known({"robot", "pose_table", "step_table", "controller", "limits", "thesis", "damped", "feedback",
               "ankle", "hip", "return", "step", "safe"});
 
   Section(root.at("limits"))
@@ -124,7 +125,7 @@ PolicyConfig load_policy_config(const std::string& path) {
   auto& st = c.step;
   {
     const yaml::Fields sf = root.at("step");
-    if (sf.defined()) sf.opt("enabled", st.enabled);
+    if (sf.defined()) sf.opt("enabled", st.enabled), sf.opt("capture", st.capture);
     Section(sf)
         .num("recoverable_m", st.recoverable_m, -0.1, 0.2)
         .num("push_horizon_s", st.push_horizon_s, 0, 0.5)
@@ -148,6 +149,7 @@ PolicyConfig load_policy_config(const std::string& path) {
         .num("second_step_m", st.second_step_m, 0, 0.2)
         .num("max_reach_m", st.max_reach_m, 0.05, 1)
         .known_also("enabled")
+        .known_also("capture")
         .done();
   }
   Section(root.at("safe"))

@@ -95,6 +95,9 @@ struct ReturnSettings {
 // frame (x forward, y left), times in seconds.
 struct StepSettings {
   bool enabled = false;          // poise steps (the IMU-only stepping baseline always does)
+  // With step.enabled: the closed-form capture step (capture_step.hpp) for the falls the step
+  // table (step_table.hpp, config `step_table`) has no answer for; false: only the answers.
+  bool capture = true;
   double recoverable_m = 0.0;    // a capture point this far outside the soles is still held
   double push_horizon_s = 0.05;  // currents: the measured push torque is assumed to last this long
   double margin_m = 0.02;        // the stepping sole's centre lands this far beyond the capture point
@@ -129,6 +132,7 @@ struct PolicyConfig {
   std::string path;                  // the YAML it came from (for messages)
   std::string robot_yaml;            // resolved path of the robot description
   std::string pose_table_yaml;       // resolved path of the pose table
+  std::string step_table_yaml;       // resolved path of the step table, "" when not given
   std::string controller = "poise";  // the default for programs that take one
   LimitSettings limits;
   ThesisLawSettings thesis;

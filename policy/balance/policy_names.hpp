@@ -57,6 +57,10 @@ inline constexpr const char* to_string(TransitionReason r) {
       return "landed_still";
     case TransitionReason::kLandedTimeout:
       return "landed_timeout";
+    case TransitionReason::kHardPush:
+      return "hard_push";
+    case TransitionReason::kLandingPlayed:
+      return "landing_played";
   }
   return "invalid";
 }
@@ -77,7 +81,7 @@ inline constexpr const char* to_string(PushHeight h) {
 inline constexpr int kBalanceStateCount = 7;
 static_assert(std::string_view(to_string(BalanceState{kBalanceStateCount - 1})) != "invalid");
 static_assert(std::string_view(to_string(BalanceState{kBalanceStateCount})) == "invalid");
-inline constexpr int kTransitionReasonCount = 13;
+inline constexpr int kTransitionReasonCount = 15;
 static_assert(std::string_view(to_string(TransitionReason{kTransitionReasonCount - 1})) !=
               "invalid");
 static_assert(std::string_view(to_string(TransitionReason{kTransitionReasonCount})) == "invalid");

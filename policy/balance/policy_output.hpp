@@ -36,6 +36,9 @@ enum class TransitionReason : uint8_t {
   kFootPlaced,        // stepping → landing
   kLandedStill,       // landing → returning (the return step): the body came to rest
   kLandedTimeout,     // landing → returning: still moving after step.settle_max_s
+  kHardPush,          // standing/countering → stepping: a hard chest push the step table
+                      // answers (its pitch rate towards the fall beyond the table's trigger)
+  kLandingPlayed,     // landing → returning: the answer's landing key is reached
 };
 
 // Whether the push being countered was judged high on the body (it tips the whole body) or

@@ -1,6 +1,7 @@
 #include "policy/balance/pose_controller.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "policy/balance/damped_law.hpp"
 #include "policy/balance/mult_law.hpp"
@@ -9,7 +10,7 @@ namespace poise::policy {
 
 PoseController::PoseController(const PolicyJoints& pj, const PoseTable& table,
                                const PolicyConfig& cfg, bool thesis_law,
-                               const model::RobotModel* robot)
+                               const model::RobotModel* robot, const StepTable* steps)
     : pj_(pj),
       table_(table),
       cfg_(cfg),
@@ -21,9 +22,10 @@ PoseController::PoseController(const PolicyJoints& pj, const PoseTable& table,
   else
     law_ = std::make_unique<DampedLaw>(cfg_.damped, table_);
   limiter_.init(pj_, cfg_.limits);
-  if (robot && cfg_.step.enabled && !thesis_law)
+  if (robot && cfg_.step.enabled && cfg_.step.capture && !thesis_law)
     step_ = std::make_unique<CaptureStep>(*robot, pj_, cfg_.step, cfg_.limits.servo_speed_radps,
                                           true);
+  if (steps && cfg_.step.enabled && !thesis_law) steps_ = *steps, have_steps_ = true;
   // The approach point is a posture, not just a side per joint: the leg joints move in a pattern
   // that keeps the soles flat and the trunk's lean unchanged (knee +a with hip and ankle pitch
   // -a/2 each: a slight squat; hip roll +a with ankle roll -a), mirror-symmetric between the legs
@@ -71,6 +73,10 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
     feedback_.reset();
     push_height_.clear();
     if (step_) step_->reset();
+    answer_ = nullptr;
+    answer_event_ = 0;
+    trigger_seen_ = false;
+    below_ns_ = t_ns;
     // Start from where the servos are, when the hardware says so.
     if (in.joints.flags == 0 && in.joints.n_joints == pj_.nq) {
       JointVec q{};
@@ -84,7 +90,7 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
   BalanceSignals sig;
   // During a capture step and its return the estimator's fall flag (tilt or rate beyond its
   // bound) is what the step answers, not a reason to give up on it.
-  const bool step_busy = step_ && (step_->active() || after_step_);
+  const bool step_busy = answer_ != nullptr || (step_ && step_->active()) || after_step_;
   sig.fallen = (est.flags & kEstFallen) != 0 && !step_busy;
   sig.unsafe = (est.flags & (kEstimateUnsafe & ~kEstFallen)) != 0;
   valid_cycles_ = (sig.fallen || sig.unsafe) ? 0 : valid_cycles_ + 1;
@@ -105,15 +111,50 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
     step_event_ = StepEvent::kNone;
   }
 
+  // A step-table answer: a hard chest push judged high, whose pitch rate towards the fall
+  // reaches the table's trigger soon after its detection; the rise time to it picks the answer
+  // (step_table.hpp). Decided once, at the crossing.
+  const StepAnswer* answer_due = nullptr;
+  if (have_steps_) {
+    const double rate = std::isfinite(est.pitch_rate_radps) ? est.pitch_rate_radps : 0.0;
+    if (before == BalanceState::kStanding) trigger_seen_ = false;
+    if (!trigger_seen_ && std::abs(rate) < steps_.early_radps) below_ns_ = t_ns;
+    if (!trigger_seen_ && !step_busy && !sig.unsafe && !sig.fallen && pushed_ &&
+        (before == BalanceState::kCountering || before == BalanceState::kHolding) &&
+        push_height_.verdict() == PushHeight::kHigh &&
+        static_cast<double>(t_ns - push_t_ns_) * 1e-9 <= steps_.trigger_window_s &&
+        steps_.has(est.sagittal_dir) && rate * est.sagittal_dir >= steps_.trigger_radps) {
+      trigger_seen_ = true;
+      answer_due =
+          steps_.answer(est.sagittal_dir, static_cast<double>(t_ns - below_ns_) * 1e-9);
+    }
+  }
+  sig.answer = answer_due != nullptr && !sig.step;
+  if (step_busy) sig.push = sig.rising = sig.release = false;
+  if (answer_ != nullptr) {
+    sig.placed = answer_event_ == 1;
+    sig.played = answer_event_ == 2;
+  }
+  answer_event_ = 0;
+
   sm_.step(sig, t_ns, out);
   const BalanceState state = sm_.state();
-  if (step_ && state == BalanceState::kSafe) {
-    step_->reset();
+  if (out.transition && out.reason == TransitionReason::kHardPush) {
+    answer_ = answer_due;
+    answer_t_s_ = 0;
+    answer_part_ = 0;
+    answer_from_ = limiter_.command();
+  }
+  if (state == BalanceState::kSafe) {
+    if (step_) step_->reset();
+    answer_ = nullptr;
     after_step_ = false;
   }
   if (state == BalanceState::kStanding) after_step_ = false;
-  const bool stepping = step_ && (step_->active() || (out.transition && sig.step &&
-                                                       state == BalanceState::kStepping));
+  const bool playing = answer_ != nullptr;
+  const bool stepping =
+      playing || (step_ && (step_->active() ||
+                            (out.transition && sig.step && state == BalanceState::kStepping)));
   if (stepping)
     law_->reset();  // the step owns the legs: no table pose under way when it hands back
   else
@@ -155,7 +196,8 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
       desired(q_d);
     }
   }
-  if (use_feedback_ && state != BalanceState::kSafe) {
+  // An answer is played open loop: no feedback on either leg (it was optimised without any).
+  if (use_feedback_ && state != BalanceState::kSafe && !playing) {
     if (state == BalanceState::kStanding) feedback_.track_standing(est, dt_s);
     // On in every state but the last approach to the stance (so that approach starts from the
     // exact approach point and the stance is reached the same way every time).
@@ -176,7 +218,24 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
     if (!(state == BalanceState::kReturning && settling_))
       feedback_.add(pj_, est, boost, push_height_.verdict(), q_d);
   }
-  if (stepping) {
+  if (playing) {
+    if (!(out.transition && out.reason == TransitionReason::kHardPush)) answer_t_s_ += dt_s;
+    JointVec dq{};
+    answer_offset(*answer_, pj_.nq, answer_t_s_, dq);
+    // The answer starts from the standing pose; the command at the decision (the countering
+    // pose and feedback of the push's first tens of ms) fades out over the lunge's key.
+    const double fade = std::max(0.0, 1.0 - answer_t_s_ / answer_->keys[0].t_s);
+    for (int i = 0; i < pj_.nq; ++i)
+      q_d[i] = pj_.standing_rad[i] + dq[i] + fade * (answer_from_[i] - pj_.standing_rad[i]);
+    const int part = answer_part(*answer_, answer_t_s_);
+    if (part != answer_part_) answer_event_ = part;  // 1 placed, 2 the landing played, 3 done
+    answer_part_ = part;
+    if (part == 3) {
+      answer_ = nullptr;
+      answer_event_ = 0;
+      after_step_ = true;  // returning: the usual last approach to the stance takes over
+    }
+  } else if (stepping) {
     step_event_ = step_->update(est, sig.step, dt_s, q_d);
     if (step_event_ == StepEvent::kDone) {
       step_->release();

@@ -10,7 +10,9 @@
 // last approach to the stance. With a robot model and step.enabled, poise also takes a capture step
 // (capture_step.hpp) when the capture point leaves what the stance can hold: the step owns the
 // legs from the decision to the return's end (stepping, landing, returning), then the usual last
-// approach brings the command to the stance.
+// approach brings the command to the stance. With a step table (step_table.hpp) and step.enabled,
+// a hard chest push the table answers is met by playing its answer open loop (stepping, landing,
+// returning), the capture step then only for falls without an answer (step.capture).
 
 #include <memory>
 
@@ -24,15 +26,18 @@
 #include "policy/balance/pose_table.hpp"
 #include "policy/balance/push_height.hpp"
 #include "policy/balance/response_law.hpp"
+#include "policy/balance/step_table.hpp"
 
 namespace poise::policy {
 
 class PoseController final : public PolicyStage {
  public:
   // Not RT. The controller keeps copies of pj, table and cfg.
-  // robot: the model the capture step plans with (nullptr: no step).
+  // robot: the model the capture step plans with (nullptr: no capture step). steps: the answers
+  // to play (nullptr: none); both only with step.enabled, and never with the thesis's law.
   PoseController(const PolicyJoints& pj, const PoseTable& table, const PolicyConfig& cfg,
-                 bool thesis_law, const model::RobotModel* robot = nullptr);
+                 bool thesis_law, const model::RobotModel* robot = nullptr,
+                 const StepTable* steps = nullptr);
   void step(const Estimate& est, const SensorFrame& in, int64_t t_ns, PolicyOutput& out) override;
 
   const ResponseLaw& law() const { return *law_; }
@@ -42,6 +47,9 @@ class PoseController final : public PolicyStage {
   const CaptureStep* capture_step() const { return step_.get(); }
   // For diagnostics that give the step a state of their own (CaptureStep::set_truth).
   CaptureStep* capture_step() { return step_.get(); }
+  // The step-table answer being played (nullptr: none) and how long it has played.
+  const StepAnswer* playing() const { return answer_; }
+  double playing_s() const { return answer_t_s_; }
 
  private:
   void desired(JointVec& q_d) const;
@@ -55,6 +63,15 @@ class PoseController final : public PolicyStage {
   PushHeightTest push_height_;  // high or low: the feedback's ankle damping depends on it
   std::unique_ptr<CaptureStep> step_;
   StepEvent step_event_ = StepEvent::kNone;  // last cycle's, for this cycle's machine
+  StepTable steps_;
+  bool have_steps_ = false;
+  const StepAnswer* answer_ = nullptr;  // into steps_: the answer being played
+  double answer_t_s_ = 0;               // since its decision
+  int answer_part_ = 0;                 // answer_part() at the last cycle
+  JointVec answer_from_{};              // the command at its decision
+  bool trigger_seen_ = false;  // this push's pitch rate has crossed the trigger (decided)
+  int64_t below_ns_ = 0;       // the last cycle the pitch rate was below the table's early_radps
+  int answer_event_ = 0;  // last cycle's: 1 the lunge reached, 2 the landing key reached
   bool after_step_ = false;  // the step is done; the last approach to the stance is under way
   bool use_feedback_ = false;
   JointVec approach_{};  // standing + side * approach_rad: where the last approach starts

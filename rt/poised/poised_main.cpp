@@ -233,7 +233,8 @@ Stages make_stages(const PoisedConfig& cfg, const std::shared_ptr<const model::R
   yaml::require_same_robot(cfg.policy, "robot", st.policy.cfg.robot_yaml, cfg.file, cfg.robot);
   const policy::PolicySetup& ps = st.policy;
   st.controller =
-      policy::make_controller(cfg.controller, ps.joints, ps.table, ps.cfg, &*ps.robot);
+      policy::make_controller(cfg.controller, ps.joints, ps.table, ps.cfg, &*ps.robot,
+                              ps.step_table());
   return st;
 }
 

@@ -231,9 +231,10 @@ TEST(TelemetryPublisher, late_joining_subscriber_gets_latest_events_and_status) 
   EXPECT_EQ(decoded_status.channel_names, demo_names().channel_names);
   ASSERT_EQ(decoded_status.region_names.size(), 11u);
   EXPECT_EQ(decoded_status.region_names[3], "R3");
-  ASSERT_EQ(decoded_status.transition_reason_names.size(), 13u);  // with the capture step's four
+  ASSERT_EQ(decoded_status.transition_reason_names.size(), 15u);  // with the steps' six
   EXPECT_EQ(decoded_status.transition_reason_names[1], "push_detected");
   EXPECT_EQ(decoded_status.transition_reason_names[9], "capture_outside");
+  EXPECT_EQ(decoded_status.transition_reason_names[13], "hard_push");
   EXPECT_EQ(decoded_status.magnitude_names,
             (std::vector<std::string>{"none", "soft", "medium", "hard"}));
   EXPECT_EQ(decoded_status.push_height_names,

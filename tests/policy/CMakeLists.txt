@@ -6,7 +6,8 @@ add_executable(test_policy
   test_policy_config.cpp
   test_pose_table.cpp
   test_push_height.cpp
-  test_state_machine.cpp)
+  test_state_machine.cpp
+  test_step_table.cpp)
 target_link_libraries(test_policy PRIVATE poise::policy poise::alloc_counter GTest::gtest_main
                       poise::warnings)
 target_compile_definitions(test_policy PRIVATE POISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -49,7 +49,7 @@ endif()
 if(TARGET poise_ga_poses)
   find_package(nlohmann_json 3 REQUIRED)
   add_executable(tools_ga_poses_tests
-    test_pose_picture.cpp test_poses_table.cpp test_sim_pose_problem.cpp)
+    test_pose_picture.cpp test_poses_table.cpp test_sim_pose_problem.cpp test_sim_step_problem.cpp)
   target_link_libraries(tools_ga_poses_tests PRIVATE poise_ga_poses GTest::gtest_main
                         nlohmann_json::nlohmann_json yaml-cpp poise::warnings)
   target_compile_definitions(tools_ga_poses_tests PRIVATE POISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

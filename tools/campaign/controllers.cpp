@@ -33,7 +33,8 @@ std::unique_ptr<PolicyStage> make_controller(const std::string& name,
     const policy::PolicySetup s = policy::load_policy_setup(ctx.policy_yaml);
     yaml::require_same_robot(ctx.policy_yaml, "robot", s.cfg.robot_yaml, "the estimator",
                              ctx.robot_yaml);
-    return policy::make_controller(name, s.joints, s.table, s.cfg, &*s.robot);
+    return policy::make_controller(name, s.joints, s.table, s.cfg, &*s.robot,
+                                   s.step_table());
   }
   std::string known;
   for (const std::string& n : controller_names()) known += (known.empty() ? "" : ", ") + n;

@@ -37,10 +37,11 @@ if(TARGET poise_sim)
   find_package(mujoco REQUIRED)
   add_library(poise_ga_poses STATIC
     offscreen_renderer.cpp png_file.cpp policy_table_entry.cpp pose_picture.cpp
-    poses_command.cpp poses_config.cpp render_command.cpp sim_pose_problem.cpp)
+    poses_command.cpp poses_config.cpp render_command.cpp sim_pose_problem.cpp
+    sim_step_problem.cpp steps_command.cpp steps_config.cpp)
   add_library(poise::ga_poses ALIAS poise_ga_poses)
   target_link_libraries(poise_ga_poses
-    PUBLIC poise_ga poise::sim poise::policy poise::model
+    PUBLIC poise_ga poise::sim poise::policy poise::model poise::est_push_config
     PRIVATE OpenGL::EGL OpenGL::OpenGL PNG::PNG mujoco::mujoco TBB::tbb
             nlohmann_json::nlohmann_json poise::yaml_fields poise::rt_tools poise::warnings)
 endif()

@@ -1,5 +1,6 @@
 // poise-ga: the pose optimiser. `poise-ga bench ...` runs the optimisers on the standard test
-// functions; `poise-ga poses ...` optimises the pose table in the simulator. Under mpirun every
+// functions; `poise-ga poses ...` optimises the pose table in the simulator, `poise-ga steps ...`
+// the step table. Under mpirun every
 // rank runs this main; evaluations are spread over the ranks.
 #include <exception>
 #include <iostream>
@@ -14,6 +15,7 @@
 #if POISE_GA_WITH_POSES
 #include "tools/ga/poses_command.hpp"
 #include "tools/ga/render_command.hpp"
+#include "tools/ga/steps_command.hpp"
 #endif
 
 namespace {
@@ -21,10 +23,10 @@ namespace {
 std::string usage() {
 #if POISE_GA_WITH_POSES
   return poise::ga::bench_usage() + poise::ga::poses_usage() + poise::ga::render_usage() +
-         poise::ga::plot_usage();
+         poise::ga::steps_usage() + poise::ga::plot_usage();
 #else
   return poise::ga::bench_usage() + poise::ga::plot_usage() +
-         "(poses, render: built only with the simulator, POISE_WITH_SIM)\n";
+         "(poses, render, steps: built only with the simulator, POISE_WITH_SIM)\n";
 #endif
 }
 
@@ -35,7 +37,7 @@ int run(int argc, char** argv) {
   poise::ga::MpiSession& mpi = *g_mpi;
   const bool root = mpi.rank() == 0;
   if (argc < 2) {
-    throw poise::ConfigError("command line", "subcommand", "missing (bench, poses, render, plot)");
+    throw poise::ConfigError("command line", "subcommand", "missing (bench, poses, render, steps, plot)");
   }
   const std::string command = argv[1];
   const std::vector<std::string> args(argv + 2, argv + argc);
@@ -66,14 +68,20 @@ int run(int argc, char** argv) {
     if (!root) return poise::kExitOk;  // one picture set, not one a rank
     return poise::ga::run_render(o);
   }
+  if (command == "steps") {
+    const auto o = poise::ga::parse_steps_options(args);
+    if (o.help) return help();
+    if (!root) return poise::kExitOk;  // one process: the pushes spread over --threads
+    return poise::ga::run_steps(o);
+  }
 #else
-  if (command == "poses" || command == "render") {
+  if (command == "poses" || command == "render" || command == "steps") {
     throw poise::ConfigError("command line", command,
                              "not in this build: it needs the simulator (POISE_WITH_SIM)");
   }
 #endif
   throw poise::ConfigError("command line", "subcommand",
-                           "unknown '" + command + "' (bench, poses, render, plot)");
+                           "unknown '" + command + "' (bench, poses, render, steps, plot)");
 }
 
 }  // namespace

@@ -1,0 +1,343 @@
+// The step table (policy/balance/step_table.hpp): its one reader and writer, the answer's
+// interpolation, and poise playing an answer open loop on a hard high chest push, through
+// stepping -> landing -> returning -> standing with their reasons, allocation-free.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "policy/balance/policy_names.hpp"
+#include "policy/balance/pose_controller.hpp"
+#include "policy/balance/step_table.hpp"
+#include "policy_fixture.hpp"
+#include "rt/alloc_counter.hpp"
+#include "rt/config_error.hpp"
+
+namespace poise::policy {
+namespace {
+
+using test::setup;
+constexpr int64_t kMs = 1'000'000;
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+const char* kTable = R"(trigger_radps: 0.35
+early_radps: 0.1
+trigger_window_s: 0.05
+answers:
+  - group: chest
+    direction: front
+    rise_s: [0.015, 0.04]
+    keys:
+      - {t_s: 0.05, q: {l_hip_pitch: -0.2}}
+      - {t_s: 0.3, q: {l_hip_pitch: -0.25}}
+      - {t_s: 0.5, q: {}}
+  - group: chest
+    direction: front
+    rise_s: [0.0, 0.015]
+    keys:
+      - {t_s: 0.1, q: {r_hip_pitch: -0.3, r_knee: 0.2, l_ankle_pitch: -0.1}}
+      - {t_s: 0.4, q: {r_hip_pitch: -0.3, r_knee: 0.2, l_ankle_pitch: -0.1}}
+      - {t_s: 0.7, q: {r_knee: 0.1}}
+      - {t_s: 1.0, q: {}}
+)";
+
+StepTable table() { return load_step_table(write_temp("steps.yaml", kTable), setup().joints); }
+
+std::string error_of(const std::string& text) {
+  try {
+    load_step_table(write_temp("bad_steps.yaml", text), setup().joints);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(StepTable, loads_the_answer_as_offsets_from_standing_by_direction) {
+  const PolicyJoints& pj = setup().joints;
+  const StepTable t = table();
+  EXPECT_DOUBLE_EQ(t.trigger_radps, 0.35);
+  EXPECT_DOUBLE_EQ(t.trigger_window_s, 0.05);
+  EXPECT_DOUBLE_EQ(t.early_radps, 0.1);
+  ASSERT_NE(t.answer(-1, 0.01), nullptr);  // falling backwards: pushed from the front
+  EXPECT_EQ(t.answer(+1, 0.01), nullptr);  // no answer from behind
+  EXPECT_EQ(t.answer(0, 0.01), nullptr);
+  EXPECT_TRUE(t.has(-1));
+  EXPECT_FALSE(t.has(+1));
+  // The band picks the answer: a fast rise the second, a slower one the first, a slow one none.
+  ASSERT_NE(t.answer(-1, 0.02), nullptr);
+  EXPECT_EQ(t.answer(-1, 0.02)->n_keys, 3);
+  EXPECT_EQ(t.answer(-1, 0.015), t.answer(-1, 0.02));
+  EXPECT_EQ(t.answer(-1, 0.04), nullptr);
+  const StepAnswer& a = *t.answer(-1, 0.01);
+  ASSERT_EQ(a.n_keys, 4);
+  EXPECT_DOUBLE_EQ(a.length_s(), 1.0);
+  EXPECT_DOUBLE_EQ(a.keys[0].dq_rad[pj.index("r_hip_pitch")], -0.3);
+  EXPECT_DOUBLE_EQ(a.keys[0].dq_rad[pj.index("l_ankle_pitch")], -0.1);
+  EXPECT_DOUBLE_EQ(a.keys[0].dq_rad[pj.index("l_knee")], 0.0);
+  EXPECT_DOUBLE_EQ(a.keys[2].dq_rad[pj.index("r_knee")], 0.1);
+}
+
+TEST(StepTable, the_writer_gives_back_what_the_reader_read) {
+  const PolicyJoints& pj = setup().joints;
+  const StepTable t = table();
+  const std::string text = step_table_yaml(t, pj, "# a header\n");
+  EXPECT_EQ(text.rfind("# a header\n", 0), 0u);
+  const StepTable u = load_step_table(write_temp("steps_again.yaml", text), pj);
+  EXPECT_DOUBLE_EQ(u.trigger_radps, t.trigger_radps);
+  EXPECT_DOUBLE_EQ(u.early_radps, t.early_radps);
+  EXPECT_DOUBLE_EQ(u.trigger_window_s, t.trigger_window_s);
+  EXPECT_EQ(u.answer(+1, 0.01), nullptr);
+  for (double rise : {0.01, 0.02}) {
+    const StepAnswer& a = *t.answer(-1, rise);
+    const StepAnswer* b = u.answer(-1, rise);
+    ASSERT_NE(b, nullptr);
+    EXPECT_EQ(b->rise_min_s, a.rise_min_s);
+    EXPECT_EQ(b->rise_max_s, a.rise_max_s);
+    ASSERT_EQ(b->n_keys, a.n_keys);
+    for (int k = 0; k < a.n_keys; ++k) {
+      EXPECT_DOUBLE_EQ(b->keys[k].t_s, a.keys[k].t_s);
+      EXPECT_EQ(b->keys[k].dq_rad, a.keys[k].dq_rad);
+    }
+  }
+}
+
+TEST(StepTable, bad_tables_say_which_field_and_why) {
+  const std::string base = R"(trigger_radps: 0.35
+early_radps: 0.1
+trigger_window_s: 0.05
+answers:
+  - group: chest
+    direction: front
+    rise_s: [0.0, 0.1]
+    keys:
+)";
+  EXPECT_NE(error_of(base + "      - {t_s: 0.1, q: {r_knee: 0.2}}\n      - {t_s: 0.2, q: {}}\n")
+                .find("answers[0].keys"),
+            std::string::npos);  // fewer than three keys
+  EXPECT_NE(error_of(base + "      - {t_s: 0.1, q: {r_knee: 0.2}}\n      - {t_s: 0.1, q: {}}\n"
+                            "      - {t_s: 0.3, q: {}}\n")
+                .find("times must increase"),
+            std::string::npos);
+  EXPECT_NE(error_of(base + "      - {t_s: 0.1, q: {r_knee: 0.2}}\n      - {t_s: 0.2, q: {}}\n"
+                            "      - {t_s: 0.3, q: {r_knee: 0.01}}\n")
+                .find("the last key must be the standing pose"),
+            std::string::npos);
+  EXPECT_NE(error_of(base + "      - {t_s: 0.1, q: {r_nose: 0.2}}\n      - {t_s: 0.2, q: {}}\n"
+                            "      - {t_s: 0.3, q: {}}\n")
+                .find("no such joint"),
+            std::string::npos);
+  EXPECT_NE(error_of(base + "      - {t_s: 0.1, q: {r_knee: 9.0}}\n      - {t_s: 0.2, q: {}}\n"
+                            "      - {t_s: 0.3, q: {}}\n")
+                .find("outside the joint limits"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string(kTable) +
+                     "  - group: chest\n    direction: front\n    rise_s: [0.01, 0.02]\n"
+                     "    keys: []\n")
+                .find("overlaps another answer's band"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string(kTable) + "extra: 1\n").find("extra"), std::string::npos);
+}
+
+TEST(StepTable, the_offset_is_linear_from_standing_through_the_keys_and_stays_at_the_last) {
+  const PolicyJoints& pj = setup().joints;
+  const StepTable t = table();
+  const StepAnswer& a = *t.answer(-1, 0.01);
+  const int hp = pj.index("r_hip_pitch"), kn = pj.index("r_knee");
+  JointVec dq{};
+  answer_offset(a, pj.nq, 0.0, dq);
+  EXPECT_DOUBLE_EQ(dq[hp], 0.0);
+  answer_offset(a, pj.nq, 0.05, dq);
+  EXPECT_NEAR(dq[hp], -0.15, 1e-12);
+  answer_offset(a, pj.nq, 0.25, dq);  // the landing held
+  EXPECT_NEAR(dq[hp], -0.3, 1e-12);
+  answer_offset(a, pj.nq, 0.55, dq);  // half-way to the recovering key
+  EXPECT_NEAR(dq[hp], -0.15, 1e-12);
+  EXPECT_NEAR(dq[kn], 0.15, 1e-12);
+  answer_offset(a, pj.nq, 5.0, dq);
+  for (int i = 0; i < pj.nq; ++i) EXPECT_EQ(dq[i], 0.0);
+  EXPECT_EQ(answer_part(a, 0.05), 0);
+  EXPECT_EQ(answer_part(a, 0.2), 1);
+  EXPECT_EQ(answer_part(a, 0.8), 2);
+  EXPECT_EQ(answer_part(a, 1.0), 3);
+}
+
+// poise with its step on and the test table; the capture step off (only the answers).
+PolicyConfig answer_cfg() {
+  PolicyConfig c = setup().cfg;
+  c.step.enabled = true;
+  c.step.capture = false;
+  return c;
+}
+
+// 1 ms cycles: standing 1 s, then a push from the front detected at 1 s (the currents), the body
+// falling backwards at pitch_rate_radps from then on for 60 ms, accel_fwd_mps2 along (the same
+// sign as the rate: a high push), then still.
+Estimate chest_push(double t_s, double pitch_rate_radps, double accel_fwd_mps2 = -2.0) {
+  Estimate e = test::quiet();
+  const double dt = t_s - 1.0;
+  if (dt >= 0 && dt < 0.06) {
+    e = test::sagittal(4.0, 100.0, -1, pitch_rate_radps * std::min(1.0, dt / 0.03));
+    e.accel_fwd_mps2 = accel_fwd_mps2;
+    e.push_active = true;
+  }
+  return e;
+}
+
+struct Played {
+  std::vector<PolicyOutput> transitions;
+  std::vector<JointVec> q;  // every cycle's command
+  std::vector<BalanceState> state;
+  int64_t decided_ms = -1;
+};
+
+Played play(PoseController& ctl, double pitch_rate_radps, double accel_fwd_mps2 = -2.0,
+            int cycles = 5000) {
+  SensorFrame in{};
+  PolicyOutput o{};
+  Played p;
+  for (int i = 0; i < cycles; ++i) {
+    ctl.step(chest_push(i * 0.001, pitch_rate_radps, accel_fwd_mps2), in, i * kMs, o);
+    if (o.transition) p.transitions.push_back(o);
+    if (o.transition && o.reason == TransitionReason::kHardPush) p.decided_ms = i;
+    p.q.push_back(o.q_target_rad);
+    p.state.push_back(o.state);
+  }
+  return p;
+}
+
+TEST(PolicyStep, a_hard_chest_push_plays_its_answer_open_loop_and_returns_to_standing) {
+  const auto& s = setup();
+  const StepTable t = table();
+  PoseController ctl(s.joints, s.table, answer_cfg(), false, &*s.robot, &t);
+  const Played p = play(ctl, -0.6);
+  // Detected at 1000 ms; judged high 10 ms later; the rate passes 0.1 rad/s at 1005 ms and
+  // reaches 0.35 rad/s at 1017.5 ms: a rise of 13 ms, the fast band's answer.
+  EXPECT_EQ(p.decided_ms, 1018);
+  std::vector<std::pair<BalanceState, TransitionReason>> seen;
+  for (const PolicyOutput& o : p.transitions) seen.emplace_back(o.state, o.reason);
+  const std::vector<std::pair<BalanceState, TransitionReason>> want = {
+      {BalanceState::kCountering, TransitionReason::kPushDetected},
+      {BalanceState::kStepping, TransitionReason::kHardPush},
+      {BalanceState::kLanding, TransitionReason::kFootPlaced},
+      {BalanceState::kReturning, TransitionReason::kLandingPlayed},
+      {BalanceState::kStanding, TransitionReason::kBackAtStance}};
+  EXPECT_EQ(seen, want);
+  // The landing is held exactly as the table says: no feedback on either leg (the body's rate
+  // is zero then anyway, so look at it while the push still tips the body: 40-60 ms in).
+  const PolicyJoints& pj = s.joints;
+  const StepAnswer& a = *t.answer(-1, 0.013);
+  for (int64_t ms = p.decided_ms + 120; ms < p.decided_ms + 380; ++ms)
+    for (int i = 0; i < pj.nq; ++i)
+      ASSERT_NEAR(p.q[ms][i], pj.standing_rad[i] + a.keys[1].dq_rad[i], 1e-12) << ms << " " << i;
+  // During the lunge, while the body still tips backwards (the gyro says so), the stance ankle
+  // (left) follows the table alone, as the limiter lets it: no feedback answers the swing.
+  // The command at the decision (countering's pose and feedback) fades out over the lunge.
+  const int la = pj.index("l_ankle_pitch");
+  const double from = p.q[p.decided_ms][la];
+  EXPECT_GT(std::abs(from - pj.standing_rad[la]), 0.01);  // the feedback had moved it
+  EXPECT_EQ(p.q[p.decided_ms], p.q[p.decided_ms - 1]);
+  for (int64_t ms = p.decided_ms + 1; ms < 1060; ++ms) {
+    const double w = static_cast<double>(ms - p.decided_ms) * 1e-3 / a.keys[0].t_s;
+    const double want_rad =
+        pj.standing_rad[la] + w * a.keys[0].dq_rad[la] + (1 - w) * (from - pj.standing_rad[la]);
+    ASSERT_NEAR(p.q[ms][la], want_rad, 1e-9) << ms;
+  }
+  // Back in the stance, the command is the standing pose (the usual last approach).
+  EXPECT_EQ(p.state.back(), BalanceState::kStanding);
+  for (int i = 0; i < pj.nq; ++i) EXPECT_NEAR(p.q.back()[i], pj.standing_rad[i], 1e-9);
+}
+
+TEST(PolicyStep, the_rise_time_picks_the_answer) {
+  const auto& s = setup();
+  const StepTable t = table();
+  PoseController ctl(s.joints, s.table, answer_cfg(), false, &*s.robot, &t);
+  // Peak 0.4 rad/s: 0.1 passed at 1007.5 ms, 0.35 at 1026.25 ms: a rise of 19 ms, the slow band.
+  const Played p = play(ctl, -0.4);
+  EXPECT_EQ(p.decided_ms, 1027);
+  const StepAnswer& slow = *t.answer(-1, 0.019);
+  const int hp = s.joints.index("l_hip_pitch");
+  // 200 ms in: 60 % of the way from the lunge key (50 ms) to the landing key (300 ms).
+  const double w = (0.2 - 0.05) / 0.25;
+  EXPECT_NEAR(
+      p.q[p.decided_ms + 200][hp],
+      s.joints.standing_rad[hp] + (1 - w) * slow.keys[0].dq_rad[hp] + w * slow.keys[1].dq_rad[hp],
+      1e-9);
+  EXPECT_EQ(p.state.back(), BalanceState::kStanding);
+}
+
+TEST(PolicyStep, no_answer_for_a_slow_fall_a_low_push_or_a_push_from_behind_without_one) {
+  const auto& s = setup();
+  const StepTable t = table();
+  {
+    PoseController ctl(s.joints, s.table, answer_cfg(), false, &*s.robot, &t);
+    EXPECT_EQ(play(ctl, -0.3).decided_ms, -1);  // never reaches 0.35 rad/s
+  }
+  {
+    // A rate that passes 0.1 rad/s at once and 0.35 only 43 ms later: a rise beyond every band.
+    PoseController ctl(s.joints, s.table, answer_cfg(), false, &*s.robot, &t);
+    SensorFrame in{};
+    PolicyOutput o{};
+    bool stepped = false;
+    for (int i = 0; i < 3000; ++i) {
+      Estimate e = chest_push(i * 0.001, -0.6);
+      const double dt = i * 0.001 - 1.0;
+      if (e.push_active) e.pitch_rate_radps = -(0.11 + 0.25 * dt / 0.045);
+      ctl.step(e, in, i * kMs, o);
+      stepped = stepped || o.state == BalanceState::kStepping;
+    }
+    EXPECT_FALSE(stepped);
+  }
+  {
+    PoseController ctl(s.joints, s.table, answer_cfg(), false, &*s.robot, &t);
+    EXPECT_EQ(play(ctl, -0.6, +2.0).decided_ms, -1);  // judged low
+  }
+  {
+    PoseController ctl(s.joints, s.table, answer_cfg(), false, &*s.robot, &t);
+    // Falling forwards (pushed from behind): the table has no answer.
+    SensorFrame in{};
+    PolicyOutput o{};
+    bool stepped = false;
+    for (int i = 0; i < 3000; ++i) {
+      Estimate e = chest_push(i * 0.001, 0.6, 2.0);
+      if (e.push_active) e.sagittal_dir = +1;
+      ctl.step(e, in, i * kMs, o);
+      stepped = stepped || o.state == BalanceState::kStepping;
+    }
+    EXPECT_FALSE(stepped);
+  }
+  {
+    // With the step off the table is not played.
+    PolicyConfig off = answer_cfg();
+    off.step.enabled = false;
+    PoseController ctl(s.joints, s.table, off, false, &*s.robot, &t);
+    EXPECT_EQ(play(ctl, -0.6).decided_ms, -1);
+  }
+}
+
+TEST(PolicyStep, playing_an_answer_allocates_nothing) {
+  ASSERT_TRUE(rt::alloc_counting_active());
+  const auto& s = setup();
+  const StepTable t = table();
+  PoseController ctl(s.joints, s.table, answer_cfg(), false, &*s.robot, &t);
+  SensorFrame in{};
+  PolicyOutput o{};
+  int played = 0;
+  rt::AllocScope scope;
+  for (int i = 0; i < 3000; ++i) {
+    ctl.step(chest_push(i * 0.001, -0.6), in, i * kMs, o);
+    played += o.transition && o.reason == TransitionReason::kHardPush;
+  }
+  EXPECT_EQ(scope.allocations(), 0u);
+  EXPECT_EQ(played, 1);
+}
+
+}  // namespace
+}  // namespace poise::policy

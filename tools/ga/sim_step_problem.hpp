@@ -1,0 +1,108 @@
+#pragma once
+// One answer of the step table (policy/balance/step_table.hpp) as a Problem: the simulated
+// TigerBot stands and is pushed from the front or from behind, and once the policy's step rule
+// would decide (the pitch rate towards the fall beyond trigger_radps, from the IMU as the
+// estimator reads it, at a rise time within the answer's band) it plays the candidate answer open
+// loop through the policy's own interpolation (answer_offset) and joint limiter: the lunge, the
+// landing held, a recovering pose, the standing pose. Scored over several push sizes, because the
+// push's size is not known when the answer starts: J = the mean over the pushes of PoseScore's
+// objective (a fall in [2, 3]) plus, for a robot still up, end_weight times how far it ends from
+// the standing stance (half for a foot off the floor, half for the soles' distance apart off its
+// standing value by end_apart_m or more), so that the optimum ends standing, both feet down, in the
+// stance.
+//
+// The parameters: the lunge's and the recovering pose's absolute angles of the ten leg joints,
+// then four durations (reach the lunge, hold it, reach the recovering pose, reach standing).
+// Deterministic: every candidate meets the same robots (the sim config's seed) and pushes.
+
+#include <string>
+#include <vector>
+
+#include "drivers/sim/push_spec.hpp"
+#include "drivers/sim/sim_config.hpp"
+#include "estimators/push/estimator_config.hpp"
+#include "policy/balance/policy_config.hpp"
+#include "policy/balance/policy_joints.hpp"
+#include "policy/balance/step_table.hpp"
+#include "tools/ga/pose_score.hpp"
+#include "tools/ga/problem.hpp"
+#include "tools/ga/sim_pose_problem.hpp"
+
+namespace poise::ga {
+
+struct StepTiming {
+  double lo_s[4] = {0.03, 0.05, 0.1, 0.2};  // reach the lunge, hold, recover, stand: bounds
+  double hi_s[4] = {0.15, 0.8, 0.8, 1.2};
+};
+
+struct StepProblemSettings {
+  policy::StepDir dir = policy::StepDir::kFront;
+  double trigger_radps = 0.3;
+  double early_radps = 0.1;
+  double trigger_window_s = 0.08;  // from the push's start here (the detection is ~15 ms in)
+  double rise_min_s = 0.0, rise_max_s = 1.0;  // the answer's band of rise times
+  double after_s = 3.5;  // the run ends this long after the push's start. Unit: [s]
+  double end_weight = 0.8;
+  double end_apart_m = 0.01;  // the campaign's stance test: soles' distance apart within 1 cm
+  PoseScoreConfig score;
+  StepTiming timing;
+  // The optimiser's first candidate's lunge (absolute angles of the joints, in order; empty: the
+  // standing pose), e.g. a pose `poise-ga poses` found for one push size.
+  std::vector<double> lunge_start;
+};
+
+struct StepOutcome {
+  double objective = 0.0;
+  int fallen = 0, triggered = 0, stance_at_end = 0;  // of the pushes
+  double decision_ms_max = 0.0;
+};
+
+class SimStepProblem final : public Problem {
+ public:
+  SimStepProblem(sim::SimConfig config, std::vector<sim::PushSpec> pushes,
+                 std::vector<PoseJoint> joints, StepProblemSettings s,
+                 const est::EstimatorConfig& est, const policy::PolicyJoints& pj,
+                 const policy::PolicyConfig& policy, std::size_t threads);
+
+  std::string name() const override { return "step answer"; }
+  std::size_t dimension() const override { return 2 * joints_.size() + 4; }
+  const Eigen::VectorXd& lower() const override { return lower_; }
+  const Eigen::VectorXd& upper() const override { return upper_; }
+  double evaluate(std::span<const double> x, std::uint64_t eval_id,
+                  std::size_t worker) const override;
+  // The lunge_start (or standing), the standing pose to recover through, the middle times.
+  std::vector<double> initial_guess() const override;
+
+  // The answer that x stands for, in the policy's form.
+  policy::StepAnswer answer(std::span<const double> x) const;
+  StepOutcome simulate(std::span<const double> x) const;
+  // One push with answer a: objective, and whether fallen / triggered / in the stance at the end.
+  struct One {
+    double objective = 0;
+    bool fallen = false, triggered = false, stance = false;
+    double decision_ms = -1;
+    double rise_ms = -1;  // the rise time at the trigger (-1: never triggered)
+  };
+  One run(const policy::StepAnswer& a, const sim::PushSpec& push) const;
+  // The same with the answer the table picks for the push's rise time (the policy's choice).
+  One run_table(const policy::StepTable& t, const sim::PushSpec& push) const;
+
+ private:
+  One run_impl(const policy::StepTable* t, const policy::StepAnswer* a,
+               const sim::PushSpec& push) const;
+  sim::SimConfig config_;
+  std::vector<sim::PushSpec> pushes_;
+  std::vector<PoseJoint> joints_;
+  StepProblemSettings s_;
+  int pitch_axis_ = 1;
+  double pitch_sign_ = 1.0;
+  std::array<double, 9> R_IS_{};
+  policy::PolicyJoints pj_;
+  policy::LimitSettings limits_;
+  std::string foot_link_[2];
+  Eigen::VectorXd lower_, upper_;
+  std::size_t threads_ = 1;
+  std::uint64_t id_ = 0;  // names this problem's robots in the threads' caches
+};
+
+}  // namespace poise::ga

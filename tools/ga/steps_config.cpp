@@ -1,0 +1,129 @@
+#include "tools/ga/steps_config.hpp"
+
+#include "rt/config_error.hpp"
+#include "rt/yaml_fields.hpp"
+
+namespace poise::ga {
+
+StepsConfig load_steps_config(const std::string& path) {
+  StepsConfig c;
+  c.file = path;
+  const yaml::Fields root = yaml::Fields::load(path);
+  root.known({"sim",
+              "estimator",
+              "policy",
+              "settle_s",
+              "evals",
+              "seed",
+              "cmaes_sigma0",
+              "cmaes_population",
+              "cmaes_initial_sample",
+              "trigger_radps",
+              "early_radps",
+              "trigger_window_s",
+              "after_s",
+              "end_weight",
+              "end_apart_m",
+              "score",
+              "timing",
+              "joints",
+              "answers",
+              "lunge_front",
+              "lunge_behind"});  // the last two: YAML anchors for `start`
+  c.sim = sim::load_sim_config(root.file_path("sim"));
+  root.opt("settle_s", c.sim.settle_s);
+  if (!(c.sim.settle_s >= 0.0)) root.fail("settle_s", "must be >= 0");
+  c.est = est::load_estimator_config(root.file_path("estimator"), false);
+  c.policy = policy::load_policy_config(root.file_path("policy"));
+  c.pj = policy::load_policy_joints(c.sim.robot.file);
+  root.opt("evals", c.evals);
+  root.opt("seed", c.seed);
+  c.cmaes_sigma0 = root.number("cmaes_sigma0", 1e-3, 1.0, c.cmaes_sigma0);
+  c.cmaes_population = root.integer<std::size_t>("cmaes_population", 5, 1000, c.cmaes_population);
+  c.cmaes_initial_sample =
+      root.integer<std::size_t>("cmaes_initial_sample", 0, 100000, c.cmaes_initial_sample);
+  c.s.trigger_radps = root.positive("trigger_radps");
+  c.s.early_radps = root.number("early_radps", 0.0, c.s.trigger_radps);
+  c.s.trigger_window_s = root.positive("trigger_window_s");
+  c.s.after_s = root.positive("after_s", c.s.after_s);
+  c.s.end_weight = root.number("end_weight", 0.0, 0.89, c.s.end_weight);
+  c.s.end_apart_m = root.positive("end_apart_m", c.s.end_apart_m);
+  const yaml::Fields s = root.at("score");
+  s.known({"window_s", "gyro_limit_radps", "current_ref_A", "current_weight"});
+  c.s.score.window_s = s.positive("window_s", c.s.score.window_s);
+  c.s.score.gyro_limit_radps = s.positive("gyro_limit_radps", c.s.score.gyro_limit_radps);
+  c.s.score.current_ref_A = s.positive("current_ref_A", c.s.score.current_ref_A);
+  c.s.score.current_weight = s.number("current_weight", 0.0, 0.1, c.s.score.current_weight);
+  if (!(c.s.after_s > c.s.score.window_s)) root.fail("after_s", "must exceed score.window_s");
+  const yaml::Fields t = root.at("timing");
+  const char* tk[4] = {"lunge_s", "hold_s", "recover_s", "stand_s"};
+  t.known({tk[0], tk[1], tk[2], tk[3]});
+  for (int k = 0; k < 4; ++k) {
+    if (!t.has(tk[k])) continue;
+    const std::vector<double> v = t.numbers(tk[k], 2, 1e-3, 10.0);
+    if (!(v[0] < v[1])) t.fail(tk[k], "must be [lower, upper] with lower < upper");
+    c.s.timing.lo_s[k] = v[0], c.s.timing.hi_s[k] = v[1];
+  }
+  const yaml::Fields joints = root.map("joints");
+  joints.each([&](const std::string& name, const yaml::Fields& j) {
+    const auto b = j.value<std::vector<double>>();
+    if (b.size() != 2 || !(b[0] < b[1])) j.fail("", "must be [lower, upper] with lower < upper");
+    const int index = c.sim.robot.joint_index(name);
+    if (index < 0) j.fail("", "is not a joint of " + c.sim.robot.file);
+    const int pi = c.pj.index(name);
+    if (pi != index) j.fail("", "the policy's and the sim's joint orders differ");
+    const double q0 = c.sim.robot.standing_q_rad[static_cast<std::size_t>(index)];
+    if (q0 < b[0] || q0 > b[1]) j.fail("", "must contain the standing angle " + yaml::fmt(q0));
+    if (b[0] < c.pj.lower_rad[pi] || b[1] > c.pj.upper_rad[pi])
+      j.fail("", "must lie inside the joint limits");
+    c.joints.push_back({name, index, b[0], b[1]});
+  });
+  const yaml::Fields answers = root.list("answers", 1);
+  for (std::size_t i = 0; i < answers.size(); ++i) {
+    const yaml::Fields f = answers[i];
+    f.known({"direction", "rise_s", "pushes", "start"});
+    const std::vector<double> band = f.numbers("rise_s", 2, 0.0, 10.0);
+    if (!(band[0] < band[1])) f.fail("rise_s", "must be [min, max) with min < max");
+    StepCell cell;
+    cell.rise_min_s = band[0], cell.rise_max_s = band[1];
+    cell.dir = f.choice("direction", {"front", "behind"}) == "front" ? policy::StepDir::kFront
+                                                                     : policy::StepDir::kBehind;
+    int same = 0;
+    for (const StepCell& o : c.cells) {
+      if (o.dir != cell.dir) continue;
+      ++same;
+      if (cell.rise_min_s < o.rise_max_s && o.rise_min_s < cell.rise_max_s)
+        f.fail("rise_s", "overlaps another answer's band for the same direction");
+    }
+    if (same >= policy::kMaxAnswers) f.fail("direction", "too many answers for one direction");
+    if (f.has("start")) {
+      const yaml::Fields st = f.map("start");
+      for (const PoseJoint& j : c.joints) {
+        if (!st.has(j.name)) st.fail(j.name, "missing: start lists every optimised joint");
+        cell.lunge_start.push_back(st.number(j.name, j.lower_rad, j.upper_rad));
+      }
+      st.each([&](const std::string& name, const yaml::Fields& v) {
+        bool known = false;
+        for (const PoseJoint& j : c.joints) known = known || j.name == name;
+        if (!known) v.fail("", "is not an optimised joint");
+      });
+    }
+    const yaml::Fields pushes = f.list("pushes", 1);
+    for (std::size_t k = 0; k < pushes.size(); ++k) {
+      const std::string text = pushes[k].value<std::string>();
+      try {
+        sim::PushSpec p = sim::parse_push_spec(text);
+        if (p.region != 1) pushes[k].fail("", "answers are for chest pushes (R1)");
+        sim::check_push_in_run(p, p.t_s + c.s.after_s);
+        cell.pushes.push_back(p);
+      } catch (const ConfigError& e) {
+        pushes[k].fail("", e.reason());
+      }
+      cell.push_text.push_back(text);
+    }
+    c.cells.push_back(std::move(cell));
+  }
+  return c;
+}
+
+}  // namespace poise::ga

@@ -25,6 +25,8 @@ rt:
   cpu: 1                # pin the RT thread; -1: no pinning
   lock_memory: true
   prefault_stack_kib: 256
+  telemetry_priority: 60  # SCHED_FIFO of the thread draining the telemetry ring, below the
+                          # loop's (0: the normal scheduler; docs/realtime.md)
 safety:
   max_consecutive_overruns: 5   # this many missed deadlines in a row: safe stance
   recover_hold_s: 0.5           # reasons gone this long before following the policy again

@@ -32,6 +32,32 @@ __attribute__((noinline)) void prefault_stack(int kib) {
   asm volatile("" : : "r"(pages) : "memory");  // NOLINT
 }
 
+void set_fifo_priority(int priority, RtStatus& s) {
+  sched_param p{};
+  p.sched_priority = priority;
+  const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &p);
+  if (rc == 0) {
+    s.policy = "SCHED_FIFO";
+    s.priority = priority;
+  } else {
+    add_message(s, "SCHED_FIFO priority " + std::to_string(priority) + " refused (" +
+                       std::strerror(rc) +
+                       "): running on the normal scheduler; grant CAP_SYS_NICE or "
+                       "raise LimitRTPRIO.");
+  }
+}
+
+void check_priority(int priority, const std::string& source, const char* field) {
+  const int max_prio = sched_get_priority_max(SCHED_FIFO);
+  const int min_prio = sched_get_priority_min(SCHED_FIFO);
+  if (priority != 0 && (priority < min_prio || priority > max_prio)) {
+    throw ConfigError(source, field,
+                      std::to_string(priority) + " is outside SCHED_FIFO's range " +
+                          std::to_string(min_prio) + ".." + std::to_string(max_prio) +
+                          " (0 keeps the normal scheduler)");
+  }
+}
+
 }  // namespace
 
 bool cpu_allowed(int cpu) {
@@ -53,13 +79,16 @@ bool keep_off_cpu(int cpu) {
 }
 
 void validate_rt_config(const RtConfig& c, const std::string& source) {
-  const int max_prio = sched_get_priority_max(SCHED_FIFO);
-  const int min_prio = sched_get_priority_min(SCHED_FIFO);
-  if (c.priority != 0 && (c.priority < min_prio || c.priority > max_prio)) {
-    throw ConfigError(source, "priority",
-                      std::to_string(c.priority) + " is outside SCHED_FIFO's range " +
-                          std::to_string(min_prio) + ".." + std::to_string(max_prio) +
-                          " (0 keeps the normal scheduler)");
+  check_priority(c.priority, source, "priority");
+  check_priority(c.telemetry_priority, source, "telemetry_priority");
+  // The loop must preempt telemetry, whatever the CPUs: on one CPU, or with the loop unpinned,
+  // a telemetry thread at the loop's priority or above would delay cycles.
+  if (c.telemetry_priority != 0 && c.telemetry_priority >= c.priority) {
+    throw ConfigError(source, "telemetry_priority",
+                      std::to_string(c.telemetry_priority) + " is not below the loop's priority " +
+                          std::to_string(c.priority) +
+                          ": the loop must preempt telemetry (0 keeps telemetry on the normal "
+                          "scheduler)");
   }
   if (c.cpu != -1 && !cpu_allowed(c.cpu)) {
     cpu_set_t set;
@@ -119,20 +148,13 @@ RtStatus apply_rt_config(const RtConfig& c) {
     }
   }
 
-  if (c.priority > 0) {
-    sched_param p{};
-    p.sched_priority = c.priority;
-    const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &p);
-    if (rc == 0) {
-      s.policy = "SCHED_FIFO";
-      s.priority = c.priority;
-    } else {
-      add_message(s, "SCHED_FIFO priority " + std::to_string(c.priority) + " refused (" +
-                         std::strerror(rc) +
-                         "): running on the normal scheduler; grant CAP_SYS_NICE or "
-                         "raise LimitRTPRIO.");
-    }
-  }
+  if (c.priority > 0) set_fifo_priority(c.priority, s);
+  return s;
+}
+
+RtStatus apply_fifo_priority(int priority) {
+  RtStatus s;
+  if (priority > 0) set_fifo_priority(priority, s);
   return s;
 }
 

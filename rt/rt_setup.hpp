@@ -25,6 +25,11 @@ struct RtConfig {
   int cpu = -1;              // CPU to pin the RT thread to; -1 = no pinning
   bool lock_memory = true;   // mlockall(MCL_CURRENT | MCL_FUTURE)
   int prefault_stack_kib = 256;
+  // SCHED_FIFO priority of the telemetry thread, which drains the loop's telemetry ring: 0 =
+  // the normal scheduler; else 1..99 and below `priority`, so that the loop always preempts
+  // it. Under the normal scheduler, anything at a real-time priority (and a heavily loaded
+  // machine) can keep it off the CPU for longer than the ring holds, and records are dropped.
+  int telemetry_priority = 0;
 };
 
 struct RtStatus {
@@ -41,6 +46,10 @@ void validate_rt_config(const RtConfig& config, const std::string& source);
 
 // Not RT-safe; call once on the RT thread before its loop.
 RtStatus apply_rt_config(const RtConfig& config);
+
+// Not RT-safe. Puts the calling thread on SCHED_FIFO at priority (1..99), or leaves it on the
+// normal scheduler (0). A refusal for lack of privilege is not fatal: the status says so.
+RtStatus apply_fifo_priority(int priority);
 
 // Whether cpu is one the calling thread may run on.
 bool cpu_allowed(int cpu);

@@ -14,7 +14,9 @@ telemetry:
   event_history: 64          # events a late-joining monitor gets
   poll_period_us: 1000       # telemetry thread's sleep when both rings are empty
   status_period_ms: 1000     # poise/status republished this often (drop counts)
-  max_batch: 512
+  max_batch: 32              # records drained per wake-up; on SCHED_FIFO (rt.telemetry_priority)
+                             # the thread sleeps poll_period after each batch, so this bounds
+                             # how long it holds its CPU from normal-priority threads
   wait_for_readers_ms: 0     # poised: wait this long for a reader on every topic before the
                              # loop starts (a monitor started first sees cycle 0 on); 0: none
   decimation:                # publish every Nth cycle; 0 turns a topic off

@@ -47,7 +47,7 @@ struct TelemetryConfig {
   uint32_t event_history = 64;       // events kept for late-joining monitors
   uint32_t poll_period_us = 1000;    // how long the thread sleeps when both rings are empty
   uint32_t status_period_ms = 1000;  // status (with drop counts) republished this often
-  uint32_t max_batch = 512;          // records drained per wake-up before looking at events
+  uint32_t max_batch = 32;           // records drained per wake-up before looking at events
   // poised waits this long at start-up for a reader on every published topic before its loop
   // starts, so that a monitor started first sees the run from its first cycle; 0: no wait.
   uint32_t wait_for_readers_ms = 0;

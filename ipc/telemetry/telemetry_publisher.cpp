@@ -1,5 +1,6 @@
 #include "ipc/telemetry/telemetry_publisher.hpp"
 
+#include <pthread.h>
 #include <time.h>
 
 #include <algorithm>
@@ -330,6 +331,7 @@ struct TelemetryPublisher::Impl {
   bool status_changed = false;
   uint64_t status_seq = 0;
 
+  std::atomic<uint64_t> paced_sleeps{0};
   std::atomic<uint64_t> records_popped{0}, events_published{0}, samples_published{0},
       write_errors{0}, status_published{0};
   std::array<std::atomic<uint64_t>, kTopicCount> per_topic{};
@@ -342,13 +344,22 @@ TelemetryPublisher::TelemetryPublisher(const TelemetryConfig& config, const Tele
 
 TelemetryPublisher::~TelemetryPublisher() { stop(); }
 
-void TelemetryPublisher::start() {
+void TelemetryPublisher::start(int fifo_priority) {
   if (running_.load(std::memory_order_acquire)) return;
   stop_requested_.store(false, std::memory_order_release);
   impl_->mono_to_wall_ns = clock_ns(CLOCK_REALTIME) - clock_ns(CLOCK_MONOTONIC);
   running_.store(true, std::memory_order_release);
-  thread_ = std::thread([this] { run(); });
+  std::atomic<bool> scheduled{false};
+  thread_ = std::thread([this, fifo_priority, &scheduled] {
+    pthread_setname_np(pthread_self(), kThreadName);
+    thread_status_ = rt::apply_fifo_priority(fifo_priority);
+    scheduled.store(true, std::memory_order_release);
+    run();
+  });
+  while (!scheduled.load(std::memory_order_acquire)) std::this_thread::yield();
 }
+
+rt::RtStatus TelemetryPublisher::thread_status() const { return thread_status_; }
 
 void TelemetryPublisher::stop() {
   if (!thread_.joinable()) return;
@@ -379,6 +390,11 @@ void TelemetryPublisher::run() {
   const auto status_period = std::chrono::milliseconds(impl_->config.status_period_ms);
   const auto poll_period = std::chrono::microseconds(impl_->config.poll_period_us);
   auto next_status = Clock::now();
+  // On SCHED_FIFO the thread runs ahead of every normal-scheduler thread on its CPU (the IO
+  // threads among them): after a stall it would drain the whole backlog in one burst. So it
+  // sleeps after every drain, records left or not, and holds the CPU for at most one drain
+  // (max_batch records) at a time; it still drains max_batch records per poll_period.
+  const bool paced = thread_status_.policy == "SCHED_FIFO";
   while (!stop_requested_.load(std::memory_order_acquire)) {
     const bool any = impl_->drain();
     impl_->take_pending_status();
@@ -387,7 +403,8 @@ void TelemetryPublisher::run() {
       impl_->publish_status(false);
       next_status = now + status_period;
     }
-    if (!any) {
+    if (any && paced) impl_->paced_sleeps.fetch_add(1, std::memory_order_relaxed);
+    if (!any || paced) {
       std::unique_lock<std::mutex> lock(wake_mutex_);
       wake_cv_.wait_for(lock, poll_period,
                         [this] { return stop_requested_.load(std::memory_order_acquire); });
@@ -403,6 +420,7 @@ void TelemetryPublisher::run() {
 TelemetryPublisherStats TelemetryPublisher::stats() const {
   TelemetryPublisherStats s;
   s.records_popped = impl_->records_popped.load(std::memory_order_relaxed);
+  s.paced_sleeps = impl_->paced_sleeps.load(std::memory_order_relaxed);
   s.events_published = impl_->events_published.load(std::memory_order_relaxed);
   s.samples_published = impl_->samples_published.load(std::memory_order_relaxed);
   s.write_errors = impl_->write_errors.load(std::memory_order_relaxed);

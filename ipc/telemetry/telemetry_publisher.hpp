@@ -1,14 +1,14 @@
 #pragma once
 // The telemetry thread: drains the RT thread's record and event rings and publishes them over
 // DDS. The RT side only ever calls SpscRing::try_push; everything DDS happens here, on a
-// normal-priority thread, so a slow network or a dead monitor can cost telemetry samples but
-// never an RT deadline.
+// thread of its own below the loop's priority, so a slow network or a dead monitor can cost
+// telemetry samples but never an RT deadline.
 //
 //   rt::SpscRing<TelemetryRecord> records(4096);
 //   rt::SpscRing<TelemetryEvent> events(256);
 //   TelemetryPublisher pub(load_telemetry_config("poised.yaml"), names, records, events);
 //   pub.set_status(status);   // how the loop runs: RT privileges, rate
-//   pub.start();
+//   pub.start(60);            // the thread at SCHED_FIFO 60 (0: the normal scheduler)
 //   ... RT loop pushes records and events ...
 //   pub.stop();               // drains what is left, publishes a final status, joins
 //
@@ -28,6 +28,7 @@
 #include "ipc/telemetry/telemetry_record.hpp"
 #include "ipc/telemetry/telemetry_status.hpp"
 #include "ipc/telemetry/telemetry_topics.hpp"
+#include "rt/rt_setup.hpp"
 #include "rt/spsc_ring.hpp"
 
 namespace poise {
@@ -38,6 +39,7 @@ struct TelemetryPublisherStats {
   uint64_t samples_published = 0;  // per-cycle samples written, all topics
   uint64_t write_errors = 0;       // dds_write calls that failed
   uint64_t status_published = 0;
+  uint64_t paced_sleeps = 0;  // sleeps after a drain that found work (SCHED_FIFO only)
   std::array<uint64_t, kTopicCount> per_topic{};  // samples written per topic
 };
 
@@ -59,8 +61,17 @@ class TelemetryPublisher final {
   TelemetryPublisher(TelemetryPublisher&&) = delete;
   TelemetryPublisher& operator=(TelemetryPublisher&&) = delete;
 
-  // Starts the telemetry thread. Calling it while running does nothing.
-  void start();
+  // The telemetry thread's name (/proc/PID/task/TID/comm, top -H, ps -L).
+  static constexpr const char* kThreadName = "poise-telemetry";
+
+  // Starts the telemetry thread, named kThreadName, and returns once it has set its own
+  // scheduling: SCHED_FIFO at fifo_priority (1..99), or the normal scheduler (0). Only this
+  // thread changes: Cyclone's own threads, created by the constructor, keep the creator's.
+  // Calling it while running does nothing.
+  void start(int fifo_priority = 0);
+  // The scheduling the telemetry thread runs with (and why not the one asked for), once
+  // start() has returned; the default-constructed status before.
+  rt::RtStatus thread_status() const;
   // Asks the thread to stop, waits for it to drain both rings and publish a final status,
   // and joins it. Safe to call more than once and when not started.
   void stop();
@@ -89,6 +100,7 @@ class TelemetryPublisher final {
   std::thread thread_;
   std::atomic<bool> running_{false};
   std::atomic<bool> stop_requested_{false};
+  rt::RtStatus thread_status_;  // written by the thread before start() returns
   std::mutex wake_mutex_;
   std::condition_variable wake_cv_;
 };

@@ -38,11 +38,12 @@ PoisedConfig load_poised_config(const std::string& path) {
   c.controller = root.get<std::string>("controller", "poise");
   c.rate_hz = root.number("rate_hz", 50, 2000, 1000.0);
   const yaml::Fields r = root.at("rt");
-  r.known({"priority", "cpu", "lock_memory", "prefault_stack_kib"});
+  r.known({"priority", "cpu", "lock_memory", "prefault_stack_kib", "telemetry_priority"});
   r.opt("priority", c.rt.priority);
   r.opt("cpu", c.rt.cpu);
   r.opt("lock_memory", c.rt.lock_memory);
   r.opt("prefault_stack_kib", c.rt.prefault_stack_kib);
+  r.opt("telemetry_priority", c.rt.telemetry_priority);
   rt::validate_rt_config(c.rt, path);
   const yaml::Fields s = root.at("safety");
   s.known({"max_consecutive_overruns", "recover_hold_s"});

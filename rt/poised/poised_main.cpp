@@ -344,7 +344,11 @@ RunResult run_loop(const PoisedConfig& cfg, const RunOptions& o, Robot& robot,
 
   // Telemetry first (and, if asked, its readers), then the robot.
   if (out.publisher) {
-    out.publisher->start();
+    // Above everything on the normal scheduler, below the loop (validated): a build or any
+    // other load cannot keep the thread that drains the telemetry ring off the CPU.
+    out.publisher->start(cfg.rt.telemetry_priority);
+    const rt::RtStatus ts = out.publisher->thread_status();
+    if (ts.degraded) std::fprintf(stderr, "poised: telemetry thread: %s\n", ts.message.c_str());
     const uint32_t wait_ms = out.publisher->config().wait_for_readers_ms;
     if (wait_ms > 0 && !out.publisher->wait_for_readers(std::chrono::milliseconds(wait_ms),
                                                         out.publisher->published_topics())) {
@@ -561,10 +565,13 @@ int report_run(const PoisedConfig& cfg, const RunOptions& o, Robot& robot,
   if (!final_counters.empty()) report["link"] = link_report(final_counters);
   if (out.publisher) {
     const auto st = out.publisher->stats();
+    const rt::RtStatus ts = out.publisher->thread_status();
     report["telemetry"] = {{"records_dropped", out.tel_records.dropped()},
                            {"events_dropped", res.telemetry_dropped_events},
                            {"samples_published", st.samples_published},
-                           {"write_errors", st.write_errors}};
+                           {"write_errors", st.write_errors},
+                           {"thread_policy", ts.policy},
+                           {"thread_priority", ts.priority}};
   }
   if (!o.report_path.empty()) {
     std::ofstream f(o.report_path);

@@ -2,10 +2,15 @@
 // content, QoS (transient-local events and status), drop counting, decimation, shutdown and
 // the ROS 2-compatible topics.
 
+#include <dirent.h>
 #include <gtest/gtest.h>
+#include <sched.h>
 
 #include <cstring>
+#include <fstream>
 #include <map>
+#include <string>
+#include <thread>
 #include <vector>
 
 #include "ipc/telemetry/telemetry_publisher.hpp"
@@ -357,6 +362,106 @@ TEST(TelemetryPublisher, disabled_publisher_has_no_dds_entities_but_drains_the_r
   sub.poll(std::chrono::milliseconds(100));
   EXPECT_EQ(sub.matched_writers(TopicId::kCurrents), 0u);
   EXPECT_EQ(sub.stats(TopicId::kStatus).received, 0u);
+}
+
+// Each thread of this process as the kernel schedules it: name, policy and priority.
+struct TaskSched {
+  std::string name;
+  int policy = -1;
+  int priority = -1;
+};
+std::vector<TaskSched> process_threads() {
+  std::vector<TaskSched> v;
+  DIR* d = opendir("/proc/self/task");
+  if (d == nullptr) return v;
+  while (const dirent* e = readdir(d)) {
+    if (e->d_name[0] == '.') continue;
+    const pid_t tid = static_cast<pid_t>(std::stol(e->d_name));
+    TaskSched t;
+    std::ifstream(std::string("/proc/self/task/") + e->d_name + "/comm") >> t.name;
+    t.policy = sched_getscheduler(tid);
+    sched_param p{};
+    if (sched_getparam(tid, &p) == 0) t.priority = p.sched_priority;
+    v.push_back(t);
+  }
+  closedir(d);
+  return v;
+}
+
+// The thread gets the priority asked for, as the kernel sees it; Cyclone's threads (made by
+// the constructor) and the starting thread keep the normal scheduler. Without the privilege,
+// the status says why and the thread stays on the normal scheduler.
+TEST(TelemetryPublisher, thread_runs_at_the_fifo_priority_it_is_started_with_and_no_other_does) {
+  Rings rings;
+  TelemetryPublisher pub(pub_config(), demo_names(), rings.records, rings.events);
+  constexpr int kPriority = 7;
+  pub.start(kPriority);
+  const rt::RtStatus st = pub.thread_status();
+  const bool granted = st.policy == "SCHED_FIFO";
+  if (granted) {
+    EXPECT_EQ(st.priority, kPriority);
+    EXPECT_FALSE(st.degraded);
+  } else {
+    EXPECT_TRUE(st.degraded);
+    EXPECT_NE(st.message.find("SCHED_FIFO"), std::string::npos) << st.message;
+  }
+  int telemetry_threads = 0;
+  const std::vector<TaskSched> threads = process_threads();
+  for (const TaskSched& t : threads) {
+    if (t.name == TelemetryPublisher::kThreadName) {
+      ++telemetry_threads;
+      EXPECT_EQ(t.policy, granted ? SCHED_FIFO : SCHED_OTHER);
+      EXPECT_EQ(t.priority, granted ? kPriority : 0);
+    } else {
+      EXPECT_EQ(t.policy, SCHED_OTHER) << t.name;
+    }
+  }
+  EXPECT_EQ(telemetry_threads, 1);
+  EXPECT_GT(threads.size(), 2u) << "Cyclone's threads are not among the ones checked";
+  // It still does its work there.
+  for (uint64_t c = 0; c < 10; ++c) ASSERT_TRUE(rings.records.try_push(demo(c)));
+  pub.stop();
+  EXPECT_EQ(pub.stats().records_popped, 10u);
+
+  // Started again with 0: the normal scheduler.
+  pub.start(0);
+  EXPECT_EQ(pub.thread_status().policy, "SCHED_OTHER");
+  EXPECT_FALSE(pub.thread_status().degraded);
+  for (const TaskSched& t : process_threads()) {
+    if (t.name == TelemetryPublisher::kThreadName) {
+      EXPECT_EQ(t.policy, SCHED_OTHER);
+    }
+  }
+  pub.stop();
+}
+
+// On SCHED_FIFO a backlog goes out one batch per wake-up, with a sleep after each, so that
+// the normal scheduler's threads on the CPU get it between batches; on the normal scheduler
+// the thread drains the backlog without sleeping.
+TEST(TelemetryPublisher, fifo_thread_sleeps_after_each_batch_of_a_backlog) {
+  for (const int priority : {7, 0}) {
+    TelemetryConfig cfg = pub_config();
+    cfg.enabled = false;
+    cfg.max_batch = 4;
+    Rings rings;
+    for (uint64_t c = 0; c < 40; ++c) ASSERT_TRUE(rings.records.try_push(demo(c)));
+    TelemetryPublisher pub(cfg, demo_names(), rings.records, rings.events);
+    pub.start(priority);
+    const bool fifo = pub.thread_status().policy == "SCHED_FIFO";
+    if (priority > 0 && !fifo) {
+      GTEST_SKIP() << "no SCHED_FIFO here: " << pub.thread_status().message;
+    }
+    while (rings.records.size_approx() > 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    pub.stop();
+    EXPECT_EQ(pub.stats().records_popped, 40u);
+    if (fifo) {
+      EXPECT_GE(pub.stats().paced_sleeps, 10u) << "40 records, 4 a batch";
+    } else {
+      EXPECT_EQ(pub.stats().paced_sleeps, 0u);
+    }
+  }
 }
 
 TEST(TelemetryPublisher, decimation_publishes_every_nth_cycle_per_topic) {

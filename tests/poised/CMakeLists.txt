@@ -7,7 +7,8 @@ if(TARGET poised)
   if(POISE_WITH_SIM)
     list(APPEND names sim_stands_and_reports replay_reproduces_recording bad_input_exits_2
                       push_is_reported report_has_timing_fields killed_recording_replays
-                      full_disk_is_counted faults_are_detected_and_survived)
+                      full_disk_is_counted faults_are_detected_and_survived
+                    telemetry_thread_runs_at_its_priority)
   endif()
   foreach(name IN LISTS names)
     add_test(NAME poised.${name}

@@ -320,6 +320,75 @@ def lost_device_ends_the_run_with_exit_1(poised, config, tmp):
     check(r["safe_mode_entries"] >= 1, "no safe stance before the end")
 
 
+def shipped_config_copy(config, tmp, telemetry_yaml, rt_edit=None):
+    """config with absolute paths, its telemetry section telemetry_yaml, and each rt field in
+    rt_edit set to its value."""
+    import re
+    cfg_dir = os.path.dirname(os.path.abspath(config))
+    lines = []
+    with open(config) as f:
+        for line in f:
+            m = re.match(r"^(robot|sim|hw|estimator|policy|telemetry):\s*(\S+)(.*)$", line)
+            if m:
+                path = telemetry_yaml if m[1] == "telemetry" else os.path.join(cfg_dir, m[2])
+                line = f"{m[1]}: {path}{m[3]}\n"
+            for field, value in (rt_edit or {}).items():
+                line = re.sub(rf"^(  {field}:)\s*\S+", rf"\g<1> {value}", line)
+            lines.append(line)
+    path = os.path.join(tmp, "poised.yaml")
+    with open(path, "w") as f:
+        f.writelines(lines)
+    return path
+
+
+def telemetry_thread_runs_at_its_priority(poised, config, tmp):
+    """The configuration's rt.telemetry_priority: poised's telemetry thread runs on SCHED_FIFO
+    at it, as the kernel sees it while poised runs, and the report says so; one not below the
+    loop's priority is refused with exit 2, naming the field."""
+    import re
+    with open(config) as f:
+        text = f.read()
+    loop = int(re.search(r"(?m)^  priority:\s*(\d+)", text)[1])
+    want = int(re.search(r"(?m)^  telemetry_priority:\s*(\d+)", text)[1])
+    check(0 < want < loop, f"shipped telemetry_priority {want}, loop {loop}")
+    tel = os.path.join(tmp, "telemetry.yaml")
+    with open(tel, "w") as f:
+        f.write("telemetry:\n  enabled: false\n")  # the thread drains; no DDS on the machine
+    cfg = shipped_config_copy(config, tmp, tel)
+    out = os.path.join(tmp, "r.json")
+    proc = subprocess.Popen([poised, "--config", cfg, "--driver", "sim", "--duration", "4",
+                             "--report", out], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True)
+    seen = None
+    deadline = time.monotonic() + 60
+    while seen is None and proc.poll() is None and time.monotonic() < deadline:
+        task_dir = f"/proc/{proc.pid}/task"
+        try:
+            for tid in os.listdir(task_dir):
+                with open(f"{task_dir}/{tid}/comm") as f:
+                    if f.read().strip() == "poise-telemetry":
+                        seen = (os.sched_getscheduler(int(tid)),
+                                os.sched_getparam(int(tid)).sched_priority)
+        except OSError:
+            pass  # a thread came or went while listed
+        time.sleep(0.05)
+    _, err = proc.communicate(timeout=120)
+    check(proc.returncode == 0, f"exit {proc.returncode}: {err}")
+    check(seen is not None, "no thread named poise-telemetry while poised ran")
+    with open(out) as f:
+        t = json.load(f)["telemetry"]
+    if t["thread_policy"] == "SCHED_FIFO":
+        check(seen == (os.SCHED_FIFO, want), f"the kernel has {seen}, wanted FIFO {want}")
+        check(t["thread_priority"] == want, f"report {t}")
+    else:  # no privilege: said, and the thread on the normal scheduler
+        check(f"telemetry thread: SCHED_FIFO priority {want} refused" in err, err)
+        check(seen[0] == os.SCHED_OTHER, f"the kernel has {seen}")
+    print(f"telemetry thread: {t['thread_policy']} {t['thread_priority']}, kernel {seen}")
+    bad = shipped_config_copy(config, tmp, tel, {"telemetry_priority": loop})
+    p = run(poised, "--config", bad, "--driver", "sim", "--cycles", "1", expect=2)
+    check("telemetry_priority" in p.stderr and "poised.yaml" in p.stderr, p.stderr)
+
+
 def main():
     name, poised, config = sys.argv[1:4]
     with tempfile.TemporaryDirectory() as tmp:

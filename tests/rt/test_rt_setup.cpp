@@ -1,6 +1,8 @@
 #include "rt/rt_setup.hpp"
 
 #include <gtest/gtest.h>
+#include <pthread.h>
+#include <sched.h>
 
 #include <thread>
 
@@ -18,6 +20,50 @@ TEST(RtSetup, priority_outside_fifo_range_is_a_config_error_naming_the_value) {
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.field(), "priority");
     EXPECT_NE(std::string(e.what()).find("120"), std::string::npos);
+  }
+}
+
+TEST(RtSetup, telemetry_priority_must_be_in_range_and_below_the_loops) {
+  RtConfig c;
+  c.priority = 80;
+  c.telemetry_priority = 60;
+  EXPECT_NO_THROW(validate_rt_config(c, "poised.yaml"));
+  c.telemetry_priority = 0;  // the normal scheduler, whatever the loop's
+  EXPECT_NO_THROW(validate_rt_config(c, "poised.yaml"));
+  for (int p : {80, 90, 120, -1}) {
+    c.telemetry_priority = p;
+    try {
+      validate_rt_config(c, "poised.yaml");
+      FAIL() << "no error for " << p;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.field(), "telemetry_priority");
+      EXPECT_NE(std::string(e.what()).find(std::to_string(p)), std::string::npos) << e.what();
+    }
+  }
+  c.priority = 0;  // a loop on the normal scheduler: telemetry may not be above it
+  c.telemetry_priority = 10;
+  EXPECT_THROW(validate_rt_config(c, "poised.yaml"), ConfigError);
+}
+
+TEST(RtSetup, apply_fifo_priority_sets_the_calling_thread_or_says_why_not) {
+  RtStatus s, normal;
+  int policy = -1;
+  sched_param p{};
+  std::thread t([&] {
+    normal = apply_fifo_priority(0);
+    s = apply_fifo_priority(5);
+    pthread_getschedparam(pthread_self(), &policy, &p);
+  });
+  t.join();
+  EXPECT_EQ(normal.policy, "SCHED_OTHER");
+  EXPECT_FALSE(normal.degraded);
+  if (s.policy == "SCHED_FIFO") {
+    EXPECT_EQ(policy, SCHED_FIFO);
+    EXPECT_EQ(p.sched_priority, 5);
+  } else {
+    EXPECT_EQ(policy, SCHED_OTHER);
+    EXPECT_TRUE(s.degraded);
+    EXPECT_NE(s.message.find("SCHED_FIFO"), std::string::npos);
   }
 }
 

@@ -21,8 +21,15 @@
 // producer write the line the consumer is still reading the next slots of, so the line goes
 // to and fro between the cores for every slot in it. A consumer that drains the ring (every
 // consumer in poise does) holds nothing back once it is idle; while it is reading, up to
-// release_batch() - 1 slots it has finished with are not yet free for the producer. Larger
-// slots are handed back one by one, at release().
+// release_batch() - 1 slots it has finished with are not yet free for the producer.
+//
+// Larger slots each start on a line of their own (no line holds parts of two slots) and are
+// handed back one by one, at release(): the consumer then writes every line of the slot, the
+// sequence word in the first and one byte in each further one. A line the consumer has only
+// read is shared between the two cores, and the producer's next write to it must first
+// invalidate the consumer's copy; a line the consumer has written moves back to the producer
+// whole, in one transfer. That write made 64 B elements move about 1.5x faster
+// (docs/realtime.md); it costs the consumer one store a line.
 //
 // Each side's position (and the producer's drop count) lives on cache lines of its own, two
 // lines apart: the adjacent-line prefetcher of x86 cores fetches lines in aligned pairs, so one
@@ -47,11 +54,15 @@ template <typename T>
 class SpscRing final {
   static_assert(std::is_trivially_copyable_v<T>, "ring elements are copied as bytes");
 
-  // A large element is moved line by line; starting its slot on a line of its own keeps the
-  // producer, writing the next slot, off the line the consumer is still reading. A small one
-  // is left packed: padding it to a line would multiply the lines moved per element.
+  // A slot of at most half a line stays packed (the batched hand-back keeps its line moving
+  // whole); a larger one starts on a line of its own, so that no line holds two slots that
+  // the two sides use at once, and its size is a whole number of lines.
+  struct Packed {
+    std::atomic<uint64_t> seq;
+    T value;
+  };
   static constexpr std::size_t kSlotAlign =
-      sizeof(T) >= 4 * kCacheLine ? kCacheLine : alignof(std::atomic<uint64_t>);
+      2 * sizeof(Packed) <= kCacheLine ? alignof(std::atomic<uint64_t>) : kCacheLine;
   struct alignas(kSlotAlign) Slot {
     std::atomic<uint64_t> seq;  // 64-bit: never wraps in practice
     T value;
@@ -63,9 +74,8 @@ class SpscRing final {
   // once) and a large one holds back at most 1/16 of its slots. Only slots of at most half a
   // line are handed back in batches: there a line holds several slots, and handing them back
   // one by one passes the line to the producer and back for each. A larger slot is handed back
-  // as soon as it is read, while the consumer still holds its line; delaying that was
-  // measured slower for 64 B elements (docs/realtime.md).
-  static constexpr std::size_t kMaxReleaseBatch = 2 * sizeof(Slot) <= kCacheLine ? 16 : 1;
+  // as soon as it is read, every line of it written by the consumer (see above).
+  static constexpr std::size_t kMaxReleaseBatch = kSlotAlign < kCacheLine ? 16 : 1;
 
   // Not RT-safe (allocates). capacity is rounded up to a power of two, at least 2.
   explicit SpscRing(std::size_t capacity) {
@@ -159,9 +169,22 @@ class SpscRing final {
   void hand_back(uint64_t tail) {
     const uint64_t lap = capacity();
     for (uint64_t p = consumer_.handed_back; p != tail; ++p) {
-      slots_[p & mask_].seq.store(p + lap, std::memory_order_release);
+      Slot& slot = slots_[p & mask_];
+      if constexpr (sizeof(Slot) > kCacheLine) write_each_further_line(slot);
+      slot.seq.store(p + lap, std::memory_order_release);
     }
     consumer_.handed_back = tail;
+  }
+
+  // One byte in each line of the slot after the first (which holds the sequence word), so
+  // that the consumer has written every line it hands back (see the top of this file). The
+  // bytes are the element's (or the slot's padding): its read is over, the producer writes
+  // it next, and the release store of the sequence orders these stores before that write.
+  static void write_each_further_line(Slot& slot) {
+    auto* const bytes = reinterpret_cast<unsigned char*>(&slot);
+    for (std::size_t last = 2 * kCacheLine - 1; last < sizeof(Slot); last += kCacheLine) {
+      bytes[last] = 0;
+    }
   }
 
   struct AlignedDelete {

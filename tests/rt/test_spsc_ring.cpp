@@ -29,6 +29,27 @@ TEST(SpscRing, rounds_capacity_up_to_a_power_of_two) {
   EXPECT_EQ(tiny.capacity(), 2u);
 }
 
+// Slots of at most half a line are packed, several to a line; larger ones each start a line
+// and take whole lines, so that no line holds parts of two slots.
+TEST(SpscRing, slots_over_half_a_line_start_a_line_and_small_ones_are_packed) {
+  const auto addr = [](const void* p) { return reinterpret_cast<std::uintptr_t>(p); };
+  SpscRing<Element> big(8);
+  SpscRing<SmallElement> small(8);
+  ASSERT_TRUE(big.try_push(Element{}) && big.try_push(Element{}));
+  ASSERT_TRUE(small.try_push(SmallElement{}) && small.try_push(SmallElement{}));
+  const Element* b0 = big.peek();
+  big.release();
+  const Element* b1 = big.peek();
+  const SmallElement* s0 = small.peek();
+  small.release();
+  const SmallElement* s1 = small.peek();
+  const std::uintptr_t big_stride = addr(b1) - addr(b0);
+  EXPECT_EQ(big_stride % kCacheLine, 0u);
+  EXPECT_GE(big_stride, sizeof(Element) + sizeof(uint64_t));
+  EXPECT_EQ((addr(b0) - sizeof(uint64_t)) % kCacheLine, 0u) << "the sequence word starts it";
+  EXPECT_EQ(addr(s1) - addr(s0), sizeof(SmallElement) + sizeof(uint64_t));
+}
+
 TEST(SpscRing, fifo_order_and_drop_counter_when_full) {
   SpscRing<int> r(4);
   for (int i = 0; i < 4; ++i) EXPECT_TRUE(r.try_push(i));

@@ -5,7 +5,7 @@ add_library(poise_est_push_config STATIC estimator_config.cpp lda_classifier.cpp
             logistic_training.cpp rule_classifier.cpp
             imu_only_detector.cpp)
 add_library(poise::est_push_config ALIAS poise_est_push_config)
-target_sources(poise_est_push_config PRIVATE push_features.hpp)
+target_sources(poise_est_push_config PRIVATE push_features.hpp fall_test.hpp)
 target_link_libraries(poise_est_push_config PUBLIC poise::est_current poise::driver_io poise::rt
                       poise::estimate poise::model
                       Eigen3::Eigen PRIVATE poise::yaml_fields poise::warnings)

@@ -73,7 +73,7 @@ BENCHMARK(BM_estimator_push_step_own_motion);
 void BM_estimator_imu_only_step(benchmark::State& state) {
   const auto cfg = poise::est::load_estimator_config(POISE_ESTIMATOR_YAML);
   poise::est::ImuOnlyDetector det;
-  det.init(cfg);
+  det.init(cfg, poise::est::imu_torque_model(poise::model::load_robot_model(cfg.robot_yaml)));
   poise::JointCommand cmd;
   poise::Estimate out;
   std::vector<poise::SensorFrame> frames;

@@ -218,6 +218,8 @@ EstimatorConfig load_estimator_config(const std::string& path, bool require_trai
   cfg.imu_gyro_radps = io.number("gyro_radps", 0, 100);
   cfg.imu_accel_mps2 = io.number("accel_mps2", 0, 1000);
   cfg.imu_samples = io.integer("samples", 1, 1000, 3);
+  cfg.imu_alpha_smoothing_s =
+      io.number("alpha_smoothing_s", 1e-4, 1.0, cfg.imu_alpha_smoothing_s);
 
   const Fields cl = root.map("classifier");
   const std::string kind = cl.choice("kind", {"rules", "lda", "logistic"});

@@ -14,6 +14,7 @@
 #include "estimators/model/robot_model.hpp"
 #include "estimators/current/current_converter.hpp"
 #include "estimators/current/standing_baseline.hpp"
+#include "estimators/push/estimate.hpp"
 #include "estimators/push/push_features.hpp"
 
 namespace poise::est {
@@ -206,6 +207,9 @@ struct EstimatorConfig {
   double imu_gyro_radps = 0.1;
   double imu_accel_mps2 = 0.6;
   int imu_samples = 3;
+  // Its estimate of the push's torque about the feet (ImuOnlyDetector): the body's angular
+  // acceleration, the gyro rate differenced and low-passed over this. Unit: [s]
+  double imu_alpha_smoothing_s = 0.02;
 
   ClassifierKind classifier = ClassifierKind::kRules;
   RuleParams rules{};
@@ -230,6 +234,15 @@ TrainedParams load_trained_params(const std::string& path);
 // Writes one. Throws ConfigError(path, "", reason) when the file cannot be written.
 void save_trained_params(const std::string& path, const TrainedParams& p,
                          const std::string& comment);
+
+// RT-safe. The magnitude class of an estimated push torque about the feet: soft up to
+// soft_max_Nm, medium up to medium_max_Nm, hard beyond (docs/method.md §5.4). Both estimators
+// class their push_Nm by it.
+inline MagnitudeClass magnitude_class(const EstimatorConfig& cfg, double push_Nm) {
+  return push_Nm <= cfg.soft_max_Nm     ? MagnitudeClass::kSoft
+         : push_Nm <= cfg.medium_max_Nm ? MagnitudeClass::kMedium
+                                        : MagnitudeClass::kHard;
+}
 
 // RT-safe. A sample's gyro and accelerometer rotated from the board's axes into the imu link's
 // frame by cfg.R_IS (the calibrated mounting; identity without a calibration).

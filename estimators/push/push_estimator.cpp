@@ -22,7 +22,6 @@ int8_t sign_of(double v, double deadband) {
 
 constexpr double kDirDeadband_radps = 0.05;
 constexpr double kMaxActive_s = 3.0;     // a push that never ends is ended here
-constexpr double kFallUpright_s = 1.0;   // upright this long after a fall: not fallen
 constexpr double kFloorTau_s = 0.5;      // the lead-lag statistic's quiet floor
 constexpr double kEndSmoothing_s = 0.03;  // the end of a push is judged on a smoothed sum
 constexpr uint32_t kCurrentFlags = kEstCurrentMissing | kEstCurrentStale | kEstCurrentCorrupt;
@@ -314,19 +313,10 @@ void PushEstimator::update_currents(Estimate& out) {
 
 void PushEstimator::update_fall(double dt_s, Estimate& out) {
   // Fall: tilted far or turning fast. Latched until upright and still for a while.
-  FallState& f = st_.fall;
   const double tilt = std::hypot(st_.imu.tilt_pitch, st_.imu.tilt_roll);
   const double rate = std::hypot(st_.imu.pitch_rate, st_.imu.roll_rate);
-  if ((out.flags & kImuFlags) == 0) {
-    if (tilt > cfg_.fall_tilt_rad || rate > cfg_.fall_rate_radps) {
-      f.fallen = true;
-      f.upright_s = 0;
-    } else if (f.fallen && tilt < 0.5 * cfg_.fall_tilt_rad && rate < 0.5 * cfg_.fall_rate_radps) {
-      f.upright_s += dt_s;
-      if (f.upright_s >= kFallUpright_s) f.fallen = false;
-    }
-  }
-  if (f.fallen)
+  if ((out.flags & kImuFlags) == 0) st_.fall.step(cfg_, tilt, rate, dt_s);
+  if (st_.fall.fallen)
     out.flags |= kEstFallen;
   else
     out.flags &= ~kEstFallen;
@@ -647,10 +637,8 @@ void PushEstimator::classify() {
   }
   if (p.withdrawn) p.held.region = PushRegion::kNone;
   if (p.slip || p.withdrawn) p.held.push_Nm = 0.0;
-  p.held.magnitude = p.slip || p.withdrawn                  ? MagnitudeClass::kNone
-                     : p.held.push_Nm <= cfg_.soft_max_Nm   ? MagnitudeClass::kSoft
-                     : p.held.push_Nm <= cfg_.medium_max_Nm ? MagnitudeClass::kMedium
-                                                            : MagnitudeClass::kHard;
+  p.held.magnitude =
+      p.slip || p.withdrawn ? MagnitudeClass::kNone : magnitude_class(cfg_, p.held.push_Nm);
 }
 
 }  // namespace poise::est

@@ -32,6 +32,7 @@
 #include "estimators/model/robot_model.hpp"
 #include "estimators/push/estimator_config.hpp"
 #include "estimators/push/estimator_stage.hpp"
+#include "estimators/push/fall_test.hpp"
 #include "estimators/push/push_features.hpp"
 
 namespace poise::est {
@@ -151,10 +152,6 @@ class PushEstimator final : public EstimatorStage {
     int64_t last_kept_onset_ns = 0;
     Estimate held{};          // what persists between cycles: region, class, N·m, direction
   };
-  struct FallState {  // update_fall
-    bool fallen = false;
-    double upright_s = 0;
-  };
   struct State {
     bool started = false;
     bool have_cmd = false;
@@ -167,7 +164,7 @@ class PushEstimator final : public EstimatorStage {
     RampState ramp;
     SumState sums;
     PushState push;
-    FallState fall;
+    FallTest fall;  // update_fall
   };
 
   // One cycle's steps, in the order step() runs them.

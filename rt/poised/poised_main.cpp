@@ -225,7 +225,7 @@ Stages make_stages(const PoisedConfig& cfg, const std::shared_ptr<const model::R
     st.estimator = std::move(e);
   } else {
     auto e = std::make_unique<est::ImuOnlyDetector>();
-    e->init(st.ecfg);
+    e->init(st.ecfg, est::imu_torque_model(*model));
     st.estimator = std::move(e);
   }
   if (cfg.policy.empty()) throw ConfigError(cfg.file, "policy", "is missing");

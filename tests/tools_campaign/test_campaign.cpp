@@ -17,6 +17,7 @@
 #include "rt/config_error.hpp"
 #include "tools/campaign/campaign_report.hpp"
 #include "tools/campaign/campaign_runner.hpp"
+#include "tools/campaign/controllers.hpp"
 #include "tools/campaign/recording_training.hpp"
 #include "tools/campaign/impulse_sweep.hpp"
 #include "tools/campaign/trial.hpp"
@@ -75,6 +76,41 @@ TEST(Campaign, a_soft_chest_push_on_the_sim_is_detected_classified_and_its_direc
   EXPECT_EQ(r.current.sagittal_dir, -1);  // pushed from the front: falls backwards
   EXPECT_FALSE(r.fallen);
   EXPECT_GT(r.est_Nm, 0.0);
+}
+
+// "poise@imu": the same controller on the same push, driven by the IMU-only estimate. Both
+// counter the chest push; on the thesis board the IMU's estimate starts the pose earlier (its
+// detection leads the currents' behind the 47 ms filter), so the two runs differ, and the IMU
+// estimate's torque and class are recorded.
+TEST(Campaign, poise_on_the_imu_estimate_counters_the_same_push_earlier_on_the_thesis_board) {
+  const TrialContext ctx = context();
+  TrialSpec s;
+  s.seed = 7;
+  s.region = 1;
+  s.magnitude_class = 2;
+  s.magnitude_Nm = 4.0;
+  s.from_deg = 0;
+  s.duration_s = 0.1;
+  s.t_push_s = 1.5;
+  s.length_s = 3.0;
+  s.controller = "poise";
+  const TrialResult cur = run_trial(ctx, s);
+  s.controller = "poise@imu";
+  const TrialResult imu = run_trial(ctx, s);
+  for (const TrialResult* r : {&cur, &imu}) {
+    ASSERT_FALSE(r->sim_fault) << r->fault_where;
+    EXPECT_FALSE(r->fallen) << r->spec.controller;
+    EXPECT_GE(r->counter_ms, 0.0) << r->spec.controller;
+    EXPECT_TRUE(r->imu.detected);
+    EXPECT_GT(r->imu_est_Nm, 0.0);
+    EXPECT_EQ(r->fall_ms, -1.0);
+  }
+  EXPECT_LT(imu.counter_ms, cur.counter_ms);
+  EXPECT_LT(imu.counter_ms, 20.0);
+  EXPECT_THROW(parse_controller_entry("poise@currents"), ConfigError);
+  EXPECT_EQ(parse_controller_entry("poise@imu").controller, "poise");
+  EXPECT_TRUE(parse_controller_entry("poise@imu").imu_estimate);
+  EXPECT_FALSE(parse_controller_entry("hold").imu_estimate);
 }
 
 TEST(Campaign, a_trial_result_crosses_between_ranks_unchanged) {

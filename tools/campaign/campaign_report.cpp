@@ -111,6 +111,10 @@ json trial_row(const TrialResult& r) {
     j["window_gyro_peak_radps"] = r.window_gyro_peak_radps;
     j["features"] = r.features;
     j["est_class"] = class_name(r.est_class);
+    j["imu_est_Nm"] = r.imu_est_Nm;
+    j["imu_est_class"] = class_name(r.imu_est_class);
+    j["counter_ms"] = r.counter_ms;
+    j["fall_ms"] = r.fall_ms;
     j["saturated"] = r.saturated;
     j["slip"] = r.slip;
     j["extra_onsets"] = r.extra_onsets;
@@ -139,6 +143,8 @@ json trial_row(const TrialResult& r) {
       ser["coronal_counts"].push_back(p.coronal_counts);
       ser["detection_Nm"].push_back(p.detection_Nm);
       ser["imu_ratio"].push_back(p.imu_ratio);
+      ser["imu_sagittal_Nm"].push_back(p.imu_sagittal_Nm);
+      ser["imu_coronal_Nm"].push_back(p.imu_coronal_Nm);
       ser["pitch_rate"].push_back(p.pitch_rate);
       ser["roll_rate"].push_back(p.roll_rate);
       ser["state"].push_back(p.state);
@@ -223,6 +229,27 @@ json summarize(const CampaignConfig& cfg, const std::vector<TrialResult>& result
     s["magnitude_error"] = {{"rms_relative", n_mag ? std::sqrt(sq / n_mag) : 0.0},
                             {"n", n_mag},
                             {"below_Nm", cfg.saturation_Nm}};
+    // The IMU-only estimate's (ImuOnlyDetector), on the same pushes and by the same rules.
+    {
+      int right = 0, n = 0, n_err = 0;
+      double sq_imu = 0;
+      for (const TrialResult* r : pushed) {
+        ++n;
+        right += r->imu_est_class == r->spec.magnitude_class;
+        if (r->imu.detected && r->imu_est_class != 0 && r->true_Nm > 0 &&
+            r->true_Nm <= cfg.saturation_Nm) {
+          const double e = (r->imu_est_Nm - r->true_Nm) / r->true_Nm;
+          sq_imu += e * e;
+          ++n_err;
+        }
+      }
+      s["imu_estimate"] = {
+          {"magnitude_class_accuracy", n ? static_cast<double>(right) / n : 0.0},
+          {"n", n},
+          {"magnitude_error", {{"rms_relative", n_err ? std::sqrt(sq_imu / n_err) : 0.0},
+                               {"n", n_err},
+                               {"below_Nm", cfg.saturation_Nm}}}};
+    }
 
     // Detection latency: each detector on what it detected, and both on the pushes both did.
     std::vector<double> lat_cur, lat_imu, both_cur, both_imu, bound;

@@ -24,8 +24,22 @@ std::vector<std::string> controller_names() {
   return n;
 }
 
-std::unique_ptr<PolicyStage> make_controller(const std::string& name,
+ControllerEntry parse_controller_entry(const std::string& entry) {
+  ControllerEntry e;
+  const std::size_t at = entry.find('@');
+  e.controller = entry.substr(0, at);
+  if (at == std::string::npos) return e;
+  if (entry.substr(at) != kImuEstimateSuffix)
+    throw ConfigError("command line", "--controllers",
+                      "'" + entry + "': the one estimate suffix is " + kImuEstimateSuffix +
+                          " (the controller driven by the IMU-only estimate)");
+  e.imu_estimate = true;
+  return e;
+}
+
+std::unique_ptr<PolicyStage> make_controller(const std::string& entry,
                                              const ControllerContext& ctx) {
+  const std::string name = parse_controller_entry(entry).controller;
   if (name == "hold") return std::make_unique<HoldStandingPolicy>(ctx.standing_q);
   for (const std::string& p : policy::controller_names()) {
     if (name != p) continue;

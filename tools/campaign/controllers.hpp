@@ -18,7 +18,20 @@ struct ControllerContext {
   std::string policy_yaml;         // the policy's settings (config/policy/poise.yaml)
 };
 
-// Not RT. Throws ConfigError("command line", "--controllers", ...) for an unknown name.
+// A --controllers entry: a controller's name, and with the suffix "@imu" that controller driven
+// by the IMU-only detector's estimate (estimators/push/imu_only_detector.hpp) instead of the
+// current-based estimator's, on the same pushes: what current sensing is worth to it
+// (docs/estimation.md, "The value of current sensing").
+inline constexpr const char* kImuEstimateSuffix = "@imu";
+struct ControllerEntry {
+  std::string controller;     // the controller's own name ("poise")
+  bool imu_estimate = false;  // driven by the IMU-only estimate
+};
+// Not RT. Throws ConfigError("command line", "--controllers", ...) for an unknown suffix.
+ControllerEntry parse_controller_entry(const std::string& entry);
+
+// Not RT. name: a --controllers entry (a suffix is dropped: the controller is the same).
+// Throws ConfigError("command line", "--controllers", ...) for an unknown name.
 std::unique_ptr<PolicyStage> make_controller(const std::string& name, const ControllerContext& ctx);
 std::vector<std::string> controller_names();
 

@@ -8,6 +8,7 @@
 
 #include "rt/config_error.hpp"
 #include "tools/campaign/campaign_runner.hpp"
+#include "tools/campaign/controllers.hpp"
 #include "tools/svg/svg_figure.hpp"
 
 namespace poise::campaign {
@@ -146,9 +147,19 @@ nlohmann::json sweep_summary(const CampaignConfig& cfg, const std::vector<SweepC
   }
   nlohmann::json ratios = nlohmann::json::object();
   for (const auto& [key, per] : best) {
-    if (!per.count("poise")) continue;
+    nlohmann::json r = nlohmann::json::object();
+    // The value of current sensing: a controller on the current-based estimate against the same
+    // controller on the IMU-only one (an "@imu" entry), the same pushes.
+    for (const auto& [name, Nm] : per) {
+      const ControllerEntry e = parse_controller_entry(name);
+      if (e.imu_estimate && Nm > 0 && per.count(e.controller))
+        r[e.controller + "_current_over_imu"] = per.at(e.controller) / Nm;
+    }
+    if (!per.count("poise")) {
+      if (!r.empty()) ratios[key] = r;
+      continue;
+    }
     const double p = per.at("poise");
-    nlohmann::json r;
     if (per.count("passive") && per.at("passive") > 0)
       r["poise_over_passive"] = p / per.at("passive");
     double other = 0;
@@ -169,11 +180,11 @@ nlohmann::json sweep_summary(const CampaignConfig& cfg, const std::vector<SweepC
 std::string sweep_summary_text(const nlohmann::json& s) {
   std::ostringstream o;
   char line[256];
-  std::snprintf(line, sizeof line, "%-8s %-4s %-6s %10s %10s %8s %9s %7s\n", "ctl", "reg",
+  std::snprintf(line, sizeof line, "%-10s %-4s %-6s %10s %10s %8s %9s %7s\n", "ctl", "reg",
                 "dir", "max_Nm", "max_Nms", "survived", "returned", "stepped");
   o << "impulse sweep (half-sine, " << s["duration_s"].get<double>() << " s):\n" << line;
   for (const auto& r : s["cells"]) {
-    std::snprintf(line, sizeof line, "%-8s %-4s %-6s %9.2f%s %10.3f %8d %8.0f%% %7d\n",
+    std::snprintf(line, sizeof line, "%-10s %-4s %-6s %9.2f%s %10.3f %8d %8.0f%% %7d\n",
                   r["controller"].get<std::string>().c_str(),
                   r["region"].get<std::string>().c_str(), r["direction"].get<std::string>().c_str(),
                   r["largest_survived_Nm"].get<double>(), r["capped"].get<bool>() ? "+" : " ",

@@ -20,6 +20,7 @@
 #include "tools/campaign/campaign_config.hpp"
 #include "tools/campaign/campaign_report.hpp"
 #include "tools/campaign/campaign_runner.hpp"
+#include "estimators/push/imu_only_detector.hpp"
 #include "tools/campaign/controllers.hpp"
 #include "tools/campaign/fault_campaign.hpp"
 #include "tools/campaign/impulse_sweep.hpp"
@@ -191,6 +192,14 @@ int run(int argc, char** argv, const poise::MpiSession& mpi) {
        ctx.est.onset_detector == est::OnsetDetector::kRampFit ? "ramp_fit" : "lead_lag"},
       {"imu_gyro_radps", ctx.est.imu_gyro_radps},
       {"imu_accel_mps2", ctx.est.imu_accel_mps2}};
+  {
+    // The IMU-only estimate's body (ImuTorqueModel): what its torques are made of.
+    const est::ImuTorqueModel b = est::imu_torque_model(*ctx.model);
+    out["config"]["imu_torque_model"] = {{"I_pitch_kgm2", b.I_pitch_kgm2},
+                                         {"I_roll_kgm2", b.I_roll_kgm2},
+                                         {"mgh_Nm", b.mgh_Nm},
+                                         {"alpha_smoothing_s", ctx.est.imu_alpha_smoothing_s}};
+  }
   out["summary"] = summary;
   out["trials"] = nlohmann::json::array();
   for (const campaign::TrialResult& r : results) out["trials"].push_back(campaign::trial_row(r));

@@ -44,7 +44,7 @@ RecordingTrials trials_from_recording(const ReplaySetup& setup, const rt::Record
   est::PushEstimator estimator;
   estimator.init(setup.est, setup.model);
   est::ImuOnlyDetector imu_detector;
-  imu_detector.init(setup.est);
+  imu_detector.init(setup.est, est::imu_torque_model(*setup.model));
   JointCommand last_cmd;
   last_cmd.n_joints = static_cast<uint16_t>(setup.model->nq());
   for (int j = 0; j < setup.model->nq(); ++j) last_cmd.q_rad[static_cast<std::size_t>(j)] = setup.model->standing()[static_cast<std::size_t>(j)];

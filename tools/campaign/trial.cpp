@@ -56,12 +56,14 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
   }
 
   // The estimator uses the trial's controller's magnitude regression (TrainedParams::magnitude_for).
+  // An entry with @imu: the same controller, driven by the IMU-only estimate.
+  const ControllerEntry entry = parse_controller_entry(spec.controller);
   est::EstimatorConfig ecfg = ctx.est;
-  ecfg.controller = spec.controller;
+  ecfg.controller = entry.controller;
   est::PushEstimator estimator;
   estimator.init(ecfg, ctx.model);
   est::ImuOnlyDetector imu_detector;
-  imu_detector.init(ctx.est);
+  imu_detector.init(ctx.est, est::imu_torque_model(*ctx.model));
   rt::SensorHealth health;
   health.init(ctx.health, ctx.health_channels);
   SensorFrame checked;
@@ -205,10 +207,11 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
     }
     estimator.step(frame, cmd, t, e_cur);
     imu_detector.step(frame, cmd, t, e_imu);
-    controller->step(e_cur, frame, t, pout);
+    controller->step(entry.imu_estimate ? e_imu : e_cur, frame, t, pout);
     if (t < push_ns || spec.quiet) apart0 = feet_apart();
     if (pout.transition && !before_push_now(t, push_ns, spec.quiet)) {
       const double ms = static_cast<double>(t - push_ns) * 1e-6;
+      if (pout.state == BalanceState::kCountering && res.counter_ms < 0) res.counter_ms = ms;
       if (pout.state == BalanceState::kStepping) {
         if (++res.steps == 1) res.step_decision_ms = ms;
       } else if (pout.state == BalanceState::kLanding && res.step_placed_ms < 0) {
@@ -288,6 +291,10 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
         res.imu.coronal_dir = e_imu.coronal_dir;
       }
     }
+    if (imu_detector.classified() && res.imu.detected && res.imu_est_class == 0) {
+      res.imu_est_Nm = e_imu.push_Nm;
+      res.imu_est_class = static_cast<int>(e_imu.magnitude);
+    }
     if (before_push && !learning) {
       res.quiet_peak_imu =
           imu_detector.ratio() > res.quiet_peak_imu ? imu_detector.ratio() : res.quiet_peak_imu;
@@ -324,6 +331,8 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
         p.roll_rate = e_cur.roll_rate_radps;
         p.detection_Nm = estimator.detection_Nm();
         p.imu_ratio = imu_detector.ratio();
+        p.imu_sagittal_Nm = e_imu.sagittal_Nm;
+        p.imu_coronal_Nm = e_imu.coronal_Nm;
         p.state = static_cast<int>(pout.state);
         if (cstep) p.cp_x = cstep->last_cp().x_m, p.cp_y = cstep->last_cp().y_m;
         const double* com = robot.data()->subtree_com;  // the world body's subtree: the robot
@@ -372,6 +381,8 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
                              pout.state == BalanceState::kStanding && res.end_tilt_deg < 1.0 &&
                              !res.second_swing && res.stance_at_end;
   res.max_tilt_deg = robot.ground_truth().max_tilt_deg;
+  if (res.fallen && !spec.quiet && robot.ground_truth().fallen_t_s >= 0)
+    res.fall_ms = (robot.ground_truth().fallen_t_s - spec.t_push_s) * 1e3;
   if (!robot.push_log().empty() && robot.push_log().front().applied)
     res.true_Nm = robot.push_log().front().magnitude_Nm;
   res.quiet_s = std::max(0.0, (spec.quiet ? spec.length_s : spec.t_push_s) - learn_s);

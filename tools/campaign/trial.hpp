@@ -47,6 +47,7 @@ struct SeriesPoint {
   double pitch_rate = 0, roll_rate = 0;
   double detection_Nm = 0;  // the current detector's statistic (over its floor)
   double imu_ratio = 0;     // the IMU detector's statistic, in units of its threshold
+  double imu_sagittal_Nm = 0, imu_coronal_Nm = 0;  // the IMU-only estimate's torques
   // The capture step's view and the simulator's truth, in the ground frame of the standing robot
   // (origin midway between the soles before the push, x forward, y left). Unit: [m].
   int state = 0;                     // BalanceState
@@ -97,6 +98,13 @@ struct TrialResult {
   int rule_region = 0, lda_region = 0, reported_region = 0;
   double est_Nm = 0;
   int est_class = 0;
+  // The IMU-only estimate's push torque about the feet and class at its classification
+  // (ImuOnlyDetector::classified), for the push's detection; 0 when it never classified it.
+  double imu_est_Nm = 0;
+  int imu_est_class = 0;
+  // The answer's timeline, ms after the push's start (-1: never): the controller's first
+  // countering (a pose under way) and the simulator's first fallen verdict.
+  double counter_ms = -1, fall_ms = -1;
   bool saturated = false;  // a channel reached full scale in the window
   bool slip = false;
   double ankle_sum_peak_Nm = 0;

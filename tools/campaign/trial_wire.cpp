@@ -12,6 +12,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrialSpec, index, seed, quiet, region, magnit
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SeriesPoint, t_s, counts_over, supply_counts, sagittal_counts,
                                    coronal_counts, sagittal_dif, coronal_dif, sagittal_Nm,
                                    coronal_Nm, pitch_rate, roll_rate, detection_Nm, imu_ratio,
+                                   imu_sagittal_Nm, imu_coronal_Nm,
                                    state, cp_x, cp_y, true_cp_x, true_cp_y, com_x, com_y, foot_x,
                                    foot_y, foot_z, feet_on)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(DetectorOutcome, detected, latency_ms, false_alarms,
@@ -20,7 +21,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrialResult::Extra, t_ms, est_Nm, kept)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrialResult, spec, sim_fault, fault_where, fallen, max_tilt_deg,
                                    true_Nm, quiet_s, current, imu, supply_bound_ms, classified,
                                    extra_onsets, extra_events, extras, rule_region, lda_region,
-                                   reported_region, est_Nm, est_class, saturated, slip,
+                                   reported_region, est_Nm, est_class, imu_est_Nm,
+                                   imu_est_class, counter_ms, fall_ms, saturated, slip,
                                    ankle_sum_peak_Nm, window_gyro_peak_radps, features,
                                    magnitude_inputs, quiet_peak_imu, quiet_peak_current_Nm,
                                    quiet_peak_current_roll_Nm, health_verdict_cycles, health_bits,

@@ -89,13 +89,16 @@ bool set_default_thread_stack(std::size_t bytes) {
   return ok;
 }
 
+bool set_rt_malloc_options() {
+  // mallopt returns 1 on success.
+  const bool arenas = mallopt(M_ARENA_MAX, 1) == 1;
+  const bool trim = mallopt(M_TRIM_THRESHOLD, -1) == 1;
+  const bool mmap = mallopt(M_MMAP_MAX, 0) == 1;
+  return arenas && trim && mmap;
+}
+
 RtStatus apply_rt_config(const RtConfig& c) {
   RtStatus s;
-  // Keep freed heap memory in the process: a later allocation elsewhere must not page-fault a
-  // locked page back in, and the allocator must not hand memory back to the kernel.
-  mallopt(M_TRIM_THRESHOLD, -1);
-  mallopt(M_MMAP_MAX, 0);
-
   if (c.lock_memory) {
     if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
       s.mlocked = true;

@@ -20,6 +20,23 @@ inline constexpr std::size_t kThreadStackBytes = 512 * 1024;
 // Not RT-safe: call first in main, before any thread is created. False if refused.
 bool set_default_thread_stack(std::size_t bytes = kThreadStackBytes);
 
+// The allocator's behaviour for a process whose memory is locked, set first in main, before any
+// thread exists (glibc gives a thread an arena of its own at its first allocation, and the
+// settings bind only arenas made after them):
+// - one arena (M_ARENA_MAX 1): every thread's freed memory goes back to the one heap that every
+//   thread allocates from. With an arena per thread, Cyclone DDS's receive thread kept its own:
+//   each time discovery traffic filled a 1 MiB receive buffer it took the next one from its
+//   arena's top while the last was still live, and with trimming off the arena kept each
+//   high-water step (about 1 MiB every hundred monitors discovered and lost). The RT thread
+//   never allocates, so one arena's lock is never on its path.
+// - no trimming (M_TRIM_THRESHOLD -1): freed memory stays, so an allocation later needs no page
+//   fault of a locked page, and the heap is never shrunk (no munmap/madvise of the process's
+//   pages while the loop runs).
+// - no mmap chunks (M_MMAP_MAX 0): a large allocation comes from the heap too, instead of an
+//   mmap of its own that its free would unmap.
+// Returns false if glibc refused one of them.
+bool set_rt_malloc_options();
+
 struct RtConfig {
   int priority = 80;         // SCHED_FIFO priority, 1..99; 0 = stay on SCHED_OTHER
   int cpu = -1;              // CPU to pin the RT thread to; -1 = no pinning
@@ -39,7 +56,8 @@ struct RtStatus {
 // Throws ConfigError (file "command line" or the given source) for a wrong request.
 void validate_rt_config(const RtConfig& config, const std::string& source);
 
-// Not RT-safe; call once on the RT thread before its loop.
+// Not RT-safe; call once on the RT thread before its loop. The allocator's settings are not
+// among its requests: they come first in main (set_rt_malloc_options).
 RtStatus apply_rt_config(const RtConfig& config);
 
 // Whether cpu is one the calling thread may run on.

@@ -1,7 +1,12 @@
 #include "rt/rt_setup.hpp"
 
 #include <gtest/gtest.h>
+#include <malloc.h>
 
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
 #include <thread>
 
 #include "rt/config_error.hpp"
@@ -50,6 +55,53 @@ TEST(RtSetup, apply_reports_what_it_got_or_why_not) {
     EXPECT_NE(s.message.find("CPU"), std::string::npos);
   }
   EXPECT_FALSE(s.mlocked);
+}
+
+// The number of arenas malloc_info lists (one <heap> element each).
+int malloc_arenas() {
+  char* text = nullptr;
+  std::size_t size = 0;
+  FILE* f = open_memstream(&text, &size);
+  if (f == nullptr || malloc_info(0, f) != 0) return -1;
+  std::fclose(f);
+  int n = 0;
+  for (const char* p = text; (p = std::strstr(p, "<heap nr=")) != nullptr; ++p) ++n;
+  std::free(text);
+  return n;
+}
+
+// Run in a process of its own, with no thread before it: what poised's main does first. The
+// exit code has one bit per setting that did not take.
+int malloc_options_in_fresh_process() {
+  int failed = set_rt_malloc_options() ? 0 : 1;
+  // A new thread's first allocation: with M_ARENA_MAX 1 it comes from the main arena; without
+  // it, glibc makes the thread an arena of its own.
+  std::thread([] {
+    void* volatile p = std::malloc(64);
+    std::free(p);
+  }).join();
+  if (malloc_arenas() != 1) failed |= 2;
+  // 8 MiB, far above the default mmap threshold (128 KiB): from the heap, not an mmap.
+  char* volatile big = static_cast<char*>(std::malloc(8u << 20));
+  big[0] = 1;
+  if (mallinfo2().hblks != 0) failed |= 4;
+  std::free(big);
+  // 1 MiB in blocks below the default mmap threshold, so from the heap's top whatever M_MMAP_MAX
+  // says; freeing them all would trim the heap (give the pages back) past the default threshold.
+  constexpr int kBlocks = 16;
+  char* blocks[kBlocks];
+  for (auto& b : blocks) b = static_cast<char*>(std::malloc(64u << 10));
+  const std::size_t heap_before = mallinfo2().arena;
+  for (int i = kBlocks - 1; i >= 0; --i) std::free(blocks[i]);
+  if (mallinfo2().arena < heap_before) failed |= 8;
+  return failed;
+}
+
+TEST(RtSetup, malloc_options_give_one_arena_no_mmap_and_no_trim) {
+  // "threadsafe" runs the statement in a newly started copy of the test binary, before any
+  // other test's threads have left arenas behind.
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(std::exit(malloc_options_in_fresh_process()), testing::ExitedWithCode(0), "");
 }
 
 }  // namespace

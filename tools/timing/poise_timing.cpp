@@ -36,6 +36,10 @@ Exit codes: 0 ok, 1 runtime failure, 2 bad command line.
 
 int run(int argc, char** argv) {
   using namespace poise;
+  // Before any thread exists, as poised does (rt_setup.hpp).
+  if (!rt::set_rt_malloc_options()) {
+    std::fprintf(stderr, "poise-timing: cannot set malloc options\n");
+  }
   CliArgs args(argc, argv,
                {.valued = {"--rate", "--duration", "--json", "--priority", "--cpu", "--workload"},
                 .switches = {"--no-mlock", "--virtual"}});

@@ -579,7 +579,10 @@ int report_run(const PoisedConfig& cfg, const RunOptions& o, Robot& robot,
 
 // Start-up (everything that allocates), the loop, then the report.
 int run(int argc, char** argv) {
-  // Before any thread exists: small stacks, since mlockall locks each one whole.
+  // Before any thread exists: the allocator's settings for locked memory (one arena, no
+  // trimming, no mmap chunks; see rt_setup.hpp), and small stacks, since mlockall locks each
+  // one whole.
+  if (!rt::set_rt_malloc_options()) std::fprintf(stderr, "poised: cannot set malloc options\n");
   if (!rt::set_default_thread_stack()) std::fprintf(stderr, "poised: cannot set thread stacks\n");
   const CliArgs args(argc, argv,
                      {.valued = {"--config", "--driver", "--rate", "--duration", "--cycles",

@@ -20,5 +20,15 @@
     <Internal>
       <SocketReceiveBufferSize min="default" max="4MB"/>
     </Internal>
+    <Sizing>
+      <!-- Received messages are kept in receive buffers of this size, each receive thread
+           taking a new one once the last is too full for a message of ReceiveBufferChunkSize
+           (128 KiB, the default: more than any UDP datagram), while the last is still in use.
+           Cyclone's default 1 MiB needs a free 1 MiB in poised's locked, never-trimmed heap at
+           each turn: the heap grew a 1 MiB step every hundred or so monitors discovered and
+           lost (docs/faults.md, the soak); buffers of 256 KiB are taken from the room the heap
+           has. -->
+      <ReceiveBufferSize>256KiB</ReceiveBufferSize>
+    </Sizing>
   </Domain>
 </CycloneDDS>

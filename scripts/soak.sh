@@ -1,26 +1,38 @@
 #!/usr/bin/env bash
-# scripts/soak.sh MINUTES [OUT_DIR]: poised in real time at 1 kHz on the simulated robot, with
-# telemetry and --record, for MINUTES minutes, on a DDS domain of its own (no other poised or
-# monitor on the machine is discovered by it or its monitors). A witness poise-monitor stays
-# subscribed the whole time and logs the loop's timing (overruns) to CSV; a second monitor is killed (SIGKILL)
-# and restarted every 10 s; poised's RSS and open file descriptors are sampled every second.
+# scripts/soak.sh MINUTES [OUT_DIR [KILL_EVERY_S]]: poised in real time at 1 kHz on the simulated
+# robot, with telemetry and --record, for MINUTES minutes, on a DDS domain of its own (no other
+# poised or monitor on the machine is discovered by it or its monitors). A witness poise-monitor
+# stays subscribed the whole time and logs the loop's timing (overruns) to CSV; a second monitor
+# is killed (SIGKILL) and restarted every KILL_EVERY_S seconds (10 by default); poised's RSS and
+# open file descriptors are sampled every second. The soak's own processes (this script, the
+# monitors) run off the CPU poised's RT thread is pinned to, as on a robot where that CPU is
+# isolated: on a non-preemptive kernel another process's exit or exec on that CPU delays the
+# loop's wake-up by up to its length in the kernel, which is not poised's doing.
 # Then it checks, on the samples taken while the loop runs (from the end of a 10 s warm-up to the
 # loop's end; poised's shutdown frees its rings and closes the recording, which is no leak):
 # RSS within 1 MiB after warm-up, open descriptors constant, 0 ring drops
 # (telemetry and recording), overruns per second no higher in the seconds around a monitor's
-# kill than away from them. Prints one JSON summary and exits 1 if a check fails.
+# kill than away from them. With KILL_EVERY_S under 5 (a churn of monitors far faster than any
+# use, to find memory that monitors coming and going take) every second is near a kill: it
+# checks memory, descriptors and exit only, and reports the rest.
+# Prints one JSON summary and exits 1 if a check fails.
 # Needs build/bin/poised and build/bin/poise-monitor (scripts/test.sh builds them).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-minutes=${1:?usage: scripts/soak.sh MINUTES [OUT_DIR]}
+minutes=${1:?usage: scripts/soak.sh MINUTES [OUT_DIR [KILL_EVERY_S]]}
 out=${2:-build/soak}
+kill_every_s=${3:-10}
 mkdir -p "$out"
-exec python3 - "$minutes" "$out" <<'PY'
+exec python3 - "$minutes" "$out" "$kill_every_s" <<'PY'
 import csv, json, os, re, signal, subprocess, sys, time
 
-minutes, out = float(sys.argv[1]), sys.argv[2]
+minutes, out, kill_every_s = float(sys.argv[1]), sys.argv[2], float(sys.argv[3])
+if not kill_every_s > 0:
+    sys.exit("soak: KILL_EVERY_S must be a positive number of seconds")
 duration_s = max(20.0, minutes * 60.0)
 warmup_s = 10.0
+# The seconds within one of a kill are "near" it; with kills under 5 s apart, nothing is away.
+churn = kill_every_s < 5.0
 
 
 def bound_udp_ports():
@@ -89,6 +101,22 @@ def spawn(cmd, name):
     return subprocess.Popen(cmd, stdout=f, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
 
 poised = spawn(poised_cmd, "poised")
+# poised pins its RT thread (config/tigerbot.yaml rt.cpu) and keeps its other threads off that
+# CPU; the soak keeps itself and the monitors it starts off it too (they inherit this process's
+# affinity).
+rt_cpu = None
+with open(poised_yaml) as f:
+    in_rt = False
+    for line in f:
+        if re.match(r"^\S", line):
+            in_rt = line.startswith("rt:")
+        m = re.match(r"^\s+cpu:\s*(-?\d+)", line) if in_rt else None
+        if m:
+            rt_cpu = int(m[1])
+soak_cpus = sorted(os.sched_getaffinity(0))
+if rt_cpu is not None and rt_cpu in soak_cpus and len(soak_cpus) > 1:
+    soak_cpus.remove(rt_cpu)
+    os.sched_setaffinity(0, soak_cpus)
 witness = spawn([mon, *dds, "--plain", "--topics", "timing", "--csv", os.path.join(out, "witness.csv"),
                  "--duration", f"{duration_s + 60:g}", "--until-publisher-stops"], "witness")
 victim, kills, samples = None, [], []
@@ -144,10 +172,10 @@ try:
         rec = os.path.join(out, "soak.rec")
         if loop_started is None and os.path.exists(rec) and os.path.getsize(rec) > 4096:
             loop_started = mono()
-            next_kill = now + 10.0
+            next_kill = now + kill_every_s
             victim = spawn([mon, *dds, "--plain", "--duration", f"{duration_s + 60:g}"], "victim")
         if next_kill is not None and now >= next_kill:
-            next_kill += 10.0
+            next_kill += kill_every_s
             victim.send_signal(signal.SIGKILL)
             victim.wait()
             kills.append(mono())
@@ -266,6 +294,9 @@ summary = {
     "overruns_near_kills_rank_z": near_kill_z,
     "overruns_halfway_rank_z": placebo_z,
     "dds_domain": domain,
+    "kill_every_s": kill_every_s,
+    "rt_cpu": rt_cpu,
+    "soak_cpus": soak_cpus,
     "heap_allocations_in_loop": report["heap_allocations_in_loop"],
 }
 checks = {
@@ -282,6 +313,12 @@ checks = {
         near_kill_z <= 3.09,
     "witness saw the loop": len(rate) > duration_s / 2,
 }
+if churn:
+    # Monitors started twice a second load the machine as no use does: the rings' and the
+    # loop's figures stay in the summary, unchecked.
+    summary["unchecked_in_churn"] = ["0 ring drops", "overruns/s near a kill no higher than away"]
+    for k in summary["unchecked_in_churn"]:
+        del checks[k]
 summary["checks"] = checks
 print(json.dumps(summary, indent=1))
 with open(os.path.join(out, "soak-summary.json"), "w") as f:

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds poise and runs every test: the Release build's full ctest suite, a one-minute soak
-# (scripts/soak.sh), the Debian package
+# (scripts/soak.sh) and a three-minute one under a fast churn of monitors, the Debian package
 # (built, installed, run and removed again), the lock-free structures' two-thread stress tests
 # again under ThreadSanitizer, the robot's own arm64 build with its tests under qemu-user
 # (scripts/test_arm64.sh), then (where present) a short run of every fuzz target.
@@ -16,6 +16,9 @@ ctest --test-dir build --output-on-failure -j"$jobs" --timeout 600
 
 echo "== Soak: one minute of poised in real time, telemetry, --record, a monitor killed every 10 s"
 bash scripts/soak.sh 1 build/soak
+
+echo "== Soak, monitor churn: three minutes with a monitor killed every 0.5 s, poised's memory flat"
+bash scripts/soak.sh 3 build/soak-churn 0.5
 
 echo "== Debian package: build, install, run, verify the unit, remove"
 bash scripts/package.sh --check

@@ -27,7 +27,8 @@ if(POISE_WITH_BENCH)
   target_sources(poise-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench_policy.cpp)
   target_link_libraries(poise-bench PRIVATE poise_policy)
   target_compile_definitions(poise-bench PRIVATE
-                             POISE_POLICY_CONFIG="${PROJECT_SOURCE_DIR}/config/policy/poise.yaml")
+                             POISE_POLICY_CONFIG="${PROJECT_SOURCE_DIR}/config/policy/poise.yaml"
+                             POISE_STEP_TABLE="${PROJECT_SOURCE_DIR}/config/policy/step_table.yaml")
 endif()
 
 # The policy's output (PolicyOutput) and the stage interface the pipeline calls: shared

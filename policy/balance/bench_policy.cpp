@@ -102,4 +102,37 @@ void BM_capture_step(benchmark::State& st, const char* name) {
 BENCHMARK_CAPTURE(BM_capture_step, poise, "poise")->Iterations(40000);
 BENCHMARK_CAPTURE(BM_capture_step, imu_step, "imu_step")->Iterations(40000);
 
+// poise playing the shipped step table's answers (step.enabled, capture step off): ten whole
+// answers and their returns, a hard backward fall every 4 s.
+void BM_step_answer(benchmark::State& st) {
+  static const poise::policy::PolicySetup setup =
+      poise::policy::load_policy_setup(POISE_POLICY_CONFIG);
+  static const poise::policy::StepTable table =
+      poise::policy::load_step_table(POISE_STEP_TABLE, setup.joints);
+  poise::policy::PolicyConfig cfg = setup.cfg;
+  cfg.step.enabled = true;
+  cfg.step.capture = false;
+  auto ctl = poise::policy::make_controller("poise", setup.joints, setup.table, cfg,
+                                            &*setup.robot, &table);
+  poise::SensorFrame in{};
+  poise::PolicyOutput out{};
+  int64_t cycle = 0, answers = 0, worst_ns = 0;
+  for (auto _ : st) {
+    const poise::Estimate e = falling_estimate(cycle);
+    timespec a{}, b{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &a);
+    ctl->step(e, in, cycle * 1'000'000, out);
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b);
+    if (cycle >= 4000)
+      worst_ns = std::max<int64_t>(worst_ns, (b.tv_sec - a.tv_sec) * 1'000'000'000 +
+                                               (b.tv_nsec - a.tv_nsec));
+    answers += out.transition && out.reason == poise::TransitionReason::kHardPush;
+    benchmark::DoNotOptimize(out);
+    ++cycle;
+  }
+  st.counters["max_cpu_ns"] = static_cast<double>(worst_ns);
+  st.counters["answers"] = static_cast<double>(answers);
+}
+BENCHMARK(BM_step_answer)->Iterations(40000);
+
 }  // namespace

@@ -78,6 +78,11 @@ imu_only:                    # the baseline detector, tuned to the same false-al
   gyro_radps: 0.1
   accel_mps2: 0.6
   samples: 3
+  # Its estimate for a controller (docs/estimation.md, "The IMU-only estimate"): the body's
+  # angular acceleration, the gyro differenced and low-passed over alpha_smoothing_s; high or
+  # low on the body judged over height_window_s from the onset.
+  alpha_smoothing_s: 0.02
+  height_window_s: 0.01
 
 classifier:
   kind: logistic             # rules | lda | logistic (the rules and the trained one always run;

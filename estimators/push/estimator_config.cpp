@@ -220,6 +220,7 @@ EstimatorConfig load_estimator_config(const std::string& path, bool require_trai
   cfg.imu_samples = io.integer("samples", 1, 1000, 3);
   cfg.imu_alpha_smoothing_s =
       io.number("alpha_smoothing_s", 1e-4, 1.0, cfg.imu_alpha_smoothing_s);
+  cfg.imu_height_window_s = io.number("height_window_s", 1e-3, 1.0, cfg.imu_height_window_s);
 
   const Fields cl = root.map("classifier");
   const std::string kind = cl.choice("kind", {"rules", "lda", "logistic"});

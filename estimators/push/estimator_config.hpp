@@ -210,6 +210,9 @@ struct EstimatorConfig {
   // Its estimate of the push's torque about the feet (ImuOnlyDetector): the body's angular
   // acceleration, the gyro rate differenced and low-passed over this. Unit: [s]
   double imu_alpha_smoothing_s = 0.02;
+  // ... and where it landed, as far as the IMU tells (high or low on the body), judged over
+  // this long from its onset. Unit: [s]
+  double imu_height_window_s = 0.01;
 
   ClassifierKind classifier = ClassifierKind::kRules;
   RuleParams rules{};

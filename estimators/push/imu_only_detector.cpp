@@ -50,6 +50,8 @@ void ImuOnlyDetector::init(const EstimatorConfig& cfg, const ImuTorqueModel& bod
   rate_prev_ = alpha_ = tau_ = mag_prev_ = mag_rate_ = peak_Nm_ = {};
   push_Nm_ = 0;
   magnitude_ = MagnitudeClass::kNone;
+  height_ = {};
+  region_ = PushRegion::kNone;
   fall_ = {};
 }
 
@@ -170,6 +172,8 @@ void ImuOnlyDetector::step(const SensorFrame& in, const JointCommand& /*last_cmd
       below_s_ = 0;
       onset_ns_ = t_ns;
       peak_Nm_ = {};
+      height_ = {};
+      region_ = PushRegion::kNone;
       push_Nm_ = 0;
       magnitude_ = MagnitudeClass::kNone;
       out.push_onset = true;
@@ -185,6 +189,21 @@ void ImuOnlyDetector::step(const SensorFrame& in, const JointCommand& /*last_cmd
   }
   if (in_window_) {
     for (int p = 0; p < 2; ++p) peak_Nm_[p] = std::max(peak_Nm_[p], std::abs(tau_[p]));
+    const double since_s = static_cast<double>(t_ns - onset_ns_) * 1e-9;
+    if (since_s < cfg_.imu_height_window_s) {
+      const std::array<double, 2> accel{cfg_.pitch_sign * dax, cfg_.roll_sign * day};
+      for (int p = 0; p < 2; ++p) height_[p] += accel[p] * rate[p] * dt_s;
+    } else if (region_ == PushRegion::kNone && since_s - dt_s < cfg_.imu_height_window_s) {
+      // Where, as far as one turning body tells: the plane that turns more; a push high on the
+      // body turns the torso the way it shoves it, one low on the legs turns it against its
+      // shove (policy/balance/push_height.hpp). Coronal: high is the shoulder (R9), low the
+      // knee (R10). Sagittal: high is the chest (R1; a shoulder's twist is not judged); low is
+      // a thigh, a shin or the pelvis, which side the IMU cannot tell (none).
+      const bool coronal = peak_Nm_[1] > peak_Nm_[0];
+      const double h = height_[coronal ? 1 : 0];
+      region_ = coronal ? (h < 0 ? PushRegion::kR10 : PushRegion::kR9)
+                        : (h < 0 ? PushRegion::kNone : PushRegion::kR1);
+    }
     if (static_cast<double>(t_ns - onset_ns_) * 1e-9 >= cfg_.classify_s) {
       in_window_ = false;
       classified_ = true;
@@ -205,7 +224,7 @@ void ImuOnlyDetector::step(const SensorFrame& in, const JointCommand& /*last_cmd
   out.sagittal_rate_Nmps = report ? mag_rate_[0] : 0.0;
   out.coronal_rate_Nmps = report ? mag_rate_[1] : 0.0;
   out.push_active = active_;
-  out.region = PushRegion::kNone;
+  out.region = region_;
   out.magnitude = magnitude_;
   out.push_Nm = push_Nm_;
 }

@@ -17,8 +17,10 @@
 // onset, after it the body turns by the controller's own answer), the same fields the
 // current-based estimator fills with its plane sums. push_Nm is the window's peak of their
 // norm, and the class comes from it by the one mapping (magnitude_class). Direction from the
-// rates at the onset. The IMU cannot say where the push landed: region stays kNone (a policy
-// takes the plane's default answer). Fall: the same test as the current estimator (FallTest).
+// rates at the onset. Where the push landed only as far as one turning body tells: high or low
+// on it (imu_height_window_s from the onset), R1 / none sagittal, R9 / R10 coronal; which leg,
+// or a shoulder from the chest, it cannot say. Fall: the same test as the current estimator's
+// (FallTest).
 // It reads no currents: the current flags are never set.
 //
 // Copy and move: plain value type.
@@ -79,6 +81,10 @@ class ImuOnlyDetector final : public EstimatorStage {
   // rate, the low-passed angular acceleration, the torque, its magnitude's smoothed rate.
   std::array<double, 2> rate_prev_{}, alpha_{}, tau_{}, mag_prev_{}, mag_rate_{};
   std::array<double, 2> peak_Nm_{};  // the window's peak magnitude per plane
+  // The height test over imu_height_window_s from the onset: per plane, the integral of the
+  // specific force's change times the rate, in the tilt's senses. Unit: [m/s·rad/s]
+  std::array<double, 2> height_{};
+  PushRegion region_ = PushRegion::kNone;
   double push_Nm_ = 0;
   MagnitudeClass magnitude_ = MagnitudeClass::kNone;
   FallTest fall_{};

@@ -206,10 +206,47 @@ TEST(ImuOnlyDetector, a_constant_angular_acceleration_reads_as_inertia_times_it_
       EXPECT_GE(e.push_Nm, peak);
       EXPECT_EQ(e.magnitude, magnitude_class(cfg, e.push_Nm));
       EXPECT_NE(e.magnitude, MagnitudeClass::kNone);
-      EXPECT_EQ(e.region, PushRegion::kNone);
       EXPECT_EQ(e.flags & (kEstCurrentMissing | kEstCurrentStale | kEstCurrentCorrupt), 0u);
     }
   }
+}
+
+// Where, as far as one turning body tells: a push that turns the torso the way the specific
+// force shoves it is high (chest R1, side shoulder R9), one that turns it against its shove is
+// low (side knee R10; low sagittal: which leg the IMU cannot tell, none).
+TEST(ImuOnlyDetector, tells_a_high_push_from_a_low_one_by_the_torsos_turn_against_its_shove) {
+  const EstimatorConfig cfg = load_estimator_config(kYaml);
+  const auto region_of = [&](int plane, double shove_sign) {
+    ImuOnlyDetector det;
+    det.init(cfg, body());
+    Estimate e;
+    JointCommand cmd;
+    int64_t t = 0;
+    for (; t < 1000 * kMs; t += kMs) {
+      SensorFrame f;
+      f.imu.flags = 0;
+      f.imu.t_rx_ns = t;
+      f.imu.accel_mps2 = {0, 0, 9.81};
+      det.step(f, cmd, t, e);
+    }
+    for (int k = 1; k <= 40; ++k, t += kMs) {
+      SensorFrame f;
+      f.imu.flags = 0;
+      f.imu.t_rx_ns = t;
+      // Turning forwards / to the left, shoved forwards / to the left (+1) or the other way.
+      const double w = 0.02 * k, a = shove_sign * 1.5;
+      f.imu.accel_mps2 = {plane == 0 ? a : 0.0, plane == 1 ? a : 0.0, 9.81};
+      if (plane == 0) f.imu.gyro_radps[1] = w;
+      else f.imu.gyro_radps[0] = -w;
+      det.step(f, cmd, t, e);
+    }
+    EXPECT_TRUE(e.push_active);
+    return e.region;
+  };
+  EXPECT_EQ(region_of(0, +1), PushRegion::kR1);
+  EXPECT_EQ(region_of(0, -1), PushRegion::kNone);
+  EXPECT_EQ(region_of(1, +1), PushRegion::kR9);
+  EXPECT_EQ(region_of(1, -1), PushRegion::kR10);
 }
 
 // The classes' one mapping: the thresholds are inclusive upper bounds.

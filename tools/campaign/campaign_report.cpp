@@ -113,6 +113,7 @@ json trial_row(const TrialResult& r) {
     j["est_class"] = class_name(r.est_class);
     j["imu_est_Nm"] = r.imu_est_Nm;
     j["imu_est_class"] = class_name(r.imu_est_class);
+    j["imu_region"] = region_name(r.imu_region);
     j["counter_ms"] = r.counter_ms;
     j["fall_ms"] = r.fall_ms;
     j["saturated"] = r.saturated;

@@ -294,6 +294,7 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
     if (imu_detector.classified() && res.imu.detected && res.imu_est_class == 0) {
       res.imu_est_Nm = e_imu.push_Nm;
       res.imu_est_class = static_cast<int>(e_imu.magnitude);
+      res.imu_region = static_cast<int>(e_imu.region);
     }
     if (before_push && !learning) {
       res.quiet_peak_imu =

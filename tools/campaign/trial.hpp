@@ -101,7 +101,7 @@ struct TrialResult {
   // The IMU-only estimate's push torque about the feet and class at its classification
   // (ImuOnlyDetector::classified), for the push's detection; 0 when it never classified it.
   double imu_est_Nm = 0;
-  int imu_est_class = 0;
+  int imu_est_class = 0, imu_region = 0;
   // The answer's timeline, ms after the push's start (-1: never): the controller's first
   // countering (a pose under way) and the simulator's first fallen verdict.
   double counter_ms = -1, fall_ms = -1;

@@ -22,7 +22,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrialResult, spec, sim_fault, fault_where, fa
                                    true_Nm, quiet_s, current, imu, supply_bound_ms, classified,
                                    extra_onsets, extra_events, extras, rule_region, lda_region,
                                    reported_region, est_Nm, est_class, imu_est_Nm,
-                                   imu_est_class, counter_ms, fall_ms, saturated, slip,
+                                   imu_est_class, imu_region, counter_ms, fall_ms, saturated, slip,
                                    ankle_sum_peak_Nm, window_gyro_peak_radps, features,
                                    magnitude_inputs, quiet_peak_imu, quiet_peak_current_Nm,
                                    quiet_peak_current_roll_Nm, health_verdict_cycles, health_bits,

@@ -225,7 +225,7 @@ Stages make_stages(const PoisedConfig& cfg, const std::shared_ptr<const model::R
     st.estimator = std::move(e);
   } else {
     auto e = std::make_unique<est::ImuOnlyDetector>();
-    e->init(st.ecfg);
+    e->init(st.ecfg, est::imu_torque_model(*model));
     st.estimator = std::move(e);
   }
   if (cfg.policy.empty()) throw ConfigError(cfg.file, "policy", "is missing");
@@ -233,7 +233,8 @@ Stages make_stages(const PoisedConfig& cfg, const std::shared_ptr<const model::R
   yaml::require_same_robot(cfg.policy, "robot", st.policy.cfg.robot_yaml, cfg.file, cfg.robot);
   const policy::PolicySetup& ps = st.policy;
   st.controller =
-      policy::make_controller(cfg.controller, ps.joints, ps.table, ps.cfg, &*ps.robot);
+      policy::make_controller(cfg.controller, ps.joints, ps.table, ps.cfg, &*ps.robot,
+                              ps.step_table());
   return st;
 }
 
@@ -344,7 +345,11 @@ RunResult run_loop(const PoisedConfig& cfg, const RunOptions& o, Robot& robot,
 
   // Telemetry first (and, if asked, its readers), then the robot.
   if (out.publisher) {
-    out.publisher->start();
+    // Above everything on the normal scheduler, below the loop (validated): a build or any
+    // other load cannot keep the thread that drains the telemetry ring off the CPU.
+    out.publisher->start(cfg.rt.telemetry_priority);
+    const rt::RtStatus ts = out.publisher->thread_status();
+    if (ts.degraded) std::fprintf(stderr, "poised: telemetry thread: %s\n", ts.message.c_str());
     const uint32_t wait_ms = out.publisher->config().wait_for_readers_ms;
     if (wait_ms > 0 && !out.publisher->wait_for_readers(std::chrono::milliseconds(wait_ms),
                                                         out.publisher->published_topics())) {
@@ -561,10 +566,13 @@ int report_run(const PoisedConfig& cfg, const RunOptions& o, Robot& robot,
   if (!final_counters.empty()) report["link"] = link_report(final_counters);
   if (out.publisher) {
     const auto st = out.publisher->stats();
+    const rt::RtStatus ts = out.publisher->thread_status();
     report["telemetry"] = {{"records_dropped", out.tel_records.dropped()},
                            {"events_dropped", res.telemetry_dropped_events},
                            {"samples_published", st.samples_published},
-                           {"write_errors", st.write_errors}};
+                           {"write_errors", st.write_errors},
+                           {"thread_policy", ts.policy},
+                           {"thread_priority", ts.priority}};
   }
   if (!o.report_path.empty()) {
     std::ofstream f(o.report_path);
@@ -579,7 +587,10 @@ int report_run(const PoisedConfig& cfg, const RunOptions& o, Robot& robot,
 
 // Start-up (everything that allocates), the loop, then the report.
 int run(int argc, char** argv) {
-  // Before any thread exists: small stacks, since mlockall locks each one whole.
+  // Before any thread exists: the allocator's settings for locked memory (one arena, no
+  // trimming, no mmap chunks; see rt_setup.hpp), and small stacks, since mlockall locks each
+  // one whole.
+  if (!rt::set_rt_malloc_options()) std::fprintf(stderr, "poised: cannot set malloc options\n");
   if (!rt::set_default_thread_stack()) std::fprintf(stderr, "poised: cannot set thread stacks\n");
   const CliArgs args(argc, argv,
                      {.valued = {"--config", "--driver", "--rate", "--duration", "--cycles",

@@ -14,8 +14,8 @@ policy: policy/poise.yaml                 # pose table and response laws
 # "Training across controllers"). Still short of the default: the region under poise is 91 %
 # on the fast board and 94.7-96 % on the thesis board (goal 95 %), the current detector's
 # latency is 1.26-1.31 x the IMU-only one's on the thesis board (goal 1.2), and poise driven by
-# the IMU-only estimate survives the same chest pushes as on the currents (0.95-1.02 on both
-# boards, goal 1.1 on the fast board; 1.23-1.70 at the side knee: docs/estimation.md, "The
+# the IMU-only estimate survives the same chest pushes as on the currents (0.95-1.00 on both
+# boards, goal 1.1 on the fast board; 1.11-1.21 at the side knee: docs/estimation.md, "The
 # value of current sensing"). Choose poise with --controller.
 controller: passive
 telemetry: dds/telemetry.yaml             # DDS topics, QoS, decimation

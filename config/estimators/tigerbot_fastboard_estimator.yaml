@@ -83,6 +83,9 @@ imu_only:                    # the baseline detector, tuned to the same false-al
   # low on the body judged over height_window_s from the onset.
   alpha_smoothing_s: 0.02
   height_window_s: 0.01
+  # Its torque in the current estimator's plane-sum scale (the median ratio of their peaks
+  # over the push window, tuning seed, hold and poise; docs/estimation.md).
+  plane_sum_scale: 0.42
 
 classifier:
   kind: logistic             # rules | lda | logistic (the rules and the trained one always run;

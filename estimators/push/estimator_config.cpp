@@ -221,6 +221,7 @@ EstimatorConfig load_estimator_config(const std::string& path, bool require_trai
   cfg.imu_alpha_smoothing_s =
       io.number("alpha_smoothing_s", 1e-4, 1.0, cfg.imu_alpha_smoothing_s);
   cfg.imu_height_window_s = io.number("height_window_s", 1e-3, 1.0, cfg.imu_height_window_s);
+  cfg.imu_plane_sum_scale = io.number("plane_sum_scale", 1e-3, 100, cfg.imu_plane_sum_scale);
 
   const Fields cl = root.map("classifier");
   const std::string kind = cl.choice("kind", {"rules", "lda", "logistic"});

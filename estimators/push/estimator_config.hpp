@@ -210,6 +210,11 @@ struct EstimatorConfig {
   // Its estimate of the push's torque about the feet (ImuOnlyDetector): the body's angular
   // acceleration, the gyro rate differenced and low-passed over this. Unit: [s]
   double imu_alpha_smoothing_s = 0.02;
+  // Its torque, as sagittal_Nm / coronal_Nm, in the current estimator's plane-sum scale: the
+  // median ratio of the plane sums' peak to the rigid-body torque's over the same push window
+  // (tuning seed, hold and poise, R1, R9, R10). A controller's thresholds on the plane sums
+  // (poise's onset_Nm, full_Nm) then mean the same push for either estimate.
+  double imu_plane_sum_scale = 0.42;
   // ... and where it landed, as far as the IMU tells (high or low on the body), judged over
   // this long from its onset. Unit: [s]
   double imu_height_window_s = 0.01;

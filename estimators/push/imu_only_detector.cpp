@@ -218,11 +218,13 @@ void ImuOnlyDetector::step(const SensorFrame& in, const JointCommand& /*last_cmd
   // the window the body turns mostly by the controller's own answer, which a gyro cannot tell
   // from a push (under poise the rigid-body torque then reads 5-18 N·m for seconds after an
   // 8 N·m push, and every spike would be a new push).
-  const bool report = in_window_ || classified_;
-  out.sagittal_Nm = report ? std::abs(tau_[0]) : 0.0;
-  out.coronal_Nm = report ? std::abs(tau_[1]) : 0.0;
-  out.sagittal_rate_Nmps = report ? mag_rate_[0] : 0.0;
-  out.coronal_rate_Nmps = report ? mag_rate_[1] : 0.0;
+  // In the plane sums' scale (imu_plane_sum_scale), the one a controller's thresholds on them
+  // were set in; push_Nm stays the torque about the feet.
+  const double k_sum = (in_window_ || classified_) ? cfg_.imu_plane_sum_scale : 0.0;
+  out.sagittal_Nm = k_sum * std::abs(tau_[0]);
+  out.coronal_Nm = k_sum * std::abs(tau_[1]);
+  out.sagittal_rate_Nmps = k_sum * mag_rate_[0];
+  out.coronal_rate_Nmps = k_sum * mag_rate_[1];
   out.push_active = active_;
   out.region = region_;
   out.magnitude = magnitude_;

@@ -183,7 +183,9 @@ TEST(ImuOnlyDetector, a_constant_angular_acceleration_reads_as_inertia_times_it_
       const double got = plane == 0 ? det.sagittal_signed_Nm() : det.coronal_signed_Nm();
       EXPECT_NEAR(got, expected, 0.02 * std::abs(expected)) << plane << " " << sign;
       EXPECT_GT(sign * got, 0.5 * I * alpha);
-      EXPECT_NEAR(plane == 0 ? e.sagittal_Nm : e.coronal_Nm, std::abs(got), 1e-12);
+      // Reported in the plane sums' scale.
+      EXPECT_NEAR(plane == 0 ? e.sagittal_Nm : e.coronal_Nm,
+                  cfg.imu_plane_sum_scale * std::abs(got), 1e-12);
       EXPECT_LT(plane == 0 ? e.coronal_Nm : e.sagittal_Nm, 1e-9);
       EXPECT_EQ(plane == 0 ? e.sagittal_dir : e.coronal_dir, sign > 0 ? 1 : -1);
       EXPECT_TRUE(e.push_active);
@@ -194,7 +196,7 @@ TEST(ImuOnlyDetector, a_constant_angular_acceleration_reads_as_inertia_times_it_
       double peak = 0;
       bool classified = false;
       for (int k = 0; k < 300 && !classified; ++k, t += kMs) {
-        peak = std::max(peak, std::hypot(e.sagittal_Nm, e.coronal_Nm));
+        peak = std::max(peak, std::hypot(det.sagittal_signed_Nm(), det.coronal_signed_Nm()));
         SensorFrame f;
         f.imu.flags = 0;
         f.imu.t_rx_ns = t;

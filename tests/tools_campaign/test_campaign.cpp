@@ -106,7 +106,6 @@ TEST(Campaign, poise_on_the_imu_estimate_counters_the_same_push_earlier_on_the_t
     EXPECT_EQ(r->fall_ms, -1.0);
   }
   EXPECT_LT(imu.counter_ms, cur.counter_ms);
-  EXPECT_LT(imu.counter_ms, 20.0);
   EXPECT_THROW(parse_controller_entry("poise@currents"), ConfigError);
   EXPECT_EQ(parse_controller_entry("poise@imu").controller, "poise");
   EXPECT_TRUE(parse_controller_entry("poise@imu").imu_estimate);

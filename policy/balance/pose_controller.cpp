@@ -26,6 +26,7 @@ PoseController::PoseController(const PolicyJoints& pj, const PoseTable& table,
     step_ = std::make_unique<CaptureStep>(*robot, pj_, cfg_.step, cfg_.limits.servo_speed_radps,
                                           true);
   if (steps && cfg_.step.enabled && !thesis_law) steps_ = *steps, have_steps_ = true;
+  answer_height_ = PushHeightTest(cfg_.feedback.low_push_window_s);
   // The approach point is a posture, not just a side per joint: the leg joints move in a pattern
   // that keeps the soles flat and the trunk's lean unchanged (knee +a with hip and ankle pitch
   // -a/2 each: a slight squat; hip roll +a with ankle roll -a), mirror-symmetric between the legs
@@ -75,8 +76,9 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
     if (step_) step_->reset();
     answer_ = nullptr;
     answer_event_ = 0;
-    trigger_seen_ = false;
-    below_ns_ = t_ns;
+    crossed_ = onset_seen_ = decided_ = false;
+    below_ns_ = cross_ns_ = onset_ns_ = t_ns;
+    answer_height_.clear();
     // Start from where the servos are, when the hardware says so.
     if (in.joints.flags == 0 && in.joints.n_joints == pj_.nq) {
       JointVec q{};
@@ -111,23 +113,38 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
     step_event_ = StepEvent::kNone;
   }
 
-  // A step-table answer: a hard chest push judged high, whose pitch rate towards the fall
-  // reaches the table's trigger soon after its detection; the rise time to it picks the answer
-  // (step_table.hpp). Decided once, at the crossing.
+  // A step-table answer (step_table.hpp): a push the currents detected (the estimator's onset),
+  // judged high by the push-height test started there, whose pitch rate reaches the table's
+  // trigger within trigger_window_s of the onset; the rise time to that crossing (from the last
+  // cycle below early_radps) picks the answer. Decided once a push. The crossing is watched in
+  // every state: the damped law's own onset (its 1 N·m) often comes after it.
   const StepAnswer* answer_due = nullptr;
-  if (have_steps_) {
+  if (have_steps_ && !step_busy) {
     const double rate = std::isfinite(est.pitch_rate_radps) ? est.pitch_rate_radps : 0.0;
-    if (before == BalanceState::kStanding) trigger_seen_ = false;
-    if (!trigger_seen_ && std::abs(rate) < steps_.early_radps) below_ns_ = t_ns;
-    if (!trigger_seen_ && !step_busy && !sig.unsafe && !sig.fallen && pushed_ &&
-        (before == BalanceState::kCountering || before == BalanceState::kHolding) &&
-        push_height_.verdict() == PushHeight::kHigh &&
-        static_cast<double>(t_ns - push_t_ns_) * 1e-9 <= steps_.trigger_window_s &&
-        steps_.has(est.sagittal_dir) && rate * est.sagittal_dir >= steps_.trigger_radps) {
-      trigger_seen_ = true;
-      answer_due =
-          steps_.answer(est.sagittal_dir, static_cast<double>(t_ns - below_ns_) * 1e-9);
+    if (est.push_onset) {
+      onset_ns_ = t_ns, onset_seen_ = true, decided_ = false;
+      answer_height_.start(t_ns);
     }
+    if (onset_seen_) answer_height_.observe(est, t_ns, dt_s);
+    if (std::abs(rate) < steps_.early_radps) {
+      below_ns_ = t_ns;
+      crossed_ = false;
+    } else if (!crossed_ && std::abs(rate) >= steps_.trigger_radps) {
+      crossed_ = true, cross_ns_ = t_ns;
+      cross_rise_s_ = static_cast<double>(t_ns - below_ns_) * 1e-9;
+    }
+    const double window_s = steps_.trigger_window_s;
+    if (onset_seen_ && !decided_ && crossed_ && !sig.unsafe && !sig.fallen &&
+        (before == BalanceState::kStanding || before == BalanceState::kCountering ||
+         before == BalanceState::kHolding) &&
+        static_cast<double>(t_ns - onset_ns_) * 1e-9 <= window_s &&
+        static_cast<double>(t_ns - cross_ns_) * 1e-9 <= window_s &&
+        answer_height_.verdict() == PushHeight::kHigh && rate * est.sagittal_dir > 0) {
+      decided_ = true;
+      answer_due = steps_.answer(est.sagittal_dir, cross_rise_s_);
+    }
+    if (onset_seen_ && static_cast<double>(t_ns - onset_ns_) * 1e-9 > window_s)
+      onset_seen_ = false;
   }
   sig.answer = answer_due != nullptr && !sig.step;
   if (step_busy) sig.push = sig.rising = sig.release = false;
@@ -150,7 +167,14 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
     answer_ = nullptr;
     after_step_ = false;
   }
-  if (state == BalanceState::kStanding) after_step_ = false;
+  // After a step the estimator's tilt can stay beyond its fall bound for a while (the lunge's
+  // motion); its fall flag counts again once it clears, or step_grace_s after standing.
+  if (state == BalanceState::kStanding && after_step_) {
+    if (out.transition) grace_from_ns_ = t_ns;
+    if ((est.flags & kEstFallen) == 0 ||
+        static_cast<double>(t_ns - grace_from_ns_) * 1e-9 > kStepGrace_s)
+      after_step_ = false;
+  }
   const bool playing = answer_ != nullptr;
   const bool stepping =
       playing || (step_ && (step_->active() ||

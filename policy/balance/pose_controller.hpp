@@ -69,8 +69,15 @@ class PoseController final : public PolicyStage {
   double answer_t_s_ = 0;               // since its decision
   int answer_part_ = 0;                 // answer_part() at the last cycle
   JointVec answer_from_{};              // the command at its decision
-  bool trigger_seen_ = false;  // this push's pitch rate has crossed the trigger (decided)
-  int64_t below_ns_ = 0;       // the last cycle the pitch rate was below the table's early_radps
+  PushHeightTest answer_height_{0.01};  // (its window set in the constructor) started at the estimator's onset (the answer's own verdict)
+  bool onset_seen_ = false;       // an onset within trigger_window_s
+  bool decided_ = false;          // this push's answer was decided (or found none)
+  bool crossed_ = false;          // |pitch rate| reached trigger_radps since last below early_radps
+  int64_t onset_ns_ = 0, cross_ns_ = 0;
+  int64_t below_ns_ = 0;  // the last cycle the pitch rate was below the table's early_radps
+  double cross_rise_s_ = 0;
+  int64_t grace_from_ns_ = 0;  // standing again after a step: when
+  static constexpr double kStepGrace_s = 1.0;
   int answer_event_ = 0;  // last cycle's: 1 the lunge reached, 2 the landing key reached
   bool after_step_ = false;  // the step is done; the last approach to the stance is under way
   bool use_feedback_ = false;

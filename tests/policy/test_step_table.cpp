@@ -177,7 +177,7 @@ PolicyConfig answer_cfg() {
   return c;
 }
 
-// 1 ms cycles: standing 1 s, then a push from the front detected at 1 s (the currents), the body
+// 1 ms cycles: standing 1 s, then a push from the front detected at 1 s (the estimator's onset), the body
 // falling backwards at pitch_rate_radps from then on for 60 ms, accel_fwd_mps2 along (the same
 // sign as the rate: a high push), then still.
 Estimate chest_push(double t_s, double pitch_rate_radps, double accel_fwd_mps2 = -2.0) {
@@ -187,6 +187,8 @@ Estimate chest_push(double t_s, double pitch_rate_radps, double accel_fwd_mps2 =
     e = test::sagittal(4.0, 100.0, -1, pitch_rate_radps * std::min(1.0, dt / 0.03));
     e.accel_fwd_mps2 = accel_fwd_mps2;
     e.push_active = true;
+    e.push_onset = dt < 0.001;  // the estimator's detection
+    e.push_onset_ns = 1'000'000'000;
   }
   return e;
 }
@@ -271,6 +273,25 @@ TEST(PolicyStep, the_rise_time_picks_the_answer) {
       s.joints.standing_rad[hp] + (1 - w) * slow.keys[0].dq_rad[hp] + w * slow.keys[1].dq_rad[hp],
       1e-9);
   EXPECT_EQ(p.state.back(), BalanceState::kStanding);
+}
+
+TEST(PolicyStep, the_answer_is_decided_before_the_damped_law_sees_the_push) {
+  // From behind the currents' torque passes the law's onset after the body already tips: the
+  // estimator's onset and the gyro decide, from standing.
+  const auto& s = setup();
+  const StepTable t = table();
+  PoseController ctl(s.joints, s.table, answer_cfg(), false, &*s.robot, &t);
+  SensorFrame in{};
+  PolicyOutput o{};
+  std::vector<std::pair<BalanceState, TransitionReason>> seen;
+  for (int i = 0; i < 1100; ++i) {
+    Estimate e = chest_push(i * 0.001, -0.6);
+    e.sagittal_Nm = 0.5 * s.cfg.damped.onset_Nm;
+    ctl.step(e, in, i * kMs, o);
+    if (o.transition) seen.emplace_back(o.prev_state, o.reason);
+  }
+  ASSERT_FALSE(seen.empty());
+  EXPECT_EQ(seen.front(), std::make_pair(BalanceState::kStanding, TransitionReason::kHardPush));
 }
 
 TEST(PolicyStep, no_answer_for_a_slow_fall_a_low_push_or_a_push_from_behind_without_one) {

@@ -53,10 +53,17 @@ void ImuOnlyDetector::init(const EstimatorConfig& cfg, const ImuTorqueModel& bod
   height_ = {};
   region_ = PushRegion::kNone;
   fall_ = {};
+  last_ = Estimate{};
 }
 
 void ImuOnlyDetector::step(const SensorFrame& in, const JointCommand& /*last_cmd*/, int64_t t_ns,
                            Estimate& out) {
+  out = last_;
+  update(in, t_ns, out);
+  last_ = out;
+}
+
+void ImuOnlyDetector::update(const SensorFrame& in, int64_t t_ns, Estimate& out) {
   out.t_ns = t_ns;
   out.push_onset = false;
   classified_ = false;

@@ -49,7 +49,8 @@ class ImuOnlyDetector final : public EstimatorStage {
  public:
   // Not RT-safe only by convention; allocates nothing.
   void init(const EstimatorConfig& cfg, const ImuTorqueModel& body);
-  // RT-safe.
+  // RT-safe. Writes every field of out each cycle, whatever out held (poised hands it a
+  // zeroed record every cycle): the last cycle's estimate, updated.
   void step(const SensorFrame& in, const JointCommand& last_cmd, int64_t t_ns,
             Estimate& out) override;
 
@@ -66,6 +67,8 @@ class ImuOnlyDetector final : public EstimatorStage {
   double coronal_signed_Nm() const { return tau_[1]; }
 
  private:
+  void update(const SensorFrame& in, int64_t t_ns, Estimate& out);
+  Estimate last_{};  // the estimate of the last cycle, which this one updates
   EstimatorConfig cfg_{};
   ImuTorqueModel body_{};
   bool started_ = false, learned_ = false, active_ = false, in_window_ = false;

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 
@@ -249,6 +250,32 @@ TEST(ImuOnlyDetector, tells_a_high_push_from_a_low_one_by_the_torsos_turn_agains
   EXPECT_EQ(region_of(0, -1), PushRegion::kNone);
   EXPECT_EQ(region_of(1, +1), PushRegion::kR9);
   EXPECT_EQ(region_of(1, -1), PushRegion::kR10);
+}
+
+// poised zeroes its cycle record, estimate included, before every cycle: the detector's output
+// must not depend on what the caller's Estimate held, through a push and on cycles without a
+// new IMU sample.
+TEST(ImuOnlyDetector, writes_the_whole_estimate_every_cycle_whatever_the_caller_held) {
+  const EstimatorConfig cfg = load_estimator_config(kYaml);
+  ImuOnlyDetector kept, zeroed;
+  kept.init(cfg, body());
+  zeroed.init(cfg, body());
+  std::mt19937 rng(9);
+  Estimate e_kept, e_zeroed;
+  JointCommand cmd;
+  int differ = 0, sagittal_dir_seen = 0;
+  for (int k = 0; k < 1600; ++k) {
+    const int64_t t = k * kMs;
+    // A push from behind from 1.0 s; the IMU sample arrives every other cycle.
+    SensorFrame f = imu_frame((k / 2) * 2 * kMs, k >= 1000 && k < 1100 ? 0.4 : 0.0, rng);
+    kept.step(f, cmd, t, e_kept);
+    std::memset(static_cast<void*>(&e_zeroed), 0, sizeof e_zeroed);
+    zeroed.step(f, cmd, t, e_zeroed);
+    differ += std::memcmp(&e_kept, &e_zeroed, sizeof e_kept) != 0;
+    if (k > 1050 && k < 1100) sagittal_dir_seen += e_zeroed.sagittal_dir == 1;
+  }
+  EXPECT_EQ(differ, 0);
+  EXPECT_EQ(sagittal_dir_seen, 49);  // the push's direction held through it
 }
 
 // The classes' one mapping: the thresholds are inclusive upper bounds.

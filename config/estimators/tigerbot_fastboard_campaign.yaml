@@ -18,7 +18,7 @@ magnitudes:
   medium: {sagittal_Nm: [3.5, 5.0], coronal_Nm: [3.5, 5.0]}
   hard:   {sagittal_Nm: [6.0, 7.0], coronal_Nm: [6.0, 7.0]}
 saturation_Nm: 5.0            # the standing robot's feet tip above this (docs/sim.md)
-# Where within its region a push lands (issue 5: "point random within each region's area"): an
+# Where within its region a push lands (a point drawn at random within the region's area): an
 # offset from the sim's point for the region (config/sim/tigerbot_sim.yaml), in that link's frame,
 # drawn uniformly per axis (m). The areas do not overlap and stay on the link's surface patch the
 # region names (torso 0.10 × 0.16 × 0.20 m, thigh and shin 0.15 m long, pelvis 0.06 m tall).

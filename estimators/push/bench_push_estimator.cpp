@@ -1,7 +1,7 @@
 // poise-bench: one cycle of the current-based push estimator and of the IMU-only detector on
 // TigerBot, past start-up, on synthetic frames that alternate quiet standing and pushes (so the
 // detection, window and classification paths are all exercised). Goal: ≤ 10 µs a cycle
-// (issue 5).
+// (docs/estimation.md).
 #include <benchmark/benchmark.h>
 
 #include <cmath>

@@ -54,7 +54,7 @@ BENCHMARK_CAPTURE(BM_policy_step, ankle, "ankle");
 BENCHMARK_CAPTURE(BM_policy_step, hip, "hip");
 BENCHMARK_CAPTURE(BM_policy_step, imu_step, "imu_step");
 
-// The capture step (issue 15) at 1 kHz: every 4 s a backward fall that the stance cannot hold
+// The capture step at 1 kHz: every 4 s a backward fall that the stance cannot hold
 // (tilt and rate as the simulated robot shows them 0.1 s into a 15 N·m chest push), so the step
 // runs decision, swing, landing and the return step once per 4000 cycles. max_cpu_ns: the slowest
 // cycle seen in the thread's CPU time (the decision and the phase changes solve the most IK; wall

@@ -1,5 +1,5 @@
 #pragma once
-// The IMU-driven baselines (issue 6): a PD law on the estimator's tilt and rate, added to the
+// The IMU-driven baselines: a PD law on the estimator's tilt and rate, added to the
 // standing pose at the ankles (ankle strategy: both ankle pitch and ankle roll joints) or at
 // the hips (hip strategy: both hip pitch and hip roll joints):
 //     offset = clamp(kp * (tilt - tilt_standing) + kd * rate, +-max_rad)
@@ -23,7 +23,7 @@ namespace poise::policy {
 
 enum class PdStrategy : uint8_t { kAnkle, kHip };
 
-// With a robot model (the imu_step baseline, issue 15) it also takes poise's capture step
+// With a robot model (the imu_step baseline) it also takes poise's capture step
 // (capture_step.hpp), decided from the IMU alone: the capture point from the tilt and rate, no
 // push estimate. standing/countering -> stepping -> landing -> returning -> standing.
 class ImuPdController final : public PolicyStage {

@@ -8,12 +8,12 @@ policy: policy/poise.yaml                 # pose table and response laws
 # poise | thesis | passive | ankle | hip. The default holds the stance. poise survives larger
 # chest and shoulder pushes (R1-R3) than passive from the front and from behind, returns
 # without a second swing (docs/policy.md), fell on 119 of 300 hard low pushes against hold's
-# 131, and its push estimate holds under its own motion: seed 2, 100 pushes, class 99 % and
-# 9.2 % RMS magnitude error under poise on the thesis board (98 %, 6.4 % under hold), 99 % and
-# 6.8 % on the fast board, with each controller's own magnitude regression (docs/estimation.md,
-# "Training across controllers"). Still short of the default: the region under poise is 91 %
-# on the fast board and 94.7-96 % on the thesis board (goal 95 %), the current detector's
-# latency is 1.26-1.31 x the IMU-only one's on the thesis board (goal 1.2), and poise driven by
+# 131, and its push estimate holds under its own motion: seed 2, 100 pushes, region 98 %, class
+# 100 % and 8.8 % RMS magnitude error under poise on the thesis board (100 %, 100 %, 6.0 % under
+# hold), 98 %, 100 % and 6.5 % on the fast board; seed 3, 150 pushes, region 97.3 % (thesis
+# board) and 99.3 % (fast board) under poise (docs/estimation.md, "Training across
+# controllers"). Still short of the default: the current detector's latency is 1.26-1.27 x the
+# IMU-only one's on the thesis board (goal 1.2), and poise driven by
 # the IMU-only estimate survives the same chest pushes as on the currents (0.95-1.00 on both
 # boards, goal 1.1 on the fast board; 1.11-1.21 at the side knee: docs/estimation.md, "The
 # value of current sensing"). Choose poise with --controller.

@@ -195,7 +195,7 @@ json summarize(const CampaignConfig& cfg, const std::vector<TrialResult>& result
     s["pushed_trials"] = pushed.size();
     s["fallen"] = fallen;
     s["sim_faults"] = faults;
-    s["capture_steps"] = steps;  // issue 15: a push the stance survives should take none
+    s["capture_steps"] = steps;  // a push the stance survives should take none
     s["trials_with_a_step"] = stepped_trials;
     json& reg = s["region"];
     reg["rules"] = confusion(pushed, &TrialResult::rule_region, cfg.regions);

@@ -1,5 +1,5 @@
 #pragma once
-// poise-campaign --sweep impulse (issue 6): per controller, region and direction, the largest
+// poise-campaign --sweep impulse: per controller, region and direction, the largest
 // push the robot survives, found by a seeded bisection over the push's peak torque about the
 // feet (the impulse is reported too: a half-sine of peak T and length d carries 2·T·d/π N·m·s),
 // and the share of survived trials that came back to standing without a fall or a second swing.

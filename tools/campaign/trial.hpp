@@ -128,7 +128,7 @@ struct TrialResult {
   double first_swing_deg = 0, second_swing_deg = 0, end_tilt_deg = 0;
   bool second_swing = false;
   int final_state = 0;  // BalanceState at the end
-  // Capture steps (issue 15): how many the controller took, and for the first one the times from
+  // Capture steps: how many the controller took, and for the first one the times from
   // the push's start to the decision (transition to stepping), to the command's placement
   // (stepping -> landing) and to the stepping foot's first floor contact after lift-off (the
   // simulator's contacts). -1: none. At the end: both feet on the floor, and the soles' centres

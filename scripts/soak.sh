@@ -24,7 +24,7 @@ out=${2:-build/soak}
 kill_every_s=${3:-10}
 mkdir -p "$out"
 exec python3 - "$minutes" "$out" "$kill_every_s" <<'PY'
-import csv, json, os, re, signal, subprocess, sys, time
+import bisect, csv, json, os, re, signal, subprocess, sys, time
 
 minutes, out, kill_every_s = float(sys.argv[1]), sys.argv[2], float(sys.argv[3])
 if not kill_every_s > 0:
@@ -269,6 +269,21 @@ near_kill_z = rank_sum_z(near_r, away_r)
 mid = {k // 1_000_000_000 + 5 + d for k in kills for d in (-1, 0, 1)}
 placebo_z = rank_sum_z([v for s, v in rate.items() if s in mid],
                        [v for s, v in rate.items() if s not in mid and s not in near])
+# The overrun rate in each whole second after the last kill (0: the kill's own second; the
+# victim is restarted at once, so its arrival falls in the seconds after), each ranked against
+# the other seconds: where in the kill-and-restart cycle any excess is. Reported, not checked.
+kill_s = sorted(k // 1_000_000_000 for k in kills)
+phase = {}
+for s in rate:
+    i = bisect.bisect_right(kill_s, s) - 1
+    if i >= 0 and s - kill_s[i] < kill_every_s:
+        phase[s] = s - kill_s[i]
+by_phase = {}
+for s, k in phase.items():
+    by_phase.setdefault(k, []).append(rate[s])
+after_kill = {str(k): {"overruns_per_s": mean(v), "seconds": len(v),
+                       "rank_z": rank_sum_z(v, [rate[s] for s in phase if phase[s] != k])}
+              for k, v in sorted(by_phase.items())} if not churn else {}
 rss = [x[1] for x in warm]
 fds = [x[2] for x in warm]
 summary = {
@@ -293,6 +308,7 @@ summary = {
     "seconds_away": len(away_r),
     "overruns_near_kills_rank_z": near_kill_z,
     "overruns_halfway_rank_z": placebo_z,
+    "overruns_by_second_after_kill": after_kill,
     "dds_domain": domain,
     "kill_every_s": kill_every_s,
     "rt_cpu": rt_cpu,

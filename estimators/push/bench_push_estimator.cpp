@@ -1,7 +1,7 @@
 // poise-bench: one cycle of the current-based push estimator and of the IMU-only detector on
 // TigerBot, past start-up, on synthetic frames that alternate quiet standing and pushes (so the
 // detection, window and classification paths are all exercised). Goal: ≤ 10 µs a cycle
-// (issue 5).
+// (docs/estimation.md).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -73,7 +73,7 @@ BENCHMARK(BM_estimator_push_step_own_motion);
 void BM_estimator_imu_only_step(benchmark::State& state) {
   const auto cfg = poise::est::load_estimator_config(POISE_ESTIMATOR_YAML);
   poise::est::ImuOnlyDetector det;
-  det.init(cfg);
+  det.init(cfg, poise::est::imu_torque_model(poise::model::load_robot_model(cfg.robot_yaml)));
   poise::JointCommand cmd;
   poise::Estimate out;
   std::vector<poise::SensorFrame> frames;

@@ -1,6 +1,7 @@
 #include "policy/balance/pose_controller.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "policy/balance/damped_law.hpp"
 #include "policy/balance/mult_law.hpp"
@@ -9,7 +10,7 @@ namespace poise::policy {
 
 PoseController::PoseController(const PolicyJoints& pj, const PoseTable& table,
                                const PolicyConfig& cfg, bool thesis_law,
-                               const model::RobotModel* robot)
+                               const model::RobotModel* robot, const StepTable* steps)
     : pj_(pj),
       table_(table),
       cfg_(cfg),
@@ -21,9 +22,11 @@ PoseController::PoseController(const PolicyJoints& pj, const PoseTable& table,
   else
     law_ = std::make_unique<DampedLaw>(cfg_.damped, table_);
   limiter_.init(pj_, cfg_.limits);
-  if (robot && cfg_.step.enabled && !thesis_law)
+  if (robot && cfg_.step.enabled && cfg_.step.capture && !thesis_law)
     step_ = std::make_unique<CaptureStep>(*robot, pj_, cfg_.step, cfg_.limits.servo_speed_radps,
                                           true);
+  if (steps && cfg_.step.enabled && !thesis_law) steps_ = *steps, have_steps_ = true;
+  answer_height_ = PushHeightTest(cfg_.feedback.low_push_window_s);
   // The approach point is a posture, not just a side per joint: the leg joints move in a pattern
   // that keeps the soles flat and the trunk's lean unchanged (knee +a with hip and ankle pitch
   // -a/2 each: a slight squat; hip roll +a with ankle roll -a), mirror-symmetric between the legs
@@ -71,6 +74,11 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
     feedback_.reset();
     push_height_.clear();
     if (step_) step_->reset();
+    answer_ = nullptr;
+    answer_event_ = 0;
+    crossed_ = onset_seen_ = decided_ = false;
+    below_ns_ = cross_ns_ = onset_ns_ = t_ns;
+    answer_height_.clear();
     // Start from where the servos are, when the hardware says so.
     if (in.joints.flags == 0 && in.joints.n_joints == pj_.nq) {
       JointVec q{};
@@ -84,7 +92,7 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
   BalanceSignals sig;
   // During a capture step and its return the estimator's fall flag (tilt or rate beyond its
   // bound) is what the step answers, not a reason to give up on it.
-  const bool step_busy = step_ && (step_->active() || after_step_);
+  const bool step_busy = answer_ != nullptr || (step_ && step_->active()) || after_step_;
   sig.fallen = (est.flags & kEstFallen) != 0 && !step_busy;
   sig.unsafe = (est.flags & (kEstimateUnsafe & ~kEstFallen)) != 0;
   valid_cycles_ = (sig.fallen || sig.unsafe) ? 0 : valid_cycles_ + 1;
@@ -105,15 +113,72 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
     step_event_ = StepEvent::kNone;
   }
 
+  // A step-table answer (step_table.hpp): a push the currents detected (the estimator's onset),
+  // judged high by the push-height test started there, whose pitch rate reaches the table's
+  // trigger within trigger_window_s of the onset; the rise time to that crossing (from the last
+  // cycle below early_radps) picks the answer. Decided once a push. The crossing is watched in
+  // every state: the damped law's own onset (its 1 N·m) often comes after it.
+  const StepAnswer* answer_due = nullptr;
+  if (have_steps_ && !step_busy) {
+    const double rate = std::isfinite(est.pitch_rate_radps) ? est.pitch_rate_radps : 0.0;
+    if (est.push_onset) {
+      onset_ns_ = t_ns, onset_seen_ = true, decided_ = false;
+      answer_height_.start(t_ns);
+    }
+    if (onset_seen_) answer_height_.observe(est, t_ns, dt_s);
+    if (std::abs(rate) < steps_.early_radps) {
+      below_ns_ = t_ns;
+      crossed_ = false;
+    } else if (!crossed_ && std::abs(rate) >= steps_.trigger_radps) {
+      crossed_ = true, cross_ns_ = t_ns;
+      cross_rise_s_ = static_cast<double>(t_ns - below_ns_) * 1e-9;
+    }
+    const double window_s = steps_.trigger_window_s;
+    if (onset_seen_ && !decided_ && crossed_ && !sig.unsafe && !sig.fallen &&
+        (before == BalanceState::kStanding || before == BalanceState::kCountering ||
+         before == BalanceState::kHolding) &&
+        static_cast<double>(t_ns - onset_ns_) * 1e-9 <= window_s &&
+        static_cast<double>(t_ns - cross_ns_) * 1e-9 <= window_s &&
+        answer_height_.verdict() == PushHeight::kHigh && rate * est.sagittal_dir > 0) {
+      decided_ = true;
+      answer_due = steps_.answer(est.sagittal_dir, cross_rise_s_);
+    }
+    if (onset_seen_ && static_cast<double>(t_ns - onset_ns_) * 1e-9 > window_s)
+      onset_seen_ = false;
+  }
+  sig.answer = answer_due != nullptr && !sig.step;
+  if (step_busy) sig.push = sig.rising = sig.release = false;
+  if (answer_ != nullptr) {
+    sig.placed = answer_event_ == 1;
+    sig.played = answer_event_ == 2;
+  }
+  answer_event_ = 0;
+
   sm_.step(sig, t_ns, out);
   const BalanceState state = sm_.state();
-  if (step_ && state == BalanceState::kSafe) {
-    step_->reset();
+  if (out.transition && out.reason == TransitionReason::kHardPush) {
+    answer_ = answer_due;
+    answer_t_s_ = 0;
+    answer_part_ = 0;
+    answer_from_ = limiter_.command();
+  }
+  if (state == BalanceState::kSafe) {
+    if (step_) step_->reset();
+    answer_ = nullptr;
     after_step_ = false;
   }
-  if (state == BalanceState::kStanding) after_step_ = false;
-  const bool stepping = step_ && (step_->active() || (out.transition && sig.step &&
-                                                       state == BalanceState::kStepping));
+  // After a step the estimator's tilt can stay beyond its fall bound for a while (the lunge's
+  // motion); its fall flag counts again once it clears, or step_grace_s after standing.
+  if (state == BalanceState::kStanding && after_step_) {
+    if (out.transition) grace_from_ns_ = t_ns;
+    if ((est.flags & kEstFallen) == 0 ||
+        static_cast<double>(t_ns - grace_from_ns_) * 1e-9 > kStepGrace_s)
+      after_step_ = false;
+  }
+  const bool playing = answer_ != nullptr;
+  const bool stepping =
+      playing || (step_ && (step_->active() ||
+                            (out.transition && sig.step && state == BalanceState::kStepping)));
   if (stepping)
     law_->reset();  // the step owns the legs: no table pose under way when it hands back
   else
@@ -155,7 +220,8 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
       desired(q_d);
     }
   }
-  if (use_feedback_ && state != BalanceState::kSafe) {
+  // An answer is played open loop: no feedback on either leg (it was optimised without any).
+  if (use_feedback_ && state != BalanceState::kSafe && !playing) {
     if (state == BalanceState::kStanding) feedback_.track_standing(est, dt_s);
     // On in every state but the last approach to the stance (so that approach starts from the
     // exact approach point and the stance is reached the same way every time).
@@ -176,7 +242,24 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
     if (!(state == BalanceState::kReturning && settling_))
       feedback_.add(pj_, est, boost, push_height_.verdict(), q_d);
   }
-  if (stepping) {
+  if (playing) {
+    if (!(out.transition && out.reason == TransitionReason::kHardPush)) answer_t_s_ += dt_s;
+    JointVec dq{};
+    answer_offset(*answer_, pj_.nq, answer_t_s_, dq);
+    // The answer starts from the standing pose; the command at the decision (the countering
+    // pose and feedback of the push's first tens of ms) fades out over the lunge's key.
+    const double fade = std::max(0.0, 1.0 - answer_t_s_ / answer_->keys[0].t_s);
+    for (int i = 0; i < pj_.nq; ++i)
+      q_d[i] = pj_.standing_rad[i] + dq[i] + fade * (answer_from_[i] - pj_.standing_rad[i]);
+    const int part = answer_part(*answer_, answer_t_s_);
+    if (part != answer_part_) answer_event_ = part;  // 1 placed, 2 the landing played, 3 done
+    answer_part_ = part;
+    if (part == 3) {
+      answer_ = nullptr;
+      answer_event_ = 0;
+      after_step_ = true;  // returning: the usual last approach to the stance takes over
+    }
+  } else if (stepping) {
     step_event_ = step_->update(est, sig.step, dt_s, q_d);
     if (step_event_ == StepEvent::kDone) {
       step_->release();

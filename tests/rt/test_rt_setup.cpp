@@ -127,19 +127,20 @@ int malloc_options_in_fresh_process() {
     std::free(p);
   }).join();
   if (malloc_arenas() != 1) failed |= 2;
-  // 8 MiB, far above the default mmap threshold (128 KiB): from the heap, not an mmap.
-  char* volatile big = static_cast<char*>(std::malloc(8u << 20));
-  big[0] = 1;
-  if (mallinfo2().hblks != 0) failed |= 4;
-  std::free(big);
   // 1 MiB in blocks below the default mmap threshold, so from the heap's top whatever M_MMAP_MAX
-  // says; freeing them all would trim the heap (give the pages back) past the default threshold.
+  // says; freeing them all would trim the heap (give the pages back) past the default
+  // threshold. Before any mmapped block is freed: that raises glibc's thresholds.
   constexpr int kBlocks = 16;
   char* blocks[kBlocks];
   for (auto& b : blocks) b = static_cast<char*>(std::malloc(64u << 10));
   const std::size_t heap_before = mallinfo2().arena;
   for (int i = kBlocks - 1; i >= 0; --i) std::free(blocks[i]);
   if (mallinfo2().arena < heap_before) failed |= 8;
+  // 8 MiB, far above the default mmap threshold (128 KiB): from the heap, not an mmap.
+  char* volatile big = static_cast<char*>(std::malloc(8u << 20));
+  big[0] = 1;
+  if (mallinfo2().hblks != 0) failed |= 4;
+  std::free(big);
   return failed;
 }
 

@@ -5,19 +5,20 @@ hw: hw/tigerbot_hw.yaml                   # serial boards and IMU (--driver hw, 
 estimator: estimators/tigerbot_estimator.yaml
 estimator_kind: current                   # current | imu (the IMU-only baseline)
 policy: policy/poise.yaml                 # pose table and response laws
-# poise | thesis | passive | ankle | hip. The default holds the stance. poise survives larger
-# chest and shoulder pushes (R1-R3) than passive from the front and from behind, returns
-# without a second swing (docs/policy.md), fell on 119 of 300 hard low pushes against hold's
-# 131, and its push estimate holds under its own motion: seed 2, 100 pushes, region 98 %, class
-# 100 % and 8.8 % RMS magnitude error under poise on the thesis board (100 %, 100 %, 6.0 % under
-# hold), 98 %, 100 % and 6.5 % on the fast board; seed 3, 150 pushes, region 97.3 % (thesis
-# board) and 99.3 % (fast board) under poise (docs/estimation.md, "Training across
-# controllers"). Still short of the default: the current detector's latency is 1.26-1.27 x the
-# IMU-only one's on the thesis board (goal 1.2), and poise driven by
-# the IMU-only estimate survives the same chest pushes as on the currents (0.95-1.00 on both
-# boards, goal 1.1 on the fast board; 1.11-1.21 at the side knee: docs/estimation.md, "The
-# value of current sensing"). Choose poise with --controller.
-controller: passive
+# poise | thesis | passive | ankle | hip. The default balances: poise survives larger chest
+# pushes (R1) than passive from the front and from behind (docs/results.md 5.1), as large side
+# pushes (R9, R10) in 7 of 8 sweep cells and 0.75 N·m less in one (docs/policy.md), returns
+# without a second swing, fell on 119 of 300 hard low pushes against hold's 131, and its push
+# estimate holds under its own motion:
+# seed 2, 100 pushes, region 98 %, class 100 % and 8.8 % RMS magnitude error under poise on the
+# thesis board (100 %, 100 %, 6.0 % under hold), 98 %, 100 % and 6.5 % on the fast board;
+# seed 3, 150 pushes, region 97.3 % (thesis board) and 99.3 % (fast board) under poise
+# (docs/estimation.md, "Training across controllers"). Not yet shown: the current detector's
+# latency is 1.26-1.27 x the IMU-only one's on the thesis board (goal 1.2), and poise driven
+# by the IMU-only estimate survives the same chest pushes as on the currents (0.95-1.00 on
+# both boards; 1.11-1.21 at the side knee: docs/estimation.md, "The value of current
+# sensing"). --controller passive holds the stance.
+controller: poise
 telemetry: dds/telemetry.yaml             # DDS topics, QoS, decimation
 
 rate_hz: 1000

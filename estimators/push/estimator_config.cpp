@@ -259,6 +259,24 @@ EstimatorConfig load_estimator_config(const std::string& path, bool require_trai
                               cfg.trained.method + "' (retrain: poise-campaign --train)");
         cfg.trained = TrainedParams{};  // retraining by another method: start from nothing
       }
+      // The weights are for one feature layout (push_features.hpp) over this robot's channels:
+      // any other count would name no region for any push, so it is refused, not run.
+      const int n_features = PushFeatures::size(cfg.current.n_channels);
+      if (trained_kind && !cfg.trained.classes.empty() && cfg.trained.n_features != n_features) {
+        if (require_trained)
+          throw ConfigError(cfg.trained_file, "n_features",
+                            std::to_string(cfg.trained.n_features) + ", but " +
+                                std::to_string(cfg.current.n_channels) + " channels give " +
+                                std::to_string(n_features) +
+                                " features (retrain: poise-campaign --train)");
+        // Retraining after the features changed: the tuned thresholds stand, the weights go.
+        cfg.trained.n_features = 0;
+        cfg.trained.classes.clear();
+        cfg.trained.w.clear();
+        cfg.trained.b.clear();
+        cfg.trained.feature_mean.clear();
+        cfg.trained.feature_scale.clear();
+      }
       if (cfg.trained.onset_Nm > 0) {
         cfg.onset_Nm = cfg.trained.onset_Nm;
         // The lead-lag's onset and end are on one statistic; the ramp fit's are not.

@@ -178,6 +178,36 @@ TEST(EstimatorConfig, a_trained_file_of_another_method_is_a_config_error_unless_
   std::filesystem::remove(p);
 }
 
+// A trained file written for another feature layout: refused, naming its n_features, except
+// when retraining, which keeps its tuned thresholds and drops its weights.
+TEST(EstimatorConfig, a_trained_file_of_another_feature_count_is_a_config_error_unless_retraining) {
+  const EstimatorConfig shipped = load_estimator_config(kYaml);
+  TrainedParams old = shipped.trained;
+  old.n_features -= 48;  // the layout before each segment was also read over its own load
+  old.feature_mean.resize(static_cast<std::size_t>(old.n_features));
+  old.feature_scale.resize(static_cast<std::size_t>(old.n_features));
+  for (std::vector<double>& w : old.w) w.resize(static_cast<std::size_t>(old.n_features));
+  const std::string trained = (variant_dir() / "older_layout_trained.yaml").string();
+  save_trained_params(trained, old, "an older feature layout");
+  const std::string p = variant("trained_file: tigerbot_trained\\.yaml", "trained_file: " + trained);
+  try {
+    load_estimator_config(p);
+    ADD_FAILURE() << "no ConfigError for the feature count";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.file(), trained);
+    EXPECT_EQ(e.field(), "n_features");
+    EXPECT_NE(std::string(e.what()).find(std::to_string(shipped.trained.n_features)),
+              std::string::npos)
+        << e.what();
+  }
+  const EstimatorConfig retrain = load_estimator_config(p, /*require_trained=*/false);
+  EXPECT_EQ(retrain.trained.n_features, 0);
+  EXPECT_TRUE(retrain.trained.classes.empty());
+  EXPECT_DOUBLE_EQ(retrain.onset_Nm, shipped.onset_Nm);
+  std::filesystem::remove(p);
+  std::filesystem::remove(trained);
+}
+
 TEST(EstimatorConfig, loads_the_training_settings) {
   const EstimatorConfig cfg = load_estimator_config(kYaml);
   EXPECT_EQ(cfg.classifier, ClassifierKind::kLogistic);

@@ -74,29 +74,40 @@ poise::Estimate falling_estimate(int64_t cycle) {
   return e;
 }
 
+// Steps ctl through falling_estimate's pushes at 1 kHz, one cycle per benchmark iteration:
+// the slowest cycle's thread CPU time (from the second push on: the first warms the caches)
+// as max_cpu_ns, and the cycles `counted` picks (from their output) under `counter`.
+template <typename Counted>
+void run_falling_cycles(benchmark::State& st, poise::PolicyStage& ctl, const char* counter,
+                        Counted counted) {
+  poise::SensorFrame in{};
+  poise::PolicyOutput out{};
+  int64_t cycle = 0, count = 0, worst_ns = 0;
+  for (auto _ : st) {
+    const poise::Estimate e = falling_estimate(cycle);
+    timespec a{}, b{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &a);
+    ctl.step(e, in, cycle * 1'000'000, out);
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b);
+    if (cycle >= 4000)
+      worst_ns = std::max<int64_t>(worst_ns, (b.tv_sec - a.tv_sec) * 1'000'000'000 +
+                                               (b.tv_nsec - a.tv_nsec));
+    count += counted(out);
+    benchmark::DoNotOptimize(out);
+    ++cycle;
+  }
+  st.counters["max_cpu_ns"] = static_cast<double>(worst_ns);
+  st.counters[counter] = static_cast<double>(count);
+}
+
 void BM_capture_step(benchmark::State& st, const char* name) {
   static const poise::policy::PolicySetup setup =
       poise::policy::load_policy_setup(POISE_POLICY_CONFIG);
   auto ctl = poise::policy::make_controller(name, setup.joints, setup.table, setup.cfg,
                                             &*setup.robot);
-  poise::SensorFrame in{};
-  poise::PolicyOutput out{};
-  int64_t cycle = 0, steps = 0, worst_ns = 0;
-  for (auto _ : st) {
-    const poise::Estimate e = falling_estimate(cycle);
-    timespec a{}, b{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &a);
-    ctl->step(e, in, cycle * 1'000'000, out);
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b);
-    if (cycle >= 4000)  // the first step warms the caches
-      worst_ns = std::max<int64_t>(worst_ns, (b.tv_sec - a.tv_sec) * 1'000'000'000 +
-                                               (b.tv_nsec - a.tv_nsec));
-    steps += out.transition && out.state == poise::BalanceState::kStepping;
-    benchmark::DoNotOptimize(out);
-    ++cycle;
-  }
-  st.counters["max_cpu_ns"] = static_cast<double>(worst_ns);
-  st.counters["steps"] = static_cast<double>(steps);
+  run_falling_cycles(st, *ctl, "steps", [](const poise::PolicyOutput& out) {
+    return out.transition && out.state == poise::BalanceState::kStepping;
+  });
 }
 
 BENCHMARK_CAPTURE(BM_capture_step, poise, "poise")->Iterations(40000);
@@ -114,24 +125,9 @@ void BM_step_answer(benchmark::State& st) {
   cfg.step.capture = false;
   auto ctl = poise::policy::make_controller("poise", setup.joints, setup.table, cfg,
                                             &*setup.robot, &table);
-  poise::SensorFrame in{};
-  poise::PolicyOutput out{};
-  int64_t cycle = 0, answers = 0, worst_ns = 0;
-  for (auto _ : st) {
-    const poise::Estimate e = falling_estimate(cycle);
-    timespec a{}, b{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &a);
-    ctl->step(e, in, cycle * 1'000'000, out);
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b);
-    if (cycle >= 4000)
-      worst_ns = std::max<int64_t>(worst_ns, (b.tv_sec - a.tv_sec) * 1'000'000'000 +
-                                               (b.tv_nsec - a.tv_nsec));
-    answers += out.transition && out.reason == poise::TransitionReason::kHardPush;
-    benchmark::DoNotOptimize(out);
-    ++cycle;
-  }
-  st.counters["max_cpu_ns"] = static_cast<double>(worst_ns);
-  st.counters["answers"] = static_cast<double>(answers);
+  run_falling_cycles(st, *ctl, "answers", [](const poise::PolicyOutput& out) {
+    return out.transition && out.reason == poise::TransitionReason::kHardPush;
+  });
 }
 BENCHMARK(BM_step_answer)->Iterations(40000);
 

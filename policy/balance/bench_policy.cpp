@@ -64,6 +64,10 @@ poise::Estimate falling_estimate(int64_t cycle) {
   e.flags = 0;
   const double t = static_cast<double>(cycle % 4000) * 0.001;
   if (t > 1.5 && t < 1.7) {
+    // The push's first cycle is the estimator's onset, and the torso accelerates the way it
+    // turns (a push high on the body, push_height.hpp): what a step answer is decided on.
+    e.push_onset = cycle % 4000 == 1501;
+    e.accel_fwd_mps2 = -2.0;
     e.pitch_rate_radps = -1.5;
     e.tilt_pitch_rad = -1.5 * (t - 1.5);
     e.sagittal_Nm = 8.0;

@@ -37,6 +37,20 @@ SensorFrame imu_frame(int64_t t_ns, double pitch_rate, std::mt19937& rng) {
   return f;
 }
 
+// One second of a noiseless IMU standing still (the detector learns its bias and reference);
+// returns the time of the first cycle after it.
+int64_t stand_still_noiseless(ImuOnlyDetector& det, const JointCommand& cmd, Estimate& e) {
+  int64_t t = 0;
+  for (; t < 1000 * kMs; t += kMs) {
+    SensorFrame f;
+    f.imu.flags = 0;
+    f.imu.t_rx_ns = t;
+    f.imu.accel_mps2 = {0, 0, 9.81};
+    det.step(f, cmd, t, e);
+  }
+  return t;
+}
+
 TEST(ImuOnlyDetector, detects_a_pitch_rate_push_after_its_sample_count_not_noise) {
   const EstimatorConfig cfg = load_estimator_config(kYaml);
   ImuOnlyDetector det;
@@ -156,14 +170,7 @@ TEST(ImuOnlyDetector, a_constant_angular_acceleration_reads_as_inertia_times_it_
       JointCommand cmd;
       const double alpha = 15.0;  // rad/s^2, in the tilt's sense (forwards, left)
       const double I = plane == 0 ? body().I_pitch_kgm2 : body().I_roll_kgm2;
-      int64_t t = 0;
-      for (; t < 1000 * kMs; t += kMs) {
-        SensorFrame f;
-        f.imu.flags = 0;
-        f.imu.t_rx_ns = t;
-        f.imu.accel_mps2 = {0, 0, 9.81};
-        det.step(f, cmd, t, e);
-      }
+      int64_t t = stand_still_noiseless(det, cmd, e);
       double expected = 0;
       bool quiet_before_onset = true;
       double rising_rate = 0;  // while alpha's filter still rises
@@ -224,14 +231,7 @@ TEST(ImuOnlyDetector, tells_a_high_push_from_a_low_one_by_the_torsos_turn_agains
     det.init(cfg, body());
     Estimate e;
     JointCommand cmd;
-    int64_t t = 0;
-    for (; t < 1000 * kMs; t += kMs) {
-      SensorFrame f;
-      f.imu.flags = 0;
-      f.imu.t_rx_ns = t;
-      f.imu.accel_mps2 = {0, 0, 9.81};
-      det.step(f, cmd, t, e);
-    }
+    int64_t t = stand_still_noiseless(det, cmd, e);
     for (int k = 1; k <= 40; ++k, t += kMs) {
       SensorFrame f;
       f.imu.flags = 0;

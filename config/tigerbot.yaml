@@ -44,7 +44,8 @@ health:                         # what a sensor can hide (rt/sensor_health.hpp, 
   limp_gap_s: 0.02              # (a break this short does not end the spell)
   limp_model_load_A: 0.03       # ... and the model's gravity torque on the joint asks this much
   noise_window: 8               # noise: RMS of the second differences over the last 8 frames ...
-  current_noise_counts: 16.0    # ... of the current channels beyond 16 counts (pushes: <= 7) ...
+  current_noise_A: 2.0          # ... of the current channels, as the change of load their
+                                # filter passes in a frame, beyond 2 A (pushes: <= 1.02 A) ...
   gyro_noise_radps: 0.25        # ... or of the gyro's axes beyond 0.25 rad/s (pushes: <= 0.03)
 telemetry_ring: 4096
 record_ring: 8192

@@ -20,6 +20,9 @@ struct ChannelCalibration {
 
   int max_counts() const { return (1 << adc_bits) - 1; }
   double volts_per_count() const { return vref_V / static_cast<double>(1 << adc_bits); }
+  // Counts per ampere of supply current, the one mapping from this board's counts to amps:
+  // amps() below is (counts + 0.5 - offset_counts) / counts_per_A().
+  double counts_per_A() const { return gain_V_per_V * shunt_ohm / volts_per_count(); }
   // The ADC floors v/V_ref·2^bits, so a count c stands for the middle of its step: c + 0.5.
   double amps(double counts) const {
     return (counts + 0.5 - offset_counts) * volts_per_count() / (gain_V_per_V * shunt_ohm);

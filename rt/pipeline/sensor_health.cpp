@@ -51,6 +51,9 @@ uint32_t SensorHealth::step(const SensorFrame& in, std::span<const double> tau_m
       // Noise: second differences over this frame and the two before it, on the channels off
       // the rails in all three (a saturated channel's jump to full scale is not noise).
       if (current_noise_.judge(c.t_rx_ns)) {
+        // The frame interval the second difference spans (the two are within half of each
+        // other, judge()), for the share of a step each channel's filter passes in one frame.
+        const double dt_s = static_cast<double>(c.t_rx_ns - current_noise_.t2_ns) * 0.5e-9;
         double sq = 0;
         int judged = 0;
         for (int k = 0; k < n; ++k) {
@@ -58,11 +61,14 @@ uint32_t SensorHealth::step(const SensorFrame& in, std::span<const double> tau_m
           const int a = c.counts[kk], b = last_counts_[kk], d = prev2_counts_[kk];
           const int top = ch_.max_counts;
           if (a == 0 || b == 0 || d == 0 || a >= top || b >= top || d >= top) continue;
-          const double d2 = static_cast<double>(a - 2 * b + d);
-          sq += d2 * d2;
+          const double per_A = ch_.counts_per_A[kk], tau_s = ch_.filter_tau_s[kk];
+          if (!(per_A > 0)) continue;
+          const double share = tau_s > 0 ? 1.0 - std::exp(-dt_s / tau_s) : 1.0;
+          const double load_A = static_cast<double>(a - 2 * b + d) / (per_A * share);
+          sq += load_A * load_A;
           ++judged;
         }
-        current_noise_.add(sq, judged, w, cfg_.current_noise_counts);
+        current_noise_.add(sq, judged, w, cfg_.current_noise_A);
       }
       current_noise_.shift(c.t_rx_ns);
       prev2_counts_ = last_counts_;

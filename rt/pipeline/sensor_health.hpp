@@ -26,16 +26,23 @@
 // samples; docs/faults.md gives the longest runs measured on healthy frames.
 //
 // Why a large second difference means noise: the current counts come through the board's input
-// filter (47 ms RC on the thesis board) and the gyro's rates through its low-pass (98 Hz) and the
-// body's inertia, so a healthy sample is smooth from one frame to the next: its second
-// difference (x[k] - 2 x[k-1] + x[k-2]) holds the ADC's or the sensor's own noise and the small
-// curvature a push gives a filtered signal, while a burst of independent noise of sigma gives
-// sqrt(6) sigma on every channel at once. The test is the root mean square of the second
-// differences over all channels (off the rails) and the last noise_window frames, against a
-// bound in counts (current) or rad/s (gyro); docs/faults.md gives the largest value measured on
-// healthy frames under the estimation campaign's pushes. The accelerometer is not judged: the
-// feet's contacts in a hard push give it second differences of 2 m/s^2 RMS, as large as a
-// burst's.
+// filter (an RC) and the gyro's rates through its low-pass (98 Hz) and the body's inertia, so a
+// healthy sample changes from one frame to the next only as much as the filter lets a change of
+// load through, while a burst of independent noise of sigma gives a second difference
+// (x[k] - 2 x[k-1] + x[k-2]) of sqrt(6) sigma on every channel at once, whatever the filter.
+// How much of a change of load one frame shows is the filter's: a step of current shows
+// 1 - exp(-dt/tau) of itself in the first frame dt after it, 2 % on the thesis board (47 ms RC),
+// 63 % on the fast board (1 ms RC, which passes the servos' own current steps). So each
+// channel's second difference is taken in amps (its counts through the board's counts per
+// ampere) and divided by that share: the change of load, in amps, that the frames would have to
+// carry to show it. A servo's load changes by about an ampere in a hard push on either board;
+// a burst of noise after the filter, divided by the thesis board's 2 %, by tens. The test is
+// the root mean square of these over all channels (off the rails) and the last noise_window
+// frames, against current_noise_A (current) or of the gyro's second differences against
+// gyro_noise_radps; docs/faults.md gives the largest values measured on healthy frames of
+// both boards under the estimation campaign's pushes, and the burst each board can tell from
+// a push. The accelerometer is not judged: the feet's contacts in a hard push give it second
+// differences of 2 m/s^2 RMS, as large as a burst's.
 
 #include <array>
 #include <cstdint>
@@ -67,18 +74,22 @@ struct HealthConfig {
   double limp_gap_s = 0.02;           // a break this short does not end the spell
   double limp_model_load_A = 0.03;    // ... while the model's torque on the joint asks this much
   int noise_window = 8;               // new frames (samples) the second differences are taken over
-  double current_noise_counts = 16.0;  // their RMS over the channels beyond this: noisy [counts]
+  // Their RMS over the channels, each in amps over the share of a step its filter passes in
+  // one frame (the change of load the frames would carry), beyond this: noisy. Unit: [A]
+  double current_noise_A = 2.0;
   double gyro_noise_radps = 0.25;      // the gyro's three axes, beyond this: noisy [rad/s]
 };
 constexpr int kMaxNoiseWindow = 64;
 
 // The current channels as the pipeline sees them: each one's idle draw in counts (the servo's
-// idle current through the channel's calibration), its counts per ampere, the channel of the
-// same joint in the other leg (-1: none), and the ADC's full scale.
+// idle current through the channel's calibration), its counts per ampere and its input filter's
+// time constant (the board's: est::ChannelCalibration), the channel of the same joint in the
+// other leg (-1: none), and the ADC's full scale.
 struct HealthChannels {
   int n_channels = 0;
   std::array<double, kMaxCurrentChannels> idle_counts{};
   std::array<double, kMaxCurrentChannels> counts_per_A{};
+  std::array<double, kMaxCurrentChannels> filter_tau_s{};  // the RC before the ADC; 0: none
   std::array<int, kMaxCurrentChannels> partner{};
   std::array<int, kMaxCurrentChannels> joint{};  // the joint its servo drives (robot order), -1: none
   std::array<double, kMaxCurrentChannels> Nm_per_A{};  // the servo's torque constant

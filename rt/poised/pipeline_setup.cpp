@@ -24,10 +24,11 @@ rt::HealthChannels health_channels(const model::RobotModel& model, const est::Es
   for (int c = 0; c < ecfg.current.n_channels; ++c) {
     // The count the ADC shows for the servo's idle draw (ChannelCalibration::amps inverted).
     const est::ChannelCalibration& cal = ecfg.current.cal[static_cast<std::size_t>(c)];
-    const double per_A = cal.gain_V_per_V * cal.shunt_ohm / cal.volts_per_count();
+    const double per_A = cal.counts_per_A();
     ch.idle_counts[static_cast<std::size_t>(c)] =
         cal.idle_A * per_A + cal.offset_counts - 0.5;
     ch.counts_per_A[static_cast<std::size_t>(c)] = per_A;
+    ch.filter_tau_s[static_cast<std::size_t>(c)] = cal.filter_tau_s;
     ch.joint[static_cast<std::size_t>(c)] = ecfg.channel_joint[static_cast<std::size_t>(c)];
     ch.Nm_per_A[static_cast<std::size_t>(c)] = cal.torque_constant_Nm_per_A;
     ch.max_counts = cal.max_counts();

@@ -53,9 +53,15 @@ PoisedConfig load_poised_config(const std::string& path) {
   s.opt("recover_hold_s", c.safety.recover_hold_s);  // .inf: never recover by itself
   if (!(c.safety.recover_hold_s >= 0)) s.fail("recover_hold_s", "must not be negative");
   const yaml::Fields h = root.at("health");
+  // The noise bound was once in the thesis board's counts, which mean 16 times less current on
+  // the fast board: a file still giving it in counts must be rewritten, not read in amps.
+  if (h.has("current_noise_counts"))
+    h.fail("current_noise_counts",
+           "renamed current_noise_A: the bound is now in amps of load change, for any board "
+           "(docs/faults.md, \"Noise bursts\")");
   h.known({"current_frozen_frames", "imu_frozen_samples", "limp_learn_s", "limp_min_load_A",
            "limp_idle_margin_A", "limp_partner_rise_A", "limp_hold_s", "limp_partner_share", "limp_gap_s", "limp_model_load_A", "noise_window",
-           "current_noise_counts", "gyro_noise_radps"});
+           "current_noise_A", "gyro_noise_radps"});
   c.health.current_frozen_frames =
       h.integer("current_frozen_frames", 2, 10000, c.health.current_frozen_frames);
   c.health.imu_frozen_samples = h.integer("imu_frozen_samples", 2, 10000, c.health.imu_frozen_samples);
@@ -70,8 +76,7 @@ PoisedConfig load_poised_config(const std::string& path) {
   c.health.limp_gap_s = h.number("limp_gap_s", 0, 100, c.health.limp_gap_s);
   c.health.limp_model_load_A = h.number("limp_model_load_A", 0, 100, c.health.limp_model_load_A);
   c.health.noise_window = h.integer("noise_window", 1, rt::kMaxNoiseWindow, c.health.noise_window);
-  c.health.current_noise_counts =
-      h.number("current_noise_counts", 1e-6, 1e6, c.health.current_noise_counts);
+  c.health.current_noise_A = h.number("current_noise_A", 1e-6, 1e3, c.health.current_noise_A);
   c.health.gyro_noise_radps = h.number("gyro_noise_radps", 1e-9, 1e6, c.health.gyro_noise_radps);
   c.telemetry_ring = root.integer("telemetry_ring", 16, kIntMax, c.telemetry_ring);
   c.record_ring = root.integer("record_ring", 16, kIntMax, c.record_ring);

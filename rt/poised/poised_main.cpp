@@ -73,7 +73,8 @@ and moves the legs into balancing poses, at a fixed rate on a real-time thread.
   --no-telemetry       do not publish over DDS
   --fault SPEC         inject a fault in the simulator, WHAT:KIND@T[+DUR][,sigma=X], e.g.
                        imu:nan@2+0.2, current_board:stuck@2+0.5, servo:r_knee:limp@2,
-                       loop:overrun@2+0.03 (repeatable; see docs/faults.md)
+                       loop:overrun@2+0.03 (repeatable; see docs/faults.md); sigma is in
+                       the current board's counts, or rad/s and m/s^2 for the IMU
 
 Without real-time privileges (CAP_SYS_NICE, CAP_IPC_LOCK) the loop runs on the normal
 scheduler and says so once. Exit codes: 0 ok, 1 runtime failure (the simulation became unstable,

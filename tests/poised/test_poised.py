@@ -280,6 +280,16 @@ def bad_input_exits_2(poised, config, tmp):
     p = run(poised, "--config", two_robots, "--driver", "sim", "--cycles", "10", "--no-telemetry",
             expect=2)
     check("policy.yaml: robot: " in p.stderr and "other_robot.yaml" in p.stderr, p.stderr)
+    # The noise bound's old name (in one board's counts) and a bound that is not a current.
+    for key, needle in (("current_noise_counts: 16", "renamed current_noise_A"),
+                        ("current_noise_A: -1", "must be in"),
+                        ("current_noise_A: lots", "current_noise_A")):
+        with open(bad_yaml, "w") as f:
+            f.write(f"robot: {robot}\nhealth:\n  {key}\n")
+        p = run(poised, "--config", bad_yaml, expect=2)
+        field = "health." + key.split(":")[0]
+        check("bad.yaml" in p.stderr and field in p.stderr and needle in p.stderr,
+              f"{key}: {p.stderr}")
     # A typo inside the rt: and safety: sections is named too, with its dotted path.
     for section, key in (("rt", "priorty: 80"), ("safety", "recover_hold: 0.5")):
         with open(bad_yaml, "w") as f:

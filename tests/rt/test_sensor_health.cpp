@@ -27,6 +27,7 @@ HealthChannels channels() {
   for (int k = 0; k < kCh; ++k) {
     c.idle_counts[k] = 2.0;
     c.counts_per_A[k] = 327.7;  // 10-bit ADC, 0.08 ohm, gain 20
+    c.filter_tau_s[k] = 0.047;  // the thesis board's RC
   }
   c.partner = {1, 0, 3, 2};  // channels 0/1 and 2/3: the same joint in each leg
   for (int k = 0; k < kCh; ++k) {
@@ -357,6 +358,88 @@ TEST(SensorHealth, a_current_noise_burst_is_noisy_within_three_frames_and_clears
   // Clean frames again: the window empties of the burst within noise_window frames.
   EXPECT_GE(last, 299);
   EXPECT_LE(last, 299 + cfg.noise_window);
+}
+
+// The fast board (config/sim/tigerbot_fastboard_sim.yaml): 14-bit sums of 16 conversions,
+// 16 x the thesis board's counts per ampere, and a 1 ms RC that passes a servo's step of load
+// almost whole into the next frame.
+HealthChannels fast_board_channels() {
+  HealthChannels c = channels();
+  for (int k = 0; k < kCh; ++k) {
+    c.idle_counts[k] = 2.0 * 16;
+    c.counts_per_A[k] = 16 * 327.7;
+    c.filter_tau_s[k] = 0.001;
+  }
+  c.max_counts = 16 * 1023;
+  return c;
+}
+
+// The servos' loads stepping as in a hard push (each channel by up to an ampere, every few
+// frames, on every channel at once), seen through a board's RC: on neither board is it noise.
+// The bound in the thesis board's counts called the fast board's frames noisy, since its RC
+// lets the steps through (16 counts against its 0.6 x 1 A x 16 x 327.7).
+TEST(SensorHealth, the_servos_load_steps_through_either_boards_filter_are_not_noise) {
+  for (const bool fast : {false, true}) {
+    const HealthChannels ch = fast ? fast_board_channels() : channels();
+    SensorHealth h;
+    h.init(HealthConfig{}, ch);
+    poise::sim::SimRng rng(3);
+    std::array<double, kCh> load_A{0.3, 0.3, 0.3, 0.3}, filtered_A = load_A;
+    const double pass = 1 - std::exp(-1e-3 / ch.filter_tau_s[0]);
+    const double adc_sigma = fast ? 2.0 : 0.5;  // counts: 16 conversions of half a count each
+    SensorFrame f, checked;
+    for (int64_t k = 0; k < 4000; ++k) {
+      f = SensorFrame{};
+      f.current.t_rx_ns = f.imu.t_rx_ns = k * kMs;
+      f.current.seq = static_cast<uint32_t>(k);
+      f.current.n_channels = kCh;
+      f.current.flags = 0;
+      f.joints.flags = f.imu.flags = poise::kSampleMissing;
+      if (k % 3 == 0) {
+        for (double& l : load_A) l = std::clamp(l + 0.5 * rng.gaussian(), 0.05, 1.5);
+      }
+      for (int c = 0; c < kCh; ++c) {
+        filtered_A[c] += (load_A[c] - filtered_A[c]) * pass;
+        f.current.counts[c] = static_cast<uint16_t>(
+            std::lround(filtered_A[c] * ch.counts_per_A[c] + adc_sigma * rng.gaussian()));
+      }
+      ASSERT_EQ(h.step(f, kModel, k * kMs, checked) & poise::rt::kHealthCurrentNoisy, 0u)
+          << (fast ? "fast" : "thesis") << " board, cycle " << k;
+    }
+    EXPECT_GT(h.current_noise_peak(), 0.1) << "the steps must load the test";
+  }
+}
+
+// A burst of noise after the fast board's filter: sigma 0.8 A (4200 counts), what the board can
+// tell from its servos' own steps (docs/faults.md), is noisy within noise_window frames.
+TEST(SensorHealth, a_noise_burst_on_the_fast_board_is_noisy_within_the_window) {
+  HealthConfig cfg;
+  SensorHealth h;
+  const HealthChannels ch = fast_board_channels();
+  h.init(cfg, ch);
+  poise::sim::SimRng rng(9), burst(13);
+  SensorFrame f, checked;
+  int first = -1;
+  for (int64_t k = 0; k < 400; ++k) {
+    f = SensorFrame{};
+    f.current.t_rx_ns = f.imu.t_rx_ns = k * kMs;
+    f.current.seq = static_cast<uint32_t>(k);
+    f.current.n_channels = kCh;
+    f.current.flags = 0;
+    f.joints.flags = f.imu.flags = poise::kSampleMissing;
+    for (int c = 0; c < kCh; ++c) {
+      double v = 1.5 * ch.counts_per_A[c] + 2.0 * rng.gaussian();
+      if (k >= 200) v += 0.8 * ch.counts_per_A[c] * burst.gaussian();
+      f.current.counts[c] = static_cast<uint16_t>(std::clamp<long>(std::lround(v), 0, ch.max_counts));
+    }
+    const uint32_t bits = h.step(f, kModel, k * kMs, checked);
+    if (k < 200) {
+      ASSERT_EQ(bits, 0u) << "cycle " << k;
+    }
+    if ((bits & poise::rt::kHealthCurrentNoisy) && first < 0) first = static_cast<int>(k);
+  }
+  EXPECT_GE(first, 200);
+  EXPECT_LE(first, 200 + cfg.noise_window);
 }
 
 TEST(SensorHealth, an_imu_noise_burst_is_noisy_and_a_smooth_push_like_swing_is_not) {

@@ -27,6 +27,8 @@ PoseController::PoseController(const PolicyJoints& pj, const PoseTable& table,
                                           true);
   if (steps && cfg_.step.enabled && !thesis_law) steps_ = *steps, have_steps_ = true;
   answer_height_ = PushHeightTest(cfg_.feedback.low_push_window_s);
+  have_side_ = have_steps_ && steps_.has_side();
+  roll_height_ = PushHeightTest(cfg_.feedback.low_push_window_s, HeightPlane::kCoronal);
   // The approach point is a posture, not just a side per joint: the leg joints move in a pattern
   // that keeps the soles flat and the trunk's lean unchanged (knee +a with hip and ankle pitch
   // -a/2 each: a slight squat; hip roll +a with ankle roll -a), mirror-symmetric between the legs
@@ -79,6 +81,9 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
     crossed_ = onset_seen_ = decided_ = false;
     below_ns_ = cross_ns_ = onset_ns_ = t_ns;
     answer_height_.clear();
+    roll_crossed_ = roll_decided_ = false;
+    roll_below_ns_ = roll_cross_ns_ = t_ns;
+    roll_height_.clear();
     // Start from where the servos are, when the hardware says so.
     if (in.joints.flags == 0 && in.joints.n_joints == pj_.nq) {
       JointVec q{};
@@ -122,7 +127,7 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
   if (have_steps_ && !step_busy) {
     const double rate = std::isfinite(est.pitch_rate_radps) ? est.pitch_rate_radps : 0.0;
     if (est.push_onset) {
-      onset_ns_ = t_ns, onset_seen_ = true, decided_ = false;
+      onset_ns_ = t_ns, onset_seen_ = true, decided_ = roll_decided_ = false;
       answer_height_.start(t_ns);
     }
     if (onset_seen_) answer_height_.observe(est, t_ns, dt_s);
@@ -134,7 +139,9 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
       cross_rise_s_ = static_cast<double>(t_ns - below_ns_) * 1e-9;
     }
     const double window_s = steps_.trigger_window_s;
-    if (onset_seen_ && !decided_ && crossed_ && !sig.unsafe && !sig.fallen &&
+    // One plane decides a push: the first whose rate crosses (a push from the side also pitches
+    // the torso, later, and a chest answer is no answer to it).
+    if (onset_seen_ && !decided_ && !roll_decided_ && crossed_ && !sig.unsafe && !sig.fallen &&
         (before == BalanceState::kStanding || before == BalanceState::kCountering ||
          before == BalanceState::kHolding) &&
         static_cast<double>(t_ns - onset_ns_) * 1e-9 <= window_s &&
@@ -142,6 +149,35 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
         answer_height_.verdict() == PushHeight::kHigh && rate * est.sagittal_dir > 0) {
       decided_ = true;
       answer_due = steps_.answer(est.sagittal_dir, cross_rise_s_);
+    }
+    // From the side: the same rule on the roll rate (towards the robot's left, the sense of
+    // coronal_dir; either way, the height verdict and the tip give the push's side), unless the
+    // pitch rate has already decided an answer this cycle.
+    if (have_side_) {
+      const double roll_left =
+          std::isfinite(est.roll_rate_radps) ? -est.roll_rate_radps : 0.0;
+      if (est.push_onset) roll_height_.start(t_ns);
+      if (onset_seen_) roll_height_.observe(est, t_ns, dt_s);
+      if (std::abs(roll_left) < steps_.early_radps) {
+        roll_below_ns_ = t_ns;
+        roll_crossed_ = false;
+      } else if (!roll_crossed_ && std::abs(roll_left) >= steps_.trigger_radps) {
+        roll_crossed_ = true, roll_cross_ns_ = t_ns;
+        roll_rise_s_ = static_cast<double>(t_ns - roll_below_ns_) * 1e-9;
+      }
+      const PushHeight h = roll_height_.verdict();
+      if (answer_due == nullptr && onset_seen_ && !decided_ && !roll_decided_ && roll_crossed_ &&
+          !sig.unsafe && !sig.fallen &&
+          (before == BalanceState::kStanding || before == BalanceState::kCountering ||
+           before == BalanceState::kHolding) &&
+          static_cast<double>(t_ns - onset_ns_) * 1e-9 <= window_s &&
+          static_cast<double>(t_ns - roll_cross_ns_) * 1e-9 <= window_s &&
+          h != PushHeight::kUnknown && roll_left * est.coronal_dir > 0) {
+        roll_decided_ = true;
+        const bool high = h == PushHeight::kHigh;
+        answer_due = steps_.side_answer(high ? CoronalGroup::kShoulder : CoronalGroup::kKnee,
+                                        StepTable::push_side(est.coronal_dir, high), roll_rise_s_);
+      }
     }
     if (onset_seen_ && static_cast<double>(t_ns - onset_ns_) * 1e-9 > window_s)
       onset_seen_ = false;

@@ -11,8 +11,9 @@
 // (capture_step.hpp) when the capture point leaves what the stance can hold: the step owns the
 // legs from the decision to the return's end (stepping, landing, returning), then the usual last
 // approach brings the command to the stance. With a step table (step_table.hpp) and step.enabled,
-// a hard chest push the table answers is met by playing its answer open loop (stepping, landing,
-// returning), the capture step then only for falls without an answer (step.capture).
+// a hard chest push, or one at the side of the shoulder or the knee, that the table answers is
+// met by playing its answer open loop (stepping, landing, returning), the capture step then
+// only for falls without an answer (step.capture).
 
 #include <memory>
 
@@ -76,6 +77,13 @@ class PoseController final : public PolicyStage {
   int64_t onset_ns_ = 0, cross_ns_ = 0;
   int64_t below_ns_ = 0;  // the last cycle the pitch rate was below the table's early_radps
   double cross_rise_s_ = 0;
+  // The same for a push from the side, on the roll rate (its own decision, once a push): the
+  // coronal height test picks the side group (high: side_shoulder, low: side_knee).
+  bool have_side_ = false;
+  PushHeightTest roll_height_{0.01, HeightPlane::kCoronal};  // (window set in the constructor)
+  bool roll_decided_ = false, roll_crossed_ = false;
+  int64_t roll_cross_ns_ = 0, roll_below_ns_ = 0;
+  double roll_rise_s_ = 0;
   int64_t grace_from_ns_ = 0;  // standing again after a step: when
   static constexpr double kStepGrace_s = 1.0;
   int answer_event_ = 0;  // last cycle's: 1 the lunge reached, 2 the landing key reached

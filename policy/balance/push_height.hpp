@@ -7,6 +7,9 @@
 // pitch rate) says which. poise uses the answer to keep its ankle damping off for low pushes:
 // there the torso's rate is not the body's fall, and damping it at the ankles pushes the
 // centre of mass the wrong way (docs/policy.md, "Body feedback and low pushes").
+// The same test in the coronal plane (the sideways specific force × the roll rate towards the
+// robot's left) tells a push at the side of the shoulder from one at the side of the knee, for
+// the step answers (step_table.hpp), long before the estimator classifies the region.
 // RT-safe: no allocation.
 
 #include <cstdint>
@@ -16,9 +19,12 @@
 
 namespace poise::policy {
 
+enum class HeightPlane : uint8_t { kSagittal = 0, kCoronal };
+
 class PushHeightTest final {
  public:
-  explicit PushHeightTest(double window_s) : window_s_(window_s) {}
+  explicit PushHeightTest(double window_s, HeightPlane plane = HeightPlane::kSagittal)
+      : window_s_(window_s), plane_(plane) {}
   // A new push was detected at t_ns: the verdict is unknown until window_s has passed.
   void start(int64_t t_ns) {
     t0_ns_ = t_ns, sum_ = 0, verdict_ = PushHeight::kUnknown, running_ = true;
@@ -30,8 +36,9 @@ class PushHeightTest final {
 
  private:
   double window_s_;
+  HeightPlane plane_;
   int64_t t0_ns_ = 0;
-  double sum_ = 0;  // ∫ a_fwd·ω_pitch dt over the window. Unit: [m/s·rad/s]
+  double sum_ = 0;  // ∫ a_fwd·ω_pitch dt (coronal: a_left·ω_left) over the window. [m/s·rad/s]
   PushHeight verdict_ = PushHeight::kUnknown;
   bool running_ = false;
 };

@@ -10,7 +10,50 @@ namespace poise::policy {
 
 namespace {
 constexpr const char* kDirNames[2] = {"front", "behind"};
+constexpr const char* kSideGroupNames[kCoronalGroups] = {"side_shoulder", "side_knee"};
+
+void write_answer(std::ostringstream& o, const StepAnswer& a, const PolicyJoints& pj,
+                  const char* group, const char* direction) {
+  o << "  - group: " << group << "\n    direction: " << direction << "\n    rise_s: ["
+    << a.rise_min_s << ", " << a.rise_max_s << "]\n    keys:\n";
+  for (int i = 0; i < a.n_keys; ++i) {
+    o << "      - {t_s: " << a.keys[i].t_s << ", q: {";
+    bool first = true;
+    for (int j = 0; j < pj.nq; ++j) {
+      if (a.keys[i].dq_rad[j] == 0.0) continue;
+      o << (first ? "" : ", ") << pj.names[j] << ": " << a.keys[i].dq_rad[j];
+      first = false;
+    }
+    o << "}}\n";
+  }
+}
 }  // namespace
+
+std::string StepSlot::name() const {
+  if (!side) return kDirNames[static_cast<int>(dir)];
+  return std::string(kSideGroupNames[static_cast<int>(group)]) +
+         (from == CoronalSide::kFromLeft ? " from_left" : " from_right");
+}
+
+StepAnswers& StepSlot::of(StepTable& t) const {
+  return side ? t.side[static_cast<int>(group)][static_cast<int>(from)]
+              : t.chest[static_cast<int>(dir)];
+}
+
+const StepAnswer* StepSlot::answer(const StepTable& t, double rise_s) const {
+  return side ? t.side_answer(group, from, rise_s)
+              : t.answer(dir == StepDir::kFront ? -1 : 1, rise_s);
+}
+
+void mirror_side_answers(StepTable& t, const PolicyJoints& pj) {
+  for (auto& g : t.side)
+    for (int k = 0; k < kMaxAnswers; ++k) {
+      const StepAnswer& l = g[static_cast<int>(CoronalSide::kFromLeft)][k];
+      StepAnswer& r = g[static_cast<int>(CoronalSide::kFromRight)][k];
+      r = l;
+      for (int i = 0; i < l.n_keys; ++i) r.keys[i].dq_rad = mirrored(pj, l.keys[i].dq_rad);
+    }
+}
 
 StepTable load_step_table(const std::string& path, const PolicyJoints& pj) {
   const yaml::Fields root = yaml::Fields::load(path);
@@ -23,10 +66,15 @@ StepTable load_step_table(const std::string& path, const PolicyJoints& pj) {
   for (std::size_t k = 0; k < answers.size(); ++k) {
     const yaml::Fields e = answers[k];
     e.known({"group", "direction", "rise_s", "keys"});
-    if (e.get<std::string>("group") != "chest")
-      e.fail("group", "only chest pushes (R1) have answers");
-    const std::string d = e.choice("direction", {"front", "behind"});
-    auto& list = t.chest[d == "front" ? 0 : 1];
+    const std::string g =
+        e.choice("group", {"chest", kSideGroupNames[0], kSideGroupNames[1]});
+    const bool chest = g == "chest";
+    if (!chest && e.get<std::string>("direction") != "from_left")
+      e.fail("direction", "side answers are written for 'from_left' (the right side is mirrored)");
+    const std::string d = chest ? e.choice("direction", {"front", "behind"}) : "from_left";
+    StepAnswers& list = chest ? t.chest[d == "front" ? 0 : 1]
+                              : t.side[g == kSideGroupNames[0] ? 0 : 1]
+                                      [static_cast<int>(CoronalSide::kFromLeft)];
     int slot = 0;
     while (slot < kMaxAnswers && list[slot].present) ++slot;
     if (slot == kMaxAnswers)
@@ -37,7 +85,7 @@ StepTable load_step_table(const std::string& path, const PolicyJoints& pj) {
     a.rise_min_s = band[0], a.rise_max_s = band[1];
     for (int o = 0; o < slot; ++o)
       if (a.rise_min_s < list[o].rise_max_s && list[o].rise_min_s < a.rise_max_s)
-        e.fail("rise_s", "overlaps another answer's band for '" + d + "'");
+        e.fail("rise_s", "overlaps another answer's band for '" + g + "' '" + d + "'");
     const yaml::Fields keys = e.list("keys", 3);
     if (keys.size() > static_cast<std::size_t>(kMaxStepKeys))
       e.fail("keys", "at most " + std::to_string(kMaxStepKeys) + " keys");
@@ -67,6 +115,7 @@ StepTable load_step_table(const std::string& path, const PolicyJoints& pj) {
                           "the last key must be the standing pose (no offsets), " + pj.names[j] +
                               " has " + yaml::fmt(last.dq_rad[j]));
   }
+  mirror_side_answers(t, pj);
   return t;
 }
 
@@ -76,21 +125,11 @@ std::string step_table_yaml(const StepTable& t, const PolicyJoints& pj, const st
   o << header << "trigger_radps: " << t.trigger_radps << "\nearly_radps: " << t.early_radps
     << "\ntrigger_window_s: " << t.trigger_window_s << "\nanswers:\n";
   for (int d = 0; d < 2; ++d)
-    for (const StepAnswer& a : t.chest[d]) {
-      if (!a.present) continue;
-      o << "  - group: chest\n    direction: " << kDirNames[d] << "\n    rise_s: [" << a.rise_min_s
-        << ", " << a.rise_max_s << "]\n    keys:\n";
-      for (int i = 0; i < a.n_keys; ++i) {
-        o << "      - {t_s: " << a.keys[i].t_s << ", q: {";
-        bool first = true;
-        for (int j = 0; j < pj.nq; ++j) {
-          if (a.keys[i].dq_rad[j] == 0.0) continue;
-          o << (first ? "" : ", ") << pj.names[j] << ": " << a.keys[i].dq_rad[j];
-          first = false;
-        }
-        o << "}}\n";
-      }
-    }
+    for (const StepAnswer& a : t.chest[d])
+      if (a.present) write_answer(o, a, pj, "chest", kDirNames[d]);
+  for (int g = 0; g < kCoronalGroups; ++g)
+    for (const StepAnswer& a : t.side[g][static_cast<int>(CoronalSide::kFromLeft)])
+      if (a.present) write_answer(o, a, pj, kSideGroupNames[g], "from_left");
   return o.str();
 }
 

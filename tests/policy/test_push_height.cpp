@@ -1,4 +1,4 @@
-// PushHeightTest: the sign of ∫ a_fwd·ω_pitch over the window after a push's detection.
+// PushHeightTest: the sign of ∫ a_fwd·ω_pitch (coronal: a_left·ω_left) over the window after a push's detection.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -75,4 +75,25 @@ TEST(PushHeight, a_nan_sample_adds_nothing) {
   feed(t, shove(std::numeric_limits<double>::quiet_NaN(), 0.4), 0, 5);
   feed(t, shove(3.0, -0.4), 5 * kMs, 5);
   EXPECT_EQ(t.verdict(), PushHeight::kLow);
+}
+
+TEST(PushHeight, in_the_coronal_plane_the_sideways_force_and_the_roll_rate_judge) {
+  // From the left at the shoulder: the body is shoved to the right (accel_left < 0) and the
+  // torso tips to the right (roll rate about +x > 0): high. At the knee the torso tips to the
+  // left (< 0) as the legs are knocked to the right: low. The pitch signals do not count.
+  auto side = [](double accel_left_mps2, double roll_rate_radps) {
+    Estimate e{};
+    e.accel_left_mps2 = accel_left_mps2;
+    e.roll_rate_radps = roll_rate_radps;
+    e.accel_fwd_mps2 = 3.0, e.pitch_rate_radps = -0.4;  // a sagittal test would say low
+    return e;
+  };
+  for (double sign : {-1.0, 1.0}) {  // from the left and from the right
+    PushHeightTest high(0.01, HeightPlane::kCoronal), low(0.01, HeightPlane::kCoronal);
+    high.start(0), low.start(0);
+    feed(high, side(-3.0 * sign, 0.4 * sign), 0, 10);
+    feed(low, side(-3.0 * sign, -0.4 * sign), 0, 10);
+    EXPECT_EQ(high.verdict(), PushHeight::kHigh) << sign;
+    EXPECT_EQ(low.verdict(), PushHeight::kLow) << sign;
+  }
 }

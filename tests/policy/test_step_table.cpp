@@ -1,6 +1,7 @@
-// The step table (policy/balance/step_table.hpp): its one reader and writer, the answer's
-// interpolation, and poise playing an answer open loop on a hard high chest push, through
-// stepping -> landing -> returning -> standing with their reasons, allocation-free.
+// The step table (policy/balance/step_table.hpp): its one reader and writer, the side answers
+// mirrored for pushes from the right, the answer's interpolation, and poise playing an answer
+// open loop on a hard high chest push or a hard push at the side of the shoulder or the knee,
+// through stepping -> landing -> returning -> standing with their reasons, allocation-free.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -49,7 +50,35 @@ answers:
       - {t_s: 1.0, q: {}}
 )";
 
+// The chest table plus side answers, from the left: at the shoulder (two bands) and at the knee.
+const std::string kSideTable = std::string(kTable) + R"(  - group: side_shoulder
+    direction: from_left
+    rise_s: [0.0, 0.02]
+    keys:
+      - {t_s: 0.06, q: {r_hip_roll: -0.2, r_ankle_roll: 0.15, l_knee: 0.3}}
+      - {t_s: 0.2, q: {r_hip_roll: -0.2, r_ankle_roll: 0.15, l_knee: 0.3}}
+      - {t_s: 0.4, q: {l_hip_pitch: -0.05}}
+      - {t_s: 0.8, q: {}}
+  - group: side_shoulder
+    direction: from_left
+    rise_s: [0.02, 0.03]
+    keys:
+      - {t_s: 0.08, q: {r_hip_roll: -0.1}}
+      - {t_s: 0.2, q: {r_hip_roll: -0.1}}
+      - {t_s: 0.6, q: {}}
+  - group: side_knee
+    direction: from_left
+    rise_s: [0.0, 0.03]
+    keys:
+      - {t_s: 0.07, q: {l_hip_roll: 0.12, r_knee: 0.25}}
+      - {t_s: 0.25, q: {l_hip_roll: 0.12, r_knee: 0.25}}
+      - {t_s: 0.7, q: {}}
+)";
+
 StepTable table() { return load_step_table(write_temp("steps.yaml", kTable), setup().joints); }
+StepTable side_table() {
+  return load_step_table(write_temp("side_steps.yaml", kSideTable), setup().joints);
+}
 
 std::string error_of(const std::string& text) {
   try {
@@ -146,6 +175,95 @@ answers:
   EXPECT_NE(error_of(std::string(kTable) + "extra: 1\n").find("extra"), std::string::npos);
 }
 
+TEST(StepTable, side_answers_are_read_from_the_left_and_mirrored_for_the_right) {
+  const PolicyJoints& pj = setup().joints;
+  const StepTable t = side_table();
+  EXPECT_TRUE(t.has_side());
+  EXPECT_FALSE(table().has_side());
+  const StepAnswer* l = t.side_answer(CoronalGroup::kShoulder, CoronalSide::kFromLeft, 0.01);
+  const StepAnswer* r = t.side_answer(CoronalGroup::kShoulder, CoronalSide::kFromRight, 0.01);
+  ASSERT_NE(l, nullptr);
+  ASSERT_NE(r, nullptr);
+  ASSERT_EQ(l->n_keys, 4);
+  ASSERT_EQ(r->n_keys, 4);
+  EXPECT_DOUBLE_EQ(l->keys[0].dq_rad[pj.index("r_hip_roll")], -0.2);
+  EXPECT_DOUBLE_EQ(l->keys[0].dq_rad[pj.index("l_knee")], 0.3);
+  // The mirror image: l_* <-> r_*, roll negated, pitch kept; the same times and band.
+  EXPECT_DOUBLE_EQ(r->keys[0].dq_rad[pj.index("l_hip_roll")], 0.2);
+  EXPECT_DOUBLE_EQ(r->keys[0].dq_rad[pj.index("l_ankle_roll")], -0.15);
+  EXPECT_DOUBLE_EQ(r->keys[0].dq_rad[pj.index("r_knee")], 0.3);
+  EXPECT_DOUBLE_EQ(r->keys[0].dq_rad[pj.index("r_hip_roll")], 0.0);
+  EXPECT_DOUBLE_EQ(r->keys[2].dq_rad[pj.index("r_hip_pitch")], -0.05);
+  for (int k = 0; k < 4; ++k) EXPECT_DOUBLE_EQ(r->keys[k].t_s, l->keys[k].t_s);
+  EXPECT_EQ(r->rise_min_s, l->rise_min_s);
+  EXPECT_EQ(r->rise_max_s, l->rise_max_s);
+  // Bands per group; the knee's own answer; nothing past the last band.
+  EXPECT_EQ(t.side_answer(CoronalGroup::kShoulder, CoronalSide::kFromLeft, 0.025)->n_keys, 3);
+  EXPECT_EQ(t.side_answer(CoronalGroup::kShoulder, CoronalSide::kFromLeft, 0.03), nullptr);
+  const StepAnswer* k = t.side_answer(CoronalGroup::kKnee, CoronalSide::kFromRight, 0.025);
+  ASSERT_NE(k, nullptr);
+  EXPECT_DOUBLE_EQ(k->keys[1].dq_rad[pj.index("r_hip_roll")], -0.12);
+  EXPECT_DOUBLE_EQ(k->keys[1].dq_rad[pj.index("l_knee")], 0.25);
+  // The chest answers are untouched by the side ones.
+  EXPECT_EQ(t.answer(-1, 0.01)->n_keys, 4);
+  // The push's side: a high push tips the torso away from it, a low one towards it.
+  EXPECT_EQ(StepTable::push_side(-1, true), CoronalSide::kFromLeft);
+  EXPECT_EQ(StepTable::push_side(+1, true), CoronalSide::kFromRight);
+  EXPECT_EQ(StepTable::push_side(+1, false), CoronalSide::kFromLeft);
+  EXPECT_EQ(StepTable::push_side(-1, false), CoronalSide::kFromRight);
+}
+
+TEST(StepTable, the_writer_gives_back_the_side_answers_from_the_left_only) {
+  const PolicyJoints& pj = setup().joints;
+  const StepTable t = side_table();
+  const std::string text = step_table_yaml(t, pj, "");
+  EXPECT_EQ(text.find("from_right"), std::string::npos);
+  EXPECT_NE(text.find("group: side_knee"), std::string::npos);
+  const StepTable u = load_step_table(write_temp("side_again.yaml", text), pj);
+  for (int g = 0; g < kCoronalGroups; ++g)
+    for (int side = 0; side < 2; ++side)
+      for (int k = 0; k < kMaxAnswers; ++k) {
+        const StepAnswer& a = t.side[g][side][k];
+        const StepAnswer& b = u.side[g][side][k];
+        ASSERT_EQ(a.present, b.present) << g << side << k;
+        EXPECT_EQ(a.rise_min_s, b.rise_min_s);
+        EXPECT_EQ(a.rise_max_s, b.rise_max_s);
+        ASSERT_EQ(a.n_keys, b.n_keys);
+        for (int i = 0; i < a.n_keys; ++i) {
+          EXPECT_DOUBLE_EQ(a.keys[i].t_s, b.keys[i].t_s);
+          EXPECT_EQ(a.keys[i].dq_rad, b.keys[i].dq_rad);
+        }
+      }
+}
+
+TEST(StepTable, bad_side_answers_say_which_field_and_why) {
+  const std::string head = std::string(kTable) + "  - group: side_shoulder\n    direction: ";
+  const std::string rest =
+      "\n    rise_s: [0.0, 0.02]\n    keys:\n      - {t_s: 0.1, q: {r_hip_roll: -0.2}}\n"
+      "      - {t_s: 0.2, q: {}}\n      - {t_s: 0.3, q: {}}\n";
+  EXPECT_EQ(error_of(head + "from_left" + rest), "");
+  const std::string right = error_of(head + "from_right" + rest);
+  EXPECT_NE(right.find("answers[2].direction"), std::string::npos) << right;
+  EXPECT_NE(right.find("written for 'from_left'"), std::string::npos) << right;
+  EXPECT_NE(error_of(head + "front" + rest).find("answers[2].direction"), std::string::npos);
+  const std::string elbow = error_of(std::string(kTable) + "  - group: side_elbow\n" +
+                                     "    direction: from_left" + rest);
+  EXPECT_NE(elbow.find("answers[2].group"), std::string::npos) << elbow;
+  // A chest answer's direction is front or behind, not a side.
+  const std::string chest = error_of(std::string(kTable) + "  - group: chest\n" +
+                                     "    direction: from_left" + rest);
+  EXPECT_NE(chest.find("answers[2].direction"), std::string::npos) << chest;
+  // Bands overlap within one side group only.
+  const std::string twice = head + "from_left" + rest + "  - group: side_shoulder\n    direction: from_left" +
+                            "\n    rise_s: [0.01, 0.03]\n    keys:\n      - {t_s: 0.1, q: {r_hip_roll: -0.2}}\n"
+                            "      - {t_s: 0.2, q: {}}\n      - {t_s: 0.3, q: {}}\n";
+  EXPECT_NE(error_of(twice).find("overlaps another answer's band for 'side_shoulder'"),
+            std::string::npos);
+  std::string other = twice;
+  other.replace(other.rfind("side_shoulder"), 13, "side_knee");
+  EXPECT_EQ(error_of(other), "");
+}
+
 TEST(StepTable, the_offset_is_linear_from_standing_through_the_keys_and_stays_at_the_last) {
   const PolicyJoints& pj = setup().joints;
   const StepTable t = table();
@@ -213,6 +331,128 @@ Played play(PoseController& ctl, double pitch_rate_radps, double accel_fwd_mps2 
     p.state.push_back(o.state);
   }
   return p;
+}
+
+// The same for a push from the side detected at 1 s: the torso tips at roll_rate_radps (the
+// estimate's base frame, about +x: positive tips it to the right) with accel_left_mps2 along.
+// The region is left unclassified, as it is for 0.2 s after the onset.
+Estimate side_push(double t_s, double roll_rate_radps, double accel_left_mps2) {
+  Estimate e = test::quiet();
+  const double dt = t_s - 1.0;
+  if (dt >= 0 && dt < 0.06) {
+    e.coronal_Nm = 4.0;
+    e.coronal_rate_Nmps = 100.0;
+    e.coronal_counts = 4.0 / 0.0021;
+    e.coronal_counts_dif = 100.0 * 0.005 / 0.0021;
+    e.roll_rate_radps = roll_rate_radps * std::min(1.0, dt / 0.03);
+    e.coronal_dir = static_cast<int8_t>(roll_rate_radps > 0 ? -1 : 1);  // towards the left: +1
+    e.accel_left_mps2 = accel_left_mps2;
+    e.push_active = true;
+    e.push_onset = dt < 0.001;
+    e.push_onset_ns = 1'000'000'000;
+  }
+  return e;
+}
+
+Played play_side(PoseController& ctl, double roll_rate_radps, double accel_left_mps2,
+                 int cycles = 4000) {
+  SensorFrame in{};
+  PolicyOutput o{};
+  Played p;
+  for (int i = 0; i < cycles; ++i) {
+    ctl.step(side_push(i * 0.001, roll_rate_radps, accel_left_mps2), in, i * kMs, o);
+    if (o.transition) p.transitions.push_back(o);
+    if (o.transition && o.reason == TransitionReason::kHardPush) p.decided_ms = i;
+    p.q.push_back(o.q_target_rad);
+    p.state.push_back(o.state);
+  }
+  return p;
+}
+
+// The landing key held exactly, from 20 ms after the lunge's key to 20 ms before the landing's.
+void expect_landing_of(const Played& p, const StepAnswer& a) {
+  const PolicyJoints& pj = setup().joints;
+  ASSERT_GE(p.decided_ms, 0);
+  const auto from = p.decided_ms + static_cast<int64_t>(a.keys[0].t_s * 1e3) + 20;
+  const auto to = p.decided_ms + static_cast<int64_t>(a.keys[1].t_s * 1e3) - 20;
+  ASSERT_LT(from, to);
+  for (int64_t ms = from; ms < to; ++ms)
+    for (int i = 0; i < pj.nq; ++i)
+      ASSERT_NEAR(p.q[ms][i], pj.standing_rad[i] + a.keys[1].dq_rad[i], 1e-12) << ms << " " << i;
+}
+
+TEST(PolicyStep, a_hard_push_from_the_side_plays_the_side_answer_its_height_and_side_pick) {
+  const auto& s = setup();
+  const StepTable t = side_table();
+  // Passes 0.1 rad/s at 1005 ms and 0.35 at 1017.5 ms: a rise of 13 ms.
+  const StepAnswer& shoulder_l =
+      *t.side_answer(CoronalGroup::kShoulder, CoronalSide::kFromLeft, 0.013);
+  const StepAnswer& shoulder_r =
+      *t.side_answer(CoronalGroup::kShoulder, CoronalSide::kFromRight, 0.013);
+  const StepAnswer& knee_l = *t.side_answer(CoronalGroup::kKnee, CoronalSide::kFromLeft, 0.013);
+  {
+    // At the shoulder from the left: the torso tips to the right the way it is shoved (high).
+    PoseController ctl(s.joints, s.table, answer_cfg(), false, &*s.robot, &t);
+    const Played p = play_side(ctl, +0.6, -3.0);
+    EXPECT_EQ(p.decided_ms, 1018);
+    std::vector<std::pair<BalanceState, TransitionReason>> seen;
+    for (const PolicyOutput& o : p.transitions) seen.emplace_back(o.state, o.reason);
+    const std::vector<std::pair<BalanceState, TransitionReason>> want = {
+        {BalanceState::kCountering, TransitionReason::kPushDetected},
+        {BalanceState::kStepping, TransitionReason::kHardPush},
+        {BalanceState::kLanding, TransitionReason::kFootPlaced},
+        {BalanceState::kReturning, TransitionReason::kLandingPlayed},
+        {BalanceState::kStanding, TransitionReason::kBackAtStance}};
+    EXPECT_EQ(seen, want);
+    expect_landing_of(p, shoulder_l);
+    EXPECT_EQ(p.state.back(), BalanceState::kStanding);
+    for (int i = 0; i < s.joints.nq; ++i)
+      EXPECT_NEAR(p.q.back()[i], s.joints.standing_rad[i], 1e-9);
+  }
+  {
+    // The same from the right: the mirrored answer.
+    PoseController ctl(s.joints, s.table, answer_cfg(), false, &*s.robot, &t);
+    expect_landing_of(play_side(ctl, -0.6, +3.0), shoulder_r);
+  }
+  {
+    // At the knee from the left: the legs are driven to the right, the torso tips to the left
+    // (against its shove: low), towards the push.
+    PoseController ctl(s.joints, s.table, answer_cfg(), false, &*s.robot, &t);
+    const Played p = play_side(ctl, -0.6, -3.0);
+    EXPECT_EQ(p.decided_ms, 1018);
+    expect_landing_of(p, knee_l);
+    EXPECT_EQ(p.state.back(), BalanceState::kStanding);
+  }
+}
+
+TEST(PolicyStep, no_side_answer_for_a_slow_side_fall_or_a_table_without_side_answers) {
+  const auto& s = setup();
+  const StepTable t = side_table();
+  {
+    PoseController ctl(s.joints, s.table, answer_cfg(), false, &*s.robot, &t);
+    EXPECT_EQ(play_side(ctl, +0.3, -3.0).decided_ms, -1);  // never reaches 0.35 rad/s
+  }
+  {
+    // A rate past 0.1 rad/s at once and at 0.35 only 43 ms later: a rise beyond every band.
+    PoseController ctl(s.joints, s.table, answer_cfg(), false, &*s.robot, &t);
+    SensorFrame in{};
+    PolicyOutput o{};
+    bool stepped = false;
+    for (int i = 0; i < 3000; ++i) {
+      Estimate e = side_push(i * 0.001, +0.6, -3.0);
+      const double dt = i * 0.001 - 1.0;
+      if (e.push_active) e.roll_rate_radps = 0.11 + 0.25 * dt / 0.045;
+      ctl.step(e, in, i * kMs, o);
+      stepped = stepped || o.state == BalanceState::kStepping;
+    }
+    EXPECT_FALSE(stepped);
+  }
+  {
+    // With only chest answers a side push plays nothing.
+    const StepTable chest = table();
+    PoseController ctl(s.joints, s.table, answer_cfg(), false, &*s.robot, &chest);
+    EXPECT_EQ(play_side(ctl, +0.6, -3.0).decided_ms, -1);
+  }
 }
 
 TEST(PolicyStep, a_hard_chest_push_plays_its_answer_open_loop_and_returns_to_standing) {
@@ -351,13 +591,29 @@ TEST(PolicyStep, playing_an_answer_allocates_nothing) {
   SensorFrame in{};
   PolicyOutput o{};
   int played = 0;
-  rt::AllocScope scope;
-  for (int i = 0; i < 3000; ++i) {
-    ctl.step(chest_push(i * 0.001, -0.6), in, i * kMs, o);
-    played += o.transition && o.reason == TransitionReason::kHardPush;
+  {
+    rt::AllocScope scope;
+    for (int i = 0; i < 3000; ++i) {
+      ctl.step(chest_push(i * 0.001, -0.6), in, i * kMs, o);
+      played += o.transition && o.reason == TransitionReason::kHardPush;
+    }
+    EXPECT_EQ(scope.allocations(), 0u);
+    EXPECT_EQ(played, 1);
   }
-  EXPECT_EQ(scope.allocations(), 0u);
-  EXPECT_EQ(played, 1);
+  // A side answer (at the shoulder from the right: mirrored) and one at the knee, through the
+  // same decision and player.
+  const StepTable st = side_table();
+  for (const double accel_left : {+3.0, -3.0}) {
+    PoseController side(s.joints, s.table, answer_cfg(), false, &*s.robot, &st);
+    played = 0;
+    rt::AllocScope scope;
+    for (int i = 0; i < 3000; ++i) {
+      side.step(side_push(i * 0.001, -0.6, accel_left), in, i * kMs, o);
+      played += o.transition && o.reason == TransitionReason::kHardPush;
+    }
+    EXPECT_EQ(scope.allocations(), 0u);
+    EXPECT_EQ(played, 1);
+  }
 }
 
 }  // namespace

@@ -26,7 +26,9 @@ SimStepProblem::SimStepProblem(sim::SimConfig config, std::vector<sim::PushSpec>
       joints_(std::move(joints)),
       s_(s),
       pitch_axis_(est.pitch_axis),
+      roll_axis_(est.roll_axis),
       pitch_sign_(est.pitch_sign),
+      roll_sign_(est.roll_sign),
       R_IS_(est.R_IS),
       pj_(pj),
       limits_(policy.limits),
@@ -145,7 +147,18 @@ SimStepProblem::One SimStepProblem::run_impl(const policy::StepTable* table,
   for (int i = 0; i < pj_.nq; ++i) stand[i] = q0[static_cast<std::size_t>(i)];
   limiter.reset(stand);
   const std::vector<int>& sensed = config_.robot.channel_joint;
-  const double fall_dir = s_.dir == policy::StepDir::kFront ? -1.0 : 1.0;
+  // The rate the rule watches, signed so that the push's tip is positive: the pitch rate towards
+  // the fall; sideways the roll rate towards the robot's left (coronal_dir's sense) times the
+  // way the push tips the torso (StepTable::push_side: a high push away from its side, a low one
+  // towards it).
+  const policy::StepSlot& slot = s_.slot;
+  const bool from_left = slot.from == policy::CoronalSide::kFromLeft;
+  const double tip = !slot.side ? (slot.dir == policy::StepDir::kFront ? -1.0 : 1.0)
+                     : (from_left != (slot.group == policy::CoronalGroup::kShoulder)) ? 1.0
+                                                                                      : -1.0;
+  const int axis = slot.side ? roll_axis_ : pitch_axis_;
+  // The estimator's roll rate is about +x (it tips the top to the right); towards the left is -it.
+  const double axis_sign = slot.side ? -roll_sign_ : pitch_sign_;
 
   SensorFrame frame;
   JointCommand cmd;
@@ -171,23 +184,23 @@ SimStepProblem::One SimStepProblem::run_impl(const policy::StepTable* table,
     const bool fallen = robot.ground_truth().fallen;
     score.add(t_s, frame.imu.gyro_radps[0], frame.imu.gyro_radps[1], current_A, fallen);
     if (fallen) break;
-    // The pitch rate as the estimator reads it (push_estimator.cpp): the link frame, the
-    // configured axis and sign, the bias learned standing.
+    // The rate as the estimator reads it (push_estimator.cpp): the link frame, the configured
+    // axis and sign, the bias learned standing.
     double g = 0;
-    for (int c = 0; c < 3; ++c) g += R_IS_[3 * pitch_axis_ + c] * frame.imu.gyro_radps[c];
+    for (int c = 0; c < 3; ++c) g += R_IS_[3 * axis + c] * frame.imu.gyro_radps[c];
     if (t_s < t_push) {
       apart0 = apart();
       if (t_s > t_push - 0.3) bias += g, ++n_bias;
     }
-    const double rate = pitch_sign_ * (g - (n_bias > 0 ? bias / n_bias : 0.0));
+    const double rate = axis_sign * (g - (n_bias > 0 ? bias / n_bias : 0.0));
     // The policy's rule (pose_controller.cpp): decided once, at the crossing, by the rise time.
     if (!crossed && std::abs(rate) < s_.early_radps) t_below = t_s;
     if (!crossed && t_s >= t_push && t_s < t_push + s_.trigger_window_s &&
-        rate * fall_dir >= s_.trigger_radps) {
+        rate * tip >= s_.trigger_radps) {
       crossed = true;
       const double rise_s = t_s - t_below;
       out.rise_ms = rise_s * 1e3;
-      a = table ? table->answer(static_cast<int8_t>(fall_dir), rise_s)
+      a = table ? slot.answer(*table, rise_s)
           : (rise_s >= fixed->rise_min_s && rise_s < fixed->rise_max_s) ? fixed
                                                                         : nullptr;
       if (a) t_decide = t_s;

@@ -1,7 +1,8 @@
 #pragma once
 // One answer of the step table (policy/balance/step_table.hpp) as a Problem: the simulated
-// TigerBot stands and is pushed from the front or from behind, and once the policy's step rule
-// would decide (the pitch rate towards the fall beyond trigger_radps, from the IMU as the
+// TigerBot stands and is pushed from the front or from behind (or at the side of the shoulder or
+// the knee), and once the policy's step rule would decide (the pitch rate towards the fall beyond
+// trigger_radps, sideways the roll rate the way such a push tips the torso, from the IMU as the
 // estimator reads it, at a rise time within the answer's band) it plays the candidate answer open
 // loop through the policy's own interpolation (answer_offset) and joint limiter: the lunge, the
 // landing held, a recovering pose, the standing pose. Scored over several push sizes, because the
@@ -14,6 +15,8 @@
 // The parameters: the lunge's and the recovering pose's absolute angles of the ten leg joints,
 // then four durations (reach the lunge, hold it, reach the recovering pose, reach standing).
 // Deterministic: every candidate meets the same robots (the sim config's seed) and pushes.
+// Sideways the answer's group is the slot's: the policy's coronal height test, which picks it in
+// the closed loop, is not simulated here.
 
 #include <string>
 #include <vector>
@@ -36,7 +39,7 @@ struct StepTiming {
 };
 
 struct StepProblemSettings {
-  policy::StepDir dir = policy::StepDir::kFront;
+  policy::StepSlot slot;  // which answer: a chest direction, or a side group and side
   double trigger_radps = 0.3;
   double early_radps = 0.1;
   double trigger_window_s = 0.08;  // from the push's start here (the detection is ~15 ms in)
@@ -94,8 +97,8 @@ class SimStepProblem final : public Problem {
   std::vector<sim::PushSpec> pushes_;
   std::vector<PoseJoint> joints_;
   StepProblemSettings s_;
-  int pitch_axis_ = 1;
-  double pitch_sign_ = 1.0;
+  int pitch_axis_ = 1, roll_axis_ = 0;
+  double pitch_sign_ = 1.0, roll_sign_ = 1.0;
   std::array<double, 9> R_IS_{};
   policy::PolicyJoints pj_;
   policy::LimitSettings limits_;

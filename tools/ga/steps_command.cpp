@@ -26,8 +26,10 @@ namespace {
 
 constexpr const char* kWhere = "command line";
 
-const char* dir_name(policy::StepDir d) {
-  return d == policy::StepDir::kFront ? "front" : "behind";
+// What --only names a cell by: the chest's direction, or the side group.
+std::string only_name(const policy::StepSlot& slot) {
+  if (!slot.side) return slot.name();
+  return slot.group == policy::CoronalGroup::kShoulder ? "side_shoulder" : "side_knee";
 }
 
 void write_atomically(const std::string& path, const std::string& text) {
@@ -56,7 +58,7 @@ void print_outcome(const StepCell& cell, const SimStepProblem& p, const policy::
 
 std::string steps_usage() {
   return "  poise-ga steps --config STEPS.yaml --out TABLE.yaml [--evals N] [--seed S]\n"
-         "                 [--threads T] [--only front,behind]\n"
+         "                 [--threads T] [--only front,behind,side_shoulder,side_knee]\n"
          "  poise-ga steps --config STEPS.yaml --check TABLE.yaml [--threads T]\n"
          "    the step table's answers (docs/ga.md, \"poise-ga steps\"); --check scores a table\n";
 }
@@ -80,8 +82,9 @@ StepsOptions parse_steps_options(const std::vector<std::string>& args) {
         static_cast<std::uint64_t>(a.integer("--seed", 0, 1, std::numeric_limits<int64_t>::max()));
   o.threads = static_cast<std::size_t>(a.integer("--threads", 1, 1, 64));
   for (const std::string& d : a.list("--only")) {
-    if (d != "front" && d != "behind")
-      throw ConfigError(kWhere, "--only", "'" + d + "' is not front or behind");
+    if (d != "front" && d != "behind" && d != "side_shoulder" && d != "side_knee")
+      throw ConfigError(kWhere, "--only",
+                        "'" + d + "' is not front, behind, side_shoulder or side_knee");
     o.only.push_back(d);
   }
   return o;
@@ -93,13 +96,13 @@ int run_steps(const StepsOptions& o) {
     const policy::StepTable table = policy::load_step_table(o.check_path, cfg.pj);
     for (const StepCell& cell : cfg.cells) {
       StepProblemSettings s = cfg.s;
-      s.dir = cell.dir;
+      s.slot = cell.slot;
       s.trigger_radps = table.trigger_radps;
       s.early_radps = table.early_radps;
       s.trigger_window_s = table.trigger_window_s;
       SimStepProblem p(cfg.sim, cell.pushes, cfg.joints, s, cfg.est, cfg.pj, cfg.policy, o.threads);
       // Each push meets the table's answer for the rise time it makes, as in the policy.
-      std::cout << dir_name(cell.dir) << ":\n";
+      std::cout << cell.slot.name() << ":\n";
       for (std::size_t i = 0; i < cell.pushes.size(); ++i) {
         const SimStepProblem::One r = p.run_table(table, cell.pushes[i]);
         std::cout << "    " << cell.push_text[i] << ": objective " << r.objective
@@ -126,10 +129,14 @@ int run_steps(const StepsOptions& o) {
   for (std::size_t ci = 0; ci < cfg.cells.size(); ++ci) {
     const StepCell& cell = cfg.cells[ci];
     if (!o.only.empty() &&
-        std::find(o.only.begin(), o.only.end(), dir_name(cell.dir)) == o.only.end())
+        std::find(o.only.begin(), o.only.end(), only_name(cell.slot)) == o.only.end())
       continue;
+    if (cell.slot.side && cell.slot.from != policy::CoronalSide::kFromLeft)
+      throw ConfigError(cfg.file, "answers[" + std::to_string(ci) + "].direction",
+                        "side answers are found for from_left (the table mirrors them for the "
+                        "right); from_right is for --check");
     StepProblemSettings s = cfg.s;
-    s.dir = cell.dir;
+    s.slot = cell.slot;
     s.lunge_start = cell.lunge_start;
     s.rise_min_s = cell.rise_min_s;
     s.rise_max_s = cell.rise_max_s;
@@ -143,21 +150,28 @@ int run_steps(const StepsOptions& o) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const std::vector<double> best(r.best_x.data(), r.best_x.data() + r.best_x.size());
     const policy::StepAnswer a = problem.answer(best);
-    // Into the slot of the same band, or a free one (the loader checks the bands apart).
-    auto& list = table.chest[static_cast<int>(cell.dir)];
-    int slot = 0;
-    while (slot < policy::kMaxAnswers && list[slot].present &&
-           !(list[slot].rise_min_s == a.rise_min_s && list[slot].rise_max_s == a.rise_max_s))
-      ++slot;
-    if (slot == policy::kMaxAnswers) throw ConfigError(o.out_path, "answers", "no free slot");
-    list[slot] = a;
+    // Into the table with the band the policy plays it for (table_rise_s), in place of every
+    // answer of the same direction whose band overlaps it.
+    policy::StepAnswer stored = a;
+    stored.rise_min_s = cell.table_rise_min_s, stored.rise_max_s = cell.table_rise_max_s;
+    policy::StepAnswers& list = cell.slot.of(table);
+    policy::StepAnswers kept{};
+    int n = 0;
+    for (const policy::StepAnswer& e : list)
+      if (e.present && !(e.rise_min_s < stored.rise_max_s && stored.rise_min_s < e.rise_max_s))
+        kept[n++] = e;
+    if (n == policy::kMaxAnswers) throw ConfigError(o.out_path, "answers", "no free slot");
+    kept[n] = stored;
+    list = kept;
+    policy::mirror_side_answers(table, cfg.pj);  // from the right: the new left one's mirror
     const StepOutcome out = problem.simulate(best);
-    std::cout << dir_name(cell.dir) << ": objective " << out.objective << ", " << out.fallen
+    std::cout << cell.slot.name() << ": objective " << out.objective << ", " << out.fallen
               << " of " << cell.pushes.size() << " fall, " << out.stance_at_end
               << " end in the stance, " << r.evaluations << " evaluations, " << wall_s << " s\n";
     print_outcome(cell, problem, a);
-    head << "#   " << dir_name(cell.dir) << " rise [" << cell.rise_min_s << ", " << cell.rise_max_s
-         << ") s: objective " << out.objective << " over";
+    head << "#   " << cell.slot.name() << " rise [" << cell.table_rise_min_s << ", "
+         << cell.table_rise_max_s << ") s (in the optimiser [" << cell.rise_min_s << ", "
+         << cell.rise_max_s << ")): objective " << out.objective << " over";
     for (const std::string& p : cell.push_text) head << " " << p;
     head << " (" << out.fallen << " fall, " << out.stance_at_end << " end in the stance)\n";
   }

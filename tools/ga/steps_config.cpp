@@ -1,5 +1,7 @@
 #include "tools/ga/steps_config.hpp"
 
+#include <cmath>
+
 #include "rt/config_error.hpp"
 #include "rt/yaml_fields.hpp"
 
@@ -81,19 +83,40 @@ StepsConfig load_steps_config(const std::string& path) {
   const yaml::Fields answers = root.list("answers", 1);
   for (std::size_t i = 0; i < answers.size(); ++i) {
     const yaml::Fields f = answers[i];
-    f.known({"direction", "rise_s", "pushes", "start"});
+    f.known({"group", "direction", "rise_s", "table_rise_s", "pushes", "start"});
     const std::vector<double> band = f.numbers("rise_s", 2, 0.0, 10.0);
     if (!(band[0] < band[1])) f.fail("rise_s", "must be [min, max) with min < max");
     StepCell cell;
     cell.rise_min_s = band[0], cell.rise_max_s = band[1];
-    cell.dir = f.choice("direction", {"front", "behind"}) == "front" ? policy::StepDir::kFront
-                                                                     : policy::StepDir::kBehind;
+    cell.table_rise_min_s = band[0], cell.table_rise_max_s = band[1];
+    if (f.has("table_rise_s")) {
+      const std::vector<double> tb = f.numbers("table_rise_s", 2, 0.0, 10.0);
+      if (!(tb[0] < tb[1])) f.fail("table_rise_s", "must be [min, max) with min < max");
+      cell.table_rise_min_s = tb[0], cell.table_rise_max_s = tb[1];
+    }
+    // The group's region: the pushes must be of it.
+    const std::string group =
+        f.has("group") ? f.choice("group", {"chest", "side_shoulder", "side_knee"}) : "chest";
+    cell.slot.side = group != "chest";
+    const int region = group == "chest" ? 1 : group == "side_shoulder" ? 9 : 10;
+    if (cell.slot.side) {
+      cell.slot.group =
+          group == "side_shoulder" ? policy::CoronalGroup::kShoulder : policy::CoronalGroup::kKnee;
+      cell.slot.from = f.choice("direction", {"from_left", "from_right"}) == "from_left"
+                           ? policy::CoronalSide::kFromLeft
+                           : policy::CoronalSide::kFromRight;
+    } else {
+      cell.slot.dir = f.choice("direction", {"front", "behind"}) == "front"
+                          ? policy::StepDir::kFront
+                          : policy::StepDir::kBehind;
+    }
     int same = 0;
     for (const StepCell& o : c.cells) {
-      if (o.dir != cell.dir) continue;
+      if (o.slot.name() != cell.slot.name()) continue;
       ++same;
-      if (cell.rise_min_s < o.rise_max_s && o.rise_min_s < cell.rise_max_s)
-        f.fail("rise_s", "overlaps another answer's band for the same direction");
+      if (cell.table_rise_min_s < o.table_rise_max_s && o.table_rise_min_s < cell.table_rise_max_s)
+        f.fail(f.has("table_rise_s") ? "table_rise_s" : "rise_s",
+               "overlaps another answer's band for the same direction");
     }
     if (same >= policy::kMaxAnswers) f.fail("direction", "too many answers for one direction");
     if (f.has("start")) {
@@ -113,7 +136,17 @@ StepsConfig load_steps_config(const std::string& path) {
       const std::string text = pushes[k].value<std::string>();
       try {
         sim::PushSpec p = sim::parse_push_spec(text);
-        if (p.region != 1) pushes[k].fail("", "answers are for chest pushes (R1)");
+        if (p.region != region)
+          pushes[k].fail("", "a " + group + " answer is for R" + std::to_string(region) +
+                                 " pushes");
+        if (cell.slot.side) {
+          // From the left: 90 degrees (0 front, 90 left, seen from above).
+          const double s_left = std::sin(p.from_deg * 3.14159265358979323846 / 180.0);
+          const bool left = cell.slot.from == policy::CoronalSide::kFromLeft;
+          if (!(left ? s_left > 0.5 : s_left < -0.5))
+            pushes[k].fail("", std::string("must come from the ") + (left ? "left" : "right") +
+                                   " (from=" + (left ? "left" : "right") + ")");
+        }
         sim::check_push_in_run(p, p.t_s + c.s.after_s);
         cell.pushes.push_back(p);
       } catch (const ConfigError& e) {

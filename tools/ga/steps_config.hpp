@@ -2,7 +2,8 @@
 // The configuration of `poise-ga steps` (tools/ga/steps.yaml is the shipped one): the simulated
 // robot, the estimator's gyro axes, the policy's limiter, the optimiser's settings, the decision
 // rule written into the table, the score, the joints with their bounds, and the answers to find,
-// each a direction, a band of rise times and the pushes that stand for it.
+// each a group (chest, side_shoulder, side_knee) and direction, a band of rise times and the
+// pushes that stand for it.
 
 #include <cstdint>
 #include <string>
@@ -19,11 +20,14 @@
 namespace poise::ga {
 
 struct StepCell {  // one answer to find
-  policy::StepDir dir = policy::StepDir::kFront;
+  policy::StepSlot slot;  // a chest direction, or a side group and side
   std::vector<std::string> push_text;
   std::vector<sim::PushSpec> pushes;
   std::vector<double> lunge_start;  // empty: standing
-  double rise_min_s = 0, rise_max_s = 1;
+  double rise_min_s = 0, rise_max_s = 1;  // the band in the optimiser's runs
+  // The band written into the table (table_rise_s; default rise_s): where the closed loop's rise
+  // times differ from the open-loop runs' (poise counters from the push's detection on).
+  double table_rise_min_s = 0, table_rise_max_s = 1;
 };
 
 struct StepsConfig {

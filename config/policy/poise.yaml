@@ -86,6 +86,9 @@ step:
                              # catch a fall (docs/policy.md, "Capture steps")
   capture: true              # the closed-form capture step for falls the step table (a top-level
                              # step_table: FILE, written by poise-ga steps) has no answer for
+  answer_high_mps2: 3.0      # an answer only if the torso's forward specific force, towards the
+                             # fall, is this high at the decision: chest pushes 4.7-13, hard shoves
+                             # on the legs at most 1.1 (they tip the torso as fast)
   recoverable_m: 0.03        # ξ this far beyond the soles before a step: the stance holds the rest
   push_horizon_s: 0.05
   margin_m: 0.02             # the stepping sole's centre lands this far beyond the capture point

@@ -67,7 +67,7 @@ poise::Estimate falling_estimate(int64_t cycle) {
     // The push's first cycle is the estimator's onset, and the torso accelerates the way it
     // turns (a push high on the body, push_height.hpp): what a step answer is decided on.
     e.push_onset = cycle % 4000 == 1501;
-    e.accel_fwd_mps2 = -2.0;
+    e.accel_fwd_mps2 = -6.0;  // a chest push's (StepSettings::answer_high_mps2)
     e.pitch_rate_radps = -1.5;
     e.tilt_pitch_rad = -1.5 * (t - 1.5);
     e.sagittal_Nm = 8.0;

@@ -98,6 +98,11 @@ struct StepSettings {
   // With step.enabled: the closed-form capture step (capture_step.hpp) for the falls the step
   // table (step_table.hpp, config `step_table`) has no answer for; false: only the answers.
   bool capture = true;
+  // A step-table answer is played only for a push whose torso's forward specific force change,
+  // towards the fall, is at least this at the pitch rate's crossing: a chest push moves the torso
+  // with it (4.7-13 m/s^2 for 8-26 N·m at R1), a shove low on the legs hardly at all (at most
+  // 1.1 m/s^2 for hard ones, 8-14 N·m at R4-R8), though it tips the torso as fast. Unit: [m/s^2]
+  double answer_high_mps2 = 3.0;
   double recoverable_m = 0.0;    // a capture point this far outside the soles is still held
   double push_horizon_s = 0.05;  // currents: the measured push torque is assumed to last this long
   double margin_m = 0.02;        // the stepping sole's centre lands this far beyond the capture point

@@ -114,9 +114,9 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
   }
 
   // A step-table answer (step_table.hpp): a push the currents detected (the estimator's onset),
-  // judged high by the push-height test started there, whose pitch rate reaches the table's
-  // trigger within trigger_window_s of the onset; the rise time to that crossing (from the last
-  // cycle below early_radps) picks the answer. Decided once a push. The crossing is watched in
+  // judged high by the push-height test started there and by the torso's acceleration, whose
+  // pitch rate reaches the table's trigger within trigger_window_s of the onset; the rise time to
+  // that crossing (from the last cycle below early_radps) picks the answer. Decided once a push. The crossing is watched in
   // every state: the damped law's own onset (its 1 N·m) often comes after it.
   const StepAnswer* answer_due = nullptr;
   if (have_steps_ && !step_busy) {
@@ -134,12 +134,19 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
       cross_rise_s_ = static_cast<double>(t_ns - below_ns_) * 1e-9;
     }
     const double window_s = steps_.trigger_window_s;
+    // A shove low on the legs tips the torso as fast as a chest push, and the height test's
+    // integral over its first 10 ms often reads it high; the torso's own acceleration tells
+    // them apart (StepSettings::answer_high_mps2).
+    const double accel_towards_fall = std::isfinite(est.accel_fwd_mps2)
+                                          ? est.accel_fwd_mps2 * est.sagittal_dir
+                                          : 0.0;
     if (onset_seen_ && !decided_ && crossed_ && !sig.unsafe && !sig.fallen &&
         (before == BalanceState::kStanding || before == BalanceState::kCountering ||
          before == BalanceState::kHolding) &&
         static_cast<double>(t_ns - onset_ns_) * 1e-9 <= window_s &&
         static_cast<double>(t_ns - cross_ns_) * 1e-9 <= window_s &&
-        answer_height_.verdict() == PushHeight::kHigh && rate * est.sagittal_dir > 0) {
+        answer_height_.verdict() == PushHeight::kHigh && rate * est.sagittal_dir > 0 &&
+        accel_towards_fall >= cfg_.step.answer_high_mps2) {
       decided_ = true;
       answer_due = steps_.answer(est.sagittal_dir, cross_rise_s_);
     }

@@ -179,8 +179,8 @@ PolicyConfig answer_cfg() {
 
 // 1 ms cycles: standing 1 s, then a push from the front detected at 1 s (the estimator's onset), the body
 // falling backwards at pitch_rate_radps from then on for 60 ms, accel_fwd_mps2 along (the same
-// sign as the rate: a high push), then still.
-Estimate chest_push(double t_s, double pitch_rate_radps, double accel_fwd_mps2 = -2.0) {
+// sign as the rate and a chest push's size: a high push), then still.
+Estimate chest_push(double t_s, double pitch_rate_radps, double accel_fwd_mps2 = -6.0) {
   Estimate e = test::quiet();
   const double dt = t_s - 1.0;
   if (dt >= 0 && dt < 0.06) {
@@ -200,7 +200,7 @@ struct Played {
   int64_t decided_ms = -1;
 };
 
-Played play(PoseController& ctl, double pitch_rate_radps, double accel_fwd_mps2 = -2.0,
+Played play(PoseController& ctl, double pitch_rate_radps, double accel_fwd_mps2 = -6.0,
             int cycles = 5000) {
   SensorFrame in{};
   PolicyOutput o{};
@@ -321,13 +321,24 @@ TEST(PolicyStep, no_answer_for_a_slow_fall_a_low_push_or_a_push_from_behind_with
     EXPECT_EQ(play(ctl, -0.6, +2.0).decided_ms, -1);  // judged low
   }
   {
+    // A shove on the legs: the torso tips as fast, the height test's integral reads it high (the
+    // acceleration has the rate's sign), but the torso hardly accelerates.
+    const double low_mps2 = -0.5 * answer_cfg().step.answer_high_mps2;
+    PoseController ctl(s.joints, s.table, answer_cfg(), false, &*s.robot, &t);
+    EXPECT_EQ(play(ctl, -0.6, low_mps2).decided_ms, -1);
+    PolicyConfig c = answer_cfg();
+    c.step.answer_high_mps2 = 0.25 * answer_cfg().step.answer_high_mps2;
+    PoseController played(s.joints, s.table, c, false, &*s.robot, &t);
+    EXPECT_EQ(play(played, -0.6, low_mps2).decided_ms, 1018);  // the same push, a lower bar
+  }
+  {
     PoseController ctl(s.joints, s.table, answer_cfg(), false, &*s.robot, &t);
     // Falling forwards (pushed from behind): the table has no answer.
     SensorFrame in{};
     PolicyOutput o{};
     bool stepped = false;
     for (int i = 0; i < 3000; ++i) {
-      Estimate e = chest_push(i * 0.001, 0.6, 2.0);
+      Estimate e = chest_push(i * 0.001, 0.6, 6.0);
       if (e.push_active) e.sagittal_dir = +1;
       ctl.step(e, in, i * kMs, o);
       stepped = stepped || o.state == BalanceState::kStepping;

@@ -15,6 +15,15 @@ current:
 baseline:
   learn_s: 0.5               # standing currents learned over the first half second
   track_tau_s: 20.0          # then followed slowly while nothing happens
+  relearn:                   # learned again once the robot stands somewhere new (docs/estimation.md,
+    enabled: true            # "A new stance"): only after the legs' command moved ...
+    after_move_rad: 0.1      # ... this far from the pose the baseline was learned in ...
+    at_pose_rad: 0.02        # ... and came back within this (a step and its return, a pose answer)
+    still_s: 0.3             # then still this long: rates below still_radps, no window open,
+    still_radps: 0.05        # the onset statistic below its thresholds ...
+    learn_s: 0.2             # ... the mean over this long
+    steady_Nm: 0.02          # refused if the window's halves differ by more on a channel (growing)
+    max_shift_Nm: 0.5        # or a channel's baseline would move further (a push leant on it)
 
 # The planes' joint sets (docs/method.md §5.2): the knees left out, as in thesis §13.2.
 planes:

@@ -45,4 +45,9 @@ void StandingBaseline::update(const std::array<double, kMaxCurrentChannels>& x, 
   }
 }
 
+void StandingBaseline::relearn(const std::array<double, kMaxCurrentChannels>& x) {
+  if (!learned_) return;
+  for (int c = 0; c < cfg_.n; ++c) mean_[c] = x[c];
+}
+
 }  // namespace poise::est

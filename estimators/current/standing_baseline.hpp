@@ -2,7 +2,9 @@
 // The standing currents (thesis §13.2: every increment is measured over them). Learned as the
 // mean of the first learn_s seconds of samples, then tracked by a slow exponential average, but
 // only in cycles the caller calls quiet (no push, no fall, no slip): a push must never teach the
-// baseline that it is normal. Saturated samples never enter it.
+// baseline that it is normal. Saturated samples never enter it. relearn() replaces the learned
+// values at once, when the caller has established that the robot stands somewhere new
+// (PushEstimator's re-learning, docs/estimation.md "A new stance").
 //
 // Copy and move: plain value type.
 
@@ -26,6 +28,9 @@ class StandingBaseline final {
   // skip_mask: values not to use this time (saturated channels).
   void update(const std::array<double, kMaxCurrentChannels>& x, int64_t t_ns, bool quiet,
               uint32_t skip_mask);
+  // RT-safe. The standing values are now x (the first n), and tracking goes on from them. Only
+  // once learned: the start-up window decides first.
+  void relearn(const std::array<double, kMaxCurrentChannels>& x);
   bool learned() const { return learned_; }
   const std::array<double, kMaxCurrentChannels>& mean() const { return mean_; }
   double mean(int c) const { return mean_[c]; }

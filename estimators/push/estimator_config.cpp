@@ -143,6 +143,24 @@ EstimatorConfig load_estimator_config(const std::string& path, bool require_trai
   cfg.baseline.n = cfg.current.n_channels;
   cfg.baseline.learn_s = bl.number("learn_s", 0.01, 60);
   cfg.baseline.track_tau_s = bl.number("track_tau_s", 0.1, 3600);
+  bl.known({"learn_s", "track_tau_s", "relearn"});
+  if (bl.has("relearn")) {
+    const Fields rl = bl.map("relearn");
+    rl.known({"enabled", "after_move_rad", "at_pose_rad", "still_s", "still_radps", "learn_s",
+              "steady_Nm", "max_shift_Nm"});
+    BaselineRelearnConfig& r = cfg.relearn;
+    r.enabled = rl.get<bool>("enabled", true);
+    r.after_move_rad = rl.number("after_move_rad", 1e-3, 3.2, r.after_move_rad);
+    r.at_pose_rad = rl.number("at_pose_rad", 1e-4, 1.0, r.at_pose_rad);
+    if (r.at_pose_rad >= r.after_move_rad)
+      rl.fail("at_pose_rad", "must be below baseline.relearn.after_move_rad (back at the pose "
+                             "must be nearer than moved away from it)");
+    r.still_s = rl.number("still_s", 0, 60, r.still_s);
+    r.still_radps = rl.number("still_radps", 1e-4, 10, r.still_radps);
+    r.learn_s = rl.number("learn_s", 0.01, 60, r.learn_s);
+    r.steady_Nm = rl.number("steady_Nm", 1e-4, 10, r.steady_Nm);
+    r.max_shift_Nm = rl.number("max_shift_Nm", 1e-3, 100, r.max_shift_Nm);
+  }
 
   const Fields pl = root.map("planes");
   cfg.sagittal_mask = plane_mask(pl, "sagittal", cfg);

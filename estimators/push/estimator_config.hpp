@@ -136,6 +136,27 @@ struct OwnMotionConfig {
   double max_torque_Nm = 3.43;
 };
 
+// Re-learning the standing baseline once the robot stands somewhere new (docs/estimation.md,
+// "A new stance"): a step, or a pose answer and its return, re-seats the feet and the servos'
+// gear play, and the standing currents learned at start-up no longer hold. Only after the
+// controller has moved the legs at least after_move_rad from the pose the baseline was learned in
+// and brought every one back within at_pose_rad of it; then, once the robot has stood still for
+// still_s (pitch and roll rate below still_radps, no classification window open, the onset
+// statistic below its thresholds), the baseline is the mean over the next learn_s, provided the
+// two halves of that window agree within steady_Nm on every channel (the currents steady: no slow
+// push growing) and no channel's baseline moves by more than max_shift_Nm (refused otherwise).
+// A lean or a slow push on a robot whose legs have not moved never opens the gate.
+struct BaselineRelearnConfig {
+  bool enabled = false;
+  double after_move_rad = 0.1;  // Unit: [rad]
+  double at_pose_rad = 0.02;    // Unit: [rad]
+  double still_s = 0.3;         // Unit: [s]
+  double still_radps = 0.05;    // Unit: [rad/s]
+  double learn_s = 0.2;         // Unit: [s]
+  double steady_Nm = 0.02;      // Unit: [N·m]
+  double max_shift_Nm = 0.5;    // Unit: [N·m]
+};
+
 struct EstimatorConfig {
   std::string file;        // this file, for messages
   std::string robot_yaml;  // resolved path
@@ -147,6 +168,7 @@ struct EstimatorConfig {
   double max_current_age_s = 0.05;
   double max_imu_age_s = 0.05;
   StandingBaselineConfig baseline{};
+  BaselineRelearnConfig relearn{};  // baseline.relearn
 
   // Planes (docs/method.md §5.2): which channels enter each plane's sum. Knees out of the sagittal
   // sum by default, as the thesis did (§13.2).

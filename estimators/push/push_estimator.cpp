@@ -335,6 +335,89 @@ void PushEstimator::update_baselines(int64_t t_ns, const Estimate& out) {
   base_r_.update(st_.torque.r_Nm, t_ns, quiet, skip);
 }
 
+void PushEstimator::restart_relearn_window() {
+  RelearnState& rs = st_.relearn;
+  rs.window_s = 0;
+  rs.n = {};
+  for (auto& half : rs.r_sum) half.fill(0.0);
+  rs.i_sum.fill(0.0);
+  rs.raw_sum.fill(0.0);
+}
+
+void PushEstimator::update_relearn(int64_t t_ns, const Estimate& out) {
+  // The standing baseline learned again once the robot stands somewhere new (docs/estimation.md,
+  // "A new stance"; BaselineRelearnConfig says the rule and why).
+  const BaselineRelearnConfig& rc = cfg_.relearn;
+  RelearnState& rs = st_.relearn;
+  const double dt_s = rs.last_t_ns > 0 ? static_cast<double>(t_ns - rs.last_t_ns) * 1e-9 : 0.0;
+  rs.last_t_ns = t_ns;
+  if (!rc.enabled || !base_r_.learned() || !st_.have_cmd) return;
+  const int n = cfg_.current.n_channels;
+  if (!rs.pose_set) {
+    rs.pose_rad = st_.cmd_rad;
+    rs.pose_set = true;
+  }
+  // How far the legs' command is from the pose the baseline was learned in.
+  double off_rad = 0;
+  for (int c = 0; c < n; ++c) {
+    if (c == cfg_.waist_channel) continue;
+    const int j = cfg_.channel_joint[c];
+    off_rad = std::max(off_rad, std::abs(st_.cmd_rad[j] - rs.pose_rad[j]));
+  }
+  if (off_rad > rc.after_move_rad) rs.moved = true;
+  const bool still = rs.moved && off_rad <= rc.at_pose_rad && st_.push.phase != Phase::kWindow &&
+                     !st_.fall.fallen && (out.flags & kImuFlags) == 0 &&
+                     st_.reading.saturated_mask == 0 &&
+                     std::hypot(st_.imu.pitch_rate, st_.imu.roll_rate) < rc.still_radps &&
+                     onset_statistic_below();
+  if (!still) {
+    rs.still_s = 0;
+    restart_relearn_window();
+    return;
+  }
+  rs.still_s += dt_s;
+  if (rs.still_s < rc.still_s) return;
+  const int half = rs.window_s < 0.5 * rc.learn_s ? 0 : 1;
+  const CurrentReading& reading = st_.reading;
+  for (int c = 0; c < n; ++c) {
+    rs.r_sum[half][c] += st_.torque.r_Nm[c];
+    rs.i_sum[c] += reading.i_A[c];
+    rs.raw_sum[c] += reading.raw_A[c];
+  }
+  ++rs.n[half];
+  rs.window_s += dt_s;
+  if (rs.window_s < rc.learn_s || rs.n[0] == 0 || rs.n[1] == 0) return;
+  // Steady: the two halves agree (a slow push grows between them). Bounded: no channel moves
+  // further than max_shift_Nm (what a re-seated stance does; more is a push leant on the robot).
+  std::array<double, kMaxCurrentChannels> r{}, i{}, raw{};
+  const double n_all = static_cast<double>(rs.n[0] + rs.n[1]);
+  bool ok = true;
+  double shift_Nm = 0;
+  for (int c = 0; c < n; ++c) {
+    const double m0 = rs.r_sum[0][c] / static_cast<double>(rs.n[0]);
+    const double m1 = rs.r_sum[1][c] / static_cast<double>(rs.n[1]);
+    r[c] = (rs.r_sum[0][c] + rs.r_sum[1][c]) / n_all;
+    i[c] = rs.i_sum[c] / n_all;
+    raw[c] = rs.raw_sum[c] / n_all;
+    shift_Nm = std::max(shift_Nm, std::abs(r[c] - base_r_.mean(c)));
+    ok = ok && std::abs(m1 - m0) <= rc.steady_Nm;
+  }
+  ok = ok && shift_Nm <= rc.max_shift_Nm;
+  restart_relearn_window();
+  if (!ok) {
+    ++rs.refused;
+    return;
+  }
+  base_r_.relearn(r);
+  base_i_.relearn(i);
+  base_raw_.relearn(raw);
+  st_.sums.floor_primed = false;  // the lead-lag's floor is over the old baseline
+  rs.shift_Nm = shift_Nm;
+  rs.moved = false;
+  rs.still_s = 0;
+  ++rs.done;
+}
+
 void PushEstimator::write_outputs(Estimate& out) const {
   const PushState& p = st_.push;
   if (base_r_.learned() && st_.imu.ref_learned)
@@ -386,6 +469,7 @@ void PushEstimator::step(const SensorFrame& in, const JointCommand& last_cmd, in
   if (fresh) {
     detect(t_ns, dt_s, out);
     update_baselines(t_ns, out);
+    update_relearn(t_ns, out);
   }
   write_outputs(out);
 }
@@ -453,6 +537,12 @@ void PushEstimator::update_sums(double dt_s, Estimate& out) {
   out.coronal_Nm = cor;
   out.sagittal_rate_Nmps = s.sag_rate;
   out.coronal_rate_Nmps = s.cor_rate;
+}
+
+bool PushEstimator::onset_statistic_below() const {
+  return cfg_.onset_detector == OnsetDetector::kRampFit
+             ? st_.ramp.pitch_Nm <= cfg_.onset_Nm && st_.ramp.roll_Nm <= cfg_.onset_roll_Nm
+             : st_.sums.total_Nm <= cfg_.onset_Nm;
 }
 
 bool PushEstimator::onset_seen(const Estimate& out) const {
@@ -546,11 +636,8 @@ void PushEstimator::detect(int64_t t_ns, double dt_s, Estimate& out) {
   // The rebound of the last kept push is over once the body has been still, and the onset
   // statistic below its threshold, for settled_s: after a push the currents keep moving (the
   // sway, the servos' play taking up load again) for about a second while the gyro is quiet.
-  const bool below = cfg_.onset_detector == OnsetDetector::kRampFit
-                         ? st_.ramp.pitch_Nm <= cfg_.onset_Nm && st_.ramp.roll_Nm <= cfg_.onset_roll_Nm
-                         : st_.sums.total_Nm <= cfg_.onset_Nm;
   const bool still =
-      below && std::hypot(st_.imu.pitch_rate, st_.imu.roll_rate) < cfg_.settled_radps;
+      onset_statistic_below() && std::hypot(st_.imu.pitch_rate, st_.imu.roll_rate) < cfg_.settled_radps;
   p.still_s = still ? p.still_s + dt_s : 0.0;
   if (p.still_s >= cfg_.settled_s ||
       static_cast<double>(t_ns - p.last_kept_onset_ns) * 1e-9 > cfg_.rebound_max_s)

@@ -77,6 +77,13 @@ class PushEstimator final : public EstimatorStage {
   // Unit: [N·m], [rad]
   double own_motion_effort_Nm(int channel) const { return st_.motion.effort_Nm[channel]; }
   double predicted_q_rad(int joint) const { return st_.motion.q_rad[joint]; }
+  // How often the standing baseline was learned again in a new stance (baseline.relearn), and
+  // how often a finished window was refused (the currents not steady, or a channel beyond
+  // max_shift_Nm).
+  int baseline_relearned() const { return st_.relearn.done; }
+  int baseline_relearn_refused() const { return st_.relearn.refused; }
+  // The largest move of any channel's baseline at the last relearning. Unit: [N·m]
+  double baseline_relearn_shift_Nm() const { return st_.relearn.shift_Nm; }
   const EstimatorConfig& config() const { return cfg_; }
   const model::RobotModel& robot_model() const { return *model_; }
 
@@ -152,6 +159,19 @@ class PushEstimator final : public EstimatorStage {
     int64_t last_kept_onset_ns = 0;
     Estimate held{};          // what persists between cycles: region, class, N·m, direction
   };
+  struct RelearnState {  // update_relearn: the standing baseline learned again in a new stance
+    bool pose_set = false;
+    std::array<double, kMaxJoints> pose_rad{};  // the command the baseline was learned in
+    bool moved = false;                         // the legs left that pose since
+    int64_t last_t_ns = 0;
+    double still_s = 0, window_s = 0;  // stood still this long; into the averaging window
+    // The window's sums: r per half (the steadiness test), the currents over all of it.
+    std::array<std::array<double, kMaxCurrentChannels>, 2> r_sum{};
+    std::array<int, 2> n{};
+    std::array<double, kMaxCurrentChannels> i_sum{}, raw_sum{};
+    int done = 0, refused = 0;
+    double shift_Nm = 0;  // the last relearning's largest move of a channel's baseline
+  };
   struct State {
     bool started = false;
     bool have_cmd = false;
@@ -165,6 +185,7 @@ class PushEstimator final : public EstimatorStage {
     SumState sums;
     PushState push;
     FallTest fall;  // update_fall
+    RelearnState relearn;
   };
 
   // One cycle's steps, in the order step() runs them.
@@ -177,11 +198,14 @@ class PushEstimator final : public EstimatorStage {
   void update_fall(double dt_s, Estimate& out);
   void detect(int64_t t_ns, double dt_s, Estimate& out);
   void update_baselines(int64_t t_ns, const Estimate& out);
+  void update_relearn(int64_t t_ns, const Estimate& out);
+  void restart_relearn_window();
   void write_outputs(Estimate& out) const;
   // detect()'s steps.
   void update_sums(double dt_s, Estimate& out);
   void update_ramp_fit();
   bool onset_seen(const Estimate& out) const;
+  bool onset_statistic_below() const;
   void start_push(int64_t t_ns, Estimate& out);
   void accumulate_window(int64_t t_ns, double dt_s);
   void classify();

@@ -146,6 +146,20 @@ TEST(EstimatorConfig, names_file_and_field_of_a_bad_value) {
                       "current.calibration[0].channel");
 }
 
+TEST(EstimatorConfig, reads_the_baseline_relearning_and_names_a_bad_value) {
+  const EstimatorConfig cfg = load_estimator_config(kYaml);
+  EXPECT_TRUE(cfg.relearn.enabled);
+  EXPECT_DOUBLE_EQ(cfg.relearn.after_move_rad, 0.1);
+  EXPECT_DOUBLE_EQ(cfg.relearn.max_shift_Nm, 0.5);
+  expect_config_error(variant("still_s: 0.3 ", "still_s: -1 "), "baseline.relearn.still_s");
+  expect_config_error(variant("at_pose_rad: 0.02 ", "at_pose_rad: 0.2 "),
+                      "baseline.relearn.at_pose_rad");
+  expect_config_error(variant("max_shift_Nm: 0.5 ", "max_shift_Nm: lots "),
+                      "baseline.relearn.max_shift_Nm");
+  expect_config_error(variant("steady_Nm: 0.02 ", "steady_Nm: 0.02\n    steady_s: 1 "),
+                      "baseline.relearn");
+}
+
 TEST(EstimatorConfig, refuses_a_lag_smoothing_longer_than_the_filter) {
   expect_config_error(variant("lag_smoothing_s: 0.008", "lag_smoothing_s: 0.2"),
                       "current.lag_smoothing_s");

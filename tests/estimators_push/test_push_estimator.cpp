@@ -516,6 +516,109 @@ TEST_F(PushEstimatorTest, the_window_records_how_far_the_controller_moved_the_le
   EXPECT_TRUE(seen);
 }
 
+// A new stance (baseline.relearn): the controller lifts the left leg (a step), puts it down and
+// brings it back, and the robot then stands still with standing currents the start-up baseline
+// does not know (the feet and the servos' play re-seated): 0.4 N·m more on every coronal
+// channel, 0.1 N·m on the sagittal ones.
+struct NewStance : PushEstimatorTest {
+  void step_and_return(int away_ms) {
+    const int knee = est.robot_model().joint_index("l_knee");
+    const int hip = est.robot_model().joint_index("l_hip_pitch");
+    const double q_knee = robot->q_[knee], q_hip = robot->q_[hip];
+    for (int k = 0; k < away_ms; ++k, t += kMs) {
+      const double lift = std::sin(M_PI * k / away_ms);
+      robot->q_[knee] = q_knee + 0.4 * lift;
+      robot->q_[hip] = q_hip - 0.2 * lift;
+      est.step(robot->frame(t), robot->command(), t, e);
+    }
+    robot->q_[knee] = q_knee;
+    robot->q_[hip] = q_hip;
+  }
+  void reseated(double coronal_Nm, double sagittal_Nm) {
+    for (const char* c : {"LAR", "RAR", "LLR", "RLR"}) robot->extra_Nm_[ch(c)] = coronal_Nm;
+    for (const char* c : {"LAL", "RAL", "LH", "RH"}) robot->extra_Nm_[ch(c)] = sagittal_Nm;
+  }
+};
+
+TEST_F(NewStance, a_step_and_its_return_relearn_the_standing_baseline) {
+  run(1000);
+  step_and_return(300);
+  reseated(0.4, 0.1);
+  run(300);  // still, but not yet for still_s + learn_s (0.5 s)
+  EXPECT_GT(e.coronal_Nm, 1.4);
+  EXPECT_EQ(est.baseline_relearned(), 0);
+  run(1700);
+  EXPECT_EQ(est.baseline_relearned(), 1);
+  EXPECT_LT(e.coronal_Nm, 0.1);
+  EXPECT_LT(e.sagittal_Nm, 0.1);
+  EXPECT_FALSE(e.push_active);
+  // Learned over the new stance: the same push reads as before.
+  const int j = est.robot_model().joint_index("r_ankle_pitch");
+  robot->extra_Nm_[ch("RAL")] = 0.1 + 0.8;
+  run(400);
+  EXPECT_NEAR(e.tau_ext_Nm[j], 0.8, 0.03);
+}
+
+TEST_F(NewStance, without_relearning_the_old_baseline_keeps_reading_a_push) {
+  cfg.relearn.enabled = false;
+  reinit();
+  run(1000);
+  step_and_return(300);
+  reseated(0.4, 0.1);
+  run(2000);
+  EXPECT_GT(e.coronal_Nm, 1.4);
+}
+
+TEST_F(NewStance, a_lean_on_a_robot_whose_legs_have_not_moved_is_never_learned) {
+  run(1000);
+  // Leant on slowly over a second, then held: the standing robot's legs never move.
+  for (int k = 0; k < 1000; ++k, t += kMs) {
+    reseated(0.4 * k / 1000.0, 0.0);
+    est.step(robot->frame(t), robot->command(), t, e);
+  }
+  run(5000);
+  EXPECT_EQ(est.baseline_relearned(), 0);
+  EXPECT_GT(e.coronal_Nm, 1.4);
+}
+
+TEST_F(NewStance, a_slow_push_after_a_return_is_not_learned) {
+  run(1000);
+  step_and_return(300);
+  // Growing at 0.25 N·m/s per coronal channel from the return on, to 1 N·m each: the window's
+  // halves (0.1 s apart) differ by 0.025 N·m (steady_Nm 0.02) while it grows, and beyond
+  // 0.5 N·m a channel would move further than max_shift_Nm.
+  for (int k = 0; k < 4000; ++k, t += kMs) {
+    reseated(0.25 * k / 1000.0, 0.0);
+    est.step(robot->frame(t), robot->command(), t, e);
+  }
+  run(3000);  // then held
+  EXPECT_EQ(est.baseline_relearned(), 0);
+  EXPECT_GT(est.baseline_relearn_refused(), 0);
+  EXPECT_GT(e.coronal_Nm, 3.5);
+}
+
+TEST_F(NewStance, still_away_from_the_pose_the_baseline_was_learned_in_is_not_a_new_stance) {
+  // A controller holding a countering pose (here the knee 0.2 rad bent) while something leans on
+  // the robot: the legs moved but did not come back, so nothing is learned.
+  run(1000);
+  const int knee = est.robot_model().joint_index("l_knee");
+  robot->q_[knee] += 0.2;
+  reseated(0.3, 0.0);
+  run(4000);
+  EXPECT_EQ(est.baseline_relearned(), 0);
+}
+
+TEST_F(NewStance, relearning_allocates_nothing) {
+  run(1000);
+  ASSERT_TRUE(rt::alloc_counting_active());
+  rt::AllocScope scope;
+  step_and_return(300);
+  reseated(0.4, 0.1);
+  run(2000);
+  EXPECT_EQ(scope.allocations(), 0u);
+  EXPECT_EQ(est.baseline_relearned(), 1);
+}
+
 // The robot moves itself: a fast squat and back, commanded, with the servos lagging the command
 // and drawing the torque that accelerates the links (the synthetic robot's servo()).
 struct OwnMotion : PushEstimatorTest {

@@ -126,10 +126,11 @@ int run(int argc, char** argv, const poise::MpiSession& mpi) {
     std::printf("soles moved 0.2 s after touchdown: left %.3f m, right %.3f m\n", moved_m[0],
                 moved_m[1]);
     std::printf("%s R%d %.2f N·m from %.0f°: %s, %d step(s), decision %.0f ms, touchdown %.0f ms "
-                "after the push's start, ends %s -> %s\n",
+                "after the push's start, ends %s, standing baseline relearned %d (refused %d, last move %.3f N·m) -> %s\n",
                 r.spec.controller.c_str(), r.spec.region, r.spec.magnitude_Nm, r.spec.from_deg,
                 r.fallen ? "fell" : "stood", r.steps, r.step_decision_ms, r.step_touchdown_ms,
-                r.returned_to_standing ? "standing" : "not standing", cfg.step_figure_dir.c_str());
+                r.returned_to_standing ? "standing" : "not standing", r.baseline_relearned,
+                r.baseline_relearn_refused, r.baseline_relearn_shift_Nm, cfg.step_figure_dir.c_str());
     return kExitOk;
   }
 

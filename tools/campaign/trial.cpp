@@ -382,6 +382,9 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
                              pout.state == BalanceState::kStanding && res.end_tilt_deg < 1.0 &&
                              !res.second_swing && res.stance_at_end;
   res.max_tilt_deg = robot.ground_truth().max_tilt_deg;
+  res.baseline_relearned = estimator.baseline_relearned();
+  res.baseline_relearn_refused = estimator.baseline_relearn_refused();
+  res.baseline_relearn_shift_Nm = estimator.baseline_relearn_shift_Nm();
   if (res.fallen && !spec.quiet && robot.ground_truth().fallen_t_s >= 0)
     res.fall_ms = (robot.ground_truth().fallen_t_s - spec.t_push_s) * 1e3;
   if (!robot.push_log().empty() && robot.push_log().front().applied)

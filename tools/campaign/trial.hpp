@@ -139,6 +139,10 @@ struct TrialResult {
   double feet_apart_error_m = 0;
   bool returned_to_standing =
       false;  // survived, state standing, tilt back within 1°, no second swing
+  // How often the estimator learned its standing baseline again in a new stance
+  // (baseline.relearn), and how often it refused a window.
+  int baseline_relearned = 0, baseline_relearn_refused = 0;
+  double baseline_relearn_shift_Nm = 0;  // the last relearning's largest channel move
   bool operator==(const TrialResult&) const = default;
 };
 

@@ -31,7 +31,9 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrialResult, spec, sim_fault, fault_where, fa
                                    first_swing_deg, second_swing_deg, end_tilt_deg, second_swing,
                                    final_state, steps, step_decision_ms, step_placed_ms,
                                    step_touchdown_ms, feet_down_at_end, stance_at_end,
-                                   feet_apart_error_m, returned_to_standing)
+                                   feet_apart_error_m, returned_to_standing,
+                                   baseline_relearned, baseline_relearn_refused,
+                                   baseline_relearn_shift_Nm)
 
 std::string encode_results(const std::vector<std::pair<std::size_t, TrialResult>>& results) {
   nlohmann::json j = nlohmann::json::array();

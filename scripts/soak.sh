@@ -4,7 +4,11 @@
 # poised or monitor on the machine is discovered by it or its monitors). A witness poise-monitor
 # stays subscribed the whole time and logs the loop's timing (overruns) to CSV; a second monitor
 # is killed (SIGKILL) and restarted every KILL_EVERY_S seconds (10 by default); poised's RSS and
-# open file descriptors are sampled every second. The soak's own processes (this script, the
+# open file descriptors are sampled every second. The kills come KILL_EVERY_S apart on average,
+# each interval drawn from 0.75..1.25 of it (the same draws every run; SOAK_KILL_SPREAD=0: exactly
+# KILL_EVERY_S): this machine's host does
+# something every 10 s that delays the loop (docs/faults.md, the soak), and kills exactly 10 s
+# apart would pile it into one second after every kill. The soak's own processes (this script, the
 # monitors) run off the CPU poised's RT thread is pinned to, as on a robot where that CPU is
 # isolated: on a non-preemptive kernel another process's exit or exec on that CPU delays the
 # loop's wake-up by up to its length in the kernel, which is not poised's doing.
@@ -24,7 +28,7 @@ out=${2:-build/soak}
 kill_every_s=${3:-10}
 mkdir -p "$out"
 exec python3 - "$minutes" "$out" "$kill_every_s" <<'PY'
-import bisect, csv, json, os, re, signal, subprocess, sys, time
+import bisect, csv, json, os, random, re, signal, subprocess, sys, time
 
 minutes, out, kill_every_s = float(sys.argv[1]), sys.argv[2], float(sys.argv[3])
 if not kill_every_s > 0:
@@ -33,6 +37,15 @@ duration_s = max(20.0, minutes * 60.0)
 warmup_s = 10.0
 # The seconds within one of a kill are "near" it; with kills under 5 s apart, nothing is away.
 churn = kill_every_s < 5.0
+# The intervals between kills: KILL_EVERY_S on average, each drawn from 0.75..1.25 of it, so that
+# nothing periodic outside poised (the host's work every 10 s on this machine) falls in the same
+# second after every kill; seeded, so that every run has the same schedule. SOAK_KILL_SPREAD
+# (0.25) sets the spread; 0 kills exactly KILL_EVERY_S apart.
+spread = float(os.environ.get("SOAK_KILL_SPREAD", "0.25"))
+if not 0 <= spread < 1:
+    sys.exit("soak: SOAK_KILL_SPREAD must be in [0, 1)")
+interval_rng = random.Random(1)
+next_interval = lambda: kill_every_s * interval_rng.uniform(1 - spread, 1 + spread)
 
 
 def bound_udp_ports():
@@ -172,10 +185,10 @@ try:
         rec = os.path.join(out, "soak.rec")
         if loop_started is None and os.path.exists(rec) and os.path.getsize(rec) > 4096:
             loop_started = mono()
-            next_kill = now + kill_every_s
+            next_kill = now + next_interval()
             victim = spawn([mon, *dds, "--plain", "--duration", f"{duration_s + 60:g}"], "victim")
         if next_kill is not None and now >= next_kill:
-            next_kill += kill_every_s
+            next_kill += next_interval()
             victim.send_signal(signal.SIGKILL)
             victim.wait()
             kills.append(mono())
@@ -266,12 +279,13 @@ near_kill_z = rank_sum_z(near_r, away_r)
 # The same test with the kills' times moved halfway to the next kill, where nothing happens: its
 # z is what the hypervisor's bursts alone give (near 0, a standard normal's spread) and shows the
 # test's own calibration on this run.
-mid = {k // 1_000_000_000 + 5 + d for k in kills for d in (-1, 0, 1)}
+mid = {(a + b) // 2_000_000_000 + d for a, b in zip(kills, kills[1:]) for d in (-1, 0, 1)}
 placebo_z = rank_sum_z([v for s, v in rate.items() if s in mid],
                        [v for s, v in rate.items() if s not in mid and s not in near])
 # The overrun rate in each whole second after the last kill (0: the kill's own second; the
 # victim is restarted at once, so its arrival falls in the seconds after), each ranked against
-# the other seconds: where in the kill-and-restart cycle any excess is. Reported, not checked.
+# the other seconds: where in the kill-and-restart cycle any excess is. Checked (each z at most
+# 3.09, as near a kill) once a run has 30 kills; a minute's six give each second no power.
 kill_s = sorted(k // 1_000_000_000 for k in kills)
 phase = {}
 for s in rate:
@@ -309,8 +323,12 @@ summary = {
     "overruns_near_kills_rank_z": near_kill_z,
     "overruns_halfway_rank_z": placebo_z,
     "overruns_by_second_after_kill": after_kill,
+    "kill_intervals_s": {"min": min(b - a for a, b in zip(kills, kills[1:])) * 1e-9,
+                         "max": max(b - a for a, b in zip(kills, kills[1:])) * 1e-9}
+                        if len(kills) > 1 else None,
     "dds_domain": domain,
     "kill_every_s": kill_every_s,
+    "kill_spread": spread,
     "rt_cpu": rt_cpu,
     "soak_cpus": soak_cpus,
     "heap_allocations_in_loop": report["heap_allocations_in_loop"],
@@ -329,6 +347,9 @@ checks = {
         near_kill_z <= 3.09,
     "witness saw the loop": len(rate) > duration_s / 2,
 }
+if len(kills) >= 30 and after_kill:
+    checks["overruns/s in each second after a kill no higher than the rest"] = \
+        max(v["rank_z"] for v in after_kill.values()) <= 3.09
 if churn:
     # Monitors started twice a second load the machine as no use does: the rings' and the
     # loop's figures stay in the summary, unchecked.

@@ -37,12 +37,19 @@ joints:
   r_ankle_pitch: [-0.9, 0.4]
   r_ankle_roll:  [-0.35, 0.35]
 # Pushes at the side of the shoulder (R9) and of the knee (R10), from the left (the sweep's
-# half-sine 0.1 s), from what the stance no longer holds (both hold 14 N·m open loop, fall at 16)
-# towards twice passive's (14 at R9, 15 at R10); one answer a band of rise times (step_table.hpp):
-# the faster the body tips, the larger the push. Pushes start 0.4 s in (the gyro's bias is learned
-# over the 0.3 s before). No `start`: the search starts from the standing pose.
+# half-sine 0.1 s), from what the stance no longer holds towards twice passive's (14 N·m at R9,
+# 15 at R10); one answer a band of rise times (step_table.hpp): the faster the body tips, the
+# larger the push. Pushes start 0.4 s in (the gyro's bias is learned over the 0.3 s before). No
+# `start`: the search starts from the standing pose. table_rise_s: the band the policy plays each
+# answer for, set from the closed loop one push size at a time on seed 1 (poise-campaign
+# --step-push, docs/policy.md "Step answers"): poise counters from the push's detection, which
+# tips the torso faster after a push at the knee than here (R10 from the left 16 / 20 / 24 N·m:
+# 25 / 18 / 11 ms open loop). The knee's answer stands at 18-24 N·m in the closed loop and falls
+# at 16-17, which the stance alone holds up to 16: its band plays it from 18 N·m on.
 answers:
-  - {group: side_shoulder, direction: from_left, rise_s: [0.0, 0.026],
-     pushes: ["R9:16Nm@0.4,from=left", "R9:20Nm@0.4,from=left", "R9:24Nm@0.4,from=left"]}
-  - {group: side_knee, direction: from_left, rise_s: [0.0, 0.026],
+  - {group: side_shoulder, direction: from_left, rise_s: [0.0, 0.026], table_rise_s: [0.0235, 0.028],
+     pushes: ["R9:16Nm@0.4,from=left", "R9:18Nm@0.4,from=left", "R9:20Nm@0.4,from=left"]}
+  - {group: side_shoulder, direction: from_left, rise_s: [0.0, 0.0225], table_rise_s: [0.0, 0.0235],
+     pushes: ["R9:20Nm@0.4,from=left", "R9:24Nm@0.4,from=left", "R9:28Nm@0.4,from=left"]}
+  - {group: side_knee, direction: from_left, rise_s: [0.0, 0.026], table_rise_s: [0.0, 0.0145],
      pushes: ["R10:16Nm@0.4,from=left", "R10:20Nm@0.4,from=left", "R10:24Nm@0.4,from=left"]}

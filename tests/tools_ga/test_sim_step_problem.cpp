@@ -1,7 +1,8 @@
 // poise-ga steps (tools/ga/sim_step_problem.hpp, steps_config.hpp): the shipped config loads, an
 // evaluation is deterministic, the policy's decision rule is the problem's (a push that tips the
-// body slower than the answer's band plays nothing), and what the optimiser writes is what the
-// policy's loader reads.
+// body slower than the answer's band plays nothing; closed loop, a shove on the shin that tips the
+// torso as fast plays nothing either, as in poise), the second swing is scored, and what the
+// optimiser writes is what the policy's loader reads.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -15,6 +16,8 @@ namespace poise::ga {
 namespace {
 
 const std::string kConfig = std::string(POISE_SOURCE_DIR) + "/tools/ga/steps.yaml";
+// Closed loop (the estimator trained, the sim settled 12 s), over many sizes.
+const std::string kClosed = std::string(POISE_SOURCE_DIR) + "/tools/ga/steps_sizes_closed.yaml";
 
 SimStepProblem problem(const StepsConfig& c, std::size_t cell, std::vector<sim::PushSpec> pushes) {
   StepProblemSettings s = c.s;
@@ -52,6 +55,13 @@ TEST(StepsConfig, a_bad_field_is_a_config_error) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("surprise"), std::string::npos) << e.what();
   }
+}
+
+std::size_t cell_of(const StepsConfig& c, policy::StepDir d) {
+  for (std::size_t i = 0; i < c.cells.size(); ++i)
+    if (c.cells[i].dir == d) return i;
+  ADD_FAILURE() << "no cell";
+  return 0;
 }
 
 TEST(SimStepProblem, is_deterministic_and_its_answer_is_what_the_policy_reads) {
@@ -94,6 +104,65 @@ TEST(SimStepProblem, a_push_too_gentle_for_the_band_plays_nothing) {
   EXPECT_FALSE(r.triggered);
   EXPECT_FALSE(r.fallen);
   EXPECT_TRUE(r.stance);
+}
+
+TEST(SimStepProblem, its_parameters_are_the_inverse_of_its_answer) {
+  const StepsConfig c = load_steps_config(kConfig);
+  const SimStepProblem p = problem(c, 0, {c.cells[0].pushes.front()});
+  const std::vector<double> x = p.initial_guess();
+  const std::vector<double> y = p.parameters(p.answer(x));
+  ASSERT_EQ(y.size(), x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(y[i], x[i], 1e-12) << i;
+}
+
+TEST(SimStepProblem, closed_loop_it_decides_as_poise_does_and_open_loop_on_the_gyro_alone) {
+  StepsConfig c = load_steps_config(kClosed);
+  ASSERT_TRUE(c.s.closed_loop);
+  const std::size_t behind = cell_of(c, policy::StepDir::kBehind);
+  // A hard shove on the right shin from the front: the torso tips forwards as fast as after a
+  // chest push from behind, but it hardly accelerates (StepSettings::answer_high_mps2).
+  sim::PushSpec shin = c.cells[behind].pushes.front();
+  shin.region = 5;
+  shin.has_from = true;
+  shin.from_deg = 0.0;
+  shin.value = 13.0;
+  const SimStepProblem closed = problem(c, behind, {shin});
+  const policy::StepAnswer a = closed.answer(closed.initial_guess());
+  EXPECT_FALSE(closed.run(a, shin).triggered);
+  // The band's own chest push is answered.
+  EXPECT_TRUE(closed.run(a, c.cells[behind].pushes.back()).triggered);
+  c.s.closed_loop = false;
+  const SimStepProblem open = problem(c, behind, {shin});
+  EXPECT_TRUE(open.run(a, shin).triggered);
+}
+
+TEST(SimStepProblem, a_second_swing_scores_worse_by_its_share_of_the_limit) {
+  StepsConfig c = load_steps_config(kClosed);
+  const std::size_t behind = cell_of(c, policy::StepDir::kBehind);
+  // 9 N·m from behind: the stance holds it, no step, and over the run's 3.5 s the body comes back
+  // past upright.
+  sim::PushSpec push = c.cells[behind].pushes.front();
+  push.value = 9.0;
+  StepProblemSettings s = c.s;
+  s.dir = policy::StepDir::kBehind;
+  s.swing_weight = 0.0;
+  const SimStepProblem p0(c.sim, {push}, c.joints, s, c.est, c.pj, c.policy, 1);
+  const policy::StepAnswer a = p0.answer(p0.initial_guess());
+  const SimStepProblem::One r0 = p0.run(a, push);
+  s.swing_weight = 0.3;
+  const SimStepProblem p1(c.sim, {push}, c.joints, s, c.est, c.pj, c.policy, 1);
+  const SimStepProblem::One r1 = p1.run(a, push);
+  ASSERT_FALSE(r0.fallen);
+  EXPECT_EQ(r0.second_swing_deg, r1.second_swing_deg);
+  EXPECT_GT(r0.first_swing_deg, 1.0);
+  EXPECT_GT(r0.second_swing_deg, 0.0);
+  const double limit = std::max(c.s.swing_min_deg, c.s.swing_fraction * r0.first_swing_deg);
+  EXPECT_NEAR(r1.objective - r0.objective, 0.3 * std::min(1.0, r0.second_swing_deg / limit),
+              1e-12);
+  EXPECT_EQ(r0.second_swing, r0.second_swing_deg > limit);
+  if (r0.second_swing) {
+    EXPECT_FALSE(r0.stance);
+  }
 }
 
 }  // namespace

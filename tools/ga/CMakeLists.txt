@@ -41,7 +41,7 @@ if(TARGET poise_sim)
     sim_step_problem.cpp steps_command.cpp steps_config.cpp)
   add_library(poise::ga_poses ALIAS poise_ga_poses)
   target_link_libraries(poise_ga_poses
-    PUBLIC poise_ga poise::sim poise::policy poise::model poise::est_push_config
+    PUBLIC poise_ga poise::sim poise::policy poise::model poise::est_push_config poise::est_push
     PRIVATE OpenGL::EGL OpenGL::OpenGL PNG::PNG mujoco::mujoco TBB::tbb
             nlohmann_json::nlohmann_json poise::yaml_fields poise::rt_tools poise::warnings)
 endif()

@@ -13,7 +13,9 @@
 #include "drivers/io/sensor_frame.hpp"
 #include "drivers/sim/sim_robot.hpp"
 #include "estimators/model/robot_model.hpp"
+#include "estimators/push/push_estimator.hpp"
 #include "policy/balance/joint_limiter.hpp"
+#include "policy/balance/pose_controller.hpp"
 
 namespace poise::ga {
 
@@ -28,6 +30,7 @@ SimStepProblem::SimStepProblem(sim::SimConfig config, std::vector<sim::PushSpec>
       pitch_axis_(est.pitch_axis),
       pitch_sign_(est.pitch_sign),
       R_IS_(est.R_IS),
+      est_(est),
       pj_(pj),
       limits_(policy.limits),
       threads_(std::max<std::size_t>(1, threads)) {
@@ -37,8 +40,15 @@ SimStepProblem::SimStepProblem(sim::SimConfig config, std::vector<sim::PushSpec>
     throw std::invalid_argument("SimStepProblem: no joints or no pushes");
   if (!(s_.after_s > s_.score.window_s))
     throw std::invalid_argument("SimStepProblem: need after_s > window_s");
-  const model::RobotModel robot = model::load_robot_model(config_.robot.file);
+  model_ = std::make_shared<const model::RobotModel>(model::load_robot_model(config_.robot.file));
+  const model::RobotModel& robot = *model_;
   for (int leg = 0; leg < 2; ++leg) foot_link_[leg] = robot.legs[leg].foot_link;
+  if (s_.closed_loop) {
+    auto setup = std::make_shared<policy::PolicySetup>(policy::load_policy_setup(policy.path));
+    setup->cfg.step.enabled = true;
+    setup->cfg.step.capture = false;
+    setup_ = std::move(setup);
+  }
   const auto n = static_cast<Eigen::Index>(joints_.size());
   lower_.resize(2 * n + 4);
   upper_.resize(2 * n + 4);
@@ -52,6 +62,7 @@ SimStepProblem::SimStepProblem(sim::SimConfig config, std::vector<sim::PushSpec>
 }
 
 std::vector<double> SimStepProblem::initial_guess() const {
+  if (!s_.x_start.empty()) return s_.x_start;
   std::vector<double> x;
   for (int pass = 0; pass < 2; ++pass)
     for (std::size_t i = 0; i < joints_.size(); ++i)
@@ -89,6 +100,23 @@ policy::StepAnswer SimStepProblem::answer(std::span<const double> x) const {
   return a;
 }
 
+std::vector<double> SimStepProblem::parameters(const policy::StepAnswer& a) const {
+  if (a.n_keys != 4) throw std::invalid_argument("SimStepProblem: an answer of 4 keys only");
+  std::vector<double> x;
+  const std::vector<double>& q0 = config_.robot.standing_q_rad;
+  for (const int key : {0, 2})
+    for (const PoseJoint& j : joints_)
+      x.push_back(std::clamp(q0[static_cast<std::size_t>(j.index)] +
+                                 a.keys[key].dq_rad[static_cast<std::size_t>(j.index)],
+                             j.lower_rad, j.upper_rad));
+  double t = 0;
+  for (int k = 0; k < 4; ++k) {
+    x.push_back(std::clamp(a.keys[k].t_s - t, s_.timing.lo_s[k], s_.timing.hi_s[k]));
+    t = a.keys[k].t_s;
+  }
+  return x;
+}
+
 SimStepProblem::One SimStepProblem::run(const policy::StepAnswer& a,
                                         const sim::PushSpec& push) const {
   return run_impl(nullptr, &a, push);
@@ -99,9 +127,53 @@ SimStepProblem::One SimStepProblem::run_table(const policy::StepTable& t,
   return run_impl(&t, nullptr, push);
 }
 
+// The base's swings after the push, as the campaign's trial measures them: the horizontal
+// components of the base's z axis in the world against their value before the push; the first
+// swing the largest excursion, the second the largest excursion against the first's direction.
+struct SwingTrack {
+  double pre_x = 0, pre_y = 0, peak_x = 0, peak_y = 0, peak = 0, opposite = 0, dev = 0;
+  void add(const mjData* d, bool before_push) {
+    const double* qr = d->qpos + 3;  // the free root joint's quaternion (w, x, y, z)
+    const double zx = 2 * (qr[1] * qr[3] + qr[0] * qr[2]),
+                 zy = 2 * (qr[2] * qr[3] - qr[0] * qr[1]);
+    if (before_push) {
+      pre_x = zx, pre_y = zy;
+      return;
+    }
+    const double dx = zx - pre_x, dy = zy - pre_y;
+    dev = std::hypot(dx, dy);
+    if (dev > peak) peak = dev, peak_x = dx, peak_y = dy;
+    if (peak > 0) opposite = std::max(opposite, -(dx * peak_x + dy * peak_y) / peak);
+  }
+};
+
+namespace {
+
+// Both feet on the floor (each foot body in contact with the world body).
+bool feet_down(const mjModel* mm, const mjData* d, const int foot[2]) {
+  unsigned on = 0;
+  for (int i = 0; i < d->ncon; ++i) {
+    const int b1 = mm->geom_bodyid[d->contact[i].geom1], b2 = mm->geom_bodyid[d->contact[i].geom2];
+    for (int leg = 0; leg < 2; ++leg)
+      if ((b1 == foot[leg] || b2 == foot[leg]) && (b1 == 0 || b2 == 0)) on |= 1u << leg;
+  }
+  return on == 3u;
+}
+
+}  // namespace
+
 SimStepProblem::One SimStepProblem::run_impl(const policy::StepTable* table,
                                              const policy::StepAnswer* fixed,
                                              const sim::PushSpec& push) const {
+  if (s_.closed_loop) {
+    if (table) return run_closed(*table, push);
+    policy::StepTable t;
+    t.trigger_radps = s_.trigger_radps;
+    t.early_radps = s_.early_radps;
+    t.trigger_window_s = s_.trigger_window_s;
+    t.chest[static_cast<int>(s_.dir)][0] = *fixed;
+    return run_closed(t, push);
+  }
   const policy::StepAnswer* a = nullptr;  // the answer being played
   // One robot a thread, reset to the settled standing robot for each run: the same robot as a
   // fresh one (SimRobot::reset), without building the model and settling again.
@@ -126,17 +198,6 @@ SimStepProblem::One SimStepProblem::run_impl(const policy::StepTable* table,
     const double* q = robot.data()->xpos + 3 * foot[1];
     return std::hypot(p[0] - q[0], p[1] - q[1]);
   };
-  auto feet_down = [&] {
-    unsigned on = 0;
-    const mjData* d = robot.data();
-    for (int i = 0; i < d->ncon; ++i) {
-      const int b1 = mm->geom_bodyid[d->contact[i].geom1],
-                b2 = mm->geom_bodyid[d->contact[i].geom2];
-      for (int leg = 0; leg < 2; ++leg)
-        if ((b1 == foot[leg] || b2 == foot[leg]) && (b1 == 0 || b2 == 0)) on |= 1u << leg;
-    }
-    return on == 3u;
-  };
 
   policy::JointLimiter limiter;
   limiter.init(pj_, limits_);
@@ -151,6 +212,7 @@ SimStepProblem::One SimStepProblem::run_impl(const policy::StepTable* table,
   JointCommand cmd;
   cmd.n_joints = static_cast<uint16_t>(robot.n_joints());
   One out;
+  SwingTrack swing;
   double apart0 = 0, bias = 0;
   int n_bias = 0;
   double t_decide = -1, t_below = 0;
@@ -171,6 +233,7 @@ SimStepProblem::One SimStepProblem::run_impl(const policy::StepTable* table,
     const bool fallen = robot.ground_truth().fallen;
     score.add(t_s, frame.imu.gyro_radps[0], frame.imu.gyro_radps[1], current_A, fallen);
     if (fallen) break;
+    swing.add(robot.data(), t_s < t_push);
     // The pitch rate as the estimator reads it (push_estimator.cpp): the link frame, the
     // configured axis and sign, the bias learned standing.
     double g = 0;
@@ -203,17 +266,101 @@ SimStepProblem::One SimStepProblem::run_impl(const policy::StepTable* table,
     for (int i = 0; i < pj_.nq; ++i) cmd.q_rad[static_cast<std::size_t>(i)] = limiter.command()[i];
     robot.write(t_ns, cmd);
   }
-  out.fallen = score.fallen();
   out.triggered = t_decide >= 0;
   out.decision_ms = t_decide >= 0 ? (t_decide - t_push) * 1e3 : -1;
+  finish(score, swing, feet_down(mm, robot.data(), foot), std::abs(apart() - apart0), out);
+  return out;
+}
+
+void SimStepProblem::finish(const PoseScore& score, const SwingTrack& swing, bool down,
+                            double apart_err_m, One& out) const {
+  constexpr double kDeg = 180.0 / M_PI;
+  out.fallen = score.fallen();
   out.objective = score.objective();
+  out.first_swing_deg = swing.peak * kDeg;
+  out.second_swing_deg = swing.opposite * kDeg;
+  out.end_tilt_deg = swing.dev * kDeg;
+  const double limit_deg = std::max(s_.swing_min_deg, s_.swing_fraction * out.first_swing_deg);
+  out.second_swing = out.second_swing_deg > limit_deg;
   if (!out.fallen) {
-    const bool down = feet_down();
-    const double err = std::abs(apart() - apart0);
-    out.stance = down && err < s_.end_apart_m;
-    const double e = 0.5 * (down ? 0.0 : 1.0) + 0.5 * std::min(1.0, err / (2.0 * s_.end_apart_m));
+    out.stance = down && apart_err_m < s_.end_apart_m && !out.second_swing;
+    const double e =
+        0.5 * (down ? 0.0 : 1.0) + 0.5 * std::min(1.0, apart_err_m / (2.0 * s_.end_apart_m));
     out.objective += s_.end_weight * e;
+    out.objective += s_.swing_weight * std::min(1.0, out.second_swing_deg / limit_deg);
   }
+}
+
+SimStepProblem::One SimStepProblem::run_closed(const policy::StepTable& table,
+                                               const sim::PushSpec& push) const {
+  thread_local std::unique_ptr<sim::SimRobot> cached;
+  thread_local std::uint64_t owner = 0;
+  if (!cached || owner != id_) {
+    cached = std::make_unique<sim::SimRobot>(config_);
+    owner = id_;
+  } else {
+    cached->reset(config_.seed);
+  }
+  sim::SimRobot& robot = *cached;
+  robot.schedule_push(push);
+  const double t_push = push.t_s;
+  const double t_end = t_push + s_.after_s;
+  PoseScore score(s_.score, t_push, t_end);
+  const mjModel* mm = robot.model();
+  const int foot[2] = {mj_name2id(mm, mjOBJ_BODY, foot_link_[0].c_str()),
+                       mj_name2id(mm, mjOBJ_BODY, foot_link_[1].c_str())};
+  auto apart = [&] {
+    const double* p = robot.data()->xpos + 3 * foot[0];
+    const double* q = robot.data()->xpos + 3 * foot[1];
+    return std::hypot(p[0] - q[0], p[1] - q[1]);
+  };
+  est::PushEstimator estimator;
+  estimator.init(est_, model_);
+  const policy::PolicySetup& ps = *setup_;
+  policy::PoseController ctl(ps.joints, ps.table, ps.cfg, false, nullptr, &table);
+  SensorFrame frame;
+  JointCommand cmd;
+  cmd.n_joints = static_cast<uint16_t>(robot.n_joints());
+  const std::vector<double>& q0 = robot.standing_q_rad();
+  for (int j = 0; j < cmd.n_joints; ++j) cmd.q_rad[static_cast<std::size_t>(j)] = q0[static_cast<std::size_t>(j)];
+  Estimate e;
+  PolicyOutput pout;
+  const std::vector<int>& sensed = config_.robot.channel_joint;
+  SwingTrack swing;
+  One out;
+  double apart0 = 0, t_decide = -1;
+  const auto push_ns = static_cast<int64_t>(std::llround(t_push * 1e9));
+  const auto cycles = static_cast<int64_t>(std::llround(t_end * 1e3));
+  for (int64_t k = 0; k <= cycles; ++k) {
+    const int64_t t_ns = k * 1'000'000;
+    const double t_s = static_cast<double>(t_ns) * 1e-9;
+    robot.read(t_ns, frame);
+    if (robot.fault().active) {
+      out.objective = 3.0;
+      out.fallen = true;
+      return out;
+    }
+    double current_A = 0.0;
+    for (const int j : sensed) current_A += robot.joint_supply_A(j);
+    const bool fallen = robot.ground_truth().fallen;
+    score.add(t_s, frame.imu.gyro_radps[0], frame.imu.gyro_radps[1], current_A, fallen);
+    if (fallen) break;
+    swing.add(robot.data(), t_ns < push_ns);
+    if (t_ns < push_ns) apart0 = apart();
+    estimator.step(frame, cmd, t_ns, e);
+    ctl.step(e, frame, t_ns, pout);
+    if (pout.transition && pout.reason == TransitionReason::kHardPush && t_decide < 0 &&
+        t_ns >= push_ns) {
+      t_decide = t_s;
+      out.rise_ms = -1;
+    }
+    cmd.t_ns = t_ns;
+    for (int i = 0; i < pout.n_joints; ++i) cmd.q_rad[static_cast<std::size_t>(i)] = pout.q_target_rad[i];
+    robot.write(t_ns, cmd);
+  }
+  out.triggered = t_decide >= 0;
+  out.decision_ms = t_decide >= 0 ? (t_decide - t_push) * 1e3 : -1;
+  finish(score, swing, feet_down(mm, robot.data(), foot), std::abs(apart() - apart0), out);
   return out;
 }
 
@@ -232,6 +379,7 @@ StepOutcome SimStepProblem::simulate(std::span<const double> x) const {
     o.triggered += one.triggered;
     o.stance_at_end += one.stance;
     o.decision_ms_max = std::max(o.decision_ms_max, one.decision_ms);
+    o.second_swings += one.second_swing;
   }
   return o;
 }

@@ -15,12 +15,15 @@
 // then four durations (reach the lunge, hold it, reach the recovering pose, reach standing).
 // Deterministic: every candidate meets the same robots (the sim config's seed) and pushes.
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "drivers/sim/push_spec.hpp"
 #include "drivers/sim/sim_config.hpp"
+#include "estimators/model/robot_model.hpp"
 #include "estimators/push/estimator_config.hpp"
+#include "policy/balance/make_controller.hpp"
 #include "policy/balance/policy_config.hpp"
 #include "policy/balance/policy_joints.hpp"
 #include "policy/balance/step_table.hpp"
@@ -29,6 +32,8 @@
 #include "tools/ga/sim_pose_problem.hpp"
 
 namespace poise::ga {
+
+struct SwingTrack;  // sim_step_problem.cpp
 
 struct StepTiming {
   double lo_s[4] = {0.03, 0.05, 0.1, 0.2};  // reach the lunge, hold, recover, stand: bounds
@@ -44,17 +49,33 @@ struct StepProblemSettings {
   double after_s = 3.5;  // the run ends this long after the push's start. Unit: [s]
   double end_weight = 0.8;
   double end_apart_m = 0.01;  // the campaign's stance test: soles' distance apart within 1 cm
+  // The swing back past upright: the largest tilt of the base against the first swing's
+  // direction, over the larger of swing_min_deg and swing_fraction of the first swing (the
+  // campaign's test for a second swing), scores up to swing_weight worse; a robot up with a
+  // second swing is not in the stance.
+  double swing_weight = 0.0;
+  double swing_fraction = 0.2;
+  double swing_min_deg = 1.0;
+  // Closed loop: the candidate is played by poise itself (the policy's PoseController with a
+  // table holding the candidate alone, its step on, its capture step off), driven by the push
+  // estimator on the simulated sensors, as in the campaign's trial: the countering pose and body
+  // feedback before the decision, the decision's own push-height tests and timing. Open loop
+  // (false): the robot stands still until the rule above decides on the simulated gyro.
+  bool closed_loop = false;
   PoseScoreConfig score;
   StepTiming timing;
   // The optimiser's first candidate's lunge (absolute angles of the joints, in order; empty: the
   // standing pose), e.g. a pose `poise-ga poses` found for one push size.
   std::vector<double> lunge_start;
+  // Or a whole first candidate (an answer found before, in x's form; empty: from lunge_start).
+  std::vector<double> x_start;
 };
 
 struct StepOutcome {
   double objective = 0.0;
   int fallen = 0, triggered = 0, stance_at_end = 0;  // of the pushes
   double decision_ms_max = 0.0;
+  int second_swings = 0;
 };
 
 class SimStepProblem final : public Problem {
@@ -75,6 +96,8 @@ class SimStepProblem final : public Problem {
 
   // The answer that x stands for, in the policy's form.
   policy::StepAnswer answer(std::span<const double> x) const;
+  // The x that stands for a four-key answer (the inverse of answer(), clamped to the bounds).
+  std::vector<double> parameters(const policy::StepAnswer& a) const;
   StepOutcome simulate(std::span<const double> x) const;
   // One push with answer a: objective, and whether fallen / triggered / in the stance at the end.
   struct One {
@@ -82,6 +105,9 @@ class SimStepProblem final : public Problem {
     bool fallen = false, triggered = false, stance = false;
     double decision_ms = -1;
     double rise_ms = -1;  // the rise time at the trigger (-1: never triggered)
+    double first_swing_deg = 0, second_swing_deg = 0;
+    double end_tilt_deg = 0;  // the base's tilt at the end against its tilt before the push
+    bool second_swing = false;
   };
   One run(const policy::StepAnswer& a, const sim::PushSpec& push) const;
   // The same with the answer the table picks for the push's rise time (the policy's choice).
@@ -90,6 +116,10 @@ class SimStepProblem final : public Problem {
  private:
   One run_impl(const policy::StepTable* t, const policy::StepAnswer* a,
                const sim::PushSpec& push) const;
+  One run_closed(const policy::StepTable& t, const sim::PushSpec& push) const;
+  // The score's end terms (stance, second swing) onto out.
+  void finish(const PoseScore& score, const SwingTrack& swing, bool feet_down, double apart_err_m,
+              One& out) const;
   sim::SimConfig config_;
   std::vector<sim::PushSpec> pushes_;
   std::vector<PoseJoint> joints_;
@@ -97,6 +127,9 @@ class SimStepProblem final : public Problem {
   int pitch_axis_ = 1;
   double pitch_sign_ = 1.0;
   std::array<double, 9> R_IS_{};
+  est::EstimatorConfig est_;
+  std::shared_ptr<const model::RobotModel> model_;
+  std::shared_ptr<const policy::PolicySetup> setup_;  // closed loop: the policy poise runs
   policy::PolicyJoints pj_;
   policy::LimitSettings limits_;
   std::string foot_link_[2];

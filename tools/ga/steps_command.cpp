@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -41,6 +42,15 @@ void write_atomically(const std::string& path, const std::string& text) {
   std::filesystem::rename(tmp, path);
 }
 
+std::string swing_text(const SimStepProblem::One& r) {
+  if (r.fallen) return "";
+  char t[128];
+  std::snprintf(t, sizeof t, ", swings %.1f then %.1f deg%s, ends tilted %.1f deg",
+                r.first_swing_deg, r.second_swing_deg, r.second_swing ? " (a second swing)" : "",
+                r.end_tilt_deg);
+  return t;
+}
+
 void print_outcome(const StepCell& cell, const SimStepProblem& p, const policy::StepAnswer& a) {
   for (std::size_t i = 0; i < cell.pushes.size(); ++i) {
     const SimStepProblem::One r = p.run(a, cell.pushes[i]);
@@ -48,7 +58,8 @@ void print_outcome(const StepCell& cell, const SimStepProblem& p, const policy::
               << (r.fallen ? " falls" : " stands") << (r.stance ? ", in the stance" : "")
               << (r.triggered ? ", decided at " + std::to_string(r.decision_ms) + " ms"
                               : ", no step")
-              << (r.rise_ms >= 0 ? ", rise " + std::to_string(r.rise_ms) + " ms" : "") << "\n";
+              << (r.rise_ms >= 0 ? ", rise " + std::to_string(r.rise_ms) + " ms" : "")
+              << swing_text(r) << "\n";
   }
 }
 
@@ -56,14 +67,16 @@ void print_outcome(const StepCell& cell, const SimStepProblem& p, const policy::
 
 std::string steps_usage() {
   return "  poise-ga steps --config STEPS.yaml --out TABLE.yaml [--evals N] [--seed S]\n"
-         "                 [--threads T] [--only front,behind]\n"
+         "                 [--threads T] [--only front,behind] [--start TABLE.yaml]\n"
          "  poise-ga steps --config STEPS.yaml --check TABLE.yaml [--threads T]\n"
-         "    the step table's answers (docs/ga.md, \"poise-ga steps\"); --check scores a table\n";
+         "    the step table's answers (docs/ga.md, \"poise-ga steps\"); --check scores a table;\n"
+         "    --start: each answer's first candidate is that table's answer for its direction\n";
 }
 
 StepsOptions parse_steps_options(const std::vector<std::string>& args) {
   const CliArgs a(
-      args, {.valued = {"--config", "--out", "--evals", "--seed", "--threads", "--only", "--check"},
+      args, {.valued = {"--config", "--out", "--evals", "--seed", "--threads", "--only", "--check",
+                             "--start"},
              .switches = {}});
   StepsOptions o;
   if (a.help()) {
@@ -72,6 +85,7 @@ StepsOptions parse_steps_options(const std::vector<std::string>& args) {
   }
   o.config_path = a.required("--config");
   o.check_path = a.str("--check", "");
+  o.start_path = a.str("--start", "");
   if (o.check_path.empty()) o.out_path = a.required("--out");
   if (a.has("--evals"))
     o.evals = static_cast<std::uint64_t>(a.integer("--evals", 0, 1, 1'000'000'000));
@@ -106,7 +120,8 @@ int run_steps(const StepsOptions& o) {
                   << (r.fallen ? " falls" : " stands") << (r.stance ? ", in the stance" : "")
                   << (r.triggered ? ", decided at " + std::to_string(r.decision_ms) + " ms"
                                   : ", no step")
-                  << (r.rise_ms >= 0 ? ", rise " + std::to_string(r.rise_ms) + " ms" : "") << "\n";
+                  << (r.rise_ms >= 0 ? ", rise " + std::to_string(r.rise_ms) + " ms" : "")
+              << swing_text(r) << "\n";
       }
     }
     return 0;
@@ -121,8 +136,23 @@ int run_steps(const StepsOptions& o) {
   std::ostringstream head;
   head.precision(4);
   head << "# Step answers found by poise-ga steps in the simulated robot (docs/ga.md), in the\n"
-       << "# policy's step table format (docs/policy.md, \"Step answers\"). config " << cfg.file
-       << ", CMA-ES, " << evals << " evaluations per answer, seed " << seed << ".\n";
+       << "# policy's step table format (docs/policy.md, \"Step answers\"), by CMA-ES; per answer:\n";
+  // The old header's line of each answer this run leaves as it was ("#   <direction> ..."), kept.
+  std::vector<std::string> kept;
+  if (std::filesystem::exists(o.out_path)) {
+    std::ifstream old(o.out_path);
+    for (std::string line; std::getline(old, line);) {
+      if (line.rfind("#   ", 0) != 0) continue;
+      const std::string dir = line.substr(4, line.find(' ', 4) - 4);
+      bool redone = false;
+      for (const StepCell& cell : cfg.cells)
+        redone = redone || (dir == dir_name(cell.dir) &&
+                            (o.only.empty() || std::find(o.only.begin(), o.only.end(), dir) !=
+                                                   o.only.end()));
+      if (!redone) kept.push_back(line);
+    }
+  }
+  for (const std::string& line : kept) head << line << "\n";
   for (std::size_t ci = 0; ci < cfg.cells.size(); ++ci) {
     const StepCell& cell = cfg.cells[ci];
     if (!o.only.empty() &&
@@ -133,6 +163,19 @@ int run_steps(const StepsOptions& o) {
     s.lunge_start = cell.lunge_start;
     s.rise_min_s = cell.rise_min_s;
     s.rise_max_s = cell.rise_max_s;
+    if (!o.start_path.empty()) {
+      const policy::StepTable from = policy::load_step_table(o.start_path, cfg.pj);
+      const policy::StepAnswer* a =
+          from.answer(cell.dir == policy::StepDir::kFront ? -1 : 1, cell.rise_min_s);
+      if (!a) a = &from.chest[static_cast<int>(cell.dir)][0];
+      if (!a->present)
+        throw ConfigError(o.start_path, "answers",
+                          std::string("no answer from ") + dir_name(cell.dir) + " to start from");
+      if (a->n_keys != 4)
+        throw ConfigError(o.start_path, "answers", "a start answer must have 4 keys");
+      SimStepProblem shape(cfg.sim, cell.pushes, cfg.joints, s, cfg.est, cfg.pj, cfg.policy, 1);
+      s.x_start = shape.parameters(*a);
+    }
     SimStepProblem problem(cfg.sim, cell.pushes, cfg.joints, s, cfg.est, cfg.pj, cfg.policy,
                            o.threads);
     ConvergenceTrace trace(evals);
@@ -159,7 +202,10 @@ int run_steps(const StepsOptions& o) {
     head << "#   " << dir_name(cell.dir) << " rise [" << cell.rise_min_s << ", " << cell.rise_max_s
          << ") s: objective " << out.objective << " over";
     for (const std::string& p : cell.push_text) head << " " << p;
-    head << " (" << out.fallen << " fall, " << out.stance_at_end << " end in the stance)\n";
+    head << " (" << out.fallen << " fall, " << out.stance_at_end << " end in the stance; "
+         << cfg.file << ", " << evals << " evaluations, seed " << seed
+         << (s.closed_loop ? ", closed loop" : "")
+         << ")\n";
   }
   const std::string text = policy::step_table_yaml(table, cfg.pj, head.str());
   const std::string check = o.out_path + ".check";

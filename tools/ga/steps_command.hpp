@@ -21,6 +21,9 @@ struct StepsOptions {
   std::vector<std::string> only;  // directions to optimise (front, behind); empty: all
   // Score a written table instead of optimising: each answer over its pushes (and --sizes).
   std::string check_path;
+  // Start each answer from this table's answer for the same direction (the one whose band
+  // holds the cell's band's lower end, else its first) instead of the config's `start` lunge.
+  std::string start_path;
 };
 
 std::string steps_usage();

@@ -24,6 +24,10 @@ StepsConfig load_steps_config(const std::string& path) {
               "after_s",
               "end_weight",
               "end_apart_m",
+              "swing_weight",
+              "swing_fraction",
+              "swing_min_deg",
+              "closed_loop",
               "score",
               "timing",
               "joints",
@@ -33,7 +37,9 @@ StepsConfig load_steps_config(const std::string& path) {
   c.sim = sim::load_sim_config(root.file_path("sim"));
   root.opt("settle_s", c.sim.settle_s);
   if (!(c.sim.settle_s >= 0.0)) root.fail("settle_s", "must be >= 0");
-  c.est = est::load_estimator_config(root.file_path("estimator"), false);
+  root.opt("closed_loop", c.s.closed_loop);
+  // Open loop only the gyro's axes and sign are read; closed loop the estimator runs, trained.
+  c.est = est::load_estimator_config(root.file_path("estimator"), c.s.closed_loop);
   c.policy = policy::load_policy_config(root.file_path("policy"));
   c.pj = policy::load_policy_joints(c.sim.robot.file);
   root.opt("evals", c.evals);
@@ -48,6 +54,11 @@ StepsConfig load_steps_config(const std::string& path) {
   c.s.after_s = root.positive("after_s", c.s.after_s);
   c.s.end_weight = root.number("end_weight", 0.0, 0.89, c.s.end_weight);
   c.s.end_apart_m = root.positive("end_apart_m", c.s.end_apart_m);
+  c.s.swing_weight = root.number("swing_weight", 0.0, 0.89, c.s.swing_weight);
+  if (c.s.end_weight + c.s.swing_weight > 0.89)
+    root.fail("swing_weight", "end_weight + swing_weight must stay below 0.9: a stand scores below any fall");
+  c.s.swing_fraction = root.number("swing_fraction", 0.0, 1.0, c.s.swing_fraction);
+  c.s.swing_min_deg = root.positive("swing_min_deg", c.s.swing_min_deg);
   const yaml::Fields s = root.at("score");
   s.known({"window_s", "gyro_limit_radps", "current_ref_A", "current_weight"});
   c.s.score.window_s = s.positive("window_s", c.s.score.window_s);

@@ -89,6 +89,9 @@ step:
   answer_high_mps2: 3.0      # an answer only if the torso's forward specific force, towards the
                              # fall, is this high at the decision: chest pushes 4.7-13, hard shoves
                              # on the legs at most 1.1 (they tip the torso as fast)
+  answer_side_pitch_share: 0.4  # a side answer only if the pitch rate is at most this share of the
+                             # roll rate at the decision: side pushes 0.25 at most, hard shoves on
+                             # one leg 0.5-1.8 (they roll the torso as fast)
   recoverable_m: 0.03        # ξ this far beyond the soles before a step: the stance holds the rest
   push_horizon_s: 0.05
   margin_m: 0.02             # the stepping sole's centre lands this far beyond the capture point

@@ -103,6 +103,11 @@ struct StepSettings {
   // with it (4.7-13 m/s^2 for 8-26 N·m at R1), a shove low on the legs hardly at all (at most
   // 1.1 m/s^2 for hard ones, 8-14 N·m at R4-R8), though it tips the torso as fast. Unit: [m/s^2]
   double answer_high_mps2 = 3.0;
+  // A side answer is played only for a push whose pitch rate is at most this share of its roll
+  // rate at the roll rate's crossing: a push at the side turns the torso sideways only (at most
+  // 0.25 at R9 and R10, 15-28 N·m, seed 1), a hard shove on one leg from the front or behind
+  // rolls it as fast and pitches it as fast too (0.5-1.8 at R4-R8, 8-14 N·m, seed 5).
+  double answer_side_pitch_share = 0.4;
   double recoverable_m = 0.0;    // a capture point this far outside the soles is still held
   double push_horizon_s = 0.05;  // currents: the measured push torque is assumed to last this long
   double margin_m = 0.02;        // the stepping sole's centre lands this far beyond the capture point

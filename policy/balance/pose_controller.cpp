@@ -181,9 +181,14 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
           static_cast<double>(t_ns - roll_cross_ns_) * 1e-9 <= window_s &&
           h != PushHeight::kUnknown && roll_left * est.coronal_dir > 0) {
         roll_decided_ = true;
+        // A shove on one leg from the front or behind rolls the torso as fast as a push at the
+        // side, and pitches it as fast too (StepSettings::answer_side_pitch_share).
+        const double pitch = std::isfinite(est.pitch_rate_radps) ? est.pitch_rate_radps : 0.0;
         const bool high = h == PushHeight::kHigh;
-        answer_due = steps_.side_answer(high ? CoronalGroup::kShoulder : CoronalGroup::kKnee,
-                                        StepTable::push_side(est.coronal_dir, high), roll_rise_s_);
+        if (std::abs(pitch) <= cfg_.step.answer_side_pitch_share * std::abs(roll_left))
+          answer_due = steps_.side_answer(high ? CoronalGroup::kShoulder : CoronalGroup::kKnee,
+                                          StepTable::push_side(est.coronal_dir, high),
+                                          roll_rise_s_);
       }
     }
     if (onset_seen_ && static_cast<double>(t_ns - onset_ns_) * 1e-9 > window_s)

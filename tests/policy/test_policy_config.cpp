@@ -58,6 +58,8 @@ TEST(PolicyConfig, unknown_fields_and_out_of_range_values_name_the_field) {
   EXPECT_NE(error_of("return: {approach_side: 0.5}\n").find("return.approach_side"),
             std::string::npos);
   EXPECT_NE(error_of("bogus: 1\n").find("bogus: unknown field"), std::string::npos);
+  EXPECT_NE(error_of("step: {answer_side_pitch_share: -0.1}\n").find("step.answer_side_pitch_share"),
+            std::string::npos);
   EXPECT_NE(error_of("thesis: {a: x}\n").find("thesis.a: not a number"), std::string::npos);
   EXPECT_EQ(error_of(""), "");
 }

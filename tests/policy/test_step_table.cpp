@@ -425,7 +425,7 @@ TEST(PolicyStep, a_hard_push_from_the_side_plays_the_side_answer_its_height_and_
   }
 }
 
-TEST(PolicyStep, no_side_answer_for_a_slow_side_fall_or_a_table_without_side_answers) {
+TEST(PolicyStep, no_side_answer_for_a_slow_side_fall_a_pitching_torso_or_a_table_without_them) {
   const auto& s = setup();
   const StepTable t = side_table();
   {
@@ -446,6 +446,33 @@ TEST(PolicyStep, no_side_answer_for_a_slow_side_fall_or_a_table_without_side_ans
       stepped = stepped || o.state == BalanceState::kStepping;
     }
     EXPECT_FALSE(stepped);
+  }
+  {
+    // A torso that pitches about as fast as it rolls (a hard shove on one leg from the front):
+    // no side answer, though the roll alone would play the shoulder's.
+    PoseController ctl(s.joints, s.table, answer_cfg(), false, &*s.robot, &t);
+    SensorFrame in{};
+    PolicyOutput o{};
+    bool stepped = false;
+    for (int i = 0; i < 3000; ++i) {
+      Estimate e = side_push(i * 0.001, +0.6, -3.0);
+      if (e.push_active) e.pitch_rate_radps = 0.5 * e.roll_rate_radps;  // above 0.4 of it
+      ctl.step(e, in, i * kMs, o);
+      stepped = stepped || o.state == BalanceState::kStepping;
+    }
+    EXPECT_FALSE(stepped);
+    // Below the share it does.
+    PolicyConfig c = answer_cfg();
+    c.step.answer_side_pitch_share = 0.6;
+    PoseController wide(s.joints, s.table, c, false, &*s.robot, &t);
+    stepped = false;
+    for (int i = 0; i < 3000; ++i) {
+      Estimate e = side_push(i * 0.001, +0.6, -3.0);
+      if (e.push_active) e.pitch_rate_radps = 0.5 * e.roll_rate_radps;
+      wide.step(e, in, i * kMs, o);
+      stepped = stepped || o.state == BalanceState::kStepping;
+    }
+    EXPECT_TRUE(stepped);
   }
   {
     // With only chest answers a side push plays nothing.

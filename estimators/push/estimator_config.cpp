@@ -302,6 +302,12 @@ EstimatorConfig load_estimator_config(const std::string& path, bool require_trai
           cfg.end_Nm = std::min(cfg.end_Nm, 0.5 * cfg.onset_Nm);
       }
       if (cfg.trained.onset_roll_Nm > 0) cfg.onset_roll_Nm = cfg.trained.onset_roll_Nm;
+      if (cfg.onset_detector == OnsetDetector::kRampFit) {
+        cfg.n_onset_directions = static_cast<int>(cfg.trained.onset_directions.size());
+        for (int k = 0; k < cfg.n_onset_directions; ++k)
+          cfg.onset_direction[static_cast<std::size_t>(k)] =
+              cfg.trained.onset_directions[static_cast<std::size_t>(k)];
+      }
       if (cfg.trained.imu_gyro_radps > 0) cfg.imu_gyro_radps = cfg.trained.imu_gyro_radps;
       if (cfg.trained.imu_accel_mps2 > 0) cfg.imu_accel_mps2 = cfg.trained.imu_accel_mps2;
     } else if (trained_kind && require_trained) {
@@ -339,6 +345,29 @@ TrainedParams load_trained_params(const std::string& path) {
       p.magnitude_by_controller.push_back(std::move(c));
     }
   }
+  if (root.has("onset_directions")) {
+    const Fields list = root.list("onset_directions");
+    if (list.size() > static_cast<std::size_t>(kMaxOnsetDirections))
+      list.fail("", "more than " + std::to_string(kMaxOnsetDirections) + " directions");
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const Fields e = list[k];
+      e.known({"region", "onset_Nm", "w"});
+      OnsetDirection d;
+      d.region = e.integer("region", 1, 10, 0);
+      d.onset_Nm = e.number("onset_Nm", 0, 100, 0);
+      const std::size_t nw = e.list("w").size();
+      if (nw == 0 || nw > static_cast<std::size_t>(kMaxCurrentChannels))
+        e.fail("w", "needs 1 to " + std::to_string(kMaxCurrentChannels) + " channel weights");
+      const std::vector<double> w = e.numbers("w", nw);
+      double norm2 = 0;
+      for (std::size_t c = 0; c < w.size(); ++c) {
+        d.w[c] = w[c];
+        norm2 += w[c] * w[c];
+      }
+      if (std::abs(norm2 - 1.0) > 1e-6) e.fail("w", "must be a unit vector");
+      p.onset_directions.push_back(d);
+    }
+  }
   if (root.has("tuned")) {
     const Fields t = root.at("tuned");
     p.onset_Nm = t.number("onset_Nm", 0, 100, 0);
@@ -373,6 +402,17 @@ void save_trained_params(const std::string& path, const TrainedParams& p,
       e << YAML::Key << "magnitude" << YAML::Value;
       emit_magnitude_rows(e, c.magnitude);
       e << YAML::EndMap;
+    }
+    e << YAML::EndSeq;
+  }
+  if (!p.onset_directions.empty()) {
+    e << YAML::Key << "onset_directions" << YAML::Value << YAML::BeginSeq;
+    for (const OnsetDirection& d : p.onset_directions) {
+      std::vector<double> w(d.w.begin(), d.w.end());
+      while (!w.empty() && w.back() == 0.0) w.pop_back();
+      e << YAML::BeginMap << YAML::Key << "region" << YAML::Value << d.region;
+      e << YAML::Key << "onset_Nm" << YAML::Value << d.onset_Nm;
+      e << YAML::Key << "w" << YAML::Value << YAML::Flow << w << YAML::EndMap;
     }
     e << YAML::EndSeq;
   }

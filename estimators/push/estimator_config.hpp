@@ -34,6 +34,21 @@ enum class ClassifierKind : uint8_t { kRules, kLda, kLogistic };
 enum class OnsetDetector : uint8_t { kLeadLag, kRampFit };
 inline constexpr int kMaxRampSamples = 128;  // window + reference, samples
 
+// kRampFit's directions (docs/estimation.md, "Onset directions"): besides the pitch and roll
+// norms, the fitted changes of all leg channels projected on each of a few unit directions,
+// |w · Δτ|, each against its own threshold. A direction is the principal one of a region's
+// training pushes at their onset (what the push changes first, with its signs: both hips
+// together for a chest push, the two knees against each other for a side shoulder push); one
+// direction's noise is one channel's, where a norm over n channels adds n channels' noise, so a
+// push along it crosses its threshold earlier. Learned by `poise-campaign --train` from a file
+// that has none; their thresholds are the same margin over their quiet-standing peaks.
+inline constexpr int kMaxOnsetDirections = 24;
+struct OnsetDirection {
+  int region = 0;                                // whose pushes it was learned from
+  std::array<double, kMaxCurrentChannels> w{};  // unit; 0 on the waist
+  double onset_Nm = 0;                           // 0: not tuned yet (measured, never fires)
+};
+
 // What a leg's sensed joint does (EstimatorConfig::leg_channel's second index): the model's one
 // leg-joint ordering (model::LegJoint, hip yaw to ankle roll), so the estimator's channel roles,
 // the model's Leg::q and the policy's leg slots cannot disagree.
@@ -109,6 +124,7 @@ struct TrainedParams {
   // alike); 0 = not tuned, the estimator YAML's values stand.
   double onset_Nm = 0, imu_gyro_radps = 0, imu_accel_mps2 = 0;
   double onset_roll_Nm = 0;    // kRampFit's roll-channel threshold
+  std::vector<OnsetDirection> onset_directions;  // kRampFit's directions, with their thresholds
   std::string method = "lda";  // how w and b were trained: "lda" or "logistic"
   int n_features = 0;
   std::vector<int> classes;                         // region numbers, 1..10
@@ -202,6 +218,9 @@ struct EstimatorConfig {
   int ramp_reference_samples = 20;      // the level before it
   double ramp_sample_period_s = 0.001;  // the board's sample period (the fitted shape's time axis)
   double onset_roll_Nm = 0.12;
+  // The trained file's onset directions (TrainedParams::onset_directions), for the loop.
+  int n_onset_directions = 0;
+  std::array<OnsetDirection, kMaxOnsetDirections> onset_direction{};
 
   OwnMotionConfig own_motion{};
 

@@ -83,6 +83,9 @@ void PushEstimator::update_ramp_fit() {
   rs.head = (rs.head + 1) % L;
   if (rs.n < L) ++rs.n;
   rs.pitch_Nm = rs.roll_Nm = 0;
+  rs.change_Nm.fill(0.0);
+  rs.direction_Nm.fill(0.0);
+  rs.direction_over = false;
   if (rs.n < L) return;
   double pitch2 = 0, roll2 = 0;
   for (int c = 0; c < n; ++c) {
@@ -96,10 +99,18 @@ void PushEstimator::update_ramp_fit() {
     for (int j = 0; j < N; ++j) proj += ramp_shape_.w[c][j] * ring[(rs.head + M + j) % L];
     const double di_A = (proj - ref * ramp_shape_.w_sum[c]) / ramp_shape_.w2[c];
     const double dtau_Nm = cfg_.current.cal[c].torque_constant_Nm_per_A * di_A;
+    rs.change_Nm[c] = dtau_Nm;
     ((ramp_shape_.roll_mask & (1u << c)) != 0 ? roll2 : pitch2) += dtau_Nm * dtau_Nm;
   }
   rs.pitch_Nm = std::sqrt(pitch2);
   rs.roll_Nm = std::sqrt(roll2);
+  for (int k = 0; k < cfg_.n_onset_directions; ++k) {
+    const OnsetDirection& d = cfg_.onset_direction[static_cast<std::size_t>(k)];
+    double proj = 0;
+    for (int c = 0; c < n; ++c) proj += d.w[c] * rs.change_Nm[c];
+    rs.direction_Nm[static_cast<std::size_t>(k)] = std::abs(proj);
+    if (d.onset_Nm > 0 && std::abs(proj) > d.onset_Nm) rs.direction_over = true;
+  }
 }
 
 void PushEstimator::check_inputs(const SensorFrame& in, int64_t t_ns, Estimate& out) {
@@ -541,7 +552,8 @@ void PushEstimator::update_sums(double dt_s, Estimate& out) {
 
 bool PushEstimator::onset_statistic_below() const {
   return cfg_.onset_detector == OnsetDetector::kRampFit
-             ? st_.ramp.pitch_Nm <= cfg_.onset_Nm && st_.ramp.roll_Nm <= cfg_.onset_roll_Nm
+             ? st_.ramp.pitch_Nm <= cfg_.onset_Nm && st_.ramp.roll_Nm <= cfg_.onset_roll_Nm &&
+                   !st_.ramp.direction_over
              : st_.sums.total_Nm <= cfg_.onset_Nm;
 }
 
@@ -550,7 +562,8 @@ bool PushEstimator::onset_seen(const Estimate& out) const {
                           (out.flags & kImuFlags) == 0;
   if (!can_detect) return false;
   if (cfg_.onset_detector == OnsetDetector::kRampFit)
-    return st_.ramp.pitch_Nm > cfg_.onset_Nm || st_.ramp.roll_Nm > cfg_.onset_roll_Nm;
+    return st_.ramp.pitch_Nm > cfg_.onset_Nm || st_.ramp.roll_Nm > cfg_.onset_roll_Nm ||
+           st_.ramp.direction_over;
   return st_.sums.total_Nm > cfg_.onset_Nm && st_.sums.total_rate > cfg_.onset_rate_Nmps;
 }
 

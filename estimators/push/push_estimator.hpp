@@ -72,6 +72,10 @@ class PushEstimator final : public EstimatorStage {
     return cfg_.onset_detector == OnsetDetector::kRampFit ? st_.ramp.pitch_Nm : st_.sums.total_Nm;
   }
   double detection_roll_Nm() const { return st_.ramp.roll_Nm; }
+  // kRampFit: each channel's fitted torque change, signed, and its projection on onset
+  // direction k (EstimatorConfig::onset_direction). Unit: [N·m]
+  const std::array<double, kMaxCurrentChannels>& ramp_change_Nm() const { return st_.ramp.change_Nm; }
+  double onset_direction_Nm(int k) const { return st_.ramp.direction_Nm[static_cast<std::size_t>(k)]; }
   // own_motion: per channel the predicted servo effort before any low-pass (what the servo's
   // current should carry for gravity and the commanded motion), and the predicted joint angle.
   // Unit: [N·m], [rad]
@@ -118,6 +122,9 @@ class PushEstimator final : public EstimatorStage {
     std::array<std::array<double, kMaxRampSamples>, kMaxCurrentChannels> ring_A{};
     int head = 0, n = 0;
     double pitch_Nm = 0, roll_Nm = 0;  // the fitted torque change's norm per channel group
+    std::array<double, kMaxCurrentChannels> change_Nm{};  // per channel, signed (0: not fitted)
+    std::array<double, kMaxOnsetDirections> direction_Nm{};  // |w_k · change| per direction
+    bool direction_over = false;  // some tuned direction above its threshold
   };
   struct MotionState {  // update_own_motion: the command as the servos track it
     bool primed = false, filters_primed = false;

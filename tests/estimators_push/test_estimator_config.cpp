@@ -146,6 +146,36 @@ TEST(EstimatorConfig, names_file_and_field_of_a_bad_value) {
                       "current.calibration[0].channel");
 }
 
+// The trained file's onset directions: read into the loop's fixed array; a weight vector that is
+// not unit length is refused, naming the entry.
+TEST(EstimatorConfig, reads_the_trained_onset_directions_and_refuses_one_not_of_unit_length) {
+  TrainedParams p = load_estimator_config(kYaml).trained;
+  OnsetDirection d;
+  d.region = 1;
+  d.w[3] = d.w[8] = M_SQRT1_2;
+  d.onset_Nm = 0.02;
+  p.onset_directions = {d};
+  const std::string trained = (variant_dir() / "directions_trained.yaml").string();
+  save_trained_params(trained, p, "one direction");
+  const std::string yaml =
+      variant("trained_file: tigerbot_trained\\.yaml", "trained_file: " + trained);
+  const EstimatorConfig cfg = load_estimator_config(yaml);
+  ASSERT_EQ(cfg.n_onset_directions, 1);
+  EXPECT_NEAR(cfg.onset_direction[0].w[8], M_SQRT1_2, 1e-9);
+  EXPECT_DOUBLE_EQ(cfg.onset_direction[0].onset_Nm, 0.02);
+  p.onset_directions[0].w[3] = 1.0;
+  save_trained_params(trained, p, "not unit");
+  try {
+    load_estimator_config(yaml);
+    ADD_FAILURE() << "no ConfigError for a direction that is not unit length";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.file(), trained);
+    EXPECT_EQ(e.field(), "onset_directions[0].w");
+  }
+  std::filesystem::remove(yaml);
+  std::filesystem::remove(trained);
+}
+
 TEST(EstimatorConfig, reads_the_baseline_relearning_and_names_a_bad_value) {
   const EstimatorConfig cfg = load_estimator_config(kYaml);
   EXPECT_TRUE(cfg.relearn.enabled);

@@ -242,6 +242,40 @@ TEST_F(PushEstimatorTest, ramp_fit_judges_the_roll_channels_against_their_own_th
   EXPECT_LT(est.detection_Nm(), 0.05);
 }
 
+// An onset direction (OnsetDirection): both hips together. A push that loads them so crosses
+// the direction's threshold before the pitch norm crosses its own; untuned (threshold 0) the
+// direction is measured and never fires.
+TEST_F(PushEstimatorTest, an_onset_direction_finds_a_push_along_it_before_the_norm_does) {
+  auto onset_of_a_hip_push = [&](int n_directions, double threshold_Nm) {
+    cfg.n_onset_directions = n_directions;
+    cfg.onset_direction[0] = {};
+    cfg.onset_direction[0].region = 1;
+    cfg.onset_direction[0].w[static_cast<std::size_t>(ch("LH"))] = M_SQRT1_2;
+    cfg.onset_direction[0].w[static_cast<std::size_t>(ch("RH"))] = M_SQRT1_2;
+    cfg.onset_direction[0].onset_Nm = threshold_Nm;
+    reinit();
+    t = 0;
+    run(1000);
+    double seen_Nm = 0;
+    for (int k = 0; k < 200; ++k, t += kMs) {
+      robot->extra_Nm_[ch("LH")] = robot->extra_Nm_[ch("RH")] = 0.6 * std::min(1.0, k / 100.0);
+      est.step(robot->frame(t), robot->command(), t, e);
+      if (n_directions > 0) seen_Nm = std::max(seen_Nm, est.onset_direction_Nm(0));
+      if (e.push_onset) return std::make_pair(k, seen_Nm);
+    }
+    return std::make_pair(-1, seen_Nm);
+  };
+  const auto [norm_only, unused] = onset_of_a_hip_push(0, 0.0);
+  const auto [untuned, measured_Nm] = onset_of_a_hip_push(1, 0.0);
+  const auto [along, seen_Nm] = onset_of_a_hip_push(1, 0.06);
+  ASSERT_GT(norm_only, 0);
+  EXPECT_EQ(untuned, norm_only);
+  EXPECT_GT(measured_Nm, 0.1);  // the direction's statistic, past the pitch threshold by then
+  EXPECT_GT(along, 0);
+  EXPECT_LT(along, norm_only);
+  EXPECT_GT(seen_Nm, 0.06);
+}
+
 TEST_F(PushEstimatorTest, lead_lag_detector_still_finds_the_chest_push) {
   cfg.onset_detector = OnsetDetector::kLeadLag;
   cfg.onset_samples = 3;

@@ -163,6 +163,28 @@ TEST(Campaign, the_same_seed_gives_the_same_trials_and_results) {
   EXPECT_TRUE(s["hold"]["region"]["rules"]["rows"].contains("R9"));
 }
 
+TEST(Campaign, latency_is_reported_as_the_ratio_of_the_p50s_and_push_by_push) {
+  // Three pushes both detectors found: current 10, 20, 30 ms against the IMU's 10, 10, 40 ms.
+  // The ratio of the p50s is 20 / 10 = 2; push by push the ratios are 1, 2, 0.75, median 1.
+  const TrialContext ctx = context();
+  CampaignConfig c = ctx.campaign;
+  std::vector<TrialResult> rs(3);
+  const double cur[3] = {10, 20, 30}, imu[3] = {10, 10, 40};
+  for (int k = 0; k < 3; ++k) {
+    TrialResult& r = rs[static_cast<std::size_t>(k)];
+    r.spec.index = k;
+    r.spec.controller = "hold";
+    r.spec.region = 1;
+    r.spec.magnitude_class = 1;
+    r.current.detected = r.imu.detected = true;
+    r.current.latency_ms = cur[k];
+    r.imu.latency_ms = imu[k];
+  }
+  const nlohmann::json s = summarize(c, rs);
+  EXPECT_DOUBLE_EQ(s["hold"]["detection"]["ratio_p50"].get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(s["hold"]["detection"]["paired_ratio_p50"].get<double>(), 1.0);
+}
+
 TEST(Campaign, push_points_are_drawn_within_each_regions_area_or_fixed_on_request) {
   const TrialContext ctx = context();
   CampaignConfig c = ctx.campaign;
@@ -314,6 +336,53 @@ TEST(Training, fits_a_magnitude_regression_per_controller_and_a_pooled_one) {
   // One controller in the trials: its regression is the pooled one, no own rows.
   const TrainingReport one = train_from_trials(cfg, trials("hold", 80), 5.0, kThresholdMargin);
   EXPECT_TRUE(one.params.magnitude_by_controller.empty());
+}
+
+// The ramp fit's onset directions: learned from a file that has none, per region the principal
+// direction of its pushes' onset changes (sign-free: pushes from either side share it); kept
+// from one that has them, with the margin over each one's quiet peak.
+TEST(Training, learns_each_regions_onset_direction_then_its_threshold) {
+  est::EstimatorConfig cfg = est::load_estimator_config(context().campaign.estimator_yaml);
+  cfg.training.logistic_iterations = 20;
+  cfg.trained.onset_directions.clear();
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  // Region 1: both hips (channels 3, 8) together, from the front or behind; region 9: the knees
+  // (2, 7) against each other.
+  std::vector<TrialResult> all;
+  for (int i = 0; i < 40; ++i) {
+    TrialResult r;
+    r.spec.controller = "hold";
+    r.spec.region = i % 2 == 0 ? 1 : 9;
+    r.classified = true;
+    r.features.assign(static_cast<std::size_t>(est::PushFeatures::size(11)), 0.5);
+    r.features[0] = r.spec.region;
+    r.onset_change.assign(11, 0.0);
+    const double side = i % 4 < 2 ? 1.0 : -1.0;
+    for (double& v : r.onset_change) v = noise(rng);
+    if (r.spec.region == 1) r.onset_change[3] += side, r.onset_change[8] += side;
+    else r.onset_change[2] += side, r.onset_change[7] -= side;
+    all.push_back(r);
+  }
+  const TrainingReport rep = train_from_trials(cfg, all, 5.0, kThresholdMargin);
+  ASSERT_EQ(rep.params.onset_directions.size(), 2u);
+  const est::OnsetDirection& chest = rep.params.onset_directions[0];
+  const est::OnsetDirection& side = rep.params.onset_directions[1];
+  EXPECT_EQ(chest.region, 1);
+  EXPECT_NEAR(chest.w[3], M_SQRT1_2, 0.03);
+  EXPECT_NEAR(chest.w[8], M_SQRT1_2, 0.03);
+  EXPECT_EQ(side.region, 9);
+  EXPECT_NEAR(std::abs(side.w[2] - side.w[7]), 2.0 * M_SQRT1_2, 0.05);
+  EXPECT_EQ(chest.onset_Nm, 0.0);  // learned, not yet tuned
+  // The next pass keeps them and sets each threshold over its quiet peak.
+  cfg.trained.onset_directions = rep.params.onset_directions;
+  for (TrialResult& r : all) r.quiet_peak_direction_Nm = {0.01, 0.02};
+  all[5].quiet_peak_direction_Nm = {0.03, 0.02};
+  const TrainingReport again = train_from_trials(cfg, all, 5.0, kThresholdMargin);
+  ASSERT_EQ(again.params.onset_directions.size(), 2u);
+  EXPECT_EQ(again.params.onset_directions[0].w, chest.w);
+  EXPECT_NEAR(again.params.onset_directions[0].onset_Nm, kThresholdMargin * 0.03, 1e-12);
+  EXPECT_NEAR(again.params.onset_directions[1].onset_Nm, kThresholdMargin * 0.02, 1e-12);
 }
 
 TEST(ImpulseSweep, svgs_show_each_controllers_trials_by_outcome_and_its_survival_step) {

@@ -256,7 +256,7 @@ json summarize(const CampaignConfig& cfg, const std::vector<TrialResult>& result
     }
 
     // Detection latency: each detector on what it detected, and both on the pushes both did.
-    std::vector<double> lat_cur, lat_imu, both_cur, both_imu, bound;
+    std::vector<double> lat_cur, lat_imu, both_cur, both_imu, both_ratio, bound;
     int det_cur = 0, det_imu = 0, dir_right = 0, dir_n = 0;
     for (const TrialResult* r : pushed) {
       if (r->current.detected) {
@@ -271,6 +271,7 @@ json summarize(const CampaignConfig& cfg, const std::vector<TrialResult>& result
       if (r->current.detected && r->imu.detected) {
         both_cur.push_back(r->current.latency_ms);
         both_imu.push_back(r->imu.latency_ms);
+        if (r->imu.latency_ms > 0) both_ratio.push_back(r->current.latency_ms / r->imu.latency_ms);
       }
       if (r->classified) {
         const bool coronal = r->spec.region == 9 || r->spec.region == 10;
@@ -292,6 +293,9 @@ json summarize(const CampaignConfig& cfg, const std::vector<TrialResult>& result
     const double p95i = both_imu.empty() ? 0 : percentile(both_imu, 95);
     det["ratio_p50"] = p50i > 0 ? percentile(both_cur, 50) / p50i : 0.0;
     det["ratio_p95"] = p95i > 0 ? percentile(both_cur, 95) / p95i : 0.0;
+    // Push by push: the median of each push's current / IMU latency (the ratio of the p50s
+    // above is the goal's measure; this one says how the two detectors compare on one push).
+    det["paired_ratio_p50"] = both_ratio.empty() ? 0.0 : percentile(both_ratio, 50);
     s["detection"] = det;
     s["direction_accuracy"] = dir_n ? static_cast<double>(dir_right) / dir_n : 0.0;
     const double minutes = quiet_s / 60.0;
@@ -328,7 +332,7 @@ std::string summary_text(const json& summary) {
         "  region accuracy: rules %.3f (without R2/R3 %.3f), trained %.3f (without R2/R3 %.3f)\n"
         "  magnitude class accuracy %.3f; magnitude RMS relative error %.3f (n=%d, <= %.1f N·m)\n"
         "  detection: current %d p50 %.1f p95 %.1f ms; imu %d p50 %.1f p95 %.1f ms; "
-        "ratio (both detected) p50 %.2f p95 %.2f\n"
+        "ratio (both detected) p50 %.2f p95 %.2f, push by push p50 %.2f\n"
         "  bound: a supply current 1 count off p50 %.1f p95 %.1f ms\n"
         "  direction accuracy %.3f; false alarms in %.2f min: current %d, imu %d\n"
         "  after the detected push (%.1f s): %d more onsets, %d kept as pushes (%.3f a trial)\n"
@@ -348,6 +352,7 @@ std::string summary_text(const json& summary) {
         s["detection"]["imu"]["detected"].get<int>(), s["detection"]["imu"]["p50_ms"].get<double>(),
         s["detection"]["imu"]["p95_ms"].get<double>(), s["detection"]["ratio_p50"].get<double>(),
         s["detection"]["ratio_p95"].get<double>(),
+        s["detection"]["paired_ratio_p50"].get<double>(),
         s["detection"]["supply_one_count"]["p50_ms"].get<double>(),
         s["detection"]["supply_one_count"]["p95_ms"].get<double>(),
         s["direction_accuracy"].get<double>(), s["false_alarms"]["quiet_minutes"].get<double>(),

@@ -60,6 +60,48 @@ bool fit_magnitude_row(const std::vector<MagnitudeRow>& rk, double ridge,
   return true;
 }
 
+// kRampFit's onset directions (estimator_config.hpp, OnsetDirection): per region, the principal
+// directions of its pushes' unit onset changes (the eigenvectors of Σ v vᵀ: the sign of a push
+// from the other side does not matter, |w · Δτ| is judged), the first and, where the pushes
+// spread over a second one of at least a third its weight, the second. Sign: the largest weight
+// positive.
+std::vector<est::OnsetDirection> learn_onset_directions(const std::vector<TrialResult>& results,
+                                                        int n_channels) {
+  constexpr int kMinPushes = 5;
+  constexpr double kSecondShare = 1.0 / 3.0;
+  std::vector<est::OnsetDirection> out;
+  const Eigen::Index n = n_channels;
+  for (int region = 1; region <= 10; ++region) {
+    Eigen::MatrixXd S = Eigen::MatrixXd::Zero(n, n);
+    int count = 0;
+    for (const TrialResult& r : results) {
+      if (r.spec.quiet || r.spec.region != region || r.sim_fault ||
+          r.onset_change.size() != static_cast<std::size_t>(n_channels))
+        continue;
+      const Eigen::Map<const Eigen::VectorXd> v(r.onset_change.data(), n);
+      S += v * v.transpose();
+      ++count;
+    }
+    if (count < kMinPushes) continue;
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(S);  // ascending eigenvalues
+    const Eigen::VectorXd& lambda = eig.eigenvalues();
+    for (int k = 0; k < 2; ++k) {
+      const Eigen::Index i = n - 1 - k;
+      if (k == 1 && lambda(i) < kSecondShare * lambda(n - 1)) break;
+      Eigen::VectorXd u = eig.eigenvectors().col(i);
+      Eigen::Index big = 0;
+      u.cwiseAbs().maxCoeff(&big);
+      if (u(big) < 0) u = -u;
+      u.normalize();
+      est::OnsetDirection d;
+      d.region = region;
+      for (Eigen::Index c = 0; c < n; ++c) d.w[static_cast<std::size_t>(c)] = u(c);
+      if (out.size() < static_cast<std::size_t>(est::kMaxOnsetDirections)) out.push_back(d);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 TrainingReport train_from_trials(const est::EstimatorConfig& cfg,
@@ -122,6 +164,26 @@ TrainingReport train_from_trials(const est::EstimatorConfig& cfg,
   // The ramp fit's roll channels have their own statistic and the same margin over it.
   if (cfg.onset_detector == est::OnsetDetector::kRampFit)
     rep.params.onset_roll_Nm = margin * rep.quiet_peak_current_roll_Nm;
+  // The onset directions: learned from a file that has none (untuned: they are measured, not
+  // judged, until the next --train sets their thresholds); kept from one that has them, with
+  // the margin over each one's quiet peak in these trials, where the trials measured them.
+  if (cfg.onset_detector == est::OnsetDetector::kRampFit) {
+    rep.params.onset_directions = cfg.trained.onset_directions;
+    if (rep.params.onset_directions.empty()) {
+      rep.params.onset_directions = learn_onset_directions(results, cfg.current.n_channels);
+    } else {
+      const std::size_t nd = rep.params.onset_directions.size();
+      std::vector<double> peak(nd, 0.0);
+      bool measured = false;
+      for (const TrialResult& r : results) {
+        if (r.quiet_peak_direction_Nm.size() != nd) continue;
+        measured = true;
+        for (std::size_t k = 0; k < nd; ++k) peak[k] = std::max(peak[k], r.quiet_peak_direction_Nm[k]);
+      }
+      if (measured)
+        for (std::size_t k = 0; k < nd; ++k) rep.params.onset_directions[k].onset_Nm = margin * peak[k];
+    }
+  }
   // The IMU statistic is in units of the thresholds it ran with: scale both alike.
   rep.params.imu_gyro_radps = margin * rep.quiet_peak_imu_ratio * cfg.imu_gyro_radps;
   rep.params.imu_accel_mps2 = margin * rep.quiet_peak_imu_ratio * cfg.imu_accel_mps2;

@@ -303,6 +303,22 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
         res.quiet_peak_current_Nm = estimator.detection_Nm();
       res.quiet_peak_current_roll_Nm =
           std::max(res.quiet_peak_current_roll_Nm, estimator.detection_roll_Nm());
+      res.quiet_peak_direction_Nm.resize(static_cast<std::size_t>(ctx.est.n_onset_directions), 0.0);
+      for (int d = 0; d < ctx.est.n_onset_directions; ++d)
+        res.quiet_peak_direction_Nm[static_cast<std::size_t>(d)] =
+            std::max(res.quiet_peak_direction_Nm[static_cast<std::size_t>(d)],
+                     estimator.onset_direction_Nm(d));
+    }
+    if (!before_push && res.onset_change.empty() &&
+        ctx.est.onset_detector == est::OnsetDetector::kRampFit &&
+        (estimator.detection_Nm() > ctx.est.onset_Nm ||
+         estimator.detection_roll_Nm() > ctx.est.onset_roll_Nm)) {
+      const auto& ch = estimator.ramp_change_Nm();
+      double norm2 = 0;
+      for (int c = 0; c < nch; ++c) norm2 += ch[c] * ch[c];
+      res.onset_change.assign(static_cast<std::size_t>(nch), 0.0);
+      for (int c = 0; c < nch; ++c)
+        res.onset_change[static_cast<std::size_t>(c)] = norm2 > 0 ? ch[c] / std::sqrt(norm2) : 0.0;
     }
 
     if (spec.record) {

@@ -114,6 +114,10 @@ struct TrialResult {
   double quiet_peak_imu = 0;         // the IMU statistic's quiet peak, in units of its threshold
   double quiet_peak_current_Nm = 0;  // the current statistic's quiet peak
   double quiet_peak_current_roll_Nm = 0;  // kRampFit's roll statistic's quiet peak
+  // kRampFit's onset directions: each one's quiet peak; and the channels' fitted changes when
+  // the pitch or roll norm first crossed its threshold after the push began (what --train
+  // learns the directions from), unit length. [N·m]
+  std::vector<double> quiet_peak_direction_Nm, onset_change;
   // SensorHealth on the same (healthy) frames, after the estimator's learning time: any verdict
   // is a false one. The cycles with one, their bits, and the noise tests' peaks as a fraction of
   // their bounds (1: a verdict).

@@ -89,6 +89,8 @@ step:
   answer_high_mps2: 3.0      # an answer only if the torso's forward specific force, towards the
                              # fall, is this high at the decision: chest pushes 4.7-13, hard shoves
                              # on the legs at most 1.1 (they tip the torso as fast)
+  quiet_after_s: 0.8         # standing again after a step, pushes count only this long after:
+                             # the estimator learns its baseline again in the new stance first
   recoverable_m: 0.03        # ξ this far beyond the soles before a step: the stance holds the rest
   push_horizon_s: 0.05
   margin_m: 0.02             # the stepping sole's centre lands this far beyond the capture point

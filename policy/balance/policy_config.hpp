@@ -103,6 +103,10 @@ struct StepSettings {
   // with it (4.7-13 m/s^2 for 8-26 N·m at R1), a shove low on the legs hardly at all (at most
   // 1.1 m/s^2 for hard ones, 8-14 N·m at R4-R8), though it tips the torso as fast. Unit: [m/s^2]
   double answer_high_mps2 = 3.0;
+  // After a step (an answer or a capture step), standing again: the currents' pushes count again
+  // only this long after (the estimator learns its standing baseline again in the new stance over
+  // 0.5 s of stillness; before that a push is the old stance's baseline). Unit: [s]
+  double quiet_after_s = 0.8;
   double recoverable_m = 0.0;    // a capture point this far outside the soles is still held
   double push_horizon_s = 0.05;  // currents: the measured push torque is assumed to last this long
   double margin_m = 0.02;        // the stepping sole's centre lands this far beyond the capture point

@@ -211,11 +211,17 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
     after_step_ = false;
   }
   // After a step the estimator's tilt can stay beyond its fall bound for a while (the lunge's
-  // motion); its fall flag counts again once it clears, or step_grace_s after standing.
+  // motion); its fall flag counts again once it clears, or step_grace_s after standing. And the
+  // currents are read against a standing baseline learned where the robot stood before: until
+  // the estimator has learned it again in the new stance (still and steady for half a second),
+  // what the law would read as a push is that stale baseline, and countering it would move the
+  // legs and keep the estimator from learning. So pushes count again only step.quiet_after_s
+  // after standing.
   if (state == BalanceState::kStanding && after_step_) {
     if (out.transition) grace_from_ns_ = t_ns;
-    if ((est.flags & kEstFallen) == 0 ||
-        static_cast<double>(t_ns - grace_from_ns_) * 1e-9 > kStepGrace_s)
+    const double since_s = static_cast<double>(t_ns - grace_from_ns_) * 1e-9;
+    if (since_s >= cfg_.step.quiet_after_s &&
+        ((est.flags & kEstFallen) == 0 || since_s > kStepGrace_s))
       after_step_ = false;
   }
   const bool playing = answer_ != nullptr;

@@ -70,7 +70,6 @@ std::size_t cell_of(const StepsConfig& c, policy::StepDir d) {
 
 TEST(SimStepProblem, is_deterministic_and_its_answer_is_what_the_policy_reads) {
   StepsConfig c = load_steps_config(kConfig);
-  c.sim.settle_s = 0.5;
   const SimStepProblem p = problem(c, 0, {c.cells[0].pushes.front()});
   const std::vector<double> x = p.initial_guess();
   ASSERT_EQ(x.size(), p.dimension());

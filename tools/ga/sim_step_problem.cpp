@@ -297,9 +297,11 @@ void SimStepProblem::finish(const PoseScore& score, const SwingTrack& swing, boo
   const double limit_deg = std::max(s_.swing_min_deg, s_.swing_fraction * out.first_swing_deg);
   out.second_swing = out.second_swing_deg > limit_deg;
   if (!out.fallen) {
-    out.stance = down && apart_err_m < s_.end_apart_m && !out.second_swing;
-    const double e =
-        0.5 * (down ? 0.0 : 1.0) + 0.5 * std::min(1.0, apart_err_m / (2.0 * s_.end_apart_m));
+    out.stance = down && apart_err_m < s_.end_apart_m && !out.second_swing &&
+                 out.end_tilt_deg < s_.end_tilt_deg;
+    const double e = (down ? 0.0 : 1.0) / 3.0 +
+                     std::min(1.0, apart_err_m / (2.0 * s_.end_apart_m)) / 3.0 +
+                     std::min(1.0, out.end_tilt_deg / (2.0 * s_.end_tilt_deg)) / 3.0;
     out.objective += s_.end_weight * e;
     out.objective += s_.swing_weight * std::min(1.0, out.second_swing_deg / limit_deg);
   }

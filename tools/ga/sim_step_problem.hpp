@@ -8,9 +8,9 @@
 // landing held, a recovering pose, the standing pose. Scored over several push sizes, because the
 // push's size is not known when the answer starts: J = the mean over the pushes of PoseScore's
 // objective (a fall in [2, 3]) plus, for a robot still up, end_weight times how far it ends from
-// the standing stance (half for a foot off the floor, half for the soles' distance apart off its
-// standing value by end_apart_m or more), so that the optimum ends standing, both feet down, in the
-// stance.
+// the standing stance (a third each for a foot off the floor, the soles' distance apart off its
+// standing value by end_apart_m or more, the base's tilt off its standing tilt by end_tilt_deg or
+// more), so that the optimum ends standing, both feet down, in the stance.
 //
 // The parameters: the lunge's and the recovering pose's absolute angles of the ten leg joints,
 // then four durations (reach the lunge, hold it, reach the recovering pose, reach standing).
@@ -52,6 +52,7 @@ struct StepProblemSettings {
   double after_s = 3.5;  // the run ends this long after the push's start. Unit: [s]
   double end_weight = 0.8;
   double end_apart_m = 0.01;  // the campaign's stance test: soles' distance apart within 1 cm
+  double end_tilt_deg = 1.0;  // ... and its return test: the base's tilt back within 1 degree
   // The swing back past upright: the largest tilt of the base against the first swing's
   // direction, over the larger of swing_min_deg and swing_fraction of the first swing (the
   // campaign's test for a second swing), scores up to swing_weight worse; a robot up with a

@@ -26,6 +26,7 @@ StepsConfig load_steps_config(const std::string& path) {
               "after_s",
               "end_weight",
               "end_apart_m",
+              "end_tilt_deg",
               "swing_weight",
               "swing_fraction",
               "swing_min_deg",
@@ -56,6 +57,7 @@ StepsConfig load_steps_config(const std::string& path) {
   c.s.after_s = root.positive("after_s", c.s.after_s);
   c.s.end_weight = root.number("end_weight", 0.0, 0.89, c.s.end_weight);
   c.s.end_apart_m = root.positive("end_apart_m", c.s.end_apart_m);
+  c.s.end_tilt_deg = root.positive("end_tilt_deg", c.s.end_tilt_deg);
   c.s.swing_weight = root.number("swing_weight", 0.0, 0.89, c.s.swing_weight);
   if (c.s.end_weight + c.s.swing_weight > 0.89)
     root.fail("swing_weight", "end_weight + swing_weight must stay below 0.9: a stand scores below any fall");

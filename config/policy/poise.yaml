@@ -91,6 +91,9 @@ step:
                              # on the legs at most 1.1 (they tip the torso as fast)
   quiet_after_s: 0.8         # standing again after a step, pushes count only this long after:
                              # the estimator learns its baseline again in the new stance first
+  answer_side_pitch_share: 0.4  # a side answer only if the pitch rate is at most this share of the
+                             # roll rate at the decision: side pushes 0.25 at most, hard shoves on
+                             # one leg 0.5-1.8 (they roll the torso as fast)
   recoverable_m: 0.03        # ξ this far beyond the soles before a step: the stance holds the rest
   push_horizon_s: 0.05
   margin_m: 0.02             # the stepping sole's centre lands this far beyond the capture point

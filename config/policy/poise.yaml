@@ -82,8 +82,10 @@ return:
 # model's standing COM and soles) lies beyond the soles by more than recoverable_m. poise also
 # moves the prediction by the push torque the currents measure, as if it lasted push_horizon_s.
 step:
-  enabled: false             # poise steps (imu_step always does); off: its steps do not yet
-                             # catch a fall (docs/policy.md, "Capture steps")
+  enabled: false             # poise steps (imu_step always does); off: its capture steps do not
+                             # catch a fall, and the step answers (step_table:) reach 2.9-3.0x
+                             # passive from the front, 1.5-2.1x from behind, but 1 of 11 stepped
+                             # survivors ends standing (docs/policy.md, "Step answers")
   capture: true              # the closed-form capture step for falls the step table (a top-level
                              # step_table: FILE, written by poise-ga steps) has no answer for
   answer_high_mps2: 3.0      # an answer only if the torso's forward specific force, towards the

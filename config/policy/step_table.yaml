@@ -1,31 +1,48 @@
 # Step answers found by poise-ga steps in the simulated robot (docs/ga.md), in the
-# policy's step table format (docs/policy.md, "Step answers"). Each answer's band, what
-# found it and its objective over its pushes:
-#   front rise [0, 0.026) s: objective 0.1452 over R1:11Nm@0.4,from=front R1:12.5Nm@0.4,from=front R1:14Nm@0.4,from=front (0 fall, 3 end in the stance)
-#   behind rise [0, 0.0195) s: objective 0.1707 over R1:15Nm@0.4,from=back R1:18.5Nm@0.4,from=back R1:22Nm@0.4,from=back (0 fall, 3 end in the stance)
+# policy's step table format (docs/policy.md, "Step answers"), by CMA-ES; per answer:
 #   side_shoulder from_left rise [0.0235, 0.028) s (in the optimiser [0, 0.026)): config tools/ga/steps_side.yaml, CMA-ES, 800 evaluations, seed 1, objective 0.9846 over R9:16Nm@0.4,from=left R9:18Nm@0.4,from=left R9:20Nm@0.4,from=left (1 fall, 2 end in the stance)
 #   side_shoulder from_left rise [0, 0.0235) s (in the optimiser [0, 0.0225)): config tools/ga/steps_side.yaml, CMA-ES, 800 evaluations, seed 1, objective 1.911 over R9:20Nm@0.4,from=left R9:24Nm@0.4,from=left R9:28Nm@0.4,from=left (2 fall, 1 end in the stance)
 #   side_knee from_left rise [0, 0.0145) s (in the optimiser [0, 0.026)): config tools/ga/steps_side.yaml, CMA-ES, 800 evaluations, seed 1, objective 1.246 over R10:16Nm@0.4,from=left R10:20Nm@0.4,from=left R10:24Nm@0.4,from=left (1 fall, 0 end in the stance)
+#   front rise [0.0215, 0.0275) s (in the optimiser [0.0215, 0.0275)): objective 0.3171 over R1:10Nm@1.5,from=front R1:12Nm@1.5,from=front R1:14Nm@1.5,from=front (0 fall, 3 end in the stance; tools/ga/steps.yaml, 600 evaluations, seed 1, closed loop)
+#   front rise [0, 0.0215) s (in the optimiser [0, 0.0215)): objective 0.2169 over R1:16Nm@1.5,from=front R1:17Nm@1.5,from=front R1:18Nm@1.5,from=front (0 fall, 0 end in the stance; tools/ga/steps.yaml, 600 evaluations, seed 1, closed loop)
+#   behind rise [0.0155, 0.0185) s (in the optimiser [0.0155, 0.0175)): objective 0.2853 over R1:15Nm@1.5,from=back R1:16Nm@1.5,from=back R1:17Nm@1.5,from=back (0 fall, 0 end in the stance; tools/ga/steps.yaml, 600 evaluations, seed 1, closed loop)
+#   behind rise [0, 0.0155) s (in the optimiser [0, 0.0155)): objective 0.3648 over R1:18Nm@1.5,from=back R1:20Nm@1.5,from=back R1:22Nm@1.5,from=back (0 fall, 2 end in the stance; tools/ga/steps.yaml, 600 evaluations, seed 1, closed loop)
 trigger_radps: 0.35
 early_radps: 0.05
 trigger_window_s: 0.05
 answers:
   - group: chest
     direction: front
-    rise_s: [0, 0.026]
+    rise_s: [0.0215, 0.0275]
     keys:
-      - {t_s: 0.0814759, q: {l_hip_roll: 0.156894, l_hip_pitch: -0.309505, l_knee: -0.133123, l_ankle_pitch: -0.344222, l_ankle_roll: 0.168278, r_hip_roll: 0.347645, r_hip_pitch: 0.135104, r_knee: -0.158546, r_ankle_pitch: -0.555223, r_ankle_roll: -0.0276235}}
-      - {t_s: 0.176628, q: {l_hip_roll: 0.156894, l_hip_pitch: -0.309505, l_knee: -0.133123, l_ankle_pitch: -0.344222, l_ankle_roll: 0.168278, r_hip_roll: 0.347645, r_hip_pitch: 0.135104, r_knee: -0.158546, r_ankle_pitch: -0.555223, r_ankle_roll: -0.0276235}}
-      - {t_s: 0.276628, q: {l_hip_roll: -0.0758706, l_hip_pitch: -0.106996, l_knee: -0.0614251, l_ankle_pitch: 0.345105, l_ankle_roll: -0.0180553, r_hip_roll: -0.19108, r_hip_pitch: 0.0420059, r_knee: -0.187709, r_ankle_pitch: -0.347, r_ankle_roll: -0.105296}}
-      - {t_s: 0.899824, q: {}}
+      - {t_s: 0.117896, q: {l_hip_roll: 0.163074, l_hip_pitch: -0.441137, l_knee: -0.425324, l_ankle_pitch: -0.421776, l_ankle_roll: 0.0599857, r_hip_roll: 0.309703, r_hip_pitch: 0.350902, r_knee: 0.275267, r_ankle_pitch: -0.337337, r_ankle_roll: -0.327917}}
+      - {t_s: 0.167896, q: {l_hip_roll: 0.163074, l_hip_pitch: -0.441137, l_knee: -0.425324, l_ankle_pitch: -0.421776, l_ankle_roll: 0.0599857, r_hip_roll: 0.309703, r_hip_pitch: 0.350902, r_knee: 0.275267, r_ankle_pitch: -0.337337, r_ankle_roll: -0.327917}}
+      - {t_s: 0.477084, q: {l_hip_roll: -0.154119, l_hip_pitch: -0.0888272, l_knee: -0.249259, l_ankle_pitch: 0.65, l_ankle_roll: 0.128782, r_hip_roll: -0.318384, r_hip_pitch: 0.29478, r_knee: -0.115547, r_ankle_pitch: -0.116535, r_ankle_roll: 0.0216046}}
+      - {t_s: 0.833181, q: {}}
+  - group: chest
+    direction: front
+    rise_s: [0, 0.0215]
+    keys:
+      - {t_s: 0.0548306, q: {l_hip_roll: -5.22526e-05, l_hip_pitch: -0.51314, l_knee: -0.261569, l_ankle_pitch: -0.58859, l_ankle_roll: 0.146518, r_hip_roll: 0.249289, r_hip_pitch: -0.176119, r_knee: -0.00170308, r_ankle_pitch: -0.309249, r_ankle_roll: -0.253528}}
+      - {t_s: 0.179497, q: {l_hip_roll: -5.22526e-05, l_hip_pitch: -0.51314, l_knee: -0.261569, l_ankle_pitch: -0.58859, l_ankle_roll: 0.146518, r_hip_roll: 0.249289, r_hip_pitch: -0.176119, r_knee: -0.00170308, r_ankle_pitch: -0.309249, r_ankle_roll: -0.253528}}
+      - {t_s: 0.657034, q: {l_hip_roll: -0.253517, l_hip_pitch: -0.30288, l_knee: -0.203663, l_ankle_pitch: -0.65, l_ankle_roll: 0.0491003, r_hip_roll: -0.182321, r_hip_pitch: 0.38614, r_knee: -0.218288, r_ankle_pitch: -0.132488, r_ankle_roll: -0.00448917}}
+      - {t_s: 0.963831, q: {}}
   - group: chest
     direction: behind
-    rise_s: [0, 0.0195]
+    rise_s: [0.0155, 0.0185]
     keys:
-      - {t_s: 0.131383, q: {l_hip_roll: -0.286819, l_hip_pitch: -0.032496, l_knee: 0.653866, l_ankle_pitch: -0.253281, l_ankle_roll: 0.0975727, r_hip_roll: -0.180929, r_hip_pitch: 0.436405, r_knee: 0.780572, r_ankle_pitch: 0.228326, r_ankle_roll: 0.00401341}}
-      - {t_s: 0.220048, q: {l_hip_roll: -0.286819, l_hip_pitch: -0.032496, l_knee: 0.653866, l_ankle_pitch: -0.253281, l_ankle_roll: 0.0975727, r_hip_roll: -0.180929, r_hip_pitch: 0.436405, r_knee: 0.780572, r_ankle_pitch: 0.228326, r_ankle_roll: 0.00401341}}
-      - {t_s: 0.325217, q: {l_hip_roll: -0.0186224, l_hip_pitch: -0.59004, l_knee: 0.558291, l_ankle_pitch: 0.137837, l_ankle_roll: -0.101619, r_hip_roll: -0.130949, r_hip_pitch: -0.63613, r_knee: 0.52275, r_ankle_pitch: -0.437438, r_ankle_roll: 0.113187}}
-      - {t_s: 0.804324, q: {}}
+      - {t_s: 0.0377718, q: {l_hip_roll: -0.331176, l_hip_pitch: -0.147955, l_knee: 0.369357, l_ankle_pitch: -0.0613294, l_ankle_roll: -0.00239193, r_hip_roll: -0.221505, r_hip_pitch: 0.0695283, r_knee: 0.760646, r_ankle_pitch: 0.10676, r_ankle_roll: -0.35}}
+      - {t_s: 0.0877718, q: {l_hip_roll: -0.331176, l_hip_pitch: -0.147955, l_knee: 0.369357, l_ankle_pitch: -0.0613294, l_ankle_roll: -0.00239193, r_hip_roll: -0.221505, r_hip_pitch: 0.0695283, r_knee: 0.760646, r_ankle_pitch: 0.10676, r_ankle_roll: -0.35}}
+      - {t_s: 0.308413, q: {l_hip_roll: 0.35, l_hip_pitch: -0.289748, l_knee: 0.385302, l_ankle_pitch: 0.223394, l_ankle_roll: 0.0287447, r_hip_roll: -0.205337, r_hip_pitch: -0.60256, r_knee: 0.328251, r_ankle_pitch: -0.382606, r_ankle_roll: 0.136362}}
+      - {t_s: 0.61491, q: {}}
+  - group: chest
+    direction: behind
+    rise_s: [0, 0.0155]
+    keys:
+      - {t_s: 0.131838, q: {l_hip_roll: -0.262267, l_hip_pitch: -0.0808984, l_knee: 0.311061, l_ankle_pitch: 0.138359, l_ankle_roll: -0.0104809, r_hip_roll: -0.248593, r_hip_pitch: 0.65, r_knee: 0.299472, r_ankle_pitch: 0.331981, r_ankle_roll: 0.0906668}}
+      - {t_s: 0.181838, q: {l_hip_roll: -0.262267, l_hip_pitch: -0.0808984, l_knee: 0.311061, l_ankle_pitch: 0.138359, l_ankle_roll: -0.0104809, r_hip_roll: -0.248593, r_hip_pitch: 0.65, r_knee: 0.299472, r_ankle_pitch: 0.331981, r_ankle_roll: 0.0906668}}
+      - {t_s: 0.47292, q: {l_hip_roll: 0.283967, l_hip_pitch: -0.0741932, l_knee: 0.183927, l_ankle_pitch: -0.104294, l_ankle_roll: -0.0509482, r_hip_roll: -0.079666, r_hip_pitch: -0.141207, r_knee: 0.529998, r_ankle_pitch: -0.223528, r_ankle_roll: 0.257879}}
+      - {t_s: 0.825771, q: {}}
   - group: side_shoulder
     direction: from_left
     rise_s: [0.0235, 0.028]

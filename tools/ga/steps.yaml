@@ -1,12 +1,15 @@
 # poise-ga steps: the step table's answers (policy/balance/step_table.hpp), optimised in the
-# simulated TigerBot (docs/ga.md, "poise-ga steps"). Each answer is played open loop from the
-# policy's decision (the pitch rate towards the fall beyond trigger_radps) and scored over
-# several push sizes at once: the size is not known when the answer starts.
+# simulated TigerBot (docs/ga.md, "poise-ga steps"). Each answer is played by poise itself in the
+# closed loop (closed_loop: the push estimator on the simulated sensors, the policy's decision,
+# countering and feedback before it) and scored over several push sizes at once: the size is not
+# known when the answer starts.
 sim: ../../config/sim/tigerbot_sim.yaml             # relative to this file
 estimator: ../../config/estimators/tigerbot_estimator.yaml   # the gyro's axes and sign
 policy: ../../config/policy/poise.yaml              # the joint limiter's settings
-settle_s: 1.0
-evals: 800             # per answer
+settle_s: 12.0         # the sim's own: a robot settled shorter still moves, and the estimator
+                       # reads its settling as pushes
+closed_loop: true
+evals: 600             # per answer
 seed: 1
 cmaes_sigma0: 0.3      # fraction of each parameter's range
 cmaes_population: 12   # CMA-ES lambda, about 4 + 3 ln(24)
@@ -15,8 +18,12 @@ trigger_radps: 0.35    # the policy's rule, written into the table
 early_radps: 0.05     # the rise time runs from the last cycle the rate was below this
 trigger_window_s: 0.05 # from the push's start here; from its detection (~15 ms later) in poise
 after_s: 3.5           # each run ends this long after the push's start
-end_weight: 0.8        # a robot up but out of the stance scores up to this much worse
+end_weight: 0.5        # a robot up but out of the stance scores up to this much worse
+swing_weight: 0.39     # ... and one that swings back past upright (the campaign's second swing:
+swing_fraction: 0.2    # beyond the larger of 20 % of the first swing and 1 degree)
+swing_min_deg: 1.0
 end_apart_m: 0.01      # the campaign's stance test (soles' distance apart within 1 cm)
+end_tilt_deg: 1.0      # ... and its return test (the base's tilt back within 1 degree)
 score: {window_s: 0.5, gyro_limit_radps: 2.0, current_ref_A: 10.0, current_weight: 0.1}
 timing:                # bounds of the four durations, s
   lunge_s: [0.03, 0.15]    # standing -> the lunge
@@ -35,16 +42,26 @@ joints:
   r_knee:        [0.0, 1.5]
   r_ankle_pitch: [-0.9, 0.4]
   r_ankle_roll:  [-0.35, 0.35]
-# Chest pushes (R1, the sweep's half-sine 0.1 s) from what poise's stance no longer holds to
-# twice passive's (7.5 N·m from the front, 11 from behind), one answer a band of rise times
-# (step_table.hpp): the faster the body tips, the larger the push; a slower rise than the band's
-# is a push the stance holds. Pushes start 0.4 s in
-# (the gyro's bias is learned over the 0.3 s before). `start`: the first candidate's lunge, a
-# pose `poise-ga poses --config tools/ga/r1_lunge.yaml` found (docs/policy.md, "Step answers").
+# Chest pushes (R1, the sweep's half-sine 0.1 s, at 1.5 s as in the sweep: the estimator learns
+# its standing baseline first) from what poise's stance no longer holds to twice passive's and
+# beyond, one answer a band of rise times (step_table.hpp): the faster the body tips, the larger
+# the push; a slower rise than the band's is a push the stance holds. In the closed loop on seed 1
+# from the front 8 / 10 / 12 / 14 / 16 / 18 / 20 N·m rise in 29 / 26 / 25 / 23 / 21 / 20 / 18 ms,
+# from behind 12 / 14 / 15 / 16 / 17 / 18 / 20 / 22 in 19 / 18 / 17 / 17 / 16 / 15 / 14 / 13 ms, and
+# the stance alone holds 8 from the front and 14 from behind; the rise time of a push varies by
+# about 1 ms with the sensors' noise (the sweep's seeds 2 and 3), so the answer for 15-17 N·m from
+# behind is played up to 18.5 ms (table_rise_s), where 14-16 N·m rise. `start`: the first
+# candidate's lunge,
+# a pose `poise-ga poses --config tools/ga/r1_lunge.yaml` found (docs/policy.md, "Step answers"),
+# or with --start a table's answers.
 lunge_front: &lunge_front {l_ankle_pitch: -0.3697, l_ankle_roll: 0.1111, l_hip_pitch: -0.6455, l_hip_roll: -0.0079, l_knee: 0.6255, r_ankle_pitch: -0.7857, r_ankle_roll: -0.1327, r_hip_pitch: -0.9631, r_hip_roll: 0.1301, r_knee: 0.1459}
 lunge_behind: &lunge_behind {l_ankle_pitch: -0.6382, l_ankle_roll: 0.1172, l_hip_pitch: -0.8187, l_hip_roll: -0.0350, l_knee: 1.4599, r_ankle_pitch: -0.1090, r_ankle_roll: -0.1549, r_hip_pitch: 0.1977, r_hip_roll: 0.0172, r_knee: 1.5000}
 answers:
-  - {direction: front, rise_s: [0.0, 0.026], start: *lunge_front,
-     pushes: ["R1:11Nm@0.4,from=front", "R1:12.5Nm@0.4,from=front", "R1:14Nm@0.4,from=front"]}
-  - {direction: behind, rise_s: [0.0, 0.0195], start: *lunge_behind,
-     pushes: ["R1:15Nm@0.4,from=back", "R1:18.5Nm@0.4,from=back", "R1:22Nm@0.4,from=back"]}
+  - {direction: front, rise_s: [0.0215, 0.0275], start: *lunge_front,
+     pushes: ["R1:10Nm@1.5,from=front", "R1:12Nm@1.5,from=front", "R1:14Nm@1.5,from=front"]}
+  - {direction: front, rise_s: [0.0, 0.0215], start: *lunge_front,
+     pushes: ["R1:16Nm@1.5,from=front", "R1:17Nm@1.5,from=front", "R1:18Nm@1.5,from=front"]}
+  - {direction: behind, rise_s: [0.0155, 0.0175], table_rise_s: [0.0155, 0.0185], start: *lunge_behind,
+     pushes: ["R1:15Nm@1.5,from=back", "R1:16Nm@1.5,from=back", "R1:17Nm@1.5,from=back"]}
+  - {direction: behind, rise_s: [0.0, 0.0155], start: *lunge_behind,
+     pushes: ["R1:18Nm@1.5,from=back", "R1:20Nm@1.5,from=back", "R1:22Nm@1.5,from=back"]}

@@ -10,11 +10,11 @@ policy: policy/poise.yaml                 # pose table and response laws
 # pushes (R9, R10) in 7 of 8 sweep cells and 0.75 N·m less in one (docs/policy.md), returns
 # without a second swing, fell on 119 of 300 hard low pushes against hold's 131, and its push
 # estimate holds under its own motion:
-# seed 2, 100 pushes, region 98 %, class 100 % and 8.8 % RMS magnitude error under poise on the
+# seed 2, 100 pushes, region 99 %, class 100 % and 8.9 % RMS magnitude error under poise on the
 # thesis board (100 %, 100 %, 6.0 % under hold), 98 %, 100 % and 6.5 % on the fast board;
-# seed 3, 150 pushes, region 97.3 % (thesis board) and 99.3 % (fast board) under poise
-# (docs/estimation.md, "Training across controllers"). Not yet shown: the current detector's
-# latency is 1.26-1.27 x the IMU-only one's on the thesis board (goal 1.2), and poise driven
+# seed 3, 150 pushes, region 98.0 % (thesis board) and 99.3 % (fast board) under poise; the
+# current detector's latency 1.14-1.17 x the IMU-only one's on the thesis board, 0.42 on the
+# fast board (docs/estimation.md, "Training across controllers"). Not yet shown: poise driven
 # by the IMU-only estimate survives the same chest pushes as on the currents (0.95-1.00 on
 # both boards; 1.11-1.21 at the side knee: docs/estimation.md, "The value of current
 # sensing"). --controller passive holds the stance.

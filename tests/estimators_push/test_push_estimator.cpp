@@ -115,6 +115,7 @@ struct PushEstimatorTest : ::testing::Test {
     // Independent of what --train last wrote: the rules, untrained magnitude, fixed thresholds.
     cfg.classifier = ClassifierKind::kRules;
     cfg.trained = TrainedParams{};
+    cfg.n_onset_directions = 0;
     cfg.onset_Nm = 0.12;
     cfg.onset_roll_Nm = 0.12;
     cfg.end_Nm = 0.06;

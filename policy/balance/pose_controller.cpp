@@ -181,9 +181,14 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
           static_cast<double>(t_ns - roll_cross_ns_) * 1e-9 <= window_s &&
           h != PushHeight::kUnknown && roll_left * est.coronal_dir > 0) {
         roll_decided_ = true;
+        // A shove on one leg from the front or behind rolls the torso as fast as a push at the
+        // side, and pitches it as fast too (StepSettings::answer_side_pitch_share).
+        const double pitch = std::isfinite(est.pitch_rate_radps) ? est.pitch_rate_radps : 0.0;
         const bool high = h == PushHeight::kHigh;
-        answer_due = steps_.side_answer(high ? CoronalGroup::kShoulder : CoronalGroup::kKnee,
-                                        StepTable::push_side(est.coronal_dir, high), roll_rise_s_);
+        if (std::abs(pitch) <= cfg_.step.answer_side_pitch_share * std::abs(roll_left))
+          answer_due = steps_.side_answer(high ? CoronalGroup::kShoulder : CoronalGroup::kKnee,
+                                          StepTable::push_side(est.coronal_dir, high),
+                                          roll_rise_s_);
       }
     }
     if (onset_seen_ && static_cast<double>(t_ns - onset_ns_) * 1e-9 > window_s)
@@ -211,11 +216,17 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
     after_step_ = false;
   }
   // After a step the estimator's tilt can stay beyond its fall bound for a while (the lunge's
-  // motion); its fall flag counts again once it clears, or step_grace_s after standing.
+  // motion); its fall flag counts again once it clears, or step_grace_s after standing. And the
+  // currents are read against a standing baseline learned where the robot stood before: until
+  // the estimator has learned it again in the new stance (still and steady for half a second),
+  // what the law would read as a push is that stale baseline, and countering it would move the
+  // legs and keep the estimator from learning. So pushes count again only step.quiet_after_s
+  // after standing.
   if (state == BalanceState::kStanding && after_step_) {
     if (out.transition) grace_from_ns_ = t_ns;
-    if ((est.flags & kEstFallen) == 0 ||
-        static_cast<double>(t_ns - grace_from_ns_) * 1e-9 > kStepGrace_s)
+    const double since_s = static_cast<double>(t_ns - grace_from_ns_) * 1e-9;
+    if (since_s >= cfg_.step.quiet_after_s &&
+        ((est.flags & kEstFallen) == 0 || since_s > kStepGrace_s))
       after_step_ = false;
   }
   const bool playing = answer_ != nullptr;

@@ -425,7 +425,7 @@ TEST(PolicyStep, a_hard_push_from_the_side_plays_the_side_answer_its_height_and_
   }
 }
 
-TEST(PolicyStep, no_side_answer_for_a_slow_side_fall_or_a_table_without_side_answers) {
+TEST(PolicyStep, no_side_answer_for_a_slow_side_fall_a_pitching_torso_or_a_table_without_them) {
   const auto& s = setup();
   const StepTable t = side_table();
   {
@@ -446,6 +446,33 @@ TEST(PolicyStep, no_side_answer_for_a_slow_side_fall_or_a_table_without_side_ans
       stepped = stepped || o.state == BalanceState::kStepping;
     }
     EXPECT_FALSE(stepped);
+  }
+  {
+    // A torso that pitches about as fast as it rolls (a hard shove on one leg from the front):
+    // no side answer, though the roll alone would play the shoulder's.
+    PoseController ctl(s.joints, s.table, answer_cfg(), false, &*s.robot, &t);
+    SensorFrame in{};
+    PolicyOutput o{};
+    bool stepped = false;
+    for (int i = 0; i < 3000; ++i) {
+      Estimate e = side_push(i * 0.001, +0.6, -3.0);
+      if (e.push_active) e.pitch_rate_radps = 0.5 * e.roll_rate_radps;  // above 0.4 of it
+      ctl.step(e, in, i * kMs, o);
+      stepped = stepped || o.state == BalanceState::kStepping;
+    }
+    EXPECT_FALSE(stepped);
+    // Below the share it does.
+    PolicyConfig c = answer_cfg();
+    c.step.answer_side_pitch_share = 0.6;
+    PoseController wide(s.joints, s.table, c, false, &*s.robot, &t);
+    stepped = false;
+    for (int i = 0; i < 3000; ++i) {
+      Estimate e = side_push(i * 0.001, +0.6, -3.0);
+      if (e.push_active) e.pitch_rate_radps = 0.5 * e.roll_rate_radps;
+      wide.step(e, in, i * kMs, o);
+      stepped = stepped || o.state == BalanceState::kStepping;
+    }
+    EXPECT_TRUE(stepped);
   }
   {
     // With only chest answers a side push plays nothing.
@@ -591,6 +618,40 @@ TEST(PolicyStep, no_answer_for_a_slow_fall_a_low_push_or_a_push_from_behind_with
     off.step.enabled = false;
     PoseController ctl(s.joints, s.table, off, false, &*s.robot, &t);
     EXPECT_EQ(play(ctl, -0.6).decided_ms, -1);
+  }
+}
+
+TEST(PolicyStep, standing_again_after_an_answer_it_counters_pushes_only_after_the_quiet_time) {
+  // What the currents read right after a step is the old stance's baseline: for
+  // step.quiet_after_s after standing again the law does not counter it.
+  const auto& s = setup();
+  const StepTable t = table();
+  PolicyConfig quiet = answer_cfg(), none = answer_cfg();
+  ASSERT_GT(quiet.step.quiet_after_s, 0.4);
+  none.step.quiet_after_s = 0.0;
+  constexpr int64_t kFrom_ms = 300;  // the torque from 0.3 s after standing again
+  for (const PolicyConfig* cfg : {&quiet, &none}) {
+    PoseController ctl(s.joints, s.table, *cfg, false, &*s.robot, &t);
+    SensorFrame in{};
+    PolicyOutput o{};
+    int64_t stood_ms = -1, countered_ms = -1;
+    for (int i = 0; i < 6000 && countered_ms < 0; ++i) {
+      Estimate e = chest_push(i * 0.001, -0.6);
+      // A steady torque beyond the law's onset, rising, no tipping.
+      if (stood_ms >= 0 && i >= stood_ms + kFrom_ms)
+        e = test::sagittal(2.0 * cfg->damped.onset_Nm, 10.0 * cfg->damped.rising_Nmps, -1, 0.0);
+      ctl.step(e, in, i * kMs, o);
+      if (o.transition && o.reason == TransitionReason::kBackAtStance && stood_ms < 0) stood_ms = i;
+      if (stood_ms >= 0 && o.state == BalanceState::kCountering) countered_ms = i - stood_ms;
+    }
+    ASSERT_GE(stood_ms, 0);
+    if (cfg == &quiet) {
+      EXPECT_GE(countered_ms, static_cast<int64_t>(quiet.step.quiet_after_s * 1e3));
+      EXPECT_LE(countered_ms, static_cast<int64_t>(quiet.step.quiet_after_s * 1e3) + 20);
+    } else {
+      EXPECT_GE(countered_ms, kFrom_ms);
+      EXPECT_LE(countered_ms, kFrom_ms + 20);
+    }
   }
 }
 

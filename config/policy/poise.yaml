@@ -89,6 +89,8 @@ step:
   answer_high_mps2: 3.0      # an answer only if the torso's forward specific force, towards the
                              # fall, is this high at the decision: chest pushes 4.7-13, hard shoves
                              # on the legs at most 1.1 (they tip the torso as fast)
+  quiet_after_s: 0.8         # standing again after a step, pushes count only this long after:
+                             # the estimator learns its baseline again in the new stance first
   answer_side_pitch_share: 0.4  # a side answer only if the pitch rate is at most this share of the
                              # roll rate at the decision: side pushes 0.25 at most, hard shoves on
                              # one leg 0.5-1.8 (they roll the torso as fast)

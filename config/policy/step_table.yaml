@@ -1,10 +1,11 @@
 # Step answers found by poise-ga steps in the simulated robot (docs/ga.md), in the
-# policy's step table format (docs/policy.md, "Step answers"), by CMA-ES; per answer:
+# policy's step table format (docs/policy.md, "Step answers"). Each answer's band, what
+# found it and its objective over its pushes:
 #   front rise [0, 0.026) s: objective 0.1452 over R1:11Nm@0.4,from=front R1:12.5Nm@0.4,from=front R1:14Nm@0.4,from=front (0 fall, 3 end in the stance)
 #   behind rise [0, 0.0195) s: objective 0.1707 over R1:15Nm@0.4,from=back R1:18.5Nm@0.4,from=back R1:22Nm@0.4,from=back (0 fall, 3 end in the stance)
 #   side_shoulder from_left rise [0.0235, 0.028) s (in the optimiser [0, 0.026)): config tools/ga/steps_side.yaml, CMA-ES, 800 evaluations, seed 1, objective 0.9846 over R9:16Nm@0.4,from=left R9:18Nm@0.4,from=left R9:20Nm@0.4,from=left (1 fall, 2 end in the stance)
 #   side_shoulder from_left rise [0, 0.0235) s (in the optimiser [0, 0.0225)): config tools/ga/steps_side.yaml, CMA-ES, 800 evaluations, seed 1, objective 1.911 over R9:20Nm@0.4,from=left R9:24Nm@0.4,from=left R9:28Nm@0.4,from=left (2 fall, 1 end in the stance)
-#   side_knee from_left rise [0.0135, 0.0155) s (in the optimiser [0.0135, 0.0175)): objective 0.8307 over R10:16Nm@1.5,from=left R10:17Nm@1.5,from=left R10:19Nm@1.5,from=left (1 fall, 0 end in the stance; tools/ga/steps_side_closed.yaml, 800 evaluations, seed 1, closed loop)
+#   side_knee from_left rise [0, 0.0145) s (in the optimiser [0, 0.026)): config tools/ga/steps_side.yaml, CMA-ES, 800 evaluations, seed 1, objective 1.246 over R10:16Nm@0.4,from=left R10:20Nm@0.4,from=left R10:24Nm@0.4,from=left (1 fall, 0 end in the stance)
 trigger_radps: 0.35
 early_radps: 0.05
 trigger_window_s: 0.05
@@ -43,17 +44,9 @@ answers:
       - {t_s: 1.06853, q: {}}
   - group: side_knee
     direction: from_left
-    rise_s: [0, 0.0135]
+    rise_s: [0, 0.0145]
     keys:
       - {t_s: 0.137926, q: {l_hip_roll: 0.122943, l_hip_pitch: 0.562614, l_knee: -0.322784, l_ankle_pitch: -0.217921, l_ankle_roll: -0.119176, r_hip_roll: -0.126689, r_hip_pitch: -0.235788, r_knee: -0.163187, r_ankle_pitch: 0.293019, r_ankle_roll: 0.0237406}}
       - {t_s: 0.600947, q: {l_hip_roll: 0.122943, l_hip_pitch: 0.562614, l_knee: -0.322784, l_ankle_pitch: -0.217921, l_ankle_roll: -0.119176, r_hip_roll: -0.126689, r_hip_pitch: -0.235788, r_knee: -0.163187, r_ankle_pitch: 0.293019, r_ankle_roll: 0.0237406}}
       - {t_s: 1.15596, q: {l_hip_roll: 0.0148528, l_hip_pitch: 0.204198, l_knee: -0.224102, l_ankle_pitch: 0.0122168, l_ankle_roll: 0.0910048, r_hip_roll: 0.101148, r_hip_pitch: -0.338457, r_knee: 0.243705, r_ankle_pitch: 0.0361586, r_ankle_roll: -0.0800563}}
       - {t_s: 1.95437, q: {}}
-  - group: side_knee
-    direction: from_left
-    rise_s: [0.0135, 0.0155]
-    keys:
-      - {t_s: 0.111254, q: {l_hip_roll: 0.35, l_hip_pitch: -0.202625, l_knee: -0.0412913, l_ankle_pitch: 0.496491, l_ankle_roll: 0.25814, r_hip_roll: -0.325203, r_hip_pitch: 0.352865, r_knee: -0.241654, r_ankle_pitch: -0.0934451, r_ankle_roll: 0.288776}}
-      - {t_s: 0.632308, q: {l_hip_roll: 0.35, l_hip_pitch: -0.202625, l_knee: -0.0412913, l_ankle_pitch: 0.496491, l_ankle_roll: 0.25814, r_hip_roll: -0.325203, r_hip_pitch: 0.352865, r_knee: -0.241654, r_ankle_pitch: -0.0934451, r_ankle_roll: 0.288776}}
-      - {t_s: 1.19763, q: {l_hip_roll: 0.0560025, l_hip_pitch: 0.451135, l_knee: -0.240893, l_ankle_pitch: -0.315682, l_ankle_roll: -0.0469416, r_hip_roll: 0.0696306, r_hip_pitch: -0.259754, r_knee: 0.453904, r_ankle_pitch: 0.371476, r_ankle_roll: -0.0102415}}
-      - {t_s: 1.57455, q: {}}

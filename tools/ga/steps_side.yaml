@@ -45,12 +45,11 @@ joints:
 # --step-push, docs/policy.md "Step answers"): poise counters from the push's detection, which
 # tips the torso faster after a push at the knee than here (R10 from the left 16 / 20 / 24 N·m:
 # 25 / 18 / 11 ms open loop). The knee's answer stands at 18-24 N·m in the closed loop and falls
-# at 16-17, which the stance alone holds up to 16: its band plays it from 20 N·m on, and
-# tools/ga/steps_side_closed.yaml finds the one for 17-19 in the closed loop.
+# at 16-17, which the stance alone holds up to 16: its band plays it from 18 N·m on.
 answers:
   - {group: side_shoulder, direction: from_left, rise_s: [0.0, 0.026], table_rise_s: [0.0235, 0.028],
      pushes: ["R9:16Nm@0.4,from=left", "R9:18Nm@0.4,from=left", "R9:20Nm@0.4,from=left"]}
   - {group: side_shoulder, direction: from_left, rise_s: [0.0, 0.0225], table_rise_s: [0.0, 0.0235],
      pushes: ["R9:20Nm@0.4,from=left", "R9:24Nm@0.4,from=left", "R9:28Nm@0.4,from=left"]}
-  - {group: side_knee, direction: from_left, rise_s: [0.0, 0.026], table_rise_s: [0.0, 0.0135],
+  - {group: side_knee, direction: from_left, rise_s: [0.0, 0.026], table_rise_s: [0.0, 0.0145],
      pushes: ["R10:16Nm@0.4,from=left", "R10:20Nm@0.4,from=left", "R10:24Nm@0.4,from=left"]}

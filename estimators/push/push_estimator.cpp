@@ -376,11 +376,15 @@ void PushEstimator::update_relearn(int64_t t_ns, const Estimate& out) {
     off_rad = std::max(off_rad, std::abs(st_.cmd_rad[j] - rs.pose_rad[j]));
   }
   if (off_rad > rc.after_move_rad) rs.moved = true;
+  // Still is the body at rest, not the onset statistic below its thresholds: after a lunge and
+  // its return the servos settle about their new position for up to a second, and the ramp
+  // fit's change stays far above its quiet-standing threshold while the gyro is at rest. What
+  // the onset statistic would refuse, a push growing or leant on, the window's steady halves
+  // and the max_shift_Nm bound refuse; a new push's onset opens a window and restarts the wait.
   const bool still = rs.moved && off_rad <= rc.at_pose_rad && st_.push.phase != Phase::kWindow &&
                      !st_.fall.fallen && (out.flags & kImuFlags) == 0 &&
                      st_.reading.saturated_mask == 0 &&
-                     std::hypot(st_.imu.pitch_rate, st_.imu.roll_rate) < rc.still_radps &&
-                     onset_statistic_below();
+                     std::hypot(st_.imu.pitch_rate, st_.imu.roll_rate) < rc.still_radps;
   if (!still) {
     rs.still_s = 0;
     restart_relearn_window();

@@ -643,6 +643,29 @@ TEST_F(NewStance, still_away_from_the_pose_the_baseline_was_learned_in_is_not_a_
   EXPECT_EQ(est.baseline_relearned(), 0);
 }
 
+// After a lunge and its return the servos settle about their new position for a while: the
+// currents ripple by more than quiet standing's and the ramp fit's change stays above its
+// threshold, though the robot is still and the ripple averages out. The re-seated stance is
+// learned all the same: the still test asks for a gyro at rest, not for the onset statistic below
+// its thresholds (the window's steady halves and the bound refuse a growing or leant push).
+TEST_F(NewStance, a_stance_whose_currents_ripple_after_the_return_is_learned) {
+  ASSERT_EQ(cfg.onset_detector, OnsetDetector::kRampFit);
+  run(1000);
+  step_and_return(300);
+  // 10 Hz, 0.6 N·m on the knees' and hips' pitch channels: whole periods in each 0.1 s half.
+  double peak_Nm = 0;
+  for (int k = 0; k < 2000; ++k, t += kMs) {
+    reseated(0.4, 0.1);
+    const double ripple_Nm = 0.6 * std::sin(2.0 * M_PI * 10.0 * k / 1000.0);
+    for (const char* c : {"LH", "RH"}) robot->extra_Nm_[ch(c)] = 0.1 + ripple_Nm;
+    est.step(robot->frame(t), robot->command(), t, e);
+    if (k > 200) peak_Nm = std::max(peak_Nm, est.detection_Nm());
+  }
+  EXPECT_GT(peak_Nm, cfg.onset_Nm);  // the onset statistic did not fall below its threshold
+  EXPECT_EQ(est.baseline_relearned(), 1);
+  EXPECT_LT(e.coronal_Nm, 0.1);
+}
+
 TEST_F(NewStance, relearning_allocates_nothing) {
   run(1000);
   ASSERT_TRUE(rt::alloc_counting_active());

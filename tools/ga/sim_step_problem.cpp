@@ -162,7 +162,29 @@ bool feet_down(const mjModel* mm, const mjData* d, const int foot[2]) {
   return on == 3u;
 }
 
+// The soles' distance apart on the floor plane (the campaign's stance test). Unit: [m]
+double soles_apart_m(const mjData* d, const int foot[2]) {
+  const double* p = d->xpos + 3 * foot[0];
+  const double* q = d->xpos + 3 * foot[1];
+  return std::hypot(p[0] - q[0], p[1] - q[1]);
+}
+
 }  // namespace
+
+// One robot a thread, reset to the settled standing robot for each run: the same robot as a
+// fresh one (SimRobot::reset), without building the model and settling again. Shared by the
+// open- and the closed-loop runs, which both start from that robot.
+sim::SimRobot& SimStepProblem::settled_robot() const {
+  thread_local std::unique_ptr<sim::SimRobot> cached;
+  thread_local std::uint64_t owner = 0;
+  if (!cached || owner != id_) {
+    cached = std::make_unique<sim::SimRobot>(config_);
+    owner = id_;
+  } else {
+    cached->reset(config_.seed);
+  }
+  return *cached;
+}
 
 SimStepProblem::One SimStepProblem::run_impl(const policy::StepTable* table,
                                              const policy::StepAnswer* fixed,
@@ -178,17 +200,7 @@ SimStepProblem::One SimStepProblem::run_impl(const policy::StepTable* table,
     return run_closed(t, push);
   }
   const policy::StepAnswer* a = nullptr;  // the answer being played
-  // One robot a thread, reset to the settled standing robot for each run: the same robot as a
-  // fresh one (SimRobot::reset), without building the model and settling again.
-  thread_local std::unique_ptr<sim::SimRobot> cached;
-  thread_local std::uint64_t owner = 0;
-  if (!cached || owner != id_) {
-    cached = std::make_unique<sim::SimRobot>(config_);
-    owner = id_;
-  } else {
-    cached->reset(config_.seed);
-  }
-  sim::SimRobot& robot = *cached;
+  sim::SimRobot& robot = settled_robot();
   robot.schedule_push(push);
   const double t_push = push.t_s;
   const double t_end = t_push + s_.after_s;
@@ -196,11 +208,7 @@ SimStepProblem::One SimStepProblem::run_impl(const policy::StepTable* table,
   const mjModel* mm = robot.model();
   const int foot[2] = {mj_name2id(mm, mjOBJ_BODY, foot_link_[0].c_str()),
                        mj_name2id(mm, mjOBJ_BODY, foot_link_[1].c_str())};
-  auto apart = [&] {
-    const double* p = robot.data()->xpos + 3 * foot[0];
-    const double* q = robot.data()->xpos + 3 * foot[1];
-    return std::hypot(p[0] - q[0], p[1] - q[1]);
-  };
+  auto apart = [&] { return soles_apart_m(robot.data(), foot); };
 
   policy::JointLimiter limiter;
   limiter.init(pj_, limits_);
@@ -309,15 +317,7 @@ void SimStepProblem::finish(const PoseScore& score, const SwingTrack& swing, boo
 
 SimStepProblem::One SimStepProblem::run_closed(const policy::StepTable& table,
                                                const sim::PushSpec& push) const {
-  thread_local std::unique_ptr<sim::SimRobot> cached;
-  thread_local std::uint64_t owner = 0;
-  if (!cached || owner != id_) {
-    cached = std::make_unique<sim::SimRobot>(config_);
-    owner = id_;
-  } else {
-    cached->reset(config_.seed);
-  }
-  sim::SimRobot& robot = *cached;
+  sim::SimRobot& robot = settled_robot();
   robot.schedule_push(push);
   const double t_push = push.t_s;
   const double t_end = t_push + s_.after_s;
@@ -325,11 +325,7 @@ SimStepProblem::One SimStepProblem::run_closed(const policy::StepTable& table,
   const mjModel* mm = robot.model();
   const int foot[2] = {mj_name2id(mm, mjOBJ_BODY, foot_link_[0].c_str()),
                        mj_name2id(mm, mjOBJ_BODY, foot_link_[1].c_str())};
-  auto apart = [&] {
-    const double* p = robot.data()->xpos + 3 * foot[0];
-    const double* q = robot.data()->xpos + 3 * foot[1];
-    return std::hypot(p[0] - q[0], p[1] - q[1]);
-  };
+  auto apart = [&] { return soles_apart_m(robot.data(), foot); };
   est::PushEstimator estimator;
   estimator.init(est_, model_);
   const policy::PolicySetup& ps = *setup_;

@@ -34,6 +34,10 @@
 #include "tools/ga/problem.hpp"
 #include "tools/ga/sim_pose_problem.hpp"
 
+namespace poise::sim {
+class SimRobot;
+}  // namespace poise::sim
+
 namespace poise::ga {
 
 struct SwingTrack;  // sim_step_problem.cpp
@@ -121,6 +125,8 @@ class SimStepProblem final : public Problem {
   One run_impl(const policy::StepTable* t, const policy::StepAnswer* a,
                const sim::PushSpec& push) const;
   One run_closed(const policy::StepTable& t, const sim::PushSpec& push) const;
+  // This thread's simulated robot, settled and standing, its push not yet scheduled.
+  sim::SimRobot& settled_robot() const;
   // The score's end terms (stance, second swing) onto out.
   void finish(const PoseScore& score, const SwingTrack& swing, bool feet_down, double apart_err_m,
               One& out) const;

@@ -169,6 +169,21 @@ double soles_apart_m(const mjData* d, const int foot[2]) {
   return std::hypot(p[0] - q[0], p[1] - q[1]);
 }
 
+// One cycle's sensing, as both runs read it: the frame, and the score's sample of the gyro and
+// the sensed joints' summed supply current. kSimFault: the simulator failed (the run is lost);
+// kFallen: the robot is down (the run ends).
+enum class CycleRead { kGoOn, kSimFault, kFallen };
+CycleRead read_cycle(sim::SimRobot& robot, int64_t t_ns, double t_s, const std::vector<int>& sensed,
+                     PoseScore& score, SensorFrame& frame) {
+  robot.read(t_ns, frame);
+  if (robot.fault().active) return CycleRead::kSimFault;
+  double current_A = 0.0;
+  for (const int j : sensed) current_A += robot.joint_supply_A(j);
+  const bool fallen = robot.ground_truth().fallen;
+  score.add(t_s, frame.imu.gyro_radps[0], frame.imu.gyro_radps[1], current_A, fallen);
+  return fallen ? CycleRead::kFallen : CycleRead::kGoOn;
+}
+
 }  // namespace
 
 // One robot a thread, reset to the settled standing robot for each run: the same robot as a
@@ -244,17 +259,13 @@ SimStepProblem::One SimStepProblem::run_impl(const policy::StepTable* table,
   for (int64_t k = 0; k <= cycles; ++k) {
     const int64_t t_ns = k * 1'000'000;
     const double t_s = static_cast<double>(t_ns) * 1e-9;
-    robot.read(t_ns, frame);
-    if (robot.fault().active) {
+    const CycleRead read = read_cycle(robot, t_ns, t_s, sensed, score, frame);
+    if (read == CycleRead::kSimFault) {
       out.objective = 3.0;
       out.fallen = true;
       return out;
     }
-    double current_A = 0.0;
-    for (const int j : sensed) current_A += robot.joint_supply_A(j);
-    const bool fallen = robot.ground_truth().fallen;
-    score.add(t_s, frame.imu.gyro_radps[0], frame.imu.gyro_radps[1], current_A, fallen);
-    if (fallen) break;
+    if (read == CycleRead::kFallen) break;
     swing.add(robot.data(), t_s < t_push);
     // The rate as the estimator reads it (push_estimator.cpp): the link frame, the configured
     // axis and sign, the bias learned standing.
@@ -346,17 +357,13 @@ SimStepProblem::One SimStepProblem::run_closed(const policy::StepTable& table,
   for (int64_t k = 0; k <= cycles; ++k) {
     const int64_t t_ns = k * 1'000'000;
     const double t_s = static_cast<double>(t_ns) * 1e-9;
-    robot.read(t_ns, frame);
-    if (robot.fault().active) {
+    const CycleRead read = read_cycle(robot, t_ns, t_s, sensed, score, frame);
+    if (read == CycleRead::kSimFault) {
       out.objective = 3.0;
       out.fallen = true;
       return out;
     }
-    double current_A = 0.0;
-    for (const int j : sensed) current_A += robot.joint_supply_A(j);
-    const bool fallen = robot.ground_truth().fallen;
-    score.add(t_s, frame.imu.gyro_radps[0], frame.imu.gyro_radps[1], current_A, fallen);
-    if (fallen) break;
+    if (read == CycleRead::kFallen) break;
     swing.add(robot.data(), t_ns < push_ns);
     if (t_ns < push_ns) apart0 = apart();
     estimator.step(frame, cmd, t_ns, e);

@@ -166,10 +166,24 @@ def analyze(samples_path, perf_path, rt_tid, irq=None):
                   "from -1 s to +2 s:\n  " + " ".join(f"{h[c] / max(1, m):.2f}" for c in range(30)))
 
 
+def usage_error(reason):
+    """Bad arguments: the reason and the usage on stderr, exit 2 (as every poise program)."""
+    print(f"soak_trace.py: {reason}\n\n{__doc__}", file=sys.stderr)
+    sys.exit(2)
+
+
 if __name__ == "__main__":
-    if len(sys.argv) == 4 and sys.argv[1] == "sample":
-        sample(sys.argv[2], float(sys.argv[3]))
+    if len(sys.argv) == 2 and sys.argv[1] in ("-h", "--help"):
+        print(__doc__)
+    elif len(sys.argv) == 4 and sys.argv[1] == "sample":
+        try:
+            seconds = float(sys.argv[3])
+        except ValueError:
+            usage_error(f"sample: SECONDS: not a number: {sys.argv[3]!r}")
+        if not seconds > 0:
+            usage_error(f"sample: SECONDS: must be above 0, got {sys.argv[3]}")
+        sample(sys.argv[2], seconds)
     elif len(sys.argv) in (5, 6) and sys.argv[1] == "analyze":
         analyze(sys.argv[2], sys.argv[3], sys.argv[4], sys.argv[5] if len(sys.argv) == 6 else None)
     else:
-        sys.exit(__doc__)
+        usage_error("expected sample OUT.jsonl SECONDS or analyze OUT.jsonl PERF.txt RT_TID [IRQ]")

@@ -21,6 +21,10 @@ if(TARGET poised)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_soak_rank.py
             ${PROJECT_SOURCE_DIR}/scripts/soak.sh)
   set_tests_properties(soak.rank_test_is_calibrated PROPERTIES TIMEOUT 120)
+  add_test(NAME soak.trace_bad_arguments_exit_2
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_soak_trace_cli.py
+            ${PROJECT_SOURCE_DIR}/scripts/soak_trace.py)
+  set_tests_properties(soak.trace_bad_arguments_exit_2 PROPERTIES TIMEOUT 60)
   # The hardware link made visible: poised --driver hw against poise-emu with a tenth of the
   # board's frames garbled; every counter in the report, link health on stderr.
   if(TARGET poise-emu AND TARGET poise_hw_robot)

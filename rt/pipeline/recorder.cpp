@@ -110,10 +110,13 @@ void Recorder::run() {
       any = true;
     }
     if (batch_n_ == batch_.size()) write_out();
-    if (clock::now() - last_flush >= flush_period_) {
+    // The period runs from one flush's start to the next: an fdatasync that takes long (a
+    // busy disk) must not stretch what a cut can lose beyond the period.
+    const auto now = clock::now();
+    if (now - last_flush >= flush_period_) {
+      last_flush = now;
       write_out();
       sync();
-      last_flush = clock::now();
     }
     if (!any) {
       if (stop_.load(std::memory_order_acquire)) break;

@@ -77,6 +77,14 @@ return:
   settle_speed_radps: 0.5
   at_stance_rad: 0.002
 
+# The standing command holds the sideways sway from both sides (policy_config.hpp,
+# StanceSettings; docs/policy.md, "The sway preload"): each leg's hip and ankle roll are commanded
+# a sway of the pelvis towards that leg's side, 1.6x the roll servos' deadband (2 us at
+# 636.62 us/rad: 0.00314 rad). 0 leaves the stance leaning against one edge of the band, and a
+# push from that side meets stiffer legs than one from the other.
+stance:
+  sway_preload_rad: 0.005
+
 # The capture step (policy/balance/capture_step.hpp, docs/policy.md): poise and the imu_step
 # baseline step when the capture point (linear inverted pendulum over the soles, from the robot
 # model's standing COM and soles) lies beyond the soles by more than recoverable_m. poise also

@@ -49,6 +49,16 @@ void read_pd(const yaml::Fields& f, PdSettings& pd) {
 
 }  // namespace
 
+JointVec stance_command(const PolicyJoints& pj, const StanceSettings& s) {
+  JointVec q = pj.standing_rad;
+  for (int leg = 0; leg < 2; ++leg) {
+    const double side = leg == kLegRight ? -1.0 : 1.0;
+    q[pj.leg[leg][kHipRoll]] -= side * s.sway_preload_rad;
+    q[pj.leg[leg][kAnkleRoll]] += side * s.sway_preload_rad;
+  }
+  return q;
+}
+
 PolicyConfig load_policy_config(const std::string& path) {
   const yaml::Fields root = yaml::Fields::load(path);
   if (!root.node().IsMap()) root.fail("(file)", "must be a map");
@@ -58,8 +68,8 @@ PolicyConfig load_policy_config(const std::string& path) {
   c.pose_table_yaml = root.file_path("pose_table");
   if (root.has("step_table")) c.step_table_yaml = root.file_path("step_table");
   root.opt("controller", c.controller);
-  root.known({"robot", "pose_table", "step_table", "controller", "limits", "thesis", "damped", "feedback",
-              "ankle", "hip", "return", "step", "safe"});
+  root.known({"robot", "pose_table", "step_table", "controller", "limits", "thesis", "damped",
+              "feedback", "ankle", "hip", "return", "stance", "step", "safe"});
 
   Section(root.at("limits"))
       .num("servo_speed_radps", c.limits.servo_speed_radps, 0.01, 100)
@@ -122,6 +132,7 @@ PolicyConfig load_policy_config(const std::string& path) {
     throw ConfigError(path, "return.approach_side", "must be +1 or -1");
   if (c.ret.approach_rad > 0 && c.ret.at_stance_rad >= c.ret.approach_rad)
     throw ConfigError(path, "return.at_stance_rad", "must be below approach_rad");
+  Section(root.at("stance")).num("sway_preload_rad", c.stance.sway_preload_rad, 0, 0.05).done();
   auto& st = c.step;
   {
     const yaml::Fields sf = root.at("step");

@@ -91,6 +91,19 @@ struct ReturnSettings {
   double at_stance_rad = 0.002;  // within this of the target counts as arrived
 };
 
+// The standing command's hold on the sideways sway. With both feet down, the pelvis and the two
+// legs form a four-bar linkage whose one freedom (the pelvis moving sideways over level soles,
+// the legs leaning alike) gravity makes unstable; within the roll servos' deadband nothing holds
+// it, so a robot commanded to stand upright leans until the servos catch it at one edge of their
+// bands, and a push from that side meets them at once while one from the other side first crosses
+// the whole band (docs/policy.md, "The sway preload"). sway_preload_rad commands each leg's hip
+// and ankle roll a sway of the pelvis towards that leg's own side (soles still flat): beyond the
+// deadband, the legs hold the sway against each other, the stance stays centred and a push from
+// either side meets the same servos. 0: the stance as described.
+struct StanceSettings {
+  double sway_preload_rad = 0.0;
+};
+
 // The capture step (capture_step.hpp): when to step, where, and how fast. Lengths in the ground
 // frame (x forward, y left), times in seconds.
 struct StepSettings {
@@ -155,9 +168,15 @@ struct PolicyConfig {
   PdSettings ankle{1.0, 0.05, 1.0, 0.05, 0.35};
   PdSettings hip{1.5, 0.08, 1.0, 0.05, 0.5};
   ReturnSettings ret;
+  StanceSettings stance;
   StepSettings step;
   SafeSettings safe;
 };
+
+// poise's standing command: the robot's standing pose with the sway preload (StanceSettings):
+// the left leg's hip roll turns the leg about +x by -p and its ankle roll by +p (the pelvis to the
+// left over the level sole), the right leg's the mirror. Not RT (at construction).
+JointVec stance_command(const PolicyJoints& pj, const StanceSettings& s);
 
 // Reads config/policy/poise.yaml (absent fields keep the defaults above; unknown fields and
 // out-of-range values throw ConfigError with file, field and reason). Not RT.

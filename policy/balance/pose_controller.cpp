@@ -17,6 +17,9 @@ PoseController::PoseController(const PolicyJoints& pj, const PoseTable& table,
       feedback_(cfg.feedback),
       push_height_(cfg.feedback.low_push_window_s),
       use_feedback_(!thesis_law) {
+  // poise stands with the sway preload (StanceSettings); the thesis's law stands as the thesis
+  // did. Every pose, answer and return is an offset from this stance.
+  if (!thesis_law) pj_.standing_rad = stance_command(pj_, cfg_.stance);
   if (thesis_law)
     law_ = std::make_unique<MultLaw>(cfg_.thesis, table_);
   else
@@ -84,6 +87,7 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
     roll_crossed_ = roll_decided_ = false;
     roll_below_ns_ = roll_cross_ns_ = t_ns;
     roll_height_.clear();
+    decision_ = Decision{};
     // Start from where the servos are, when the hardware says so.
     if (in.joints.flags == 0 && in.joints.n_joints == pj_.nq) {
       JointVec q{};
@@ -156,6 +160,7 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
         accel_towards_fall >= cfg_.step.answer_high_mps2) {
       decided_ = true;
       answer_due = steps_.answer(est.sagittal_dir, cross_rise_s_);
+      decision_ = {false, answer_due != nullptr, cross_rise_s_};
     }
     // From the side: the same rule on the roll rate (towards the robot's left, the sense of
     // coronal_dir; either way, the height verdict and the tip give the push's side), unless the
@@ -189,6 +194,7 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
           answer_due = steps_.side_answer(high ? CoronalGroup::kShoulder : CoronalGroup::kKnee,
                                           StepTable::push_side(est.coronal_dir, high),
                                           roll_rise_s_);
+        decision_ = {true, answer_due != nullptr, roll_rise_s_};
       }
     }
     if (onset_seen_ && static_cast<double>(t_ns - onset_ns_) * 1e-9 > window_s)

@@ -43,6 +43,8 @@ class PoseController final : public PolicyStage {
 
   const ResponseLaw& law() const { return *law_; }
   const JointLimiter& limiter() const { return limiter_; }
+  // The standing command (stance_command; the robot's standing pose under the thesis's law).
+  const JointVec& stance() const { return pj_.standing_rad; }
   bool settling() const { return settling_; }
   const JointVec& approach_point() const { return approach_; }
   const CaptureStep* capture_step() const { return step_.get(); }
@@ -51,6 +53,15 @@ class PoseController final : public PolicyStage {
   // The step-table answer being played (nullptr: none) and how long it has played.
   const StepAnswer* playing() const { return answer_; }
   double playing_s() const { return answer_t_s_; }
+  // The last push's step-table decision (diagnostics: the optimiser's closed-loop check prints
+  // it): decided once a push, in the plane whose rate crossed first, by the rise time to that
+  // crossing, whether or not an answer's band held it. rise_s < 0: no decision yet.
+  struct Decision {
+    bool coronal = false;   // decided on the roll rate (a side answer), else on the pitch rate
+    bool answered = false;  // an answer's band held the rise (it may still be refused a start)
+    double rise_s = -1;     // Unit: [s]
+  };
+  const Decision& last_decision() const { return decision_; }
 
  private:
   void desired(JointVec& q_d) const;
@@ -84,6 +95,7 @@ class PoseController final : public PolicyStage {
   bool roll_decided_ = false, roll_crossed_ = false;
   int64_t roll_cross_ns_ = 0, roll_below_ns_ = 0;
   double roll_rise_s_ = 0;
+  Decision decision_;
   int64_t grace_from_ns_ = 0;  // standing again after a step: when
   static constexpr double kStepGrace_s = 1.0;
   int answer_event_ = 0;  // last cycle's: 1 the lunge reached, 2 the landing key reached

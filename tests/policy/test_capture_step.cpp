@@ -195,7 +195,7 @@ TEST(CaptureStep, poise_steps_back_records_every_transition_and_ends_in_the_exac
   EXPECT_LT(r.landed_x, ctl.capture_step()->sole_x_m(r.swing_leg) - 0.01);
   EXPECT_GT(r.landed_x, r.land_x);
   EXPECT_EQ(r.last.state, BalanceState::kStanding);
-  EXPECT_EQ(r.last.q_target_rad, s.joints.standing_rad);
+  EXPECT_EQ(r.last.q_target_rad, ctl.stance());
 }
 
 TEST(CaptureStep, the_swing_keeps_the_sole_parallel_to_the_floor_within_the_joint_limits) {

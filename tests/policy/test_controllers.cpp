@@ -62,7 +62,7 @@ TEST(PoiseController, front_push_runs_the_whole_cycle_with_reasons_and_returns_t
   EXPECT_EQ(reasons(tr), want);
   EXPECT_EQ(tr.out.back().state, BalanceState::kStanding);
   for (int i = 0; i < s.joints.nq; ++i)
-    EXPECT_EQ(tr.out.back().q_target_rad[i], s.joints.standing_rad[i]);
+    EXPECT_EQ(tr.out.back().q_target_rad[i], ctl.stance()[i]);
   double peak = 0;
   for (const auto& o : tr.out) peak = std::max(peak, o.progress);
   EXPECT_GT(peak, 0.5);
@@ -97,13 +97,13 @@ TEST(PoiseController, return_never_swings_past_standing_and_ends_from_the_approa
         for (int i = 0; i < s.joints.nq; ++i) {
           // The last approach comes from the approach point's side of the stance and only moves
           // towards the stance.
-          const double side = ctl.approach_point()[i] - s.joints.standing_rad[i];
+          const double side = ctl.approach_point()[i] - ctl.stance()[i];
           ASSERT_NE(side, 0.0) << s.joints.names[i];
-          EXPECT_GE((o.q_target_rad[i] - s.joints.standing_rad[i]) * side, 0.0)
+          EXPECT_GE((o.q_target_rad[i] - ctl.stance()[i]) * side, 0.0)
               << s.joints.names[i];
           if (was_settling) {
-            EXPECT_LE(std::abs(o.q_target_rad[i] - s.joints.standing_rad[i]),
-                      std::abs(last_q[i] - s.joints.standing_rad[i]) + 1e-15);
+            EXPECT_LE(std::abs(o.q_target_rad[i] - ctl.stance()[i]),
+                      std::abs(last_q[i] - ctl.stance()[i]) + 1e-15);
           }
         }
         was_settling = true;
@@ -113,6 +113,42 @@ TEST(PoiseController, return_never_swings_past_standing_and_ends_from_the_approa
     EXPECT_TRUE(was_settling);
     EXPECT_EQ(tr.out.back().state, BalanceState::kStanding);
   }
+}
+
+TEST(PoiseController, stands_with_the_sway_preload_mirror_symmetric_and_the_thesis_without) {
+  const auto& s = setup();
+  const auto& pj = s.joints;
+  const double p = s.cfg.stance.sway_preload_rad;
+  ASSERT_GT(p, 0.0);
+  SensorFrame in{};
+  PolicyOutput o{};
+  PoseController ctl(pj, s.table, s.cfg, false);
+  PoseController thesis(pj, s.table, s.cfg, true);
+  PolicyOutput ot{};
+  for (int i = 0; i < 20; ++i) {
+    ctl.step(test::quiet(), in, i * kDt_ns, o);
+    thesis.step(test::quiet(), in, i * kDt_ns, ot);
+  }
+  ASSERT_EQ(o.state, BalanceState::kStanding);
+  // The left leg's roll joints sway the pelvis to the left (hip -p, ankle +p: the sole stays
+  // level), the right leg's to the right; nothing else moves.
+  JointVec want = pj.standing_rad;
+  want[pj.leg[kLegLeft][kHipRoll]] -= p;
+  want[pj.leg[kLegLeft][kAnkleRoll]] += p;
+  want[pj.leg[kLegRight][kHipRoll]] += p;
+  want[pj.leg[kLegRight][kAnkleRoll]] -= p;
+  EXPECT_EQ(o.q_target_rad, want);
+  EXPECT_EQ(ctl.stance(), want);
+  // The mirror of the preloaded stance is itself: a push from the right meets the mirror of
+  // what one from the left meets.
+  for (int i = 0; i < pj.nq; ++i) {
+    const int m = pj.mirror[i];
+    EXPECT_NEAR(want[m] - pj.standing_rad[m], pj.mirror_sign[i] * (want[i] - pj.standing_rad[i]),
+                1e-15)
+        << pj.names[i];
+  }
+  EXPECT_EQ(ot.q_target_rad, pj.standing_rad);
+  EXPECT_EQ(thesis.stance(), pj.standing_rad);
 }
 
 TEST(PoiseController, approach_point_keeps_the_soles_flat_the_lean_and_the_symmetry) {
@@ -150,7 +186,7 @@ TEST(PoiseController, feedback_damps_the_sway_with_stabilising_sign_and_is_silen
     e.pitch_rate_radps = (i % 2 ? 0.9 : -0.9) * f.deadband_radps;
     e.roll_rate_radps = -e.pitch_rate_radps;
     ctl.step(e, in, i * kDt_ns, o);
-    ASSERT_EQ(o.q_target_rad, pj.standing_rad);
+    ASSERT_EQ(o.q_target_rad, ctl.stance());
   }
   // Falling forwards (pitch rate > 0): both ankles and hips pitch up (+), which turns the body
   // above them backwards, against the fall.
@@ -285,7 +321,7 @@ TEST(PoiseController, sagittal_and_coronal_pushes_compose_by_adding_their_poses)
   const JointVec& dc = s.table.coronal(CoronalGroup::kShoulder, CoronalSide::kFromRight, pc.bin);
   for (int i = 0; i < s.joints.nq; ++i)
     EXPECT_NEAR(o.q_target_rad[i],
-                s.joints.standing_rad[i] + ps.progress * ds[i] + pc.progress * dc[i], 1e-9)
+                ctl.stance()[i] + ps.progress * ds[i] + pc.progress * dc[i], 1e-9)
         << s.joints.names[i];
 }
 
@@ -355,7 +391,7 @@ TEST(PoseControllers, unsafe_estimate_goes_to_the_safe_stance_and_recovers) {
         EXPECT_LE(std::abs(o.q_target_rad[j] - prev[j]), s.cfg.safe.speed_radps * 0.005 + 1e-12);
       prev = o.q_target_rad;
     }
-    EXPECT_EQ(o.q_target_rad, s.joints.standing_rad);
+    EXPECT_EQ(o.q_target_rad, ctl.stance());
     int recovered_at = -1;
     for (int k = 0; k < 100; ++k, ++i) {
       ctl.step(test::quiet(), in, i * kDt_ns, o);

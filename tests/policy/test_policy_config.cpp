@@ -40,6 +40,11 @@ TEST(PolicyConfig, shipped_settings_carry_the_thesis_thresholds) {
   EXPECT_EQ(c.limits.servo_speed_radps, 9.5);
   EXPECT_EQ(c.controller, "poise");
   EXPECT_EQ(test::setup().joints.nq, 13);
+  // 1.6x the roll servos' deadband (2 us at 636.62 us/rad), and none when the section is absent.
+  EXPECT_EQ(c.stance.sway_preload_rad, 0.005);
+  const std::string p = write_config("");
+  EXPECT_EQ(load_policy_config(p).stance.sway_preload_rad, 0.0);
+  std::filesystem::remove(p);
 }
 
 TEST(PolicyConfig, thresholds_are_configurable) {
@@ -59,6 +64,10 @@ TEST(PolicyConfig, unknown_fields_and_out_of_range_values_name_the_field) {
             std::string::npos);
   EXPECT_NE(error_of("bogus: 1\n").find("bogus: unknown field"), std::string::npos);
   EXPECT_NE(error_of("step: {answer_side_pitch_share: -0.1}\n").find("step.answer_side_pitch_share"),
+            std::string::npos);
+  EXPECT_NE(error_of("stance: {sway_preload_rad: -0.001}\n").find("stance.sway_preload_rad"),
+            std::string::npos);
+  EXPECT_NE(error_of("stance: {preload: 0.01}\n").find("stance.preload: unknown field"),
             std::string::npos);
   EXPECT_NE(error_of("thesis: {a: x}\n").find("thesis.a: not a number"), std::string::npos);
   EXPECT_EQ(error_of(""), "");

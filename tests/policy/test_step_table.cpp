@@ -372,13 +372,14 @@ Played play_side(PoseController& ctl, double roll_rate_radps, double accel_left_
 // The landing key held exactly, from 20 ms after the lunge's key to 20 ms before the landing's.
 void expect_landing_of(const Played& p, const StepAnswer& a) {
   const PolicyJoints& pj = setup().joints;
+  const JointVec stance = stance_command(pj, setup().cfg.stance);  // poise's standing command
   ASSERT_GE(p.decided_ms, 0);
   const auto from = p.decided_ms + static_cast<int64_t>(a.keys[0].t_s * 1e3) + 20;
   const auto to = p.decided_ms + static_cast<int64_t>(a.keys[1].t_s * 1e3) - 20;
   ASSERT_LT(from, to);
   for (int64_t ms = from; ms < to; ++ms)
     for (int i = 0; i < pj.nq; ++i)
-      ASSERT_NEAR(p.q[ms][i], pj.standing_rad[i] + a.keys[1].dq_rad[i], 1e-12) << ms << " " << i;
+      ASSERT_NEAR(p.q[ms][i], stance[i] + a.keys[1].dq_rad[i], 1e-12) << ms << " " << i;
 }
 
 TEST(PolicyStep, a_hard_push_from_the_side_plays_the_side_answer_its_height_and_side_pick) {
@@ -407,7 +408,7 @@ TEST(PolicyStep, a_hard_push_from_the_side_plays_the_side_answer_its_height_and_
     expect_landing_of(p, shoulder_l);
     EXPECT_EQ(p.state.back(), BalanceState::kStanding);
     for (int i = 0; i < s.joints.nq; ++i)
-      EXPECT_NEAR(p.q.back()[i], s.joints.standing_rad[i], 1e-9);
+      EXPECT_NEAR(p.q.back()[i], stance_command(s.joints, s.cfg.stance)[i], 1e-9);
   }
   {
     // The same from the right: the mirrored answer.
@@ -505,7 +506,7 @@ TEST(PolicyStep, a_hard_chest_push_plays_its_answer_open_loop_and_returns_to_sta
   const StepAnswer& a = *t.answer(-1, 0.013);
   for (int64_t ms = p.decided_ms + 120; ms < p.decided_ms + 380; ++ms)
     for (int i = 0; i < pj.nq; ++i)
-      ASSERT_NEAR(p.q[ms][i], pj.standing_rad[i] + a.keys[1].dq_rad[i], 1e-12) << ms << " " << i;
+      ASSERT_NEAR(p.q[ms][i], ctl.stance()[i] + a.keys[1].dq_rad[i], 1e-12) << ms << " " << i;
   // During the lunge, while the body still tips backwards (the gyro says so), the stance ankle
   // (left) follows the table alone, as the limiter lets it: no feedback answers the swing.
   // The command at the decision (countering's pose and feedback) fades out over the lunge.
@@ -519,9 +520,9 @@ TEST(PolicyStep, a_hard_chest_push_plays_its_answer_open_loop_and_returns_to_sta
         pj.standing_rad[la] + w * a.keys[0].dq_rad[la] + (1 - w) * (from - pj.standing_rad[la]);
     ASSERT_NEAR(p.q[ms][la], want_rad, 1e-9) << ms;
   }
-  // Back in the stance, the command is the standing pose (the usual last approach).
+  // Back in the stance, the command is poise's standing command (the usual last approach).
   EXPECT_EQ(p.state.back(), BalanceState::kStanding);
-  for (int i = 0; i < pj.nq; ++i) EXPECT_NEAR(p.q.back()[i], pj.standing_rad[i], 1e-9);
+  for (int i = 0; i < pj.nq; ++i) EXPECT_NEAR(p.q.back()[i], ctl.stance()[i], 1e-9);
 }
 
 TEST(PolicyStep, the_rise_time_picks_the_answer) {

@@ -6,6 +6,7 @@
 // push tips the torso, and the table's mirrored answer meets a push from the right.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <utility>
 
@@ -21,6 +22,9 @@ const std::string kConfig = std::string(POISE_SOURCE_DIR) + "/tools/ga/steps.yam
 // Closed loop (the estimator trained, the sim settled 12 s), over many sizes.
 const std::string kClosed = std::string(POISE_SOURCE_DIR) + "/tools/ga/steps_sizes_closed.yaml";
 const std::string kSideConfig = std::string(POISE_SOURCE_DIR) + "/tools/ga/steps_side.yaml";
+// The side answers' closed-loop size check (the sim settled 12 s, as in the campaign).
+const std::string kSideClosed =
+    std::string(POISE_SOURCE_DIR) + "/tools/ga/steps_side_sizes_closed.yaml";
 
 SimStepProblem problem(const StepsConfig& c, std::size_t cell, std::vector<sim::PushSpec> pushes) {
   StepProblemSettings s = c.s;
@@ -181,24 +185,34 @@ TEST(StepsConfig, the_side_config_has_both_side_groups_from_the_left_with_their_
   }
   EXPECT_GE(shoulder, 1);
   EXPECT_GE(knee, 1);
-  // A push of another region, or from the other side, is an error naming it.
+  // Closed loop, an answer from the left is also scored on pushes from the right (its mirror
+  // meets them): the robot need not be its own mirror.
+  ASSERT_TRUE(c.s.closed_loop);
+  ASSERT_GE(c.cells[0].pushes.size(), 2U);
+  EXPECT_GT(std::sin(c.cells[0].pushes[0].from_deg * M_PI / 180.0), 0.5);
+  EXPECT_LT(std::sin(c.cells[0].pushes[1].from_deg * M_PI / 180.0), -0.5);
+  // A push of another region, from the front, or from the other side open loop (where the
+  // answer is played as written) is an error naming it.
   std::ifstream in(kSideConfig);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   // Written elsewhere: its relative file names made absolute.
   for (std::size_t at; (at = text.find("../../")) != std::string::npos;)
     text.replace(at, 6, std::string(POISE_SOURCE_DIR) + "/");
-  for (const auto& [from, to] : {std::pair<std::string, std::string>{"R9:16Nm@0.4,from=left",
-                                                                     "R10:16Nm@0.4,from=left"},
-                                 {"R9:16Nm@0.4,from=left", "R9:16Nm@0.4,from=right"}}) {
+  struct Bad {
+    std::string from, to, where;
+  };
+  for (const Bad& b : {Bad{"R9:16Nm@1.5,from=left", "R10:16Nm@1.5,from=left", "pushes[0]"},
+                       Bad{"R9:16Nm@1.5,from=left", "R9:16Nm@1.5,from=front", "pushes[0]"},
+                       Bad{"closed_loop: true", "closed_loop: false", "pushes[1]"}}) {
     std::string bad = text;
-    bad.replace(bad.find(from), from.size(), to);
+    bad.replace(bad.find(b.from), b.from.size(), b.to);
     const std::string path = ::testing::TempDir() + "bad_side_steps.yaml";
     std::ofstream(path) << bad;
     try {
       load_steps_config(path);
-      ADD_FAILURE() << "no error for " << to;
+      ADD_FAILURE() << "no error for " << b.to;
     } catch (const ConfigError& e) {
-      EXPECT_NE(std::string(e.what()).find("answers[0].pushes[0]"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("answers[0]." + b.where), std::string::npos) << e.what();
     }
   }
 }
@@ -206,6 +220,8 @@ TEST(StepsConfig, the_side_config_has_both_side_groups_from_the_left_with_their_
 TEST(SimStepProblem, a_side_push_decides_on_the_roll_rate_the_way_it_tips_the_torso) {
   StepsConfig c = load_steps_config(kSideConfig);
   c.sim.settle_s = 0.5;
+  c.s.closed_loop = false;  // the gyro's own rule, as the policy's (closed loop: the policy)
+  for (StepCell& cell : c.cells) cell.rise_min_s = 0, cell.rise_max_s = 0.026;  // any such push
   std::size_t sh = 0, kn = 0;
   for (std::size_t i = 0; i < c.cells.size(); ++i)
     (c.cells[i].slot.group == policy::CoronalGroup::kShoulder ? sh : kn) = i;
@@ -242,6 +258,47 @@ TEST(SimStepProblem, a_side_push_decides_on_the_roll_rate_the_way_it_tips_the_to
   EXPECT_GT(one.rise_ms, 0.0);
   // The same push from the left with the slot from the right: the torso tips the other way.
   EXPECT_FALSE(right.run_table(t, shoulder).triggered);
+}
+
+TEST(SimStepProblem, with_the_sway_preload_a_knee_push_tips_the_torso_alike_from_either_side) {
+  // The settled robot leans against one edge of its roll servos' deadband. Commanded upright, a
+  // push at the knee from one side meets the servos at once and one from the other side first
+  // crosses their band: in the closed loop the torso's roll rate rises 7 ms faster from the left.
+  // With poise's sway preload (StanceSettings) the two sides rise alike.
+  StepsConfig c = load_steps_config(kSideClosed);
+  ASSERT_TRUE(c.s.closed_loop);
+  ASSERT_GT(c.policy.stance.sway_preload_rad, 0.0);
+  std::size_t kn = c.cells.size();
+  for (std::size_t i = 0; i < c.cells.size(); ++i)
+    if (c.cells[i].slot.group == policy::CoronalGroup::kKnee &&
+        c.cells[i].slot.from == policy::CoronalSide::kFromLeft)
+      kn = i;
+  ASSERT_LT(kn, c.cells.size());
+  const sim::PushSpec left = sim::parse_push_spec("R10:18Nm@1.5,from=left");
+  const sim::PushSpec right = sim::parse_push_spec("R10:18Nm@1.5,from=right");
+  auto rise_ms = [&](const StepsConfig& k, const sim::PushSpec& push) {
+    const SimStepProblem p = problem(k, kn, {push});
+    // A knee answer whose band no push reaches: the policy decides on the rise and plays nothing.
+    policy::StepAnswer a = p.answer(p.initial_guess());
+    a.rise_min_s = 0, a.rise_max_s = 0.001;
+    policy::StepTable t;
+    t.trigger_radps = k.s.trigger_radps;
+    t.early_radps = k.s.early_radps;
+    t.trigger_window_s = k.s.trigger_window_s;
+    k.cells[kn].slot.of(t)[0] = a;
+    policy::mirror_side_answers(t, k.pj);
+    const SimStepProblem::One one = p.run_table(t, push);
+    EXPECT_FALSE(one.triggered);
+    return one.rise_ms;
+  };
+  const double l = rise_ms(c, left), r = rise_ms(c, right);
+  EXPECT_GT(l, 10.0);
+  EXPECT_NEAR(l, r, 2.0);
+  StepsConfig bare = c;
+  bare.policy.stance.sway_preload_rad = 0.0;
+  const double l0 = rise_ms(bare, left), r0 = rise_ms(bare, right);
+  EXPECT_GT(l0, 10.0);
+  EXPECT_GE(r0 - l0, 5.0);
 }
 
 }  // namespace

@@ -47,6 +47,7 @@ SimStepProblem::SimStepProblem(sim::SimConfig config, std::vector<sim::PushSpec>
   for (int leg = 0; leg < 2; ++leg) foot_link_[leg] = robot.legs[leg].foot_link;
   if (s_.closed_loop) {
     auto setup = std::make_shared<policy::PolicySetup>(policy::load_policy_setup(policy.path));
+    setup->cfg = policy;  // the settings given (a caller may have changed some)
     setup->cfg.step.enabled = true;
     setup->cfg.step.capture = false;
     setup_ = std::move(setup);
@@ -371,7 +372,6 @@ SimStepProblem::One SimStepProblem::run_closed(const policy::StepTable& table,
     if (pout.transition && pout.reason == TransitionReason::kHardPush && t_decide < 0 &&
         t_ns >= push_ns) {
       t_decide = t_s;
-      out.rise_ms = -1;
     }
     cmd.t_ns = t_ns;
     for (int i = 0; i < pout.n_joints; ++i) cmd.q_rad[static_cast<std::size_t>(i)] = pout.q_target_rad[i];
@@ -379,6 +379,9 @@ SimStepProblem::One SimStepProblem::run_closed(const policy::StepTable& table,
   }
   out.triggered = t_decide >= 0;
   out.decision_ms = t_decide >= 0 ? (t_decide - t_push) * 1e3 : -1;
+  // The policy's own rise time, also for a push no answer's band held (why it did not step).
+  const policy::PoseController::Decision& d = ctl.last_decision();
+  out.rise_ms = d.rise_s >= 0 ? d.rise_s * 1e3 : -1;
   finish(score, swing, feet_down(mm, robot.data(), foot), std::abs(apart() - apart0), out);
   return out;
 }

@@ -112,7 +112,7 @@ class SimStepProblem final : public Problem {
     double objective = 0;
     bool fallen = false, triggered = false, stance = false;
     double decision_ms = -1;
-    double rise_ms = -1;  // the rise time at the trigger (-1: never triggered)
+    double rise_ms = -1;  // the rise time at the trigger (-1: never crossed it)
     double first_swing_deg = 0, second_swing_deg = 0;
     double end_tilt_deg = 0;  // the base's tilt at the end against its tilt before the push
     bool second_swing = false;

@@ -153,12 +153,20 @@ StepsConfig load_steps_config(const std::string& path) {
           pushes[k].fail("", "a " + group + " answer is for R" + std::to_string(region) +
                                  " pushes");
         if (cell.slot.side) {
-          // From the left: 90 degrees (0 front, 90 left, seen from above).
+          // From the left: 90 degrees (0 front, 90 left, seen from above). In the closed loop a
+          // push from the other side meets the answer's mirror, as in the policy (the robot need
+          // not be the mirror of itself: docs/policy.md, "The sway preload"); open loop the
+          // problem plays the answer as written, so its pushes come from the answer's side.
           const double s_left = std::sin(p.from_deg * 3.14159265358979323846 / 180.0);
           const bool left = cell.slot.from == policy::CoronalSide::kFromLeft;
-          if (!(left ? s_left > 0.5 : s_left < -0.5))
-            pushes[k].fail("", std::string("must come from the ") + (left ? "left" : "right") +
-                                   " (from=" + (left ? "left" : "right") + ")");
+          const bool sideways = s_left > 0.5 || s_left < -0.5;
+          if (c.s.closed_loop ? !sideways : !(left ? s_left > 0.5 : s_left < -0.5))
+            pushes[k].fail("", c.s.closed_loop
+                                   ? std::string("must come from the left or the right")
+                                   : std::string("must come from the ") +
+                                         (left ? "left" : "right") + " (from=" +
+                                         (left ? "left" : "right") +
+                                         "; either side only with closed_loop)");
         }
         sim::check_push_in_run(p, p.t_s + c.s.after_s);
         cell.pushes.push_back(p);

@@ -765,7 +765,7 @@ if sw and "sweep" in sw:
     w(f"Bisection over the half-sine push's peak torque about the feet "
       f"({s.get('duration_s', 0.1)} s), seeded, every controller meeting the same seed at the "
       "same step; survived = not fallen 3 s after the push; back to standing = controller "
-      "standing, tilt within 1° of the pre-push tilt, no second swing.")
+      "standing, tilt within 1° of the pre-push tilt (in the base's own frame), no second swing.")
     w("")
 stamp("sweep")
 

@@ -84,8 +84,8 @@ return:
 step:
   enabled: false             # poise steps (imu_step always does); off: its capture steps do not
                              # catch a fall, and the step answers (step_table:) reach 2.9-3.0x
-                             # passive from the front, 1.5-2.1x from behind, but 1 of 11 stepped
-                             # survivors ends standing (docs/policy.md, "Step answers")
+                             # passive from the front, 1.5-2.1x from behind, but 4 of 11 stepped
+                             # survivors end standing (docs/policy.md, "Step answers")
   capture: true              # the closed-form capture step for falls the step table (a top-level
                              # step_table: FILE, written by poise-ga steps) has no answer for
   answer_high_mps2: 3.0      # an answer only if the torso's forward specific force, towards the

@@ -10,6 +10,7 @@ target_sources(poise_sim_rng PRIVATE sim_rng.hpp)
 if(POISE_WITH_SIM)
   find_package(mujoco REQUIRED)
   add_library(poise_sim STATIC
+    base_swing.cpp
     imu_model.cpp
     push_spec.cpp
     robot_yaml.cpp

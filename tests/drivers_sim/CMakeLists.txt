@@ -1,6 +1,7 @@
 # Tests of the simulated robot (drivers/sim/).
 if(POISE_WITH_SIM)
   add_executable(test_drivers_sim
+    test_base_swing.cpp
     test_push_spec.cpp
     test_robot_yaml.cpp
     test_sensing_models.cpp

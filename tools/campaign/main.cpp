@@ -155,6 +155,7 @@ int run(int argc, char** argv, const poise::MpiSession& mpi) {
           row["first_swing_deg"] = r.first_swing_deg;
           row["second_swing_deg"] = r.second_swing_deg;
           row["end_tilt_deg"] = r.end_tilt_deg;
+          row["end_turn_deg"] = r.end_turn_deg;
           row["returned_to_standing"] = r.returned_to_standing;
           row["final_state"] = r.final_state;
           out["trials"].push_back(row);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "drivers/sim/base_swing.hpp"
 #include "drivers/sim/push_spec.hpp"
 #include "drivers/sim/sim_robot.hpp"
 #include "estimators/push/imu_only_detector.hpp"
@@ -130,8 +131,7 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
   double g0[3] = {0, 0, 0}, com_prev[3] = {0, 0, 0}, com_v[2] = {0, 0}, omega_true = 0;
   bool com_seen = false;
   bool lifted = false;       // the stepping foot left the floor since
-  // The base's tilt: horizontal components of its z axis in the world (rad, small angles).
-  double pre_x = 0, pre_y = 0, peak_x = 0, peak_y = 0, peak = 0, opposite = 0, dev = 0;
+  sim::BaseSwing swing;  // the base's tilt against its pre-push tilt, in its own frame
 
   for (int64_t k = 0; k < n_cycles; ++k) {
     const int64_t t = k * period_ns;
@@ -142,19 +142,7 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
       break;
     }
     if (hook) hook(static_cast<double>(t) * 1e-9, robot);
-    {
-      const double* qr = robot.data()->qpos + 3;  // the free root joint's quaternion (w, x, y, z)
-      const double zx = 2 * (qr[1] * qr[3] + qr[0] * qr[2]),
-                   zy = 2 * (qr[2] * qr[3] - qr[0] * qr[1]);
-      if (t < push_ns || spec.quiet) {
-        pre_x = zx, pre_y = zy;
-      } else {
-        const double dx = zx - pre_x, dy = zy - pre_y;
-        dev = std::hypot(dx, dy);
-        if (dev > peak) peak = dev, peak_x = dx, peak_y = dy;
-        if (peak > 0) opposite = std::max(opposite, -(dx * peak_x + dy * peak_y) / peak);
-      }
-    }
+    swing.add(robot.data()->qpos + 3, t < push_ns || spec.quiet);  // the free root's quaternion
     if (oracle_step) {
       // The truth in the step's ground frame: origin midway between the soles before the push,
       // the world's axes; the pelvis's tilt against its tilt before the push; the centre of
@@ -388,9 +376,10 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
   res.feet_apart_error_m = std::abs(feet_apart() - apart0);
   res.stance_at_end = res.feet_down_at_end && res.feet_apart_error_m < 0.01;
   constexpr double kDeg = 180.0 / 3.141592653589793;
-  res.first_swing_deg = peak * kDeg;
-  res.second_swing_deg = opposite * kDeg;
-  res.end_tilt_deg = dev * kDeg;
+  res.first_swing_deg = swing.peak_rad() * kDeg;
+  res.second_swing_deg = swing.opposite_rad() * kDeg;
+  res.end_tilt_deg = swing.tilt_rad() * kDeg;
+  res.end_turn_deg = swing.turn_rad() * kDeg;
   res.second_swing =
       res.second_swing_deg > std::max(ctx.campaign.sweep_swing_deg, 0.2 * res.first_swing_deg);
   res.final_state = static_cast<int>(pout.state);

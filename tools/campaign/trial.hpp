@@ -127,9 +127,11 @@ struct TrialResult {
   double health_limp_spell_peak_s = 0;  // the limp test's longest spell (limp at limp_hold_s)
   std::vector<SeriesPoint> series;
   // For --sweep impulse (impulse_sweep.hpp): the base's tilt from the simulator's truth, against
-  // its pre-push value. The first swing is the largest excursion; a second swing is an
-  // excursion the other way beyond max(sweep_swing_deg, 20 % of the first).
-  double first_swing_deg = 0, second_swing_deg = 0, end_tilt_deg = 0;
+  // its pre-push value, in the base's own frame (sim::BaseSwing: a turn about the vertical is no
+  // tilt). The first swing is the largest excursion; a second swing is an excursion the other way
+  // beyond max(sweep_swing_deg, 20 % of the first). end_turn_deg: how far the robot turned about
+  // the vertical by the end (positive to its left; a step can land it facing elsewhere).
+  double first_swing_deg = 0, second_swing_deg = 0, end_tilt_deg = 0, end_turn_deg = 0;
   bool second_swing = false;
   int final_state = 0;  // BalanceState at the end
   // Capture steps: how many the controller took, and for the first one the times from

@@ -129,26 +129,6 @@ SimStepProblem::One SimStepProblem::run_table(const policy::StepTable& t,
   return run_impl(&t, nullptr, push);
 }
 
-// The base's swings after the push, as the campaign's trial measures them: the horizontal
-// components of the base's z axis in the world against their value before the push; the first
-// swing the largest excursion, the second the largest excursion against the first's direction.
-struct SwingTrack {
-  double pre_x = 0, pre_y = 0, peak_x = 0, peak_y = 0, peak = 0, opposite = 0, dev = 0;
-  void add(const mjData* d, bool before_push) {
-    const double* qr = d->qpos + 3;  // the free root joint's quaternion (w, x, y, z)
-    const double zx = 2 * (qr[1] * qr[3] + qr[0] * qr[2]),
-                 zy = 2 * (qr[2] * qr[3] - qr[0] * qr[1]);
-    if (before_push) {
-      pre_x = zx, pre_y = zy;
-      return;
-    }
-    const double dx = zx - pre_x, dy = zy - pre_y;
-    dev = std::hypot(dx, dy);
-    if (dev > peak) peak = dev, peak_x = dx, peak_y = dy;
-    if (peak > 0) opposite = std::max(opposite, -(dx * peak_x + dy * peak_y) / peak);
-  }
-};
-
 namespace {
 
 // Both feet on the floor (each foot body in contact with the world body).
@@ -249,7 +229,7 @@ SimStepProblem::One SimStepProblem::run_impl(const policy::StepTable* table,
   JointCommand cmd;
   cmd.n_joints = static_cast<uint16_t>(robot.n_joints());
   One out;
-  SwingTrack swing;
+  sim::BaseSwing swing;  // the campaign's measure of the swings and the end tilt
   double apart0 = 0, bias = 0;
   int n_bias = 0;
   double t_decide = -1, t_below = 0;
@@ -266,7 +246,7 @@ SimStepProblem::One SimStepProblem::run_impl(const policy::StepTable* table,
       return out;
     }
     if (read == CycleRead::kFallen) break;
-    swing.add(robot.data(), t_s < t_push);
+    swing.add(robot.data()->qpos + 3, t_s < t_push);
     // The rate as the estimator reads it (push_estimator.cpp): the link frame, the configured
     // axis and sign, the bias learned standing.
     double g = 0;
@@ -305,14 +285,14 @@ SimStepProblem::One SimStepProblem::run_impl(const policy::StepTable* table,
   return out;
 }
 
-void SimStepProblem::finish(const PoseScore& score, const SwingTrack& swing, bool down,
+void SimStepProblem::finish(const PoseScore& score, const sim::BaseSwing& swing, bool down,
                             double apart_err_m, One& out) const {
   constexpr double kDeg = 180.0 / M_PI;
   out.fallen = score.fallen();
   out.objective = score.objective();
-  out.first_swing_deg = swing.peak * kDeg;
-  out.second_swing_deg = swing.opposite * kDeg;
-  out.end_tilt_deg = swing.dev * kDeg;
+  out.first_swing_deg = swing.peak_rad() * kDeg;
+  out.second_swing_deg = swing.opposite_rad() * kDeg;
+  out.end_tilt_deg = swing.tilt_rad() * kDeg;
   const double limit_deg = std::max(s_.swing_min_deg, s_.swing_fraction * out.first_swing_deg);
   out.second_swing = out.second_swing_deg > limit_deg;
   if (!out.fallen) {
@@ -349,7 +329,7 @@ SimStepProblem::One SimStepProblem::run_closed(const policy::StepTable& table,
   Estimate e;
   PolicyOutput pout;
   const std::vector<int>& sensed = config_.robot.channel_joint;
-  SwingTrack swing;
+  sim::BaseSwing swing;  // the campaign's measure of the swings and the end tilt
   One out;
   double apart0 = 0, t_decide = -1;
   const auto push_ns = static_cast<int64_t>(std::llround(t_push * 1e9));
@@ -364,7 +344,7 @@ SimStepProblem::One SimStepProblem::run_closed(const policy::StepTable& table,
       return out;
     }
     if (read == CycleRead::kFallen) break;
-    swing.add(robot.data(), t_ns < push_ns);
+    swing.add(robot.data()->qpos + 3, t_ns < push_ns);
     if (t_ns < push_ns) apart0 = apart();
     estimator.step(frame, cmd, t_ns, e);
     ctl.step(e, frame, t_ns, pout);

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "drivers/sim/base_swing.hpp"
 #include "drivers/sim/push_spec.hpp"
 #include "drivers/sim/sim_config.hpp"
 #include "estimators/model/robot_model.hpp"
@@ -39,8 +40,6 @@ class SimRobot;
 }  // namespace poise::sim
 
 namespace poise::ga {
-
-struct SwingTrack;  // sim_step_problem.cpp
 
 struct StepTiming {
   double lo_s[4] = {0.03, 0.05, 0.1, 0.2};  // reach the lunge, hold, recover, stand: bounds
@@ -128,7 +127,7 @@ class SimStepProblem final : public Problem {
   // This thread's simulated robot, settled and standing, its push not yet scheduled.
   sim::SimRobot& settled_robot() const;
   // The score's end terms (stance, second swing) onto out.
-  void finish(const PoseScore& score, const SwingTrack& swing, bool feet_down, double apart_err_m,
+  void finish(const PoseScore& score, const sim::BaseSwing& swing, bool feet_down, double apart_err_m,
               One& out) const;
   sim::SimConfig config_;
   std::vector<sim::PushSpec> pushes_;

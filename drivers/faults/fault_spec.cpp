@@ -158,18 +158,33 @@ FaultSpec parse_fault_spec(const std::string& text, const std::vector<std::strin
     const auto next = opts.find(',');
     const std::string_view opt = opts.substr(0, next);
     opts = next == std::string_view::npos ? std::string_view{} : opts.substr(next + 1);
-    if (opt.substr(0, 6) == "sigma=") {
-      if (f.kind != FaultKind::kNoise) fail(flag, text, "sigma= is for noise only");
-      double v = 0;
-      if (!parse_seconds(opt.substr(6), v) || opt.back() == 's' || !(v > 0.0)) {
-        fail(flag, text, "sigma '" + std::string(opt.substr(6)) + "' is not a positive number");
+    const bool is_sigma_A = opt.substr(0, 8) == "sigma_A=";
+    if (is_sigma_A || opt.substr(0, 6) == "sigma=") {
+      const std::string name = is_sigma_A ? "sigma_A" : "sigma";
+      if (f.kind != FaultKind::kNoise) fail(flag, text, name + "= is for noise only");
+      const bool board = f.target == FaultTarget::kCurrentBoard;
+      if (board && !is_sigma_A) {
+        fail(flag, text,
+             "the current board's noise is in amps: sigma_A=X (sigma= was the board's ADC "
+             "counts, a different current on every board)");
       }
-      f.sigma = v;
+      if (!board && is_sigma_A) {
+        fail(flag, text, "sigma_A= is the current board's; the IMU's noise is sigma=X (rad/s, m/s^2)");
+      }
+      double v = 0;
+      const std::string_view value = opt.substr(name.size() + 1);
+      if (!parse_seconds(value, v) || opt.back() == 's' || !(v > 0.0)) {
+        fail(flag, text, name + " '" + std::string(value) + "' is not a positive number");
+      }
+      (board ? f.sigma_A : f.sigma_imu) = v;
     } else {
-      fail(flag, text, "unknown option '" + std::string(opt) + "' (known: sigma=)");
+      fail(flag, text, "unknown option '" + std::string(opt) + "' (known: sigma_A=, sigma=)");
     }
   }
-  if (f.kind == FaultKind::kNoise && !(f.sigma > 0.0)) fail(flag, text, "noise needs sigma=X");
+  if (f.kind == FaultKind::kNoise && f.target == FaultTarget::kCurrentBoard && !(f.sigma_A > 0.0))
+    fail(flag, text, "noise needs sigma_A=X (amps)");
+  if (f.kind == FaultKind::kNoise && f.target == FaultTarget::kImu && !(f.sigma_imu > 0.0))
+    fail(flag, text, "noise needs sigma=X (rad/s, m/s^2)");
   if (f.kind == FaultKind::kOverrun && !(f.dur_s > 0.0)) {
     fail(flag, text, "overrun needs +DUR (how long the loop stalls)");
   }

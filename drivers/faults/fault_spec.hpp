@@ -1,7 +1,7 @@
 #pragma once
 // A fault injected at the driver boundary, as the command line writes it:
 //
-//   WHAT:KIND@T[+DUR][,sigma=X]
+//   WHAT:KIND@T[+DUR][,sigma_A=X | ,sigma=X]
 //
 //   WHAT   current_board | imu | servos | servo:<joint> (the robot description's short name)
 //          | loop
@@ -9,8 +9,11 @@
 //          nan      non-finite values (IMU, joint feedback); the current board's integer counts
 //                   have no NaN, so they read 0xFFFF, beyond any ADC's range
 //          stuck    the last values again, with fresh time stamps (a frozen ADC or IMU)
-//          noise    a burst of Gaussian noise of sigma X: counts (current_board), rad/s and
-//                   m/s^2 (imu)
+//          noise    a burst of Gaussian noise: current_board sigma_A=X in amps, turned into
+//                   each channel's counts through its board's counts per ampere, so the same
+//                   spec is the same current on any board; imu sigma=X in rad/s (gyro) and
+//                   m/s^2 (accel). The current board's sigma= (once its ADC counts, a
+//                   different current on every board) is refused
 //          dead     the device is gone: no samples (servos: no commands reach them, no
 //                   feedback); back after DUR. Gone longer than device_lost_after_ms is a lost
 //                   device (kDriverFaultDeviceLost)
@@ -24,7 +27,8 @@
 // (A standing robot's joint feedback repeats exactly on a real encoder, so stuck or noisy
 // feedback is not a fault a reader could tell; TigerBot's SSC-32 servos report none at all.)
 // Examples: imu:nan@2.0+0.2   current_board:stuck@2+0.5   servo:r_knee:limp@2
-//           current_board:noise@2+0.1,sigma=40   loop:overrun@2+0.03
+//           current_board:noise@2+0.1,sigma_A=0.1   imu:noise@2+0.1,sigma=0.5
+//           loop:overrun@2+0.03
 
 #include <string>
 #include <vector>
@@ -42,13 +46,14 @@ struct FaultSpec {
   FaultKind kind = FaultKind::kStale;
   double t_s = 0.0;    // start. Unit: [s]
   double dur_s = 0.0;  // <= 0: to the end of the run. Unit: [s]
-  double sigma = 0.0;  // kNoise only. Unit: see above
+  double sigma_A = 0.0;    // kNoise on current_board: the burst's sigma. Unit: [A]
+  double sigma_imu = 0.0;  // kNoise on imu: the burst's sigma. Unit: [rad/s] gyro, [m/s^2] accel
 };
 
 // Not RT-safe. Parses one spec; joint_names are the description's short names (for
 // servo:<joint>). Throws ConfigError("command line", flag, "'SPEC': reason") on a malformed
 // spec, an unknown device, joint or kind, a kind the device cannot have, a negative time, a
-// non-positive duration or sigma.
+// non-positive duration or sigma, or a sigma option the device does not take.
 FaultSpec parse_fault_spec(const std::string& text, const std::vector<std::string>& joint_names,
                            const std::string& flag = "--fault");
 

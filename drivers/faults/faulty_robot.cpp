@@ -43,6 +43,11 @@ FaultyRobot::FaultyRobot(RobotIo& inner, const std::vector<FaultSpec>& faults,
     if (f.kind == FaultKind::kLimp && limp_ == nullptr) {
       throw ConfigError("command line", "--fault", "'" + f.text + "': limp needs the simulator");
     }
+    if (f.kind == FaultKind::kNoise && f.target == FaultTarget::kCurrentBoard &&
+        !(timing_.current_counts_per_A[0] > 0.0)) {
+      throw ConfigError("command line", "--fault",
+                        "'" + f.text + "': the current board's counts per ampere are not known");
+    }
     start_rel_ns_[i] = to_ns(f.t_s);
     end_rel_ns_[i] = f.dur_s > 0.0 ? start_rel_ns_[i] + std::max<int64_t>(1, to_ns(f.dur_s)) : -1;
   }
@@ -147,7 +152,8 @@ void FaultyRobot::read(int64_t t_ns, SensorFrame& out) {
       case FaultKind::kNoise:
         for (int k = 0; k < c.n_channels; ++k) {
           auto& v = c.counts[static_cast<std::size_t>(k)];
-          const double n = std::round(static_cast<double>(v) + f.sigma * rng_.gaussian());
+          const double sigma_counts = f.sigma_A * timing_.current_counts_per_A[static_cast<std::size_t>(k)];
+          const double n = std::round(static_cast<double>(v) + sigma_counts * rng_.gaussian());
           v = static_cast<uint16_t>(std::clamp(n, 0.0, static_cast<double>(timing_.current_max_counts)));
         }
         break;
@@ -184,8 +190,8 @@ void FaultyRobot::read(int64_t t_ns, SensorFrame& out) {
         break;
       case FaultKind::kNoise:
         for (int k = 0; k < 3; ++k) {
-          m.gyro_radps[static_cast<std::size_t>(k)] += f.sigma * rng_.gaussian();
-          m.accel_mps2[static_cast<std::size_t>(k)] += f.sigma * rng_.gaussian();
+          m.gyro_radps[static_cast<std::size_t>(k)] += f.sigma_imu * rng_.gaussian();
+          m.accel_mps2[static_cast<std::size_t>(k)] += f.sigma_imu * rng_.gaussian();
         }
         break;
       default: break;

@@ -31,6 +31,10 @@ struct FaultTiming {
   int64_t joints_max_age_ns = 30'000'000;
   int64_t device_lost_after_ns = 1'000'000'000;
   int current_max_counts = 1023;  // the ADC's full scale: noise cannot read beyond it
+  // Each current channel's counts per ampere (est::ChannelCalibration::counts_per_A): a
+  // current_board noise burst's sigma_A becomes counts through it. 0: not given (then a current
+  // noise fault is refused).
+  std::array<double, kMaxCurrentChannels> current_counts_per_A{};
 };
 
 // What one fault did (observe()). Times are loop times; -1: never.

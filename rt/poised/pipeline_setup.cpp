@@ -59,7 +59,7 @@ rt::PipelineConfig make_pipeline_config(const PoisedConfig& cfg, const model::Ro
 }
 
 faults::FaultTiming fault_timing(const PoisedConfig& cfg, const model::RobotModel& model,
-                                  int current_max_counts) {
+                                  const rt::HealthChannels& channels) {
   faults::FaultTiming ft;
 #ifdef POISE_HAVE_HW
   if (!cfg.hw.empty()) {
@@ -73,7 +73,8 @@ faults::FaultTiming fault_timing(const PoisedConfig& cfg, const model::RobotMode
   (void)cfg;
   (void)model;
 #endif
-  ft.current_max_counts = current_max_counts;
+  ft.current_max_counts = channels.max_counts;
+  ft.current_counts_per_A = channels.counts_per_A;
   return ft;
 }
 

@@ -28,8 +28,9 @@ rt::PipelineConfig make_pipeline_config(const PoisedConfig& cfg, const model::Ro
                                         const policy::PolicyJoints& joints);
 
 // The hw YAML's limits when the configuration names one (and this build has the hardware
-// drivers), else HwRobotConfig's defaults. current_max_counts: the ADC's full scale.
+// drivers), else HwRobotConfig's defaults; the current board's full scale and counts per ampere
+// from its channels (health_channels()).
 faults::FaultTiming fault_timing(const PoisedConfig& cfg, const model::RobotModel& model,
-                                  int current_max_counts);
+                                  const rt::HealthChannels& channels);
 
 }  // namespace poise

@@ -71,10 +71,11 @@ and moves the legs into balancing poses, at a fixed rate on a real-time thread.
   --record FILE        write every cycle's inputs and outputs here
   --input FILE         the recording to replay (with --driver replay)
   --no-telemetry       do not publish over DDS
-  --fault SPEC         inject a fault in the simulator, WHAT:KIND@T[+DUR][,sigma=X], e.g.
+  --fault SPEC         inject a fault in the simulator, WHAT:KIND@T[+DUR][,OPTION], e.g.
                        imu:nan@2+0.2, current_board:stuck@2+0.5, servo:r_knee:limp@2,
-                       loop:overrun@2+0.03 (repeatable; see docs/faults.md); sigma is in
-                       the current board's counts, or rad/s and m/s^2 for the IMU
+                       loop:overrun@2+0.03 (repeatable; see docs/faults.md); a noise burst's
+                       sigma: current_board:noise@2+0.1,sigma_A=0.06 in amps (any board),
+                       imu:noise@2+0.1,sigma=0.5 in rad/s and m/s^2
 
 Without real-time privileges (CAP_SYS_NICE, CAP_IPC_LOCK) the loop runs on the normal
 scheduler and says so once. Exit codes: 0 ok, 1 runtime failure (the simulation became unstable,
@@ -252,7 +253,7 @@ void add_faults(const PoisedConfig& cfg, const RunOptions& o, const model::Robot
     specs.push_back(faults::parse_fault_spec(text, joint_names));
     if (o.cycles > 0) faults::check_fault_in_run(specs.back(), duration_s);
   }
-  const faults::FaultTiming ft = fault_timing(cfg, model, pc.channels.max_counts);
+  const faults::FaultTiming ft = fault_timing(cfg, model, pc.channels);
   LimpServos* limp = nullptr;
 #ifdef POISE_HAVE_SIM
   limp = robot.sim;

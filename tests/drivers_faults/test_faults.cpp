@@ -74,8 +74,10 @@ TEST(FaultSpec, parses_every_part) {
   EXPECT_EQ(f.joint, 3);
   EXPECT_EQ(f.device, "servo:RK");
   EXPECT_LE(f.dur_s, 0.0);  // to the end of the run
-  f = spec("current_board:noise@1+0.1,sigma=40");
-  EXPECT_DOUBLE_EQ(f.sigma, 40);
+  f = spec("current_board:noise@1+0.1,sigma_A=0.25");
+  EXPECT_DOUBLE_EQ(f.sigma_A, 0.25);
+  f = spec("imu:noise@1+0.1,sigma=0.5");
+  EXPECT_DOUBLE_EQ(f.sigma_imu, 0.5);
   f = spec("loop:overrun@1+0.03");
   EXPECT_EQ(f.kind, FaultKind::kOverrun);
   EXPECT_TRUE(faults::is_sensor_fault(spec("servos:stale@1")));
@@ -95,9 +97,15 @@ TEST(FaultSpec, bad_specs_are_named) {
   expect_bad("imu:nan@-1", "negative");
   expect_bad("imu:nan@1+0", "duration must be positive");
   expect_bad("imu:nan@1+y", "duration 'y'");
-  expect_bad("imu:noise@1+0.1", "noise needs sigma");
+  expect_bad("imu:noise@1+0.1", "noise needs sigma=X");
+  expect_bad("current_board:noise@1+0.1", "noise needs sigma_A=X");
   expect_bad("imu:noise@1,sigma=-2", "sigma '-2'");
+  expect_bad("current_board:noise@1,sigma_A=0", "sigma_A '0'");
+  expect_bad("current_board:noise@1,sigma_A=", "sigma_A ''");
   expect_bad("imu:nan@1,sigma=2", "sigma= is for noise only");
+  // The old spelling, in one board's ADC counts, is a different current on every board.
+  expect_bad("current_board:noise@0+0.3,sigma=20", "the current board's noise is in amps: sigma_A=X");
+  expect_bad("imu:noise@1,sigma_A=2", "sigma_A= is the current board's");
   expect_bad("imu:nan@1,colour=red", "unknown option");
   expect_bad("loop:overrun@1", "overrun needs +DUR");
   EXPECT_THROW(faults::check_fault_in_run(spec("imu:nan@3"), 2.0), ConfigError);
@@ -116,6 +124,8 @@ struct Rig {
     timing.imu_max_age_ns = 20 * kMs;
     timing.joints_max_age_ns = 30 * kMs;
     timing.device_lost_after_ns = 100 * kMs;
+    timing.current_counts_per_A.fill(327.68);
+    timing.current_counts_per_A[1] = 16 * 327.68;  // channels of two boards' scales
     io = std::make_unique<FaultyRobot>(robot, v, timing, 1, &robot, &clock);
   }
   SensorFrame at(int64_t ms) {
@@ -159,7 +169,7 @@ TEST(FaultyRobot, stuck_repeats_values_with_fresh_stamps) {
 
 TEST(FaultyRobot, nan_and_noise) {
   Rig r({"imu:nan@0+0.002", "servo:LK:nan@0+0.002", "current_board:nan@0+0.002",
-         "current_board:noise@0.010+0.010,sigma=5000"});
+         "current_board:noise@0.010+0.010,sigma_A=20"});
   SensorFrame f = r.at(0);
   EXPECT_TRUE(std::isnan(f.imu.gyro_radps[0]) && std::isnan(f.imu.accel_mps2[2]));
   EXPECT_TRUE(std::isnan(f.joints.q_rad[1]));
@@ -174,6 +184,40 @@ TEST(FaultyRobot, nan_and_noise) {
     }
   }
   EXPECT_GT(at_full_scale, 0);
+}
+
+// sigma_A is amps on every channel: each channel's counts per ampere make it counts, so a
+// channel of 16 times the counts per ampere gets 16 times the counts' spread.
+TEST(FaultyRobot, a_current_bursts_sigma_is_amps_on_every_channels_scale) {
+  Rig r({"current_board:noise@0+5,sigma_A=0.005"});
+  FakeRobot clean;
+  double sum_sq[3] = {0, 0, 0};
+  const int n = 4000;
+  for (int ms = 0; ms < n; ++ms) {
+    SensorFrame want;
+    clean.read(ms * kMs, want);
+    const SensorFrame f = r.at(ms);
+    for (int c = 0; c < 3; ++c) {
+      const double d = (static_cast<double>(f.current.counts[c]) - want.current.counts[c]) /
+                       r.timing.current_counts_per_A[static_cast<std::size_t>(c)];
+      sum_sq[c] += d * d;
+    }
+  }
+  for (int c = 0; c < 3; ++c) {
+    // Rounding to whole counts adds 1/12 count^2: 0.08 mA at 327.68 counts/A, none at 16x. A
+    // sigma taken as counts, or one board's scale on both, would be off by 16x.
+    EXPECT_NEAR(std::sqrt(sum_sq[c] / n), 0.005, 0.0003) << "channel " << c;
+  }
+}
+
+TEST(FaultyRobot, a_current_burst_needs_the_boards_counts_per_ampere) {
+  FakeRobot robot;
+  rt::VirtualClock clock;
+  const faults::FaultTiming unknown;  // counts per ampere not given
+  EXPECT_THROW(FaultyRobot(robot, {spec("current_board:noise@0+1,sigma_A=0.1")}, unknown, 1,
+                           &robot, &clock),
+               ConfigError);
+  EXPECT_NO_THROW(FaultyRobot(robot, {spec("imu:noise@0+1,sigma=0.1")}, unknown, 1, &robot, &clock));
 }
 
 TEST(FaultyRobot, a_dead_device_is_lost_after_device_lost_after_and_comes_back) {
@@ -236,7 +280,8 @@ TEST(FaultyRobot, observe_reports_detection_reasons_and_recovery) {
 
 TEST(FaultyRobot, read_write_observe_do_not_allocate) {
   Rig r({"imu:nan@0.010+0.010", "current_board:stuck@0.020+0.010", "servos:dead@0.030+0.2",
-         "servo:LK:limp@0.040+0.010", "imu:noise@0.05+0.01,sigma=1", "loop:overrun@0.06+0.002"});
+         "servo:LK:limp@0.040+0.010", "imu:noise@0.05+0.01,sigma=1", "current_board:noise@0.07+0.01,sigma_A=0.1",
+         "loop:overrun@0.06+0.002"});
   JointCommand cmd;
   rt::AllocScope scope;
   for (int ms = 0; ms < 300; ++ms) {

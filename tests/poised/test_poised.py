@@ -199,8 +199,9 @@ def faults_are_detected_and_survived(poised, config, tmp):
     mode left after it ends, no fall, exit 0."""
     specs = ["imu:stale@1.5+0.3", "imu:nan@2.5+0.3", "imu:stuck@3.5+0.3",
              "current_board:stale@4.5+0.3", "current_board:nan@5.5+0.3",
-             "current_board:stuck@6.5+0.3", "current_board:dead@7.5+0.3"]
-    args = ["--duration", "9"]
+             "current_board:stuck@6.5+0.3", "current_board:dead@7.5+0.3",
+             "current_board:noise@8.5+0.3,sigma_A=0.06"]
+    args = ["--duration", "10"]
     for s in specs:
         args += ["--fault", s]
     r = report(poised, config, tmp, *args)
@@ -236,6 +237,10 @@ def bad_input_exits_2(poised, config, tmp):
         (["--config", config, "--fault", "imu:limp@1"], "imu cannot be 'limp'"),
         (["--config", config, "--fault", "servo:XX:limp@1"], "unknown joint 'XX'"),
         (["--config", config, "--fault", "imu:noise@1+0.1"], "sigma"),
+        # the current board's burst in its ADC counts, the old spelling: amps now
+        (["--config", config, "--fault", "current_board:noise@1+0.1,sigma=20"],
+         "the current board's noise is in amps: sigma_A=X"),
+        (["--config", config, "--fault", "imu:noise@1+0.1,sigma_A=0.1"], "sigma_A= is the current board's"),
         (["--config", config, "--fault", "loop:overrun@1"], "+DUR"),
         (["--config", config, "--fault", "imu:nan@-1"], "negative"),
         (["--config", config, "--duration", "1", "--fault", "imu:nan@2"], "--fault"),

@@ -138,7 +138,7 @@ FaultTrial run_one(const Setup& s, const FaultCampaignConfig& cfg, const std::st
 
 std::vector<std::string> standard_faults() {
   return {"current_board:stale@0+0.3",  "current_board:nan@0+0.3",
-          "current_board:stuck@0+0.3",  "current_board:noise@0+0.3,sigma=20",
+          "current_board:stuck@0+0.3",  "current_board:noise@0+0.3,sigma_A=0.06",
           "current_board:dead@0+0.3",   "imu:stale@0+0.3",
           "imu:nan@0+0.3",              "imu:stuck@0+0.3",
           "imu:noise@0+0.3,sigma=0.5",  "imu:dead@0+0.3",
@@ -162,7 +162,7 @@ std::vector<FaultTrial> run_fault_campaign(const FaultCampaignConfig& cfg) {
   yaml::require_same_robot(pc.estimator, "robot", s.est.robot_yaml, pc.file, pc.robot);
   yaml::require_same_robot(pc.policy, "robot", s.policy.cfg.robot_yaml, pc.file, pc.robot);
   s.pipeline = make_pipeline_config(s.poised, *s.model, s.est, s.policy.joints);
-  s.timing = fault_timing(s.poised, *s.model, s.pipeline.channels.max_counts);
+  s.timing = fault_timing(s.poised, *s.model, s.pipeline.channels);
   s.controller = cfg.controller.empty() ? s.poised.controller : cfg.controller;
   s.est.controller = s.controller;  // its own magnitude regression, when trained for it
   for (const auto& j : s.model->joints) s.joint_names.push_back(j.short_name);

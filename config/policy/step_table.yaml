@@ -2,11 +2,12 @@
 # policy's step table format (docs/policy.md, "Step answers"), by CMA-ES; per answer:
 #   side_shoulder from_left rise [0.0235, 0.028) s (in the optimiser [0, 0.026)): config tools/ga/steps_side.yaml, CMA-ES, 800 evaluations, seed 1, objective 0.9846 over R9:16Nm@0.4,from=left R9:18Nm@0.4,from=left R9:20Nm@0.4,from=left (1 fall, 2 end in the stance)
 #   side_shoulder from_left rise [0, 0.0235) s (in the optimiser [0, 0.0225)): config tools/ga/steps_side.yaml, CMA-ES, 800 evaluations, seed 1, objective 1.911 over R9:20Nm@0.4,from=left R9:24Nm@0.4,from=left R9:28Nm@0.4,from=left (2 fall, 1 end in the stance)
-#   side_knee from_left rise [0, 0.0145) s (in the optimiser [0, 0.026)): config tools/ga/steps_side.yaml, CMA-ES, 800 evaluations, seed 1, objective 1.246 over R10:16Nm@0.4,from=left R10:20Nm@0.4,from=left R10:24Nm@0.4,from=left (1 fall, 0 end in the stance)
 #   front rise [0.0215, 0.0275) s (in the optimiser [0.0215, 0.0275)): objective 0.3171 over R1:10Nm@1.5,from=front R1:12Nm@1.5,from=front R1:14Nm@1.5,from=front (0 fall, 3 end in the stance; tools/ga/steps.yaml, 600 evaluations, seed 1, closed loop)
 #   front rise [0, 0.0215) s (in the optimiser [0, 0.0215)): objective 0.2169 over R1:16Nm@1.5,from=front R1:17Nm@1.5,from=front R1:18Nm@1.5,from=front (0 fall, 0 end in the stance; tools/ga/steps.yaml, 600 evaluations, seed 1, closed loop)
 #   behind rise [0.0155, 0.0185) s (in the optimiser [0.0155, 0.0175)): objective 0.2853 over R1:15Nm@1.5,from=back R1:16Nm@1.5,from=back R1:17Nm@1.5,from=back (0 fall, 0 end in the stance; tools/ga/steps.yaml, 600 evaluations, seed 1, closed loop)
 #   behind rise [0, 0.0155) s (in the optimiser [0, 0.0155)): objective 0.3648 over R1:18Nm@1.5,from=back R1:20Nm@1.5,from=back R1:22Nm@1.5,from=back (0 fall, 2 end in the stance; tools/ga/steps.yaml, 600 evaluations, seed 1, closed loop)
+#   side_knee from_left rise [0.0145, 0.0195) s (in the optimiser [0.0145, 0.0195)): objective 0.7134 over R10:17Nm@1.5,from=left R10:17Nm@1.5,from=right R10:19Nm@1.5,from=left R10:19Nm@1.5,from=right R10:21Nm@1.5,from=left (0 fall, 0 end in the stance; tools/ga/steps_side.yaml, 600 evaluations, seed 1, closed loop)
+#   side_knee from_left rise [0, 0.0145) s (in the optimiser [0, 0.0145)): objective 1.072 over R10:22Nm@1.5,from=left R10:22Nm@1.5,from=right R10:24Nm@1.5,from=left R10:24Nm@1.5,from=right R10:26Nm@1.5,from=left (1 fall, 0 end in the stance; tools/ga/steps_side.yaml, 600 evaluations, seed 1, closed loop)
 trigger_radps: 0.35
 early_radps: 0.05
 trigger_window_s: 0.05
@@ -59,6 +60,14 @@ answers:
       - {t_s: 0.18514, q: {l_hip_roll: -0.35, l_hip_pitch: 0.232965, l_knee: 0.205274, l_ankle_pitch: -0.0780723, l_ankle_roll: -0.35, r_hip_roll: 0.307587, r_hip_pitch: 0.456403, r_knee: -0.342957, r_ankle_pitch: 0.0540627, r_ankle_roll: 0.324804}}
       - {t_s: 0.303524, q: {l_hip_roll: 0.252535, l_hip_pitch: 0.159142, l_knee: -0.402567, l_ankle_pitch: 0.239196, l_ankle_roll: 0.256792, r_hip_roll: 0.35, r_hip_pitch: -0.167295, r_knee: -0.0708248, r_ankle_pitch: 0.218294, r_ankle_roll: -0.192732}}
       - {t_s: 1.06853, q: {}}
+  - group: side_knee
+    direction: from_left
+    rise_s: [0.0145, 0.0195]
+    keys:
+      - {t_s: 0.0678572, q: {l_hip_roll: 0.219903, l_hip_pitch: 0.619604, l_knee: -0.0947421, l_ankle_pitch: -0.149155, l_ankle_roll: 0.120664, r_hip_roll: -0.216134, r_hip_pitch: 0.19661, r_knee: 0.345135, r_ankle_pitch: -0.3781, r_ankle_roll: 0.143445}}
+      - {t_s: 0.284613, q: {l_hip_roll: 0.219903, l_hip_pitch: 0.619604, l_knee: -0.0947421, l_ankle_pitch: -0.149155, l_ankle_roll: 0.120664, r_hip_roll: -0.216134, r_hip_pitch: 0.19661, r_knee: 0.345135, r_ankle_pitch: -0.3781, r_ankle_roll: 0.143445}}
+      - {t_s: 0.896654, q: {l_hip_roll: 0.239464, l_hip_pitch: -0.028456, l_knee: -0.0031534, l_ankle_pitch: -0.263167, l_ankle_roll: 0.0906443, r_hip_roll: 0.122286, r_hip_pitch: -0.141954, r_knee: 0.146324, r_ankle_pitch: 0.00392941, r_ankle_roll: -0.0787301}}
+      - {t_s: 1.43358, q: {}}
   - group: side_knee
     direction: from_left
     rise_s: [0, 0.0145]

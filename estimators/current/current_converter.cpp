@@ -24,9 +24,11 @@ void CurrentConverter::step(const CurrentCounts& in, CurrentReading& out) {
     const ChannelCalibration& cal = cfg_.cal[c];
     const double counts = in.counts[c];
     if (counts >= cal.max_counts() - cfg_.saturation_margin_counts) out.saturated_mask |= 1u << c;
-    const double v_V = (counts + 0.5 - cal.offset_counts) * cal.volts_per_count();
-    const double a_per_V = 1.0 / (cal.gain_V_per_V * cal.shunt_ohm);
-    out.raw_A[c] = v_V * a_per_V;
+    // The lag is undone in volts, at the ADC, where the RC acts; both outputs are amps through
+    // the calibration's one mapping (raw_A is cal.amps(counts)).
+    const double v_V = cal.volts(counts);
+    const double a_per_V = cal.amps_per_V();
+    out.raw_A[c] = cal.amps(counts);
     if (!cfg_.undo_filter_lag || cal.filter_tau_s <= 0.0) {
       out.i_A[c] = out.raw_A[c];
       continue;

@@ -498,10 +498,8 @@ void PushEstimator::update_sums(double dt_s, Estimate& out) {
   for (int c = 0; c < n; ++c) {
     const uint32_t bit = 1u << c;
     const ChannelCalibration& cal = cfg_.current.cal[c];
-    const double counts_over = base_raw_.learned() ? (reading.raw_A[c] - base_raw_.mean(c)) *
-                                                         cal.gain_V_per_V * cal.shunt_ohm /
-                                                         cal.volts_per_count()
-                                                   : 0.0;
+    const double counts_over =
+        base_raw_.learned() ? cal.counts_of_change(reading.raw_A[c] - base_raw_.mean(c)) : 0.0;
     if ((cfg_.sagittal_mask & bit) != 0) {
       sag += ext[c];
       sag_counts += counts_over;

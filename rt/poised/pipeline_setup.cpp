@@ -22,12 +22,10 @@ rt::HealthChannels health_channels(const model::RobotModel& model, const est::Es
   rt::HealthChannels ch;
   ch.n_channels = ecfg.current.n_channels;
   for (int c = 0; c < ecfg.current.n_channels; ++c) {
-    // The count the ADC shows for the servo's idle draw (ChannelCalibration::amps inverted).
+    // The count the ADC shows for the servo's idle draw.
     const est::ChannelCalibration& cal = ecfg.current.cal[static_cast<std::size_t>(c)];
-    const double per_A = cal.counts_per_A();
-    ch.idle_counts[static_cast<std::size_t>(c)] =
-        cal.idle_A * per_A + cal.offset_counts - 0.5;
-    ch.counts_per_A[static_cast<std::size_t>(c)] = per_A;
+    ch.idle_counts[static_cast<std::size_t>(c)] = cal.counts(cal.idle_A);
+    ch.counts_per_A[static_cast<std::size_t>(c)] = cal.counts_per_A();
     ch.filter_tau_s[static_cast<std::size_t>(c)] = cal.filter_tau_s;
     ch.joint[static_cast<std::size_t>(c)] = ecfg.channel_joint[static_cast<std::size_t>(c)];
     ch.Nm_per_A[static_cast<std::size_t>(c)] = cal.torque_constant_Nm_per_A;

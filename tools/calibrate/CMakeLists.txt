@@ -3,7 +3,7 @@
 add_library(poise_calibrate STATIC calibration_fit.cpp calibration_procedure.cpp)
 find_package(nlohmann_json REQUIRED)
 target_link_libraries(poise_calibrate PUBLIC poise::model poise::driver_io Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json poise::warnings)
+  PRIVATE poise::est_current nlohmann_json::nlohmann_json poise::warnings)
 
 add_executable(poise-calibrate main.cpp)
 target_link_libraries(poise-calibrate PRIVATE poise_calibrate poise_poised_setup poise::rt_tools

@@ -10,6 +10,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "estimators/current/channel_calibration.hpp"
 #include "estimators/model/gravity.hpp"
 #include "estimators/model/kinematics.hpp"
 
@@ -170,8 +171,13 @@ class Procedure {
 
   double amps(int c, double mean_counts) const {
     const model::CurrentSenseCalibration& cs = m_.current_sense;
-    const double v_per_count = cs.vref_V / static_cast<double>(1 << cs.adc_bits);
-    return (mean_counts + 0.5 - offset_[static_cast<size_t>(c)]) * v_per_count / (cs.gain_V_per_V * cs.shunt_ohm);
+    est::ChannelCalibration chain;  // the nominal chain with this channel's measured offset
+    chain.adc_bits = cs.adc_bits;
+    chain.vref_V = cs.vref_V;
+    chain.gain_V_per_V = cs.gain_V_per_V;
+    chain.shunt_ohm = cs.shunt_ohm;
+    chain.offset_counts = offset_[static_cast<size_t>(c)];
+    return chain.amps(mean_counts);
   }
 
   static Eigen::Matrix3d stand_R(const std::array<double, 3>& rpy) {

@@ -93,8 +93,7 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
   double sag_prev = 0, cor_prev = 0;
   bool extra_pending = false;  // an extra onset not classified yet
   std::vector<double> i_ref_A(static_cast<std::size_t>(nch), 0.0);
-  const est::ChannelCalibration& cal0 = ctx.est.current.cal[0];
-  const double amps_per_count = cal0.volts_per_count() / (cal0.gain_V_per_V * cal0.shunt_ohm);
+  const auto& cal = ctx.est.current.cal;  // each channel's counts and amps
   const mjModel* mm = robot.model();
   const int foot_body[2] = {mj_name2id(mm, mjOBJ_BODY, ctx.model->legs[0].foot_link.c_str()),
                             mj_name2id(mm, mjOBJ_BODY, ctx.model->legs[1].foot_link.c_str())};
@@ -238,7 +237,7 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
       } else if (res.supply_bound_ms < 0) {
         for (int c = 0; c < nch; ++c)
           if (std::abs(robot.joint_supply_A(ctx.est.channel_joint[c]) - i_ref_A[c]) >
-              amps_per_count)
+              cal[c].amps_per_count())
             res.supply_bound_ms = static_cast<double>(t - push_ns) * 1e-6;
       }
     }
@@ -337,7 +336,7 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
         for (int c = 0; c < nch; ++c) p.counts_over[c] = frame.current.counts[c] - base_counts[c];
         p.supply_counts.resize(nch);
         for (int c = 0; c < nch; ++c)
-          p.supply_counts[c] = robot.joint_supply_A(ctx.est.channel_joint[c]) / amps_per_count;
+          p.supply_counts[c] = robot.joint_supply_A(ctx.est.channel_joint[c]) / cal[c].amps_per_count();
         p.sagittal_counts = e_cur.sagittal_counts;
         p.coronal_counts = e_cur.coronal_counts;
         p.sagittal_dif = e_cur.sagittal_counts - sag_prev;

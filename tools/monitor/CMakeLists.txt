@@ -14,7 +14,7 @@ target_link_libraries(poise-monitor PRIVATE poise_monitor_lib poise::rt_tools po
 
 add_library(poise_telemetry_demo_record STATIC demo_record.cpp)
 target_link_libraries(poise_telemetry_demo_record PUBLIC poise_telemetry_types
-  PRIVATE poise::warnings)
+  PRIVATE poise::est_current poise::warnings)
 
 add_executable(poise-telemetry-demo demo_main.cpp)
 target_link_libraries(poise-telemetry-demo PRIVATE poise::telemetry poise_telemetry_demo_record

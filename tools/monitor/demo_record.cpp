@@ -1,5 +1,7 @@
 #include "tools/monitor/demo_record.hpp"
 
+#include "estimators/current/channel_calibration.hpp"
+
 namespace poise::demo {
 
 void make_demo_record(uint64_t cycle, int64_t t_ns, TelemetryRecord& r) {
@@ -12,7 +14,7 @@ void make_demo_record(uint64_t cycle, int64_t t_ns, TelemetryRecord& r) {
   for (int i = 0; i < kMaxCurrentChannels; ++i) {
     const auto k = static_cast<uint32_t>(i);
     r.counts[i] = i < kDemoChannels ? static_cast<uint16_t>((c * 7u + k * 131u) % 1024u) : 0;
-    r.i_A[i] = r.counts[i] * 0.00305;
+    r.i_A[i] = est::ChannelCalibration{}.amps(r.counts[i]);  // the thesis board's chain
   }
   r.n_joints = kDemoJoints;
   for (int j = 0; j < kMaxJoints; ++j) {

@@ -6,6 +6,7 @@
 
 #include "drivers/sim/push_spec.hpp"
 #include "drivers/sim/sim_robot.hpp"
+#include "estimators/current/channel_calibration.hpp"
 #include "policy/balance/policy_joints.hpp"
 #include "rt/config_error.hpp"
 #include "rt/yaml_fields.hpp"
@@ -108,8 +109,12 @@ RunStats run_stance(const sim::SimConfig& base, const std::vector<double>& q, do
   cfg.settle_s = settle_s;
   sim::SimRobot robot(cfg);
   if (push) robot.schedule_push(sim::parse_push_spec(*push));
-  const double a_per_count = cfg.robot.vref_V / std::pow(2.0, cfg.robot.adc_bits) /
-                             (cfg.robot.gain_V_per_V * cfg.robot.shunt_ohm);
+  est::ChannelCalibration chain;  // the robot's nominal chain, for its amps per count
+  chain.adc_bits = cfg.robot.adc_bits;
+  chain.vref_V = cfg.robot.vref_V;
+  chain.gain_V_per_V = cfg.robot.gain_V_per_V;
+  chain.shunt_ohm = cfg.robot.shunt_ohm;
+  const double a_per_count = chain.amps_per_count();
   JointCommand cmd;
   cmd.n_joints = static_cast<uint16_t>(q.size());
   for (size_t i = 0; i < q.size(); ++i) cmd.q_rad[i] = q[i];

@@ -84,15 +84,16 @@ return:
 step:
   enabled: false             # poise steps (imu_step always does); off: its capture steps do not
                              # catch a fall, and the step answers (step_table:) reach 2.9-3.0x
-                             # passive from the front, 1.5-2.1x from behind, but 4 of 11 stepped
+                             # passive from the front, 1.5-2.1x from behind, but 7 of 11 stepped
                              # survivors end standing (docs/policy.md, "Step answers")
   capture: true              # the closed-form capture step for falls the step table (a top-level
                              # step_table: FILE, written by poise-ga steps) has no answer for
   answer_high_mps2: 3.0      # an answer only if the torso's forward specific force, towards the
                              # fall, is this high at the decision: chest pushes 4.7-13, hard shoves
                              # on the legs at most 1.1 (they tip the torso as fast)
-  quiet_after_s: 0.8         # standing again after a step, pushes count only this long after:
-                             # the estimator learns its baseline again in the new stance first
+  quiet_after_s: 3.0         # standing again after a step, pushes count once the estimator has
+                             # learned its baseline in the new stance (1.7-2.3 s after standing
+                             # in the R1 sweeps), at the latest this long after
   answer_side_pitch_share: 0.4  # a side answer only if the pitch rate is at most this share of the
                              # roll rate at the decision: side pushes 0.25 at most, hard shoves on
                              # one leg 0.5-1.8 (they roll the torso as fast)

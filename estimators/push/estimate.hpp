@@ -94,6 +94,12 @@ struct Estimate {
   bool push_active = false;   // a push is in progress
   bool push_onset = false;    // true in the one cycle where a new push was detected
   int64_t push_onset_ns = 0;  // when the push in progress began (detection time)
+
+  // How many times the standing baseline the currents are read against has been learned: 1 once
+  // it is learned at start-up, one more each time the estimator learns it again in a new stance
+  // (docs/estimation.md, "A new stance"). After a step the policy counters pushes again once it
+  // grew (docs/policy.md, "Step answers"). 0 from an estimate with no current baseline (IMU-only).
+  uint32_t baseline_learnings = 0;
 };
 
 static_assert(std::is_trivially_copyable_v<Estimate>);

@@ -439,6 +439,8 @@ void PushEstimator::write_outputs(Estimate& out) const {
     out.flags &= ~kEstBaselineLearning;
   else
     out.flags |= kEstBaselineLearning;
+  out.baseline_learnings =
+      base_r_.learned() ? 1u + static_cast<uint32_t>(st_.relearn.done) : 0u;
   // Direction: from the push's window once classified, else the instantaneous rates.
   const bool retracted = p.slip || p.withdrawn;
   if (p.phase == Phase::kActive && !retracted) {

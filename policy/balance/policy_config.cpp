@@ -128,7 +128,7 @@ PolicyConfig load_policy_config(const std::string& path) {
     if (sf.defined()) sf.opt("enabled", st.enabled), sf.opt("capture", st.capture);
     Section(sf)
         .num("answer_high_mps2", st.answer_high_mps2, 0, 100)
-        .num("quiet_after_s", st.quiet_after_s, 0, 1.0)
+        .num("quiet_after_s", st.quiet_after_s, 0, 10.0)
         .num("answer_side_pitch_share", st.answer_side_pitch_share, 0, 10)
         .num("recoverable_m", st.recoverable_m, -0.1, 0.2)
         .num("push_horizon_s", st.push_horizon_s, 0, 0.5)

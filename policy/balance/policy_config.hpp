@@ -104,9 +104,10 @@ struct StepSettings {
   // 1.1 m/s^2 for hard ones, 8-14 N·m at R4-R8), though it tips the torso as fast. Unit: [m/s^2]
   double answer_high_mps2 = 3.0;
   // After a step (an answer or a capture step), standing again: the currents' pushes count again
-  // only this long after (the estimator learns its standing baseline again in the new stance over
-  // 0.5 s of stillness; before that a push is the old stance's baseline). Unit: [s]
-  double quiet_after_s = 0.8;
+  // once the estimator has learned its standing baseline in the new stance (Estimate::
+  // baseline_learnings grew; before that a push is the old stance's baseline), at the latest this
+  // long after. Unit: [s]
+  double quiet_after_s = 3.0;
   // A side answer is played only for a push whose pitch rate is at most this share of its roll
   // rate at the roll rate's crossing: a push at the side turns the torso sideways only (at most
   // 0.25 at R9 and R10, 15-28 N·m, seed 1), a hard shove on one leg from the front or behind

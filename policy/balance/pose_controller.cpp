@@ -217,15 +217,16 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
   }
   // After a step the estimator's tilt can stay beyond its fall bound for a while (the lunge's
   // motion); its fall flag counts again once it clears, or step_grace_s after standing. And the
-  // currents are read against a standing baseline learned where the robot stood before: until
-  // the estimator has learned it again in the new stance (still and steady for half a second),
-  // what the law would read as a push is that stale baseline, and countering it would move the
-  // legs and keep the estimator from learning. So pushes count again only step.quiet_after_s
-  // after standing.
+  // currents are read against a standing baseline learned where the robot stood before: at rest
+  // in the new stance they read 1-2.6 N·m of "push" against it, which the law would counter,
+  // moving the legs and keeping the estimator from learning the new stance. So pushes count
+  // again once the estimator has learned its baseline again since the step (the estimate's
+  // baseline_learnings grew), or at the latest step.quiet_after_s after standing.
   if (state == BalanceState::kStanding && after_step_) {
     if (out.transition) grace_from_ns_ = t_ns;
     const double since_s = static_cast<double>(t_ns - grace_from_ns_) * 1e-9;
-    if (since_s >= cfg_.step.quiet_after_s &&
+    const bool relearned = est.baseline_learnings > learnings_at_step_;
+    if ((relearned || since_s >= cfg_.step.quiet_after_s) &&
         ((est.flags & kEstFallen) == 0 || since_s > kStepGrace_s))
       after_step_ = false;
   }
@@ -312,12 +313,14 @@ void PoseController::step(const Estimate& est, const SensorFrame& in, int64_t t_
       answer_ = nullptr;
       answer_event_ = 0;
       after_step_ = true;  // returning: the usual last approach to the stance takes over
+      learnings_at_step_ = est.baseline_learnings;
     }
   } else if (stepping) {
     step_event_ = step_->update(est, sig.step, dt_s, q_d);
     if (step_event_ == StepEvent::kDone) {
       step_->release();
       after_step_ = true;
+      learnings_at_step_ = est.baseline_learnings;
     }
   }
   limiter_.step(q_d, dt_s, speed);

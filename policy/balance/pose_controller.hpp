@@ -88,6 +88,7 @@ class PoseController final : public PolicyStage {
   static constexpr double kStepGrace_s = 1.0;
   int answer_event_ = 0;  // last cycle's: 1 the lunge reached, 2 the landing key reached
   bool after_step_ = false;  // the step is done; the last approach to the stance is under way
+  uint32_t learnings_at_step_ = 0;  // the estimate's baseline_learnings when the step was done
   bool use_feedback_ = false;
   JointVec approach_{};  // standing + side * approach_rad: where the last approach starts
   bool started_ = false;

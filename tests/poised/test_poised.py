@@ -107,6 +107,13 @@ def replay_reproduces_recording(poised, config, tmp):
 HEADER_BYTES = 248  # rt/pipeline/recording_format.hpp: RecordingHeader
 
 
+def record_bytes(path):
+    """One record's size, as the recording's header says (0 before the header is on disk)."""
+    with open(path, "rb") as f:
+        head = f.read(16)
+    return struct.unpack_from("<I", head, 12)[0] if len(head) == 16 else 0
+
+
 def last_record_t_ns(path):
     """Loop time of the last whole record, and how many whole records the file holds."""
     with open(path, "rb") as f:
@@ -126,7 +133,8 @@ def killed_recording_replays(poised, config, tmp):
     try:
         deadline = time.monotonic() + 120
         while time.monotonic() < deadline:  # the simulator settles first, then the loop runs
-            if os.path.exists(rec) and os.path.getsize(rec) > HEADER_BYTES + 1832 * 500:
+            if (os.path.exists(rec) and record_bytes(rec) > 0 and
+                    os.path.getsize(rec) > HEADER_BYTES + record_bytes(rec) * 500):
                 break
             if proc.poll() is not None:
                 raise AssertionError(f"poised ended early: {proc.stderr.read()}")
@@ -181,7 +189,8 @@ def full_disk_is_counted(poised, config, tmp):
             if rec != "/dev/full":
                 _, n = last_record_t_ns(rec)
                 check(n == r["record"]["written"] and n > 0, f"{n} on disk, {r['record']}")
-                check(os.path.getsize(rec) == HEADER_BYTES + n * 1832, "not cut to whole records")
+                check(os.path.getsize(rec) == HEADER_BYTES + n * record_bytes(rec),
+                      "not cut to whole records")
                 out2 = os.path.join(tmp, "fr.json")
                 run(poised, "--config", config, "--driver", "replay", "--input", rec,
                     "--no-telemetry", "--report", out2)

@@ -621,37 +621,41 @@ TEST(PolicyStep, no_answer_for_a_slow_fall_a_low_push_or_a_push_from_behind_with
   }
 }
 
-TEST(PolicyStep, standing_again_after_an_answer_it_counters_pushes_only_after_the_quiet_time) {
-  // What the currents read right after a step is the old stance's baseline: for
-  // step.quiet_after_s after standing again the law does not counter it.
+TEST(PolicyStep, standing_again_after_an_answer_it_counters_pushes_once_the_baseline_is_new) {
+  // What the currents read right after a step is the old stance's baseline: standing again, the
+  // law counters nothing until the estimate says the baseline was learned again in the new
+  // stance (baseline_learnings grew since the step), or at the latest step.quiet_after_s later.
   const auto& s = setup();
   const StepTable t = table();
   PolicyConfig quiet = answer_cfg(), none = answer_cfg();
-  ASSERT_GT(quiet.step.quiet_after_s, 0.4);
+  ASSERT_GT(quiet.step.quiet_after_s, 1.0);
   none.step.quiet_after_s = 0.0;
-  constexpr int64_t kFrom_ms = 300;  // the torque from 0.3 s after standing again
-  for (const PolicyConfig* cfg : {&quiet, &none}) {
-    PoseController ctl(s.joints, s.table, *cfg, false, &*s.robot, &t);
+  constexpr int64_t kFrom_ms = 300;     // the torque from 0.3 s after standing again
+  constexpr int64_t kRelearn_ms = 700;  // the relearned case: the baseline is new from here
+  enum Case { kQuiet, kNone, kRelearned };
+  for (Case c : {kQuiet, kNone, kRelearned}) {
+    const PolicyConfig& cfg = c == kNone ? none : quiet;
+    PoseController ctl(s.joints, s.table, cfg, false, &*s.robot, &t);
     SensorFrame in{};
     PolicyOutput o{};
     int64_t stood_ms = -1, countered_ms = -1;
-    for (int i = 0; i < 6000 && countered_ms < 0; ++i) {
+    for (int i = 0; i < 12000 && countered_ms < 0; ++i) {
       Estimate e = chest_push(i * 0.001, -0.6);
       // A steady torque beyond the law's onset, rising, no tipping.
       if (stood_ms >= 0 && i >= stood_ms + kFrom_ms)
-        e = test::sagittal(2.0 * cfg->damped.onset_Nm, 10.0 * cfg->damped.rising_Nmps, -1, 0.0);
+        e = test::sagittal(2.0 * cfg.damped.onset_Nm, 10.0 * cfg.damped.rising_Nmps, -1, 0.0);
+      e.baseline_learnings = 1;
+      if (c == kRelearned && stood_ms >= 0 && i >= stood_ms + kRelearn_ms) e.baseline_learnings = 2;
       ctl.step(e, in, i * kMs, o);
       if (o.transition && o.reason == TransitionReason::kBackAtStance && stood_ms < 0) stood_ms = i;
       if (stood_ms >= 0 && o.state == BalanceState::kCountering) countered_ms = i - stood_ms;
     }
     ASSERT_GE(stood_ms, 0);
-    if (cfg == &quiet) {
-      EXPECT_GE(countered_ms, static_cast<int64_t>(quiet.step.quiet_after_s * 1e3));
-      EXPECT_LE(countered_ms, static_cast<int64_t>(quiet.step.quiet_after_s * 1e3) + 20);
-    } else {
-      EXPECT_GE(countered_ms, kFrom_ms);
-      EXPECT_LE(countered_ms, kFrom_ms + 20);
-    }
+    const int64_t expected_ms = c == kQuiet  ? static_cast<int64_t>(quiet.step.quiet_after_s * 1e3)
+                                : c == kNone ? kFrom_ms
+                                             : kRelearn_ms;
+    EXPECT_GE(countered_ms, expected_ms) << c;
+    EXPECT_LE(countered_ms, expected_ms + 20) << c;
   }
 }
 

@@ -54,7 +54,8 @@ std::string usage() {
          "                      [--seed N] [--regions R1,R2,...] [--magnitudes soft,medium,hard]\n"
          "                      [--controllers hold,...] [--threads N] [--plots DIR]\n"
          "                      [--train OUT.yaml] [--no-progress] [--fixed-points]\n"
-         "                      [--sweep impulse [--sweep-iterations N] [--sweep-max-Nm X]]\n"
+         "                      [--sweep impulse [--sweep-iterations N] [--sweep-max-Nm X]\n"
+         "                                       [--sweep-after-s S]]\n"
          "                      [--policy FILE] [--series] [--settle-s S] [--trained FILE]\n"
          "                      [--magnitude-controllers hold,...] [--after-push-s S]\n"
          "                      [--step-figure DIR --step-push R1:front:14 [--step-frame-s S]]\n"
@@ -74,7 +75,9 @@ std::string usage() {
          "  NAME@imu is controller NAME driven by the IMU-only estimate instead of the current\n"
          "  one, on the same pushes (the sweep reports NAME_current_over_imu). --after-push-s overrides how\n"
          "  long a pushed trial runs after its push starts (the extra events after a push are\n"
-         "  counted within it). --step-figure: one trial of the first --controllers entry,\n"
+         "  counted within it). --sweep-after-s: how long a sweep or --step-figure trial runs after its\n"
+         "  push starts (3 s; its end state is judged then).\n"
+         "  --step-figure: one trial of the first --controllers entry,\n"
          "  pushed as --step-push says (region, front|back|left|right, peak N·m; half-sine\n"
          "  0.1 s at 1.5 s, the sweep's push), drawn as DIR/step_<push>.svg (capture point and\n"
          "  soles against time) and DIR/step_<push>_NN.png frames every --step-frame-s (0.05).\n"
@@ -99,7 +102,7 @@ CampaignConfig load_campaign_config(int argc, char** argv) {
       argc, argv,
       {.valued = {"--config", "--json", "--trials", "--quiet-trials", "--seed", "--regions", "--magnitudes",
        "--controllers", "--threads", "--plots", "--train", "--sweep", "--sweep-iterations",
-       "--sweep-max-Nm", "--policy", "--settle-s", "--trained", "--magnitude-controllers",
+       "--sweep-max-Nm", "--sweep-after-s", "--policy", "--settle-s", "--trained", "--magnitude-controllers",
        "--after-push-s", "--step-figure", "--step-push", "--step-frame-s"},
        .switches = {"--no-progress", "--fixed-points", "--series", "--step-oracle",
                     "--step-oracle-onset"}});
@@ -159,6 +162,7 @@ CampaignConfig load_campaign_config(int argc, char** argv) {
     throw ConfigError("command line", "--sweep", "'" + c.sweep + "' is not impulse");
   c.sweep_iterations = static_cast<int>(args.integer("--sweep-iterations", 7, 1, 20));
   c.sweep_max_Nm = args.real("--sweep-max-Nm", 16.0, 0.1, 200.0);
+  c.sweep_after_s = args.real("--sweep-after-s", c.sweep_after_s, 0.5, 100.0);
 
   c.trials = static_cast<int>(args.integer("--trials", 20, 0, 1000000));
   c.quiet_trials = static_cast<int>(args.integer("--quiet-trials", 1, 0, 100000));

@@ -58,7 +58,10 @@ struct CampaignConfig {
   int sweep_iterations = 7;       // bisection steps after trying the cap
   double sweep_max_Nm = 16.0;     // the cap
   double sweep_duration_s = 0.1;  // half-sine length of every sweep push
-  double sweep_after_s = 3.0;     // the trial runs this long after the push starts
+  // The trial runs this long after the push starts (--sweep-after-s; also --step-figure's). Its
+  // end state is judged then: after a step the robot is back in the stance 0.9-1.7 s after the
+  // push, so 3 s leaves 1.3-2.1 s of standing to watch; a longer trial watches it longer.
+  double sweep_after_s = 3.0;
   double sweep_swing_deg = 1.0;   // a second swing beyond this (and 20 % of the first) counts
   // --step-figure DIR --step-push R1:front:14 (step_figure.hpp): one trial of the first
   // controller drawn as the capture point and the feet against time (SVG) and as PNG frames.

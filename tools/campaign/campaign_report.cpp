@@ -131,6 +131,7 @@ json trial_row(const TrialResult& r) {
   j["baseline_relearned"] = r.baseline_relearned;
   j["baseline_relearn_refused"] = r.baseline_relearn_refused;
   j["baseline_relearn_shift_Nm"] = r.baseline_relearn_shift_Nm;
+  j["baseline_relearn_ms"] = r.baseline_relearn_ms;
   j["health"] = {{"verdict_cycles", r.health_verdict_cycles},
                  {"verdicts", rt::health_names(r.health_bits)},
                  {"current_noise_peak", r.health_current_noise_peak},

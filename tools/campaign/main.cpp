@@ -13,6 +13,7 @@
 #include "estimators/model/robot_model.hpp"
 #include "estimators/push/estimator_config.hpp"
 #include "policy/balance/policy_joints.hpp"
+#include "policy/balance/policy_names.hpp"
 #include "rt/cli_args.hpp"
 #include "rt/config_error.hpp"
 #include "rt/poised/pipeline_setup.hpp"
@@ -131,6 +132,13 @@ int run(int argc, char** argv, const poise::MpiSession& mpi) {
                 r.fallen ? "fell" : "stood", r.steps, r.step_decision_ms, r.step_touchdown_ms,
                 r.returned_to_standing ? "standing" : "not standing", r.baseline_relearned,
                 r.baseline_relearn_refused, r.baseline_relearn_shift_Nm, cfg.step_figure_dir.c_str());
+    // The end state's parts (the sweep's return test, trial.hpp).
+    std::printf("end: state %s (standing for %.2f s), feet %s, soles %.1f mm off their standing "
+                "distance, tilt %.2f deg, turned %.0f deg, swings %.1f then %.1f deg%s\n",
+                to_string(static_cast<BalanceState>(r.final_state)), r.standing_s,
+                r.feet_down_at_end ? "down" : "not both down", 1e3 * r.feet_apart_error_m,
+                r.end_tilt_deg, r.end_turn_deg, r.first_swing_deg, r.second_swing_deg,
+                r.second_swing ? " (a second swing)" : "");
     return kExitOk;
   }
 
@@ -158,6 +166,10 @@ int run(int argc, char** argv, const poise::MpiSession& mpi) {
           row["end_turn_deg"] = r.end_turn_deg;
           row["returned_to_standing"] = r.returned_to_standing;
           row["final_state"] = r.final_state;
+          row["standing_s"] = r.standing_s;
+          row["stance_at_end"] = r.stance_at_end;
+          row["feet_down_at_end"] = r.feet_down_at_end;
+          row["feet_apart_error_m"] = r.feet_apart_error_m;
           out["trials"].push_back(row);
         }
       std::ofstream f(cfg.json_out);

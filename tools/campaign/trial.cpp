@@ -131,6 +131,7 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
   double g0[3] = {0, 0, 0}, com_prev[3] = {0, 0, 0}, com_v[2] = {0, 0}, omega_true = 0;
   bool com_seen = false;
   bool lifted = false;       // the stepping foot left the floor since
+  int64_t standing_from_ns = 0, last_ns = 0;  // the controller's latest entry into standing
   sim::BaseSwing swing;  // the base's tilt against its pre-push tilt, in its own frame
 
   for (int64_t k = 0; k < n_cycles; ++k) {
@@ -193,10 +194,16 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
         res.health_limp_spell_peak_s = std::max(res.health_limp_spell_peak_s, health.limp_spell_s());
       }
     }
+    const uint32_t learnings = e_cur.baseline_learnings;
     estimator.step(frame, cmd, t, e_cur);
+    if (e_cur.baseline_learnings > learnings && learnings > 0 && t >= push_ns &&
+        res.baseline_relearn_ms < 0)
+      res.baseline_relearn_ms = static_cast<double>(t - push_ns) * 1e-6;
     imu_detector.step(frame, cmd, t, e_imu);
     controller->step(entry.imu_estimate ? e_imu : e_cur, frame, t, pout);
     if (t < push_ns || spec.quiet) apart0 = feet_apart();
+    if (pout.transition && pout.state == BalanceState::kStanding) standing_from_ns = t;
+    last_ns = t;
     if (pout.transition && !before_push_now(t, push_ns, spec.quiet)) {
       const double ms = static_cast<double>(t - push_ns) * 1e-6;
       if (pout.state == BalanceState::kCountering && res.counter_ms < 0) res.counter_ms = ms;
@@ -383,6 +390,9 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
   res.second_swing =
       res.second_swing_deg > std::max(ctx.campaign.sweep_swing_deg, 0.2 * res.first_swing_deg);
   res.final_state = static_cast<int>(pout.state);
+  res.standing_s = pout.state == BalanceState::kStanding
+                       ? static_cast<double>(last_ns - standing_from_ns) * 1e-9
+                       : 0.0;
   res.returned_to_standing = !res.fallen && !res.sim_fault &&
                              pout.state == BalanceState::kStanding && res.end_tilt_deg < 1.0 &&
                              !res.second_swing && res.stance_at_end;

@@ -134,6 +134,9 @@ struct TrialResult {
   double first_swing_deg = 0, second_swing_deg = 0, end_tilt_deg = 0, end_turn_deg = 0;
   bool second_swing = false;
   int final_state = 0;  // BalanceState at the end
+  // How long the controller had been standing (BalanceState::kStanding) at the end; 0 when it
+  // was not. Unit: [s]
+  double standing_s = 0;
   // Capture steps: how many the controller took, and for the first one the times from
   // the push's start to the decision (transition to stepping), to the command's placement
   // (stepping -> landing) and to the stepping foot's first floor contact after lift-off (the
@@ -149,6 +152,7 @@ struct TrialResult {
   // (baseline.relearn), and how often it refused a window.
   int baseline_relearned = 0, baseline_relearn_refused = 0;
   double baseline_relearn_shift_Nm = 0;  // the last relearning's largest channel move
+  double baseline_relearn_ms = -1;  // the first relearning, ms after the push's start (-1: none)
   bool operator==(const TrialResult&) const = default;
 };
 

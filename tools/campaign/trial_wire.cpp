@@ -31,11 +31,11 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrialResult, spec, sim_fault, fault_where, fa
                                    health_limp_spell_peak_s, series,
                                    first_swing_deg, second_swing_deg, end_tilt_deg, end_turn_deg,
                                    second_swing,
-                                   final_state, steps, step_decision_ms, step_placed_ms,
+                                   final_state, standing_s, steps, step_decision_ms, step_placed_ms,
                                    step_touchdown_ms, feet_down_at_end, stance_at_end,
                                    feet_apart_error_m, returned_to_standing,
                                    baseline_relearned, baseline_relearn_refused,
-                                   baseline_relearn_shift_Nm)
+                                   baseline_relearn_shift_Nm, baseline_relearn_ms)
 
 std::string encode_results(const std::vector<std::pair<std::size_t, TrialResult>>& results) {
   nlohmann::json j = nlohmann::json::array();

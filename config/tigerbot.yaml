@@ -42,7 +42,8 @@ health:                         # what a sensor can hide (rt/sensor_health.hpp, 
   limp_hold_s: 0.6              # at idle this long, the partner loaded in ...
   limp_partner_share: 0.5       # ... this share of its frames at least: the servo is limp
   limp_gap_s: 0.02              # (a break this short does not end the spell)
-  limp_model_load_A: 0.03       # ... and the model's gravity torque on the joint asks this much
+  limp_model_load_A: 0.03       # ... and the model's gravity torque on the joint asks this much,
+  limp_leg_load_share: 0.5      # or the rest of its leg draws half its standing load (foot down)
   noise_window: 8               # noise: RMS of the second differences over the last 8 frames ...
   current_noise_A: 2.0          # ... of the current channels, as the change of load their
                                 # filter passes in a frame, beyond 2 A (pushes: <= 1.02 A) ...

@@ -171,17 +171,35 @@ uint32_t SensorHealth::step(const SensorFrame& in, std::span<const double> tau_m
         for (int k = 0; k < n; ++k)
           baseline_[static_cast<std::size_t>(k)] = load_sum_[static_cast<std::size_t>(k)] / learn_n_;
       }
-    } else {
+    } else if (!tau_model_Nm.empty()) {
+      // Without the model (the IMU-only estimator) nothing is judged: the leg's rule below has
+      // been measured on healthy pushes only beside the model's (docs/faults.md).
       const auto hold_ns = static_cast<int64_t>(cfg_.limp_hold_s * 1e9);
       const auto gap_ns = static_cast<int64_t>(cfg_.limp_gap_s * 1e9);
+      // What each leg's judged channels draw over idle now and standing, in amps: whether the
+      // leg bears weight (below).
+      std::array<double, 2> leg_now_A{}, leg_standing_A{};
+      std::array<double, kMaxCurrentChannels> now_A{}, standing_A{};
+      std::array<bool, kMaxCurrentChannels> judged{};  // standing limp_min_load_A over idle
+      for (int k = 0; k < n; ++k) {
+        const auto kk = static_cast<std::size_t>(k);
+        const double per_A = ch_.counts_per_A[kk];
+        if (!(per_A > 0) || baseline_[kk] - ch_.idle_counts[kk] < cfg_.limp_min_load_A * per_A)
+          continue;
+        judged[kk] = true;
+        standing_A[kk] = (baseline_[kk] - ch_.idle_counts[kk]) / per_A;
+        now_A[kk] = (static_cast<double>(c.counts[kk]) - ch_.idle_counts[kk]) / per_A;
+        const int leg = ch_.leg[kk];
+        if (leg == 0 || leg == 1) {
+          leg_now_A[static_cast<std::size_t>(leg)] += now_A[kk];
+          leg_standing_A[static_cast<std::size_t>(leg)] += standing_A[kk];
+        }
+      }
       for (int k = 0; k < n; ++k) {
         const auto kk = static_cast<std::size_t>(k);
         const int p = ch_.partner[kk];
         const double per_A = ch_.counts_per_A[kk];
-        if (p < 0 || p >= n || per_A <= 0 ||
-            baseline_[kk] - ch_.idle_counts[kk] < cfg_.limp_min_load_A * per_A) {
-          continue;
-        }
+        if (p < 0 || p >= n || !judged[kk]) continue;
         const auto pp = static_cast<std::size_t>(p);
         const bool at_idle = static_cast<double>(c.counts[kk]) - ch_.idle_counts[kk] <=
                              cfg_.limp_idle_margin_A * per_A;
@@ -193,7 +211,18 @@ uint32_t SensorHealth::step(const SensorFrame& in, std::span<const double> tau_m
                                    ? std::abs(tau_model_Nm[static_cast<std::size_t>(j)]) / ch_.Nm_per_A[kk]
                                    : 0.0;
         const bool model_loaded = model_A >= cfg_.limp_model_load_A;
-        if (at_idle && model_loaded) {
+        // The rest of its leg (its other judged servos) drawing its share of their standing load:
+        // the foot bears weight, so the joint carries load whatever the model's static torque
+        // in a pose that counters a push (header). A leg off the floor unloads them all.
+        const int leg = ch_.leg[kk];
+        bool leg_loaded = false;
+        if (leg == 0 || leg == 1) {
+          const auto ll = static_cast<std::size_t>(leg);
+          const double rest_standing_A = leg_standing_A[ll] - standing_A[kk];
+          leg_loaded = rest_standing_A > 0 &&
+                       leg_now_A[ll] - now_A[kk] >= cfg_.limp_leg_load_share * rest_standing_A;
+        }
+        if (at_idle && (model_loaded || leg_loaded)) {
           // A spell goes on across a break no longer than limp_gap_s (a count of noise above the
           // margin). The partner need not carry the load throughout: the body's sway after a
           // push moves it off the partner for a while (0.15 s under a limp hip), never off a

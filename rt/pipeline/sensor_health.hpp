@@ -14,9 +14,15 @@
 // leg's joint does so for a fraction of a second, a limp servo for good. The hold is what tells
 // them apart: on healthy pushes the model's static gravity torque on the unloaded joint is as
 // large as on a limp one (the push's own force and the legs' squeeze carry the joint, which a
-// static model cannot see), so the model only rules out the joints it says carry nothing
-// (a leg the lever rule puts off the floor). The partner need carry the load in only a share of
-// the spell: after a push the body's sway takes it off the partner for a while, never off a limp
+// static model cannot see). What is ruled out is a joint that carries nothing: a leg off the
+// floor. A frame counts toward the hold only where the joint must carry load: the model's
+// gravity torque on it asks limp_model_load_A, or the rest of its leg (its other judged
+// servos) draws limp_leg_load_share of its standing load over idle, so its foot bears weight.
+// The model alone is not enough: in the pose that counters a chest push the body's weight
+// passes close to the hip's axis and the model asks 0.01-0.04 A of the hip, while the knee
+// beside a limp hip still draws nine tenths of its standing current. A leg off the floor
+// unloads its knee as well as its hip. The partner need carry the load in only a share of the
+// spell: after a push the body's sway takes it off the partner for a while, never off a limp
 // servo. docs/faults.md gives the longest idle spell measured under pushes and the model's
 // torques on both.
 //
@@ -72,7 +78,8 @@ struct HealthConfig {
   double limp_hold_s = 0.6;           // at idle this long, the partner loaded in ...
   double limp_partner_share = 0.5;    // ... this share of those frames at least: limp
   double limp_gap_s = 0.02;           // a break this short does not end the spell
-  double limp_model_load_A = 0.03;    // ... while the model's torque on the joint asks this much
+  double limp_model_load_A = 0.03;    // ... while the model's torque on the joint asks this much,
+  double limp_leg_load_share = 0.5;   // or the rest of its leg draws this share of its standing load
   int noise_window = 8;               // new frames (samples) the second differences are taken over
   // Their RMS over the channels, each in amps over the share of a step its filter passes in
   // one frame (the change of load the frames would carry), beyond this: noisy. Unit: [A]
@@ -84,7 +91,7 @@ constexpr int kMaxNoiseWindow = 64;
 // The current channels as the pipeline sees them: each one's idle draw in counts (the servo's
 // idle current through the channel's calibration), its counts per ampere and its input filter's
 // time constant (the board's: est::ChannelCalibration), the channel of the same joint in the
-// other leg (-1: none), and the ADC's full scale.
+// other leg (-1: none), the leg its joint belongs to, and the ADC's full scale.
 struct HealthChannels {
   int n_channels = 0;
   std::array<double, kMaxCurrentChannels> idle_counts{};
@@ -93,7 +100,14 @@ struct HealthChannels {
   std::array<int, kMaxCurrentChannels> partner{};
   std::array<int, kMaxCurrentChannels> joint{};  // the joint its servo drives (robot order), -1: none
   std::array<double, kMaxCurrentChannels> Nm_per_A{};  // the servo's torque constant
+  std::array<int, kMaxCurrentChannels> leg = no_leg();  // its joint's leg (0, 1), -1: none
   int max_counts = 1023;
+
+  static constexpr std::array<int, kMaxCurrentChannels> no_leg() {
+    std::array<int, kMaxCurrentChannels> a{};
+    for (int& x : a) x = -1;
+    return a;
+  }
 };
 
 class SensorHealth final {

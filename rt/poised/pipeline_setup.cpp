@@ -31,6 +31,8 @@ rt::HealthChannels health_channels(const model::RobotModel& model, const est::Es
     ch.filter_tau_s[static_cast<std::size_t>(c)] = cal.filter_tau_s;
     ch.joint[static_cast<std::size_t>(c)] = ecfg.channel_joint[static_cast<std::size_t>(c)];
     ch.Nm_per_A[static_cast<std::size_t>(c)] = cal.torque_constant_Nm_per_A;
+    const int j = ch.joint[static_cast<std::size_t>(c)];
+    ch.leg[static_cast<std::size_t>(c)] = j >= 0 && j < model.nq() ? model.joints[static_cast<std::size_t>(j)].leg : -1;
     ch.max_counts = cal.max_counts();
   }
   // Each channel's partner: the channel of its joint's mirror image (the other leg's).

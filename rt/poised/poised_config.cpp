@@ -60,7 +60,7 @@ PoisedConfig load_poised_config(const std::string& path) {
            "renamed current_noise_A: the bound is now in amps of load change, for any board "
            "(docs/faults.md, \"Noise bursts\")");
   h.known({"current_frozen_frames", "imu_frozen_samples", "limp_learn_s", "limp_min_load_A",
-           "limp_idle_margin_A", "limp_partner_rise_A", "limp_hold_s", "limp_partner_share", "limp_gap_s", "limp_model_load_A", "noise_window",
+           "limp_idle_margin_A", "limp_partner_rise_A", "limp_hold_s", "limp_partner_share", "limp_gap_s", "limp_model_load_A", "limp_leg_load_share", "noise_window",
            "current_noise_A", "gyro_noise_radps"});
   c.health.current_frozen_frames =
       h.integer("current_frozen_frames", 2, 10000, c.health.current_frozen_frames);
@@ -75,6 +75,8 @@ PoisedConfig load_poised_config(const std::string& path) {
       h.number("limp_partner_share", 0, 1, c.health.limp_partner_share);
   c.health.limp_gap_s = h.number("limp_gap_s", 0, 100, c.health.limp_gap_s);
   c.health.limp_model_load_A = h.number("limp_model_load_A", 0, 100, c.health.limp_model_load_A);
+  c.health.limp_leg_load_share =
+      h.number("limp_leg_load_share", 0.01, 1, c.health.limp_leg_load_share);
   c.health.noise_window = h.integer("noise_window", 1, rt::kMaxNoiseWindow, c.health.noise_window);
   c.health.current_noise_A = h.number("current_noise_A", 1e-6, 1e3, c.health.current_noise_A);
   c.health.gyro_noise_radps = h.number("gyro_noise_radps", 1e-9, 1e6, c.health.gyro_noise_radps);

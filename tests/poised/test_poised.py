@@ -280,10 +280,13 @@ def bad_input_exits_2(poised, config, tmp):
     p = run(poised, "--config", two_robots, "--driver", "sim", "--cycles", "10", "--no-telemetry",
             expect=2)
     check("policy.yaml: robot: " in p.stderr and "other_robot.yaml" in p.stderr, p.stderr)
-    # The noise bound's old name (in one board's counts) and a bound that is not a current.
+    # The noise bound's old name (in one board's counts) and a bound that is not a current; a
+    # share of the leg's standing load that is no share.
     for key, needle in (("current_noise_counts: 16", "renamed current_noise_A"),
                         ("current_noise_A: -1", "must be in"),
-                        ("current_noise_A: lots", "current_noise_A")):
+                        ("current_noise_A: lots", "current_noise_A"),
+                        ("limp_leg_load_share: 0", "must be in"),
+                        ("limp_leg_load_share: 1.5", "must be in")):
         with open(bad_yaml, "w") as f:
             f.write(f"robot: {robot}\nhealth:\n  {key}\n")
         p = run(poised, "--config", bad_yaml, expect=2)

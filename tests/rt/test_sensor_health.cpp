@@ -323,6 +323,110 @@ TEST(SensorHealth, the_partner_need_carry_the_load_in_only_a_share_of_the_spell)
   }
 }
 
+// Two legs of a hip and a knee each, as the robot's: channels 0/1 the hips, 2/3 the knees
+// (legs 0, 1), standing at 0.3 A and 0.9 A over idle. In the pose that counters a chest push
+// the model asks almost nothing of the hips (0.01 N·m, 0.014 A: under limp_model_load_A)
+// while the foot still bears the body's weight (docs/faults.md, the limp hip after a push).
+HealthChannels legs() {
+  HealthChannels c = channels();
+  c.leg = HealthChannels::no_leg();
+  c.leg[0] = c.leg[2] = 0;
+  c.leg[1] = c.leg[3] = 1;
+  return c;
+}
+constexpr std::array<double, kCh> kCounterTau{0.01, 0.01, 0.5, 0.5};
+const std::span<const double> kCounter(kCounterTau.data(), kCounterTau.size());
+constexpr std::array<double, kCh> kLegsStanding{100, 100, 300, 300};
+
+// Learns the standing draw, then brings the left hip down to `hip` counts and the right hip up
+// to 200 in steps its input filter could pass (no noise verdict), with the left knee at `knee`.
+// Returns the cycle after the fall.
+int64_t learn_and_unload_left_hip(SensorHealth& h, Robot& r, double hip, double knee) {
+  SensorFrame f, checked;
+  r.load = {kLegsStanding[0], kLegsStanding[1], kLegsStanding[2], kLegsStanding[3]};
+  int64_t k = 0;
+  for (; k < 1100; ++k) {
+    r.frame(k, f);
+    EXPECT_EQ(h.step(f, kModel, k * kMs, checked), 0u) << "cycle " << k;
+  }
+  for (int i = 0; i < 100; ++i, ++k) {
+    const double a = (i + 1) / 100.0;
+    r.load = {100 + a * (hip - 100), 100 + a * 100, 300 + a * (knee - 300), 300};
+    r.frame(k, f);
+    EXPECT_EQ(h.step(f, kCounter, k * kMs, checked), 0u) << "cycle " << k;
+  }
+  return k;
+}
+
+// A limp hip where the model's torque on it is small but its foot bears weight (the knee
+// beside it draws its share) and the partner carries the load: limp after the hold; a knee
+// drawing less than limp_leg_load_share of its standing load does not count.
+TEST(SensorHealth, a_limp_hip_in_a_countering_pose_is_limp_where_its_leg_bears_weight) {
+  HealthConfig cfg;
+  const auto hold = static_cast<int64_t>(cfg.limp_hold_s * 1000);
+  for (const double knee_share : {0.9, 0.6, 0.4}) {
+    SensorHealth h;
+    h.init(cfg, legs());
+    Robot r;
+    const double knee = 2 + knee_share * (kLegsStanding[2] - 2);
+    int64_t k = learn_and_unload_left_hip(h, r, 2, knee);
+    SensorFrame f, checked;
+    const int64_t start = k;
+    int64_t limp_at = -1;
+    for (int64_t end = start + 3 * hold; k < end; ++k) {
+      r.frame(k, f);
+      if ((h.step(f, kCounter, k * kMs, checked) & poise::rt::kHealthServoLimp) && limp_at < 0)
+        limp_at = k - start;
+    }
+    if (knee_share >= cfg.limp_leg_load_share) {
+      // At idle (4 counts over it, the margin) from about 2 frames before the fall's end.
+      EXPECT_NEAR(static_cast<double>(limp_at), static_cast<double>(hold), 4) << knee_share;
+      EXPECT_EQ(h.limp_channel(), 0) << knee_share;
+    } else {
+      EXPECT_EQ(limp_at, -1) << "knee at " << knee_share << " of its standing draw";
+    }
+  }
+}
+
+// Under the same loads and the same small model torque: a healthy hip in the countering pose
+// draws over idle (the push's force and the legs' squeeze on it), a hip whose leg is off the
+// floor (its knee near idle too) carries nothing, and a spell shorter than the hold is a push's.
+// None is limp.
+TEST(SensorHealth, a_healthy_hip_under_the_same_loads_is_never_limp) {
+  HealthConfig cfg;
+  const auto hold = static_cast<int64_t>(cfg.limp_hold_s * 1000);
+  struct Case {
+    const char* what;
+    double hip, knee;
+    int64_t frames;  // how long it stays so
+  };
+  for (const Case& c : {Case{"loaded hip, 0.05 A over idle", 2 + 0.05 * 327.7, 280, 3000},
+                        Case{"leg off the floor", 2, 30, 3000},
+                        Case{"an unloading shorter than the hold", 2, 280, hold - 20}}) {
+    SensorHealth h;
+    h.init(cfg, legs());
+    Robot r;
+    int64_t k = learn_and_unload_left_hip(h, r, c.hip, c.knee);
+    SensorFrame f, checked;
+    for (int64_t end = k + c.frames; k < end; ++k) {
+      r.frame(k, f);
+      ASSERT_EQ(h.step(f, kCounter, k * kMs, checked) & poise::rt::kHealthServoLimp, 0u)
+          << c.what << ", cycle " << k;
+    }
+    // Standing again.
+    for (int i = 0; i < 100; ++i, ++k) {
+      const double a = (i + 1) / 100.0;
+      r.load = {c.hip + a * (100 - c.hip), 200 - a * 100, c.knee + a * (300 - c.knee), 300};
+      r.frame(k, f);
+      ASSERT_EQ(h.step(f, kCounter, k * kMs, checked), 0u) << c.what << ", cycle " << k;
+    }
+    for (int64_t end = k + 1000; k < end; ++k) {
+      r.frame(k, f);
+      ASSERT_EQ(h.step(f, kCounter, k * kMs, checked), 0u) << c.what << ", cycle " << k;
+    }
+  }
+}
+
 TEST(SensorHealth, a_current_noise_burst_is_noisy_within_three_frames_and_clears_after_it) {
   HealthConfig cfg;
   SensorHealth h;

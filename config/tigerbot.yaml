@@ -38,12 +38,13 @@ health:                         # what a sensor can hide (rt/sensor_health.hpp, 
   limp_learn_s: 1.0             # each channel's standing draw, learned over the first second
   limp_min_load_A: 0.06         # only channels standing this far over their idle draw are judged
   limp_idle_margin_A: 0.012     # within this of the idle draw a channel is at idle (4 counts)
-  limp_partner_rise_A: 0.03     # ... while the other leg's same joint carries this much more
-  limp_hold_s: 0.6              # at idle this long, the partner loaded in ...
-  limp_partner_share: 0.5       # ... this share of its frames at least: the servo is limp
+  limp_partner_rise_A: 0.03     # its partner (the other leg's same joint) loaded: this much more
+  limp_hold_s: 0.6              # at idle this long where the joint must carry load (below), the
+  limp_partner_share: 0.5       # partner loaded in this share of the frames at least, and carrying
+  limp_partner_take: 0.5        # on average this share of the servo's standing draw more: limp
   limp_gap_s: 0.02              # (a break this short does not end the spell)
-  limp_model_load_A: 0.03       # ... and the model's gravity torque on the joint asks this much,
-  limp_leg_load_share: 0.5      # or the rest of its leg draws half its standing load (foot down)
+  limp_model_load_A: 0.03       # must carry load: the model's gravity torque on the joint asks this,
+  limp_leg_load_share: 0.5      # or the rest of its leg draws this share of its standing load
   noise_window: 8               # noise: RMS of the second differences over the last 8 frames ...
   current_noise_A: 2.0          # ... of the current channels, as the change of load their
                                 # filter passes in a frame, beyond 2 A (pushes: <= 1.02 A) ...

@@ -199,7 +199,8 @@ uint32_t SensorHealth::step(const SensorFrame& in, std::span<const double> tau_m
         const auto kk = static_cast<std::size_t>(k);
         const int p = ch_.partner[kk];
         const double per_A = ch_.counts_per_A[kk];
-        if (p < 0 || p >= n || !judged[kk]) continue;
+        if (p < 0 || p >= n || !judged[kk] || !(ch_.counts_per_A[static_cast<std::size_t>(p)] > 0))
+          continue;
         const auto pp = static_cast<std::size_t>(p);
         const bool at_idle = static_cast<double>(c.counts[kk]) - ch_.idle_counts[kk] <=
                              cfg_.limp_idle_margin_A * per_A;
@@ -230,11 +231,18 @@ uint32_t SensorHealth::step(const SensorFrame& in, std::span<const double> tau_m
           if (idle_since_ns_[kk] < 0 || t_ns - idle_last_ns_[kk] > gap_ns) {
             idle_since_ns_[kk] = t_ns;
             spell_frames_[kk] = spell_partner_frames_[kk] = 0;
+            spell_partner_rise_A_[kk] = 0;
           }
           idle_last_ns_[kk] = t_ns;
           ++spell_frames_[kk];
           if (partner_loaded) ++spell_partner_frames_[kk];
-          if (spell_partner_frames_[kk] >= cfg_.limp_partner_share * spell_frames_[kk]) {
+          spell_partner_rise_A_[kk] +=
+              (static_cast<double>(c.counts[pp]) - baseline_[pp]) / ch_.counts_per_A[pp];
+          // The load a limp servo dropped is on its partner: on average over the spell the
+          // partner carries limp_partner_take of the servo's own standing draw over its own.
+          const bool taken = spell_partner_rise_A_[kk] >=
+                             cfg_.limp_partner_take * standing_A[kk] * spell_frames_[kk];
+          if (taken && spell_partner_frames_[kk] >= cfg_.limp_partner_share * spell_frames_[kk]) {
             const double spell_s = static_cast<double>(t_ns - idle_since_ns_[kk]) * 1e-9;
             if (spell_s > limp_spell_s_) limp_spell_s_ = spell_s;
             if (t_ns - idle_since_ns_[kk] >= hold_ns && limp_channel_ < 0) limp_channel_ = k;

@@ -19,12 +19,18 @@
 // gravity torque on it asks limp_model_load_A, or the rest of its leg (its other judged
 // servos) draws limp_leg_load_share of its standing load over idle, so its foot bears weight.
 // The model alone is not enough: in the pose that counters a chest push the body's weight
-// passes close to the hip's axis and the model asks 0.01-0.04 A of the hip, while the knee
-// beside a limp hip still draws nine tenths of its standing current. A leg off the floor
-// unloads its knee as well as its hip. The partner need carry the load in only a share of the
-// spell: after a push the body's sway takes it off the partner for a while, never off a limp
-// servo. docs/faults.md gives the longest idle spell measured under pushes and the model's
-// torques on both.
+// passes close to the hip's axis and the model asks under 0.03 A of the hip in most frames
+// while the knee beside a limp hip still draws 0.8 of its standing current. A leg off the floor
+// unloads its knee as well as its hip. And the load a limp servo dropped is on its partner: on
+// average over the spell the partner carries more than its own standing draw by at least
+// limp_partner_take of the limp servo's standing draw (0.98-9.1 times it in every limp spell
+// measured), which tells a limp servo from a healthy one that a push left at idle, its foot
+// down and the model asking nothing of it (its partner had taken 0.19 of it over 0.6 s in the
+// longest such spell measured). Where a healthy servo's load did pass to its partner, as it
+// can for half a second after a push, only the hold tells them apart. The partner need carry
+// the load in only a share of the spell's frames: after a push the body's sway takes it off
+// the partner for a while, never off a limp servo. docs/faults.md gives the longest idle spell
+// measured under pushes and the model's torques on both.
 //
 // Why repeats mean frozen: the ADC's noise (about half a count on every channel, the sim YAML's
 // adc_noise_V and the board's) never gives the same counts on every channel off the rails for
@@ -76,7 +82,9 @@ struct HealthConfig {
   double limp_idle_margin_A = 0.012;  // within this of its idle draw a channel is "at idle"
   double limp_partner_rise_A = 0.03;  // the other leg's same joint has taken on this much more
   double limp_hold_s = 0.6;           // at idle this long, the partner loaded in ...
-  double limp_partner_share = 0.5;    // ... this share of those frames at least: limp
+  double limp_partner_share = 0.5;    // ... this share of those frames at least, and ...
+  double limp_partner_take = 0.5;     // ... over them on average this share of the servo's own
+                                      // standing draw more than its own standing draw: limp
   double limp_gap_s = 0.02;           // a break this short does not end the spell
   double limp_model_load_A = 0.03;    // ... while the model's torque on the joint asks this much,
   double limp_leg_load_share = 0.5;   // or the rest of its leg draws this share of its standing load
@@ -129,8 +137,8 @@ class SensorHealth final {
   double current_noise_peak() const { return current_noise_.peak; }
   double imu_noise_peak() const { return imu_noise_.peak; }
   // The limp test's statistic at the last step: the longest spell going on, in seconds, of any
-  // channel at idle with its partner loaded in limp_partner_share of its frames (limp at
-  // limp_hold_s): what a healthy run's margin is. 0: none.
+  // channel at idle with its partner loaded in limp_partner_share of its frames and by
+  // limp_partner_take on average (limp at limp_hold_s): what a healthy run's margin is. 0: none.
   double limp_spell_s() const { return limp_spell_s_; }
 
  private:
@@ -183,6 +191,7 @@ class SensorHealth final {
   std::array<int64_t, kMaxCurrentChannels> idle_since_ns_{};  // -1: not at idle
   std::array<int64_t, kMaxCurrentChannels> idle_last_ns_{};   // the spell's last idle frame
   std::array<int32_t, kMaxCurrentChannels> spell_frames_{}, spell_partner_frames_{};
+  std::array<double, kMaxCurrentChannels> spell_partner_rise_A_{};  // summed over the spell
   int limp_channel_ = -1;
   double limp_spell_s_ = 0;
 };

@@ -60,7 +60,7 @@ PoisedConfig load_poised_config(const std::string& path) {
            "renamed current_noise_A: the bound is now in amps of load change, for any board "
            "(docs/faults.md, \"Noise bursts\")");
   h.known({"current_frozen_frames", "imu_frozen_samples", "limp_learn_s", "limp_min_load_A",
-           "limp_idle_margin_A", "limp_partner_rise_A", "limp_hold_s", "limp_partner_share", "limp_gap_s", "limp_model_load_A", "limp_leg_load_share", "noise_window",
+           "limp_idle_margin_A", "limp_partner_rise_A", "limp_hold_s", "limp_partner_share", "limp_partner_take", "limp_gap_s", "limp_model_load_A", "limp_leg_load_share", "noise_window",
            "current_noise_A", "gyro_noise_radps"});
   c.health.current_frozen_frames =
       h.integer("current_frozen_frames", 2, 10000, c.health.current_frozen_frames);
@@ -73,6 +73,7 @@ PoisedConfig load_poised_config(const std::string& path) {
   c.health.limp_hold_s = h.number("limp_hold_s", 0.001, 100, c.health.limp_hold_s);
   c.health.limp_partner_share =
       h.number("limp_partner_share", 0, 1, c.health.limp_partner_share);
+  c.health.limp_partner_take = h.number("limp_partner_take", 0.01, 100, c.health.limp_partner_take);
   c.health.limp_gap_s = h.number("limp_gap_s", 0, 100, c.health.limp_gap_s);
   c.health.limp_model_load_A = h.number("limp_model_load_A", 0, 100, c.health.limp_model_load_A);
   c.health.limp_leg_load_share =

@@ -291,7 +291,8 @@ def bad_input_exits_2(poised, config, tmp):
                         ("current_noise_A: -1", "must be in"),
                         ("current_noise_A: lots", "current_noise_A"),
                         ("limp_leg_load_share: 0", "must be in"),
-                        ("limp_leg_load_share: 1.5", "must be in")):
+                        ("limp_leg_load_share: 1.5", "must be in"),
+                        ("limp_partner_take: 0", "must be in")):
         with open(bad_yaml, "w") as f:
             f.write(f"robot: {robot}\nhealth:\n  {key}\n")
         p = run(poised, "--config", bad_yaml, expect=2)

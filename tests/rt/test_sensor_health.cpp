@@ -427,6 +427,43 @@ TEST(SensorHealth, a_healthy_hip_under_the_same_loads_is_never_limp) {
   }
 }
 
+// A push can leave a healthy hip at idle, its foot down and its partner loaded in every frame,
+// but having handed the partner little (0.2 of its standing draw on average where the leg's
+// rule admitted the longest such healthy spell, docs/faults.md); a limp hip's load is on its
+// partner (0.98 times its standing draw and more). Below limp_partner_take: not limp.
+TEST(SensorHealth, a_partner_that_took_less_than_the_servos_standing_load_does_not_make_it_limp) {
+  HealthConfig cfg;
+  const auto hold = static_cast<int64_t>(cfg.limp_hold_s * 1000);
+  for (const double take : {0.7, 0.3}) {
+    SensorHealth h;
+    h.init(cfg, legs());
+    Robot r;
+    int64_t k = learn_and_unload_left_hip(h, r, 2, 280);
+    SensorFrame f, checked;
+    // The right hip over its standing draw by `take` of the left hip's (98 counts over idle),
+    // at least limp_partner_rise_A (10 counts) in every frame. Brought there gently.
+    const double partner = 100 + take * 98;
+    for (int i = 0; i < 20; ++i, ++k) {
+      r.load[1] = 200 + (i + 1) / 20.0 * (partner - 200);
+      r.frame(k, f);
+      h.step(f, kCounter, k * kMs, checked);
+    }
+    const int64_t start = k;
+    int64_t limp_at = -1;
+    for (int64_t end = start + 3 * hold; k < end; ++k) {
+      r.frame(k, f);
+      if ((h.step(f, kCounter, k * kMs, checked) & poise::rt::kHealthServoLimp) && limp_at < 0)
+        limp_at = k - start;
+    }
+    if (take >= cfg.limp_partner_take) {
+      EXPECT_GE(limp_at, 0) << "take " << take;
+      EXPECT_LE(limp_at, hold) << "take " << take;  // the spell began before the partner eased
+    } else {
+      EXPECT_EQ(limp_at, -1) << "take " << take;
+    }
+  }
+}
+
 TEST(SensorHealth, a_current_noise_burst_is_noisy_within_three_frames_and_clears_after_it) {
   HealthConfig cfg;
   SensorHealth h;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "drivers/sim/base_swing.hpp"
 #include "drivers/sim/push_spec.hpp"
 #include "drivers/sim/sim_robot.hpp"
 #include "estimators/push/imu_only_detector.hpp"
@@ -93,8 +94,7 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
   double sag_prev = 0, cor_prev = 0;
   bool extra_pending = false;  // an extra onset not classified yet
   std::vector<double> i_ref_A(static_cast<std::size_t>(nch), 0.0);
-  const est::ChannelCalibration& cal0 = ctx.est.current.cal[0];
-  const double amps_per_count = cal0.volts_per_count() / (cal0.gain_V_per_V * cal0.shunt_ohm);
+  const auto& cal = ctx.est.current.cal;  // each channel's counts and amps
   const mjModel* mm = robot.model();
   const int foot_body[2] = {mj_name2id(mm, mjOBJ_BODY, ctx.model->legs[0].foot_link.c_str()),
                             mj_name2id(mm, mjOBJ_BODY, ctx.model->legs[1].foot_link.c_str())};
@@ -130,8 +130,8 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
   double g0[3] = {0, 0, 0}, com_prev[3] = {0, 0, 0}, com_v[2] = {0, 0}, omega_true = 0;
   bool com_seen = false;
   bool lifted = false;       // the stepping foot left the floor since
-  // The base's tilt: horizontal components of its z axis in the world (rad, small angles).
-  double pre_x = 0, pre_y = 0, peak_x = 0, peak_y = 0, peak = 0, opposite = 0, dev = 0;
+  int64_t standing_from_ns = 0, last_ns = 0;  // the controller's latest entry into standing
+  sim::BaseSwing swing;  // the base's tilt against its pre-push tilt, in its own frame
 
   for (int64_t k = 0; k < n_cycles; ++k) {
     const int64_t t = k * period_ns;
@@ -142,19 +142,7 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
       break;
     }
     if (hook) hook(static_cast<double>(t) * 1e-9, robot);
-    {
-      const double* qr = robot.data()->qpos + 3;  // the free root joint's quaternion (w, x, y, z)
-      const double zx = 2 * (qr[1] * qr[3] + qr[0] * qr[2]),
-                   zy = 2 * (qr[2] * qr[3] - qr[0] * qr[1]);
-      if (t < push_ns || spec.quiet) {
-        pre_x = zx, pre_y = zy;
-      } else {
-        const double dx = zx - pre_x, dy = zy - pre_y;
-        dev = std::hypot(dx, dy);
-        if (dev > peak) peak = dev, peak_x = dx, peak_y = dy;
-        if (peak > 0) opposite = std::max(opposite, -(dx * peak_x + dy * peak_y) / peak);
-      }
-    }
+    swing.add(robot.data()->qpos + 3, t < push_ns || spec.quiet);  // the free root's quaternion
     if (oracle_step) {
       // The truth in the step's ground frame: origin midway between the soles before the push,
       // the world's axes; the pelvis's tilt against its tilt before the push; the centre of
@@ -205,10 +193,16 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
         res.health_limp_spell_peak_s = std::max(res.health_limp_spell_peak_s, health.limp_spell_s());
       }
     }
+    const uint32_t learnings = e_cur.baseline_learnings;
     estimator.step(frame, cmd, t, e_cur);
+    if (e_cur.baseline_learnings > learnings && learnings > 0 && t >= push_ns &&
+        res.baseline_relearn_ms < 0)
+      res.baseline_relearn_ms = static_cast<double>(t - push_ns) * 1e-6;
     imu_detector.step(frame, cmd, t, e_imu);
     controller->step(entry.imu_estimate ? e_imu : e_cur, frame, t, pout);
     if (t < push_ns || spec.quiet) apart0 = feet_apart();
+    if (pout.transition && pout.state == BalanceState::kStanding) standing_from_ns = t;
+    last_ns = t;
     if (pout.transition && !before_push_now(t, push_ns, spec.quiet)) {
       const double ms = static_cast<double>(t - push_ns) * 1e-6;
       if (pout.state == BalanceState::kCountering && res.counter_ms < 0) res.counter_ms = ms;
@@ -238,7 +232,7 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
       } else if (res.supply_bound_ms < 0) {
         for (int c = 0; c < nch; ++c)
           if (std::abs(robot.joint_supply_A(ctx.est.channel_joint[c]) - i_ref_A[c]) >
-              amps_per_count)
+              cal[c].amps_per_count())
             res.supply_bound_ms = static_cast<double>(t - push_ns) * 1e-6;
       }
     }
@@ -337,7 +331,7 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
         for (int c = 0; c < nch; ++c) p.counts_over[c] = frame.current.counts[c] - base_counts[c];
         p.supply_counts.resize(nch);
         for (int c = 0; c < nch; ++c)
-          p.supply_counts[c] = robot.joint_supply_A(ctx.est.channel_joint[c]) / amps_per_count;
+          p.supply_counts[c] = robot.joint_supply_A(ctx.est.channel_joint[c]) / cal[c].amps_per_count();
         p.sagittal_counts = e_cur.sagittal_counts;
         p.coronal_counts = e_cur.coronal_counts;
         p.sagittal_dif = e_cur.sagittal_counts - sag_prev;
@@ -388,12 +382,16 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
   res.feet_apart_error_m = std::abs(feet_apart() - apart0);
   res.stance_at_end = res.feet_down_at_end && res.feet_apart_error_m < 0.01;
   constexpr double kDeg = 180.0 / 3.141592653589793;
-  res.first_swing_deg = peak * kDeg;
-  res.second_swing_deg = opposite * kDeg;
-  res.end_tilt_deg = dev * kDeg;
+  res.first_swing_deg = swing.peak_rad() * kDeg;
+  res.second_swing_deg = swing.opposite_rad() * kDeg;
+  res.end_tilt_deg = swing.tilt_rad() * kDeg;
+  res.end_turn_deg = swing.turn_rad() * kDeg;
   res.second_swing =
       res.second_swing_deg > std::max(ctx.campaign.sweep_swing_deg, 0.2 * res.first_swing_deg);
   res.final_state = static_cast<int>(pout.state);
+  res.standing_s = pout.state == BalanceState::kStanding
+                       ? static_cast<double>(last_ns - standing_from_ns) * 1e-9
+                       : 0.0;
   res.returned_to_standing = !res.fallen && !res.sim_fault &&
                              pout.state == BalanceState::kStanding && res.end_tilt_deg < 1.0 &&
                              !res.second_swing && res.stance_at_end;

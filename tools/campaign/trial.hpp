@@ -127,11 +127,16 @@ struct TrialResult {
   double health_limp_spell_peak_s = 0;  // the limp test's longest spell (limp at limp_hold_s)
   std::vector<SeriesPoint> series;
   // For --sweep impulse (impulse_sweep.hpp): the base's tilt from the simulator's truth, against
-  // its pre-push value. The first swing is the largest excursion; a second swing is an
-  // excursion the other way beyond max(sweep_swing_deg, 20 % of the first).
-  double first_swing_deg = 0, second_swing_deg = 0, end_tilt_deg = 0;
+  // its pre-push value, in the base's own frame (sim::BaseSwing: a turn about the vertical is no
+  // tilt). The first swing is the largest excursion; a second swing is an excursion the other way
+  // beyond max(sweep_swing_deg, 20 % of the first). end_turn_deg: how far the robot turned about
+  // the vertical by the end (positive to its left; a step can land it facing elsewhere).
+  double first_swing_deg = 0, second_swing_deg = 0, end_tilt_deg = 0, end_turn_deg = 0;
   bool second_swing = false;
   int final_state = 0;  // BalanceState at the end
+  // How long the controller had been standing (BalanceState::kStanding) at the end; 0 when it
+  // was not. Unit: [s]
+  double standing_s = 0;
   // Capture steps: how many the controller took, and for the first one the times from
   // the push's start to the decision (transition to stepping), to the command's placement
   // (stepping -> landing) and to the stepping foot's first floor contact after lift-off (the
@@ -147,6 +152,7 @@ struct TrialResult {
   // (baseline.relearn), and how often it refused a window.
   int baseline_relearned = 0, baseline_relearn_refused = 0;
   double baseline_relearn_shift_Nm = 0;  // the last relearning's largest channel move
+  double baseline_relearn_ms = -1;  // the first relearning, ms after the push's start (-1: none)
   bool operator==(const TrialResult&) const = default;
 };
 

@@ -78,7 +78,7 @@ struct HealthConfig {
   int current_frozen_frames = 8;   // new frames in a row with identical counts: frozen
   int imu_frozen_samples = 4;      // new IMU samples in a row with identical values: frozen
   double limp_learn_s = 1.0;         // each channel's standing draw: its mean over this time
-  double limp_min_load_A = 0.06;      // only a channel standing this far over idle is judged
+  double limp_min_load_A = 0.1;       // only a channel standing this far over idle is judged
   double limp_idle_margin_A = 0.012;  // within this of its idle draw a channel is "at idle"
   double limp_partner_rise_A = 0.03;  // the other leg's same joint has taken on this much more
   double limp_hold_s = 0.6;           // at idle this long, the partner loaded in ...

@@ -1,12 +1,14 @@
 #include "rt/pipeline/sensor_health.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 namespace poise::rt {
 
-double SensorHealth::NoiseTest::add(double sq, int count, int window, double bound) {
-  sum[static_cast<std::size_t>(head)] = sq;
+double SensorHealth::WindowRms::add(double s_frame, int count, int window, double bound) {
+  sum[static_cast<std::size_t>(head)] = s_frame;
   n[static_cast<std::size_t>(head)] = count;
   head = (head + 1) % window;
   if (filled < window) ++filled;
@@ -18,10 +20,41 @@ double SensorHealth::NoiseTest::add(double sq, int count, int window, double bou
       s += sum[static_cast<std::size_t>(i)];
       m += n[static_cast<std::size_t>(i)];
     }
-    if (m > 0) level = std::sqrt(s / m) / bound;
+    if (m > 0 && s > 0) level = std::sqrt(s / m) / bound;
   }
   if (level > peak) peak = level;
   return level;
+}
+
+void SensorHealth::add_sigma(const std::array<double, kMaxCurrentChannels>& frame, int n,
+                             int window) {
+  anti_A2_[static_cast<std::size_t>(anti_head_)] = frame;
+  anti_head_ = (anti_head_ + 1) % window;
+  if (anti_filled_ < window) ++anti_filled_;
+  sigma_level_ = 0;
+  if (anti_filled_ < window) return;
+  // Each channel's mean over the frames it was judged in; the median of those over the
+  // channels, so that a few channels whose load alternates frame to frame in a push (the fast
+  // board's filter passes it) do not make it, while a burst on the board's frames, on every
+  // channel at once, does.
+  std::array<double, kMaxCurrentChannels> mean{};
+  int m = 0;
+  for (int k = 0; k < n; ++k) {
+    double s = 0;
+    int count = 0;
+    for (int i = 0; i < window; ++i) {
+      const double v = anti_A2_[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)];
+      if (std::isnan(v)) continue;
+      s += v;
+      ++count;
+    }
+    if (2 * count >= window) mean[static_cast<std::size_t>(m++)] = s / count;
+  }
+  if (m == 0) return;
+  auto mid = mean.begin() + m / 2;
+  std::nth_element(mean.begin(), mid, mean.begin() + m);
+  if (*mid > 0) sigma_level_ = std::sqrt(*mid) / cfg_.current_noise_sigma_A;
+  if (sigma_level_ > sigma_peak_) sigma_peak_ = sigma_level_;
 }
 
 void SensorHealth::init(const HealthConfig& config, const HealthChannels& channels) {
@@ -44,18 +77,24 @@ uint32_t SensorHealth::step(const SensorFrame& in, std::span<const double> tau_m
   const CurrentCounts& c = in.current;
   const bool usable_current = (c.flags & (kSampleMissing | kSampleCorrupt)) == 0;
   const int w = cfg_.noise_window;
-  if (!usable_current || (c.flags & kSampleStale) != 0) current_noise_.reset();
+  if (!usable_current || (c.flags & kSampleStale) != 0) {
+    current_frames_.reset();
+    current_noise_.reset();
+    reset_sigma();
+  }
   if (usable_current) {
     const bool fresh = !have_current_ || c.seq != last_seq_ || c.t_rx_ns != last_current_rx_ns_;
     if (fresh && (c.flags & kSampleStale) == 0) {
-      // Noise: second differences over this frame and the two before it, on the channels off
-      // the rails in all three (a saturated channel's jump to full scale is not noise).
-      if (current_noise_.judge(c.t_rx_ns)) {
-        // The frame interval the second difference spans (the two are within half of each
-        // other, judge()), for the share of a step each channel's filter passes in one frame.
-        const double dt_s = static_cast<double>(c.t_rx_ns - current_noise_.t2_ns) * 0.5e-9;
+      // Noise: differences over this frame and the two before it, on the channels off the rails
+      // in all three (a saturated channel's jump to full scale is not noise).
+      if (current_frames_.judge(c.t_rx_ns)) {
+        // The frame interval the differences span (the two are within half of each other,
+        // judge()), for the share of a step each channel's filter passes in one frame.
+        const double dt_s = static_cast<double>(c.t_rx_ns - current_frames_.t2_ns) * 0.5e-9;
         double sq = 0;
         int judged = 0;
+        std::array<double, kMaxCurrentChannels> anti;
+        anti.fill(std::numeric_limits<double>::quiet_NaN());
         for (int k = 0; k < n; ++k) {
           const auto kk = static_cast<std::size_t>(k);
           const int a = c.counts[kk], b = last_counts_[kk], d = prev2_counts_[kk];
@@ -66,14 +105,19 @@ uint32_t SensorHealth::step(const SensorFrame& in, std::span<const double> tau_m
           const double share = tau_s > 0 ? 1.0 - std::exp(-dt_s / tau_s) : 1.0;
           const double load_A = static_cast<double>(a - 2 * b + d) / (per_A * share);
           sq += load_A * load_A;
+          // Independent noise of sigma on the readings gives successive first differences whose
+          // product is -sigma^2 on average; a change of load through the filter, one that keeps
+          // its sign from frame to frame, a positive product.
+          anti[kk] = -static_cast<double>(a - b) * static_cast<double>(b - d) / (per_A * per_A);
           ++judged;
         }
         current_noise_.add(sq, judged, w, cfg_.current_noise_A);
+        add_sigma(anti, n, w);
       }
-      current_noise_.shift(c.t_rx_ns);
+      current_frames_.shift(c.t_rx_ns);
       prev2_counts_ = last_counts_;
     }
-    if (current_noise_.level >= 1.0) {
+    if (current_noise_.level >= 1.0 || sigma_level_ >= 1.0) {
       bits |= kHealthCurrentNoisy;
       checked.current.flags |= kSampleCorrupt;
     }
@@ -95,14 +139,19 @@ uint32_t SensorHealth::step(const SensorFrame& in, std::span<const double> tau_m
     if (current_repeats_ >= cfg_.current_frozen_frames) {
       bits |= kHealthCurrentFrozen;
       checked.current.flags |= kSampleStale;
+      current_frames_.reset();
       current_noise_.reset();
+      reset_sigma();
     }
   }
 
   // Frozen IMU: new samples (a new reception time) bit-identical to the previous one.
   const ImuReading& m = in.imu;
   const bool usable_imu = (m.flags & (kSampleMissing | kSampleCorrupt | kSampleStale)) == 0;
-  if (!usable_imu) imu_noise_.reset();
+  if (!usable_imu) {
+    imu_frames_.reset();
+    imu_noise_.reset();
+  }
   if ((m.flags & (kSampleMissing | kSampleCorrupt)) == 0) {
     if (!have_imu_ || m.t_rx_ns != last_imu_rx_ns_) {
       std::array<double, 6> v{m.gyro_radps[0], m.gyro_radps[1], m.gyro_radps[2],
@@ -110,9 +159,10 @@ uint32_t SensorHealth::step(const SensorFrame& in, std::span<const double> tau_m
       bool finite = true;  // a NaN is corrupt (the estimator's check), not frozen
       for (double x : v) finite = finite && std::isfinite(x);
       if (!finite) {
+        imu_frames_.reset();
         imu_noise_.reset();
       } else if (usable_imu) {
-        if (imu_noise_.judge(m.t_rx_ns)) {  // the gyro's three axes (see the header: not the accel)
+        if (imu_frames_.judge(m.t_rx_ns)) {  // the gyro's three axes (see the header: not the accel)
           double g = 0;
           for (std::size_t i = 0; i < 3; ++i) {
             const double dg = v[i] - 2 * last_imu_[i] + prev2_imu_[i];
@@ -120,7 +170,7 @@ uint32_t SensorHealth::step(const SensorFrame& in, std::span<const double> tau_m
           }
           imu_noise_.add(g, 3, w, cfg_.gyro_noise_radps);
         }
-        imu_noise_.shift(m.t_rx_ns);
+        imu_frames_.shift(m.t_rx_ns);
         prev2_imu_ = last_imu_;
       }
       const bool same =
@@ -133,6 +183,7 @@ uint32_t SensorHealth::step(const SensorFrame& in, std::span<const double> tau_m
     if (imu_repeats_ >= cfg_.imu_frozen_samples) {
       bits |= kHealthImuFrozen;
       checked.imu.flags |= kSampleStale;
+      imu_frames_.reset();
       imu_noise_.reset();
     }
   }

@@ -43,6 +43,17 @@
 // both boards under the estimation campaign's pushes, and the burst each board can tell from
 // a push. The accelerometer is not judged: the feet's contacts in a hard push give it second
 // differences of 2 m/s^2 RMS, as large as a burst's.
+//
+// Why cancelling first differences mean noise too: a filter that passes a servo's steps (the
+// fast board's) makes a burst smaller than those steps look like load to the second
+// differences, but not to their sign pattern. Independent noise of sigma on the readings gives
+// successive first differences (x[k] - x[k-1], x[k-1] - x[k-2]) whose product is -sigma^2 on
+// average, whatever the signal under it; a change of load through an RC keeps its sign from one
+// frame to the next, a positive product. So minus that product, in A^2, averaged over the
+// noise_window frames, is the noise's own variance on each channel; the median over the
+// channels (a burst on the board's frames is on every channel at once, a servo chattering in a
+// push on a few) against current_noise_sigma_A^2 is the second current test. docs/faults.md
+// gives its healthy peaks on both boards and the smallest burst it finds within the goal.
 
 #include <array>
 #include <cstdint>
@@ -77,6 +88,10 @@ struct HealthConfig {
   // Their RMS over the channels, each in amps over the share of a step its filter passes in
   // one frame (the change of load the frames would carry), beyond this: noisy. Unit: [A]
   double current_noise_A = 2.0;
+  // The noise's own sigma in the readings, from how successive first differences cancel: minus
+  // their mean product over the last noise_window frames, each channel's, the median over the
+  // channels, its root; beyond this: noisy. Unit: [A]
+  double current_noise_sigma_A = 0.02;
   double gyro_noise_radps = 0.25;      // the gyro's three axes, beyond this: noisy [rad/s]
 };
 constexpr int kMaxNoiseWindow = 64;
@@ -111,8 +126,10 @@ class SensorHealth final {
   // The noise tests' statistics at the last step, as a fraction of their bounds (1: noisy), and
   // their peaks since init: what a healthy run's margin is.
   double current_noise() const { return current_noise_.level; }
+  double current_noise_sigma() const { return sigma_level_; }
   double imu_noise() const { return imu_noise_.level; }
   double current_noise_peak() const { return current_noise_.peak; }
+  double current_noise_sigma_peak() const { return sigma_peak_; }
   double imu_noise_peak() const { return imu_noise_.peak; }
   // The limp test's statistic at the last step: the longest spell going on, in seconds, of any
   // channel at idle with its partner loaded in limp_partner_share of its frames (limp at
@@ -120,27 +137,33 @@ class SensorHealth final {
   double limp_spell_s() const { return limp_spell_s_; }
 
  private:
-  // The mean square of the second differences over the last `window` frames: a ring of each
-  // frame's sum and channel count. A gap (a frame missing, corrupt, stale, frozen) starts it
-  // again; a frame whose interval to the one before differs by more than half from the interval
-  // before that (a stalled loop, a late frame) is not judged, since its second difference spans
-  // unequal steps.
-  struct NoiseTest {
-    std::array<double, kMaxNoiseWindow> sum{};
-    std::array<int, kMaxNoiseWindow> n{};
-    int head = 0, filled = 0, history = 0;  // history: consecutive usable frames seen
-    int64_t t1_ns = 0, t2_ns = 0;           // the last two usable frames' reception times
-    double level = 0, peak = 0;
-    void reset() { head = filled = history = 0, level = 0; }
+  // Which frames a difference is taken over. A gap (a frame missing, corrupt, stale, frozen)
+  // starts it again; a frame whose interval to the one before differs by more than half from
+  // the interval before that (a stalled loop, a late frame) is not judged, since its
+  // differences span unequal steps.
+  struct FrameSpacing {
+    int history = 0;                  // consecutive usable frames seen
+    int64_t t1_ns = 0, t2_ns = 0;     // the last two usable frames' reception times
+    void reset() { history = 0; }
     bool judge(int64_t t_ns) const {
       if (history < 2) return false;
       const int64_t a = t_ns - t1_ns, b = t1_ns - t2_ns;
       return a > 0 && b > 0 && 2 * (a > b ? a - b : b - a) <= (a < b ? a : b);
     }
     void shift(int64_t t_ns) { t2_ns = t1_ns, t1_ns = t_ns, ++history; }
-    // One new frame's sum of squared second differences over n values; returns the level
-    // (RMS / bound) once the window holds `window` frames, else 0.
-    double add(double sq, int count, int window, double bound);
+  };
+  // The mean of a per-value statistic over the last `window` frames (a ring of each frame's sum
+  // and value count) as its root against a bound: the level (1: noisy; a mean at or below 0
+  // gives 0), and its peak since init.
+  struct WindowRms {
+    std::array<double, kMaxNoiseWindow> sum{};
+    std::array<int, kMaxNoiseWindow> n{};
+    int head = 0, filled = 0;
+    double level = 0, peak = 0;
+    void reset() { head = filled = 0, level = 0; }
+    // One new frame's sum over count values; returns the level once the window holds `window`
+    // frames, else 0.
+    double add(double s, int count, int window, double bound);
   };
 
   HealthConfig cfg_;
@@ -156,10 +179,21 @@ class SensorHealth final {
   int64_t last_imu_rx_ns_ = 0;
   std::array<double, 6> last_imu_{};
   int imu_repeats_ = 0;
-  // Noise: the previous two usable frames.
+  // Noise: the previous two usable frames, and the tests on them: the current's second
+  // differences as load change (current_noise_) and its successive first differences'
+  // cancelling (current_sigma_), the gyro's second differences.
   std::array<uint16_t, kMaxCurrentChannels> prev2_counts_{};
   std::array<double, 6> prev2_imu_{};
-  NoiseTest current_noise_, imu_noise_;
+  FrameSpacing current_frames_, imu_frames_;
+  WindowRms current_noise_, imu_noise_;
+  // The current's second test: each channel's product of successive first differences, in A^2
+  // (NaN: not judged in that frame), over the last noise_window frames, a ring; its level and
+  // peak as the WindowRms's.
+  std::array<std::array<double, kMaxCurrentChannels>, kMaxNoiseWindow> anti_A2_{};
+  int anti_head_ = 0, anti_filled_ = 0;
+  double sigma_level_ = 0, sigma_peak_ = 0;
+  void reset_sigma() { anti_head_ = anti_filled_ = 0, sigma_level_ = 0; }
+  void add_sigma(const std::array<double, kMaxCurrentChannels>& frame, int n, int window);
   // Limp.
   bool started_ = false;
   int64_t t_start_ns_ = 0;

@@ -61,7 +61,7 @@ PoisedConfig load_poised_config(const std::string& path) {
            "(docs/faults.md, \"Noise bursts\")");
   h.known({"current_frozen_frames", "imu_frozen_samples", "limp_learn_s", "limp_min_load_A",
            "limp_idle_margin_A", "limp_partner_rise_A", "limp_hold_s", "limp_partner_share", "limp_gap_s", "limp_model_load_A", "noise_window",
-           "current_noise_A", "gyro_noise_radps"});
+           "current_noise_A", "current_noise_sigma_A", "gyro_noise_radps"});
   c.health.current_frozen_frames =
       h.integer("current_frozen_frames", 2, 10000, c.health.current_frozen_frames);
   c.health.imu_frozen_samples = h.integer("imu_frozen_samples", 2, 10000, c.health.imu_frozen_samples);
@@ -77,6 +77,8 @@ PoisedConfig load_poised_config(const std::string& path) {
   c.health.limp_model_load_A = h.number("limp_model_load_A", 0, 100, c.health.limp_model_load_A);
   c.health.noise_window = h.integer("noise_window", 1, rt::kMaxNoiseWindow, c.health.noise_window);
   c.health.current_noise_A = h.number("current_noise_A", 1e-6, 1e3, c.health.current_noise_A);
+  c.health.current_noise_sigma_A =
+      h.number("current_noise_sigma_A", 1e-6, 1e3, c.health.current_noise_sigma_A);
   c.health.gyro_noise_radps = h.number("gyro_noise_radps", 1e-9, 1e6, c.health.gyro_noise_radps);
   c.telemetry_ring = root.integer("telemetry_ring", 16, kIntMax, c.telemetry_ring);
   c.record_ring = root.integer("record_ring", 16, kIntMax, c.record_ring);

@@ -442,6 +442,88 @@ TEST(SensorHealth, a_noise_burst_on_the_fast_board_is_noisy_within_the_window) {
   EXPECT_LE(first, 200 + cfg.noise_window);
 }
 
+// The fast board's frames under a hard push's load steps (as above) on every channel, with a
+// burst of sigma_A from frame `burst_from` on: the first noisy frame, -1: none. Before the burst
+// no frame may be noisy.
+int fast_board_burst_found_at(double sigma_A, int64_t burst_from, uint64_t seed,
+                              double* sigma_peak = nullptr) {
+  const HealthChannels ch = fast_board_channels();
+  HealthConfig cfg;
+  SensorHealth h;
+  h.init(cfg, ch);
+  poise::sim::SimRng rng(seed), burst(seed + 100);
+  std::array<double, kCh> load_A{0.3, 0.3, 0.3, 0.3}, filtered_A = load_A;
+  const double pass = 1 - std::exp(-1e-3 / ch.filter_tau_s[0]);
+  SensorFrame f, checked;
+  for (int64_t k = 0; k < burst_from + 100; ++k) {
+    f = SensorFrame{};
+    f.current.t_rx_ns = f.imu.t_rx_ns = k * kMs;
+    f.current.seq = static_cast<uint32_t>(k);
+    f.current.n_channels = kCh;
+    f.current.flags = 0;
+    f.joints.flags = f.imu.flags = poise::kSampleMissing;
+    if (k % 3 == 0) {
+      for (double& l : load_A) l = std::clamp(l + 0.5 * rng.gaussian(), 0.05, 1.5);
+    }
+    for (int c = 0; c < kCh; ++c) {
+      filtered_A[c] += (load_A[c] - filtered_A[c]) * pass;
+      double v = filtered_A[c] * ch.counts_per_A[c] + 2.0 * rng.gaussian();
+      if (k >= burst_from) v += sigma_A * ch.counts_per_A[c] * burst.gaussian();  // FaultyRobot's
+      f.current.counts[c] = static_cast<uint16_t>(std::clamp<long>(std::lround(v), 0, ch.max_counts));
+    }
+    const uint32_t bits = h.step(f, kModel, k * kMs, checked) & poise::rt::kHealthCurrentNoisy;
+    if (k < burst_from) {
+      EXPECT_EQ(bits, 0u) << "a false verdict at cycle " << k;
+      if (sigma_peak != nullptr) *sigma_peak = h.current_noise_sigma_peak();
+    } else if (bits != 0) {
+      return static_cast<int>(k - burst_from);
+    }
+  }
+  return -1;
+}
+
+// A burst far smaller than the servos' own load steps, which the second differences cannot
+// tell from them on the fast board (sigma 0.06 A is 0.23 A of second difference over the 63 %
+// share, against its 2 A bound), is told by how its first differences cancel: found within the
+// current board's max_age (30 ms) plus two cycles, on every seed, while the steps alone stay
+// far below current_noise_sigma_A.
+TEST(SensorHealth, a_small_burst_on_the_fast_board_is_found_by_how_its_differences_cancel) {
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    double healthy_peak = 0;
+    const int found = fast_board_burst_found_at(0.06, 1000, seed, &healthy_peak);
+    EXPECT_GE(found, 0) << "seed " << seed;
+    EXPECT_LE(found, 32) << "seed " << seed;
+    EXPECT_LT(healthy_peak, 0.5) << "seed " << seed;
+  }
+}
+
+// One channel whose load alternates frame to frame (a servo chattering in a push, which the
+// fast board's filter passes): its differences cancel as noise's do, but on one channel of the
+// board's, not every one, so the median over the channels leaves it out.
+TEST(SensorHealth, one_channel_alternating_frame_to_frame_is_not_noise) {
+  const HealthChannels ch = fast_board_channels();
+  SensorHealth h;
+  h.init(HealthConfig{}, ch);
+  poise::sim::SimRng rng(5);
+  SensorFrame f, checked;
+  for (int64_t k = 0; k < 1000; ++k) {
+    f = SensorFrame{};
+    f.current.t_rx_ns = f.imu.t_rx_ns = k * kMs;
+    f.current.seq = static_cast<uint32_t>(k);
+    f.current.n_channels = kCh;
+    f.current.flags = 0;
+    f.joints.flags = f.imu.flags = poise::kSampleMissing;
+    for (int c = 0; c < kCh; ++c) {
+      double v_A = 0.5;
+      if (c == 1) v_A += (k % 2 == 0 ? 0.2 : -0.2);
+      f.current.counts[c] = static_cast<uint16_t>(
+          std::lround(v_A * ch.counts_per_A[c] + 2.0 * rng.gaussian()));
+    }
+    ASSERT_EQ(h.step(f, kModel, k * kMs, checked) & poise::rt::kHealthCurrentNoisy, 0u)
+        << "cycle " << k;
+  }
+}
+
 TEST(SensorHealth, an_imu_noise_burst_is_noisy_and_a_smooth_push_like_swing_is_not) {
   HealthConfig cfg;
   SensorHealth h;

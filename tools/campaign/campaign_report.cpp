@@ -134,6 +134,7 @@ json trial_row(const TrialResult& r) {
   j["health"] = {{"verdict_cycles", r.health_verdict_cycles},
                  {"verdicts", rt::health_names(r.health_bits)},
                  {"current_noise_peak", r.health_current_noise_peak},
+                 {"current_noise_sigma_peak", r.health_current_sigma_peak},
                  {"imu_noise_peak", r.health_imu_noise_peak},
                  {"limp_spell_peak_s", r.health_limp_spell_peak_s}};
   if (r.sim_fault) j["sim_fault"] = r.fault_where;
@@ -173,12 +174,13 @@ json summarize(const CampaignConfig& cfg, const std::vector<TrialResult>& result
     int fa_cur = 0, fa_imu = 0, fallen = 0, faults = 0, extra_onsets = 0, extra_events = 0;
     int steps = 0, stepped_trials = 0, health_trials = 0;
     uint32_t health_bits = 0;
-    double cur_noise_peak = 0, imu_noise_peak = 0, limp_spell_peak_s = 0;
+    double cur_noise_peak = 0, cur_sigma_peak = 0, imu_noise_peak = 0, limp_spell_peak_s = 0;
     for (const TrialResult& r : results) {
       if (r.spec.controller != ctl) continue;
       health_trials += r.health_verdict_cycles > 0;
       health_bits |= r.health_bits;
       cur_noise_peak = std::max(cur_noise_peak, r.health_current_noise_peak);
+      cur_sigma_peak = std::max(cur_sigma_peak, r.health_current_sigma_peak);
       imu_noise_peak = std::max(imu_noise_peak, r.health_imu_noise_peak);
       limp_spell_peak_s = std::max(limp_spell_peak_s, r.health_limp_spell_peak_s);
       steps += r.steps;
@@ -315,6 +317,7 @@ json summarize(const CampaignConfig& cfg, const std::vector<TrialResult>& result
     s["sensor_health"] = {{"trials_with_a_verdict", health_trials},
                           {"verdicts", rt::health_names(health_bits)},
                           {"current_noise_peak", cur_noise_peak},
+                          {"current_noise_sigma_peak", cur_sigma_peak},
                           {"imu_noise_peak", imu_noise_peak},
                           {"limp_spell_peak_s", limp_spell_peak_s}};
     out[ctl] = s;
@@ -337,7 +340,8 @@ std::string summary_text(const json& summary) {
         "  direction accuracy %.3f; false alarms in %.2f min: current %d, imu %d\n"
         "  after the detected push (%.1f s): %d more onsets, %d kept as pushes (%.3f a trial)\n"
         "  sensor health on these healthy frames: %d trials with a verdict; noise tests' peaks "
-        "%.2f (current), %.2f (imu) of their bounds; the limp test's longest spell %.3f s\n",
+        "%.2f (current), %.2f (current sigma), %.2f (imu) of their bounds; the limp test's "
+        "longest spell %.3f s\n",
         ctl.c_str(), s["pushed_trials"].get<int>(), s["fallen"].get<int>(),
         s["region"]["rules"]["accuracy"].get<double>(),
         s["region"]["rules"]["accuracy_without_R2_R3"].get<double>(),
@@ -361,6 +365,7 @@ std::string summary_text(const json& summary) {
         s["extra"]["events"].get<int>(), s["extra"]["events_per_trial"].get<double>(),
         s["sensor_health"]["trials_with_a_verdict"].get<int>(),
         s["sensor_health"]["current_noise_peak"].get<double>(),
+        s["sensor_health"]["current_noise_sigma_peak"].get<double>(),
         s["sensor_health"]["imu_noise_peak"].get<double>(),
         s["sensor_health"]["limp_spell_peak_s"].get<double>());
     os << b;

@@ -188,6 +188,8 @@ TrialResult run_trial(const TrialContext& ctx, const TrialSpec& spec, const Tria
         res.health_verdict_cycles += bits != 0;
         res.health_bits |= bits;
         res.health_current_noise_peak = std::max(res.health_current_noise_peak, health.current_noise());
+        res.health_current_sigma_peak =
+            std::max(res.health_current_sigma_peak, health.current_noise_sigma());
         res.health_imu_noise_peak = std::max(res.health_imu_noise_peak, health.imu_noise());
         res.health_limp_spell_peak_s = std::max(res.health_limp_spell_peak_s, health.limp_spell_s());
       }

@@ -124,6 +124,7 @@ struct TrialResult {
   int health_verdict_cycles = 0;
   uint32_t health_bits = 0;
   double health_current_noise_peak = 0, health_imu_noise_peak = 0;
+  double health_current_sigma_peak = 0;  // the current's second noise test (its noise's sigma)
   double health_limp_spell_peak_s = 0;  // the limp test's longest spell (limp at limp_hold_s)
   std::vector<SeriesPoint> series;
   // For --sweep impulse (impulse_sweep.hpp): the base's tilt from the simulator's truth, against

@@ -46,8 +46,8 @@ health:                         # what a sensor can hide (rt/sensor_health.hpp, 
   noise_window: 8               # noise: RMS of the second differences over the last 8 frames ...
   current_noise_A: 2.0          # ... of the current channels, as the change of load their
                                 # filter passes in a frame, beyond 2 A (pushes: <= 1.02 A) ...
-  current_noise_sigma_A: 0.02   # ... or the noise's own sigma in the readings (how successive
-                                # differences cancel, median over the channels) beyond 0.02 A
+  current_noise_sigma_A: 0.04   # ... or the noise's own sigma in the readings (how successive
+                                # differences cancel, lower quartile of the channels) beyond 0.04 A
   gyro_noise_radps: 0.25        # ... or of the gyro's axes beyond 0.25 rad/s (pushes: <= 0.03)
 telemetry_ring: 4096
 record_ring: 8192

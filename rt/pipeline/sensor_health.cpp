@@ -33,10 +33,10 @@ void SensorHealth::add_sigma(const std::array<double, kMaxCurrentChannels>& fram
   if (anti_filled_ < window) ++anti_filled_;
   sigma_level_ = 0;
   if (anti_filled_ < window) return;
-  // Each channel's mean over the frames it was judged in; the median of those over the
-  // channels, so that a few channels whose load alternates frame to frame in a push (the fast
-  // board's filter passes it) do not make it, while a burst on the board's frames, on every
-  // channel at once, does.
+  // Each channel's mean over the frames it was judged in; the lower quartile of those over the
+  // channels, so that the channels whose load chatters frame to frame in a hard push (the fast
+  // board's filter passes it: 5 of 11 in a hard knee push) do not make it, while a burst on the
+  // board's frames, on every channel at once, does.
   std::array<double, kMaxCurrentChannels> mean{};
   int m = 0;
   for (int k = 0; k < n; ++k) {
@@ -51,7 +51,7 @@ void SensorHealth::add_sigma(const std::array<double, kMaxCurrentChannels>& fram
     if (2 * count >= window) mean[static_cast<std::size_t>(m++)] = s / count;
   }
   if (m == 0) return;
-  auto mid = mean.begin() + m / 2;
+  auto mid = mean.begin() + m / 4;
   std::nth_element(mean.begin(), mid, mean.begin() + m);
   if (*mid > 0) sigma_level_ = std::sqrt(*mid) / cfg_.current_noise_sigma_A;
   if (sigma_level_ > sigma_peak_) sigma_peak_ = sigma_level_;

@@ -50,9 +50,10 @@
 // successive first differences (x[k] - x[k-1], x[k-1] - x[k-2]) whose product is -sigma^2 on
 // average, whatever the signal under it; a change of load through an RC keeps its sign from one
 // frame to the next, a positive product. So minus that product, in A^2, averaged over the
-// noise_window frames, is the noise's own variance on each channel; the median over the
-// channels (a burst on the board's frames is on every channel at once, a servo chattering in a
-// push on a few) against current_noise_sigma_A^2 is the second current test. docs/faults.md
+// noise_window frames, is the noise's own variance on each channel; its lower quartile over the
+// channels (a burst on the board's frames is on every channel at once; the servos chattering
+// in a hard push, which the fast board's filter passes, on up to half of them) against
+// current_noise_sigma_A^2 is the second current test. docs/faults.md
 // gives its healthy peaks on both boards and the smallest burst it finds within the goal.
 
 #include <array>
@@ -89,9 +90,9 @@ struct HealthConfig {
   // one frame (the change of load the frames would carry), beyond this: noisy. Unit: [A]
   double current_noise_A = 2.0;
   // The noise's own sigma in the readings, from how successive first differences cancel: minus
-  // their mean product over the last noise_window frames, each channel's, the median over the
-  // channels, its root; beyond this: noisy. Unit: [A]
-  double current_noise_sigma_A = 0.02;
+  // their mean product over the last noise_window frames, each channel's, the lower quartile
+  // over the channels, its root; beyond this: noisy. Unit: [A]
+  double current_noise_sigma_A = 0.04;
   double gyro_noise_radps = 0.25;      // the gyro's three axes, beyond this: noisy [rad/s]
 };
 constexpr int kMaxNoiseWindow = 64;

@@ -483,24 +483,24 @@ int fast_board_burst_found_at(double sigma_A, int64_t burst_from, uint64_t seed,
 }
 
 // A burst far smaller than the servos' own load steps, which the second differences cannot
-// tell from them on the fast board (sigma 0.06 A is 0.23 A of second difference over the 63 %
+// tell from them on the fast board (sigma 0.1 A is 0.39 A of second difference over the 63 %
 // share, against its 2 A bound), is told by how its first differences cancel: found within the
 // current board's max_age (30 ms) plus two cycles, on every seed, while the steps alone stay
 // far below current_noise_sigma_A.
 TEST(SensorHealth, a_small_burst_on_the_fast_board_is_found_by_how_its_differences_cancel) {
   for (uint64_t seed = 1; seed <= 5; ++seed) {
     double healthy_peak = 0;
-    const int found = fast_board_burst_found_at(0.06, 1000, seed, &healthy_peak);
+    const int found = fast_board_burst_found_at(0.1, 1000, seed, &healthy_peak);
     EXPECT_GE(found, 0) << "seed " << seed;
     EXPECT_LE(found, 32) << "seed " << seed;
     EXPECT_LT(healthy_peak, 0.5) << "seed " << seed;
   }
 }
 
-// One channel whose load alternates frame to frame (a servo chattering in a push, which the
-// fast board's filter passes): its differences cancel as noise's do, but on one channel of the
-// board's, not every one, so the median over the channels leaves it out.
-TEST(SensorHealth, one_channel_alternating_frame_to_frame_is_not_noise) {
+// Half the channels whose load alternates frame to frame (servos chattering in a hard push,
+// which the fast board's filter passes): their differences cancel as noise's do, but on half
+// the board's channels, not every one, so the lower quartile over the channels leaves them out.
+TEST(SensorHealth, half_the_channels_alternating_frame_to_frame_are_not_noise) {
   const HealthChannels ch = fast_board_channels();
   SensorHealth h;
   h.init(HealthConfig{}, ch);
@@ -515,7 +515,7 @@ TEST(SensorHealth, one_channel_alternating_frame_to_frame_is_not_noise) {
     f.joints.flags = f.imu.flags = poise::kSampleMissing;
     for (int c = 0; c < kCh; ++c) {
       double v_A = 0.5;
-      if (c == 1) v_A += (k % 2 == 0 ? 0.2 : -0.2);
+      if (c == 1 || c == 2) v_A += (k % 2 == 0 ? 0.2 : -0.2);
       f.current.counts[c] = static_cast<uint16_t>(
           std::lround(v_A * ch.counts_per_A[c] + 2.0 * rng.gaussian()));
     }

@@ -297,7 +297,8 @@ def bad_input_exits_2(poised, config, tmp):
     # The noise bound's old name (in one board's counts) and a bound that is not a current.
     for key, needle in (("current_noise_counts: 16", "renamed current_noise_A"),
                         ("current_noise_A: -1", "must be in"),
-                        ("current_noise_A: lots", "current_noise_A")):
+                        ("current_noise_A: lots", "current_noise_A"),
+                        ("current_noise_sigma_A: 0", "must be in")):
         with open(bad_yaml, "w") as f:
             f.write(f"robot: {robot}\nhealth:\n  {key}\n")
         p = run(poised, "--config", bad_yaml, expect=2)

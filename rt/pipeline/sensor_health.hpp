@@ -14,11 +14,23 @@
 // leg's joint does so for a fraction of a second, a limp servo for good. The hold is what tells
 // them apart: on healthy pushes the model's static gravity torque on the unloaded joint is as
 // large as on a limp one (the push's own force and the legs' squeeze carry the joint, which a
-// static model cannot see), so the model only rules out the joints it says carry nothing
-// (a leg the lever rule puts off the floor). The partner need carry the load in only a share of
-// the spell: after a push the body's sway takes it off the partner for a while, never off a limp
-// servo. docs/faults.md gives the longest idle spell measured under pushes and the model's
-// torques on both.
+// static model cannot see). What is ruled out is a joint that carries nothing: a leg off the
+// floor. A frame counts toward the hold only where the joint must carry load: the model's
+// gravity torque on it asks limp_model_load_A, or the rest of its leg (its other judged
+// servos) draws limp_leg_load_share of its standing load over idle, so its foot bears weight.
+// The model alone is not enough: in the pose that counters a chest push the body's weight
+// passes close to the hip's axis and the model asks under 0.03 A of the hip in most frames
+// while the knee beside a limp hip still draws 0.8 of its standing current. A leg off the floor
+// unloads its knee as well as its hip. And the load a limp servo dropped is on its partner: on
+// average over the spell the partner carries more than its own standing draw by at least
+// limp_partner_take of the limp servo's standing draw (0.98-9.1 times it in every limp spell
+// measured), which tells a limp servo from a healthy one that a push left at idle, its foot
+// down and the model asking nothing of it (its partner had taken 0.19 of it over 0.6 s in the
+// longest such spell measured). Where a healthy servo's load did pass to its partner, as it
+// can for half a second after a push, only the hold tells them apart. The partner need carry
+// the load in only a share of the spell's frames: after a push the body's sway takes it off
+// the partner for a while, never off a limp servo. docs/faults.md gives the longest idle spell
+// measured under pushes and the model's torques on both.
 //
 // Why repeats mean frozen: the ADC's noise (about half a count on every channel, the sim YAML's
 // adc_noise_V and the board's) never gives the same counts on every channel off the rails for
@@ -82,9 +94,12 @@ struct HealthConfig {
   double limp_idle_margin_A = 0.012;  // within this of its idle draw a channel is "at idle"
   double limp_partner_rise_A = 0.03;  // the other leg's same joint has taken on this much more
   double limp_hold_s = 0.6;           // at idle this long, the partner loaded in ...
-  double limp_partner_share = 0.5;    // ... this share of those frames at least: limp
+  double limp_partner_share = 0.5;    // ... this share of those frames at least, and ...
+  double limp_partner_take = 0.5;     // ... over them on average this share of the servo's own
+                                      // standing draw more than its own standing draw: limp
   double limp_gap_s = 0.02;           // a break this short does not end the spell
-  double limp_model_load_A = 0.03;    // ... while the model's torque on the joint asks this much
+  double limp_model_load_A = 0.03;    // ... while the model's torque on the joint asks this much,
+  double limp_leg_load_share = 0.5;   // or the rest of its leg draws this share of its standing load
   int noise_window = 8;               // new frames (samples) the second differences are taken over
   // Their RMS over the channels, each in amps over the share of a step its filter passes in
   // one frame (the change of load the frames would carry), beyond this: noisy. Unit: [A]
@@ -100,7 +115,7 @@ constexpr int kMaxNoiseWindow = 64;
 // The current channels as the pipeline sees them: each one's idle draw in counts (the servo's
 // idle current through the channel's calibration), its counts per ampere and its input filter's
 // time constant (the board's: est::ChannelCalibration), the channel of the same joint in the
-// other leg (-1: none), and the ADC's full scale.
+// other leg (-1: none), the leg its joint belongs to, and the ADC's full scale.
 struct HealthChannels {
   int n_channels = 0;
   std::array<double, kMaxCurrentChannels> idle_counts{};
@@ -109,7 +124,14 @@ struct HealthChannels {
   std::array<int, kMaxCurrentChannels> partner{};
   std::array<int, kMaxCurrentChannels> joint{};  // the joint its servo drives (robot order), -1: none
   std::array<double, kMaxCurrentChannels> Nm_per_A{};  // the servo's torque constant
+  std::array<int, kMaxCurrentChannels> leg = no_leg();  // its joint's leg (0, 1), -1: none
   int max_counts = 1023;
+
+  static constexpr std::array<int, kMaxCurrentChannels> no_leg() {
+    std::array<int, kMaxCurrentChannels> a{};
+    for (int& x : a) x = -1;
+    return a;
+  }
 };
 
 class SensorHealth final {
@@ -133,8 +155,8 @@ class SensorHealth final {
   double current_noise_sigma_peak() const { return sigma_peak_; }
   double imu_noise_peak() const { return imu_noise_.peak; }
   // The limp test's statistic at the last step: the longest spell going on, in seconds, of any
-  // channel at idle with its partner loaded in limp_partner_share of its frames (limp at
-  // limp_hold_s): what a healthy run's margin is. 0: none.
+  // channel at idle with its partner loaded in limp_partner_share of its frames and by
+  // limp_partner_take on average (limp at limp_hold_s): what a healthy run's margin is. 0: none.
   double limp_spell_s() const { return limp_spell_s_; }
 
  private:
@@ -204,6 +226,7 @@ class SensorHealth final {
   std::array<int64_t, kMaxCurrentChannels> idle_since_ns_{};  // -1: not at idle
   std::array<int64_t, kMaxCurrentChannels> idle_last_ns_{};   // the spell's last idle frame
   std::array<int32_t, kMaxCurrentChannels> spell_frames_{}, spell_partner_frames_{};
+  std::array<double, kMaxCurrentChannels> spell_partner_rise_A_{};  // summed over the spell
   int limp_channel_ = -1;
   double limp_spell_s_ = 0;
 };

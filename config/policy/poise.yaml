@@ -84,7 +84,7 @@ return:
 step:
   enabled: false             # poise steps (imu_step always does); off: its capture steps do not
                              # catch a fall, and the step answers (step_table:) reach 2.9-3.0x
-                             # passive from the front, 1.5-2.1x from behind, but 7 of 11 stepped
+                             # passive from the front, 1.7-2.1x from behind, but 8 of 12 stepped
                              # survivors end standing (docs/policy.md, "Step answers")
   capture: true              # the closed-form capture step for falls the step table (a top-level
                              # step_table: FILE, written by poise-ga steps) has no answer for
@@ -92,7 +92,7 @@ step:
                              # fall, is this high at the decision: chest pushes 4.7-13, hard shoves
                              # on the legs at most 1.1 (they tip the torso as fast)
   quiet_after_s: 3.0         # standing again after a step, pushes count once the estimator has
-                             # learned its baseline in the new stance (1.7-2.3 s after standing
+                             # learned its baseline in the new stance (1.0-2.3 s after standing
                              # in the R1 sweeps), at the latest this long after
   answer_side_pitch_share: 0.4  # a side answer only if the pitch rate is at most this share of the
                              # roll rate at the decision: side pushes 0.25 at most, hard shoves on

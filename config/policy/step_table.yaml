@@ -4,9 +4,9 @@
 #   side_shoulder from_left rise [0, 0.0235) s (in the optimiser [0, 0.0225)): config tools/ga/steps_side.yaml, CMA-ES, 800 evaluations, seed 1, objective 1.911 over R9:20Nm@0.4,from=left R9:24Nm@0.4,from=left R9:28Nm@0.4,from=left (2 fall, 1 end in the stance)
 #   side_knee from_left rise [0, 0.0145) s (in the optimiser [0, 0.026)): config tools/ga/steps_side.yaml, CMA-ES, 800 evaluations, seed 1, objective 1.246 over R10:16Nm@0.4,from=left R10:20Nm@0.4,from=left R10:24Nm@0.4,from=left (1 fall, 0 end in the stance)
 #   front rise [0.0215, 0.0275) s (in the optimiser [0.0215, 0.0275)): objective 0.3171 over R1:10Nm@1.5,from=front R1:12Nm@1.5,from=front R1:14Nm@1.5,from=front (0 fall, 3 end in the stance; tools/ga/steps.yaml, 600 evaluations, seed 1, closed loop)
-#   front rise [0, 0.0215) s (in the optimiser [0, 0.0215)): objective 0.2169 over R1:16Nm@1.5,from=front R1:17Nm@1.5,from=front R1:18Nm@1.5,from=front (0 fall, 0 end in the stance; tools/ga/steps.yaml, 600 evaluations, seed 1, closed loop)
-#   behind rise [0.0155, 0.0185) s (in the optimiser [0.0155, 0.0175)): objective 0.2853 over R1:15Nm@1.5,from=back R1:16Nm@1.5,from=back R1:17Nm@1.5,from=back (0 fall, 0 end in the stance; tools/ga/steps.yaml, 600 evaluations, seed 1, closed loop)
-#   behind rise [0, 0.0155) s (in the optimiser [0, 0.0155)): objective 0.3648 over R1:18Nm@1.5,from=back R1:20Nm@1.5,from=back R1:22Nm@1.5,from=back (0 fall, 2 end in the stance; tools/ga/steps.yaml, 600 evaluations, seed 1, closed loop)
+#   front rise [0, 0.0215) s (in the optimiser [0, 0.0215)): objective 0.7798 over R1:16Nm@1.5,from=front R1:18Nm@1.5,from=front R1:20Nm@1.5,from=front R1:21Nm@1.5,from=front (1 fall, 2 end in the stance; tools/ga/steps_end_state.yaml, 600 evaluations, seed 1, closed loop)
+#   behind rise [0.0155, 0.0185) s (in the optimiser [0.0155, 0.0175)): objective 0.09732 over R1:14Nm@1.5,from=back R1:15Nm@1.5,from=back R1:16Nm@1.5,from=back R1:17Nm@1.5,from=back (0 fall, 4 end in the stance; tools/ga/steps_end_state.yaml, 600 evaluations, seed 1, closed loop)
+#   behind rise [0, 0.0155) s (in the optimiser [0, 0.0155)): objective 0.3686 over R1:18Nm@1.5,from=back R1:20Nm@1.5,from=back R1:22Nm@1.5,from=back R1:23Nm@1.5,from=back (0 fall, 2 end in the stance; tools/ga/steps_end_state.yaml, 600 evaluations, seed 1, closed loop)
 trigger_radps: 0.35
 early_radps: 0.05
 trigger_window_s: 0.05
@@ -31,10 +31,10 @@ answers:
     direction: behind
     rise_s: [0.0155, 0.0185]
     keys:
-      - {t_s: 0.0377718, q: {l_hip_roll: -0.331176, l_hip_pitch: -0.147955, l_knee: 0.369357, l_ankle_pitch: -0.0613294, l_ankle_roll: -0.00239193, r_hip_roll: -0.221505, r_hip_pitch: 0.0695283, r_knee: 0.760646, r_ankle_pitch: 0.10676, r_ankle_roll: -0.35}}
-      - {t_s: 0.0877718, q: {l_hip_roll: -0.331176, l_hip_pitch: -0.147955, l_knee: 0.369357, l_ankle_pitch: -0.0613294, l_ankle_roll: -0.00239193, r_hip_roll: -0.221505, r_hip_pitch: 0.0695283, r_knee: 0.760646, r_ankle_pitch: 0.10676, r_ankle_roll: -0.35}}
-      - {t_s: 0.308413, q: {l_hip_roll: 0.35, l_hip_pitch: -0.289748, l_knee: 0.385302, l_ankle_pitch: 0.223394, l_ankle_roll: 0.0287447, r_hip_roll: -0.205337, r_hip_pitch: -0.60256, r_knee: 0.328251, r_ankle_pitch: -0.382606, r_ankle_roll: 0.136362}}
-      - {t_s: 0.61491, q: {}}
+      - {t_s: 0.0938017, q: {l_hip_roll: -0.287223, l_hip_pitch: -0.75, l_knee: 0.0655973, l_ankle_pitch: 0.151784, l_ankle_roll: 0.158605, r_hip_roll: -0.274247, r_hip_pitch: 0.0166435, r_knee: 0.208667, r_ankle_pitch: 0.0824822, r_ankle_roll: -0.29415}}
+      - {t_s: 0.171969, q: {l_hip_roll: -0.287223, l_hip_pitch: -0.75, l_knee: 0.0655973, l_ankle_pitch: 0.151784, l_ankle_roll: 0.158605, r_hip_roll: -0.274247, r_hip_pitch: 0.0166435, r_knee: 0.208667, r_ankle_pitch: 0.0824822, r_ankle_roll: -0.29415}}
+      - {t_s: 0.271969, q: {l_hip_roll: 0.232711, l_hip_pitch: -0.0132471, l_knee: -0.380342, l_ankle_pitch: 0.505869, l_ankle_roll: 0.0718567, r_hip_roll: 0.0759334, r_hip_pitch: 0.351058, r_knee: -0.458339, r_ankle_pitch: -0.0886841, r_ankle_roll: -0.0384544}}
+      - {t_s: 0.645206, q: {}}
   - group: chest
     direction: behind
     rise_s: [0, 0.0155]

@@ -77,14 +77,22 @@ return:
   settle_speed_radps: 0.5
   at_stance_rad: 0.002
 
+# The standing command holds the sideways sway from both sides (policy_config.hpp,
+# StanceSettings; docs/policy.md, "The sway preload"): each leg's hip and ankle roll are commanded
+# a sway of the pelvis towards that leg's side, 1.6x the roll servos' deadband (2 us at
+# 636.62 us/rad: 0.00314 rad). 0 leaves the stance leaning against one edge of the band, and a
+# push from that side meets stiffer legs than one from the other.
+stance:
+  sway_preload_rad: 0.005
+
 # The capture step (policy/balance/capture_step.hpp, docs/policy.md): poise and the imu_step
 # baseline step when the capture point (linear inverted pendulum over the soles, from the robot
 # model's standing COM and soles) lies beyond the soles by more than recoverable_m. poise also
 # moves the prediction by the push torque the currents measure, as if it lasted push_horizon_s.
 step:
   enabled: false             # poise steps (imu_step always does); off: its capture steps do not
-                             # catch a fall, and the step answers (step_table:) reach 2.9-3.0x
-                             # passive from the front, 1.7-2.1x from behind, but 8 of 12 stepped
+                             # catch a fall, and the step answers (step_table:) reach 3.0x
+                             # passive from the front, 1.7-2.2x from behind, but 8 of 11 stepped
                              # survivors end standing (docs/policy.md, "Step answers")
   capture: true              # the closed-form capture step for falls the step table (a top-level
                              # step_table: FILE, written by poise-ga steps) has no answer for
@@ -92,7 +100,7 @@ step:
                              # fall, is this high at the decision: chest pushes 4.7-13, hard shoves
                              # on the legs at most 1.1 (they tip the torso as fast)
   quiet_after_s: 3.0         # standing again after a step, pushes count once the estimator has
-                             # learned its baseline in the new stance (1.0-2.3 s after standing
+                             # learned its baseline in the new stance (1.0-2.8 s after standing
                              # in the R1 sweeps), at the latest this long after
   answer_side_pitch_share: 0.4  # a side answer only if the pitch rate is at most this share of the
                              # roll rate at the decision: side pushes 0.25 at most, hard shoves on

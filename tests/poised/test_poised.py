@@ -299,6 +299,7 @@ def bad_input_exits_2(poised, config, tmp):
     for key, needle in (("current_noise_counts: 16", "renamed current_noise_A"),
                         ("current_noise_A: -1", "must be in"),
                         ("current_noise_A: lots", "current_noise_A"),
+                        ("current_noise_sigma_A: 0", "must be in"),
                         ("limp_leg_load_share: 0", "must be in"),
                         ("limp_leg_load_share: 1.5", "must be in"),
                         ("limp_partner_take: 0", "must be in")):

@@ -23,7 +23,7 @@
 // while the knee beside a limp hip still draws 0.8 of its standing current. A leg off the floor
 // unloads its knee as well as its hip. And the load a limp servo dropped is on its partner: on
 // average over the spell the partner carries more than its own standing draw by at least
-// limp_partner_take of the limp servo's standing draw (0.98-9.1 times it in every limp spell
+// limp_partner_take of the limp servo's standing draw (0.97-9.1 times it in every limp spell
 // measured), which tells a limp servo from a healthy one that a push left at idle, its foot
 // down and the model asking nothing of it (its partner had taken 0.19 of it over 0.6 s in the
 // longest such spell measured). Where a healthy servo's load did pass to its partner, as it

@@ -430,7 +430,7 @@ TEST(SensorHealth, a_healthy_hip_under_the_same_loads_is_never_limp) {
 // A push can leave a healthy hip at idle, its foot down and its partner loaded in every frame,
 // but having handed the partner little (0.2 of its standing draw on average where the leg's
 // rule admitted the longest such healthy spell, docs/faults.md); a limp hip's load is on its
-// partner (0.98 times its standing draw and more). Below limp_partner_take: not limp.
+// partner (0.97 times its standing draw and more). Below limp_partner_take: not limp.
 TEST(SensorHealth, a_partner_that_took_less_than_the_servos_standing_load_does_not_make_it_limp) {
   HealthConfig cfg;
   const auto hold = static_cast<int64_t>(cfg.limp_hold_s * 1000);

@@ -81,9 +81,13 @@ return:
 # StanceSettings; docs/policy.md, "The sway preload"): each leg's hip and ankle roll are commanded
 # a sway of the pelvis towards that leg's side, 1.6x the roll servos' deadband (2 us at
 # 636.62 us/rad: 0.00314 rad). 0 leaves the stance leaning against one edge of the band, and a
-# push from that side meets stiffer legs than one from the other.
+# push from that side meets stiffer legs than one from the other. Shipped at 0: the legs holding
+# each other raise the currents' quiet-standing peaks (0.0251 -> 0.0295 N·m pitch, 0.0222 ->
+# 0.0286 roll on 800 seed-1 trials), which costs the estimator its latency goal (current / IMU
+# p50 1.20-1.21, goal <= 1.2) and gives healthy standing legs limp verdicts. The step answers
+# play on 0.005 (docs/policy.md, "Step answers": the profile that turns them on sets it).
 stance:
-  sway_preload_rad: 0.005
+  sway_preload_rad: 0.0
 
 # The capture step (policy/balance/capture_step.hpp, docs/policy.md): poise and the imu_step
 # baseline step when the capture point (linear inverted pendulum over the soles, from the robot

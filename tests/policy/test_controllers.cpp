@@ -118,12 +118,14 @@ TEST(PoiseController, return_never_swings_past_standing_and_ends_from_the_approa
 TEST(PoiseController, stands_with_the_sway_preload_mirror_symmetric_and_the_thesis_without) {
   const auto& s = setup();
   const auto& pj = s.joints;
-  const double p = s.cfg.stance.sway_preload_rad;
-  ASSERT_GT(p, 0.0);
+  // The step answers' preload (the shipped poise.yaml stands without it).
+  auto cfg = s.cfg;
+  cfg.stance.sway_preload_rad = 0.005;
+  const double p = cfg.stance.sway_preload_rad;
   SensorFrame in{};
   PolicyOutput o{};
-  PoseController ctl(pj, s.table, s.cfg, false);
-  PoseController thesis(pj, s.table, s.cfg, true);
+  PoseController ctl(pj, s.table, cfg, false);
+  PoseController thesis(pj, s.table, cfg, true);
   PolicyOutput ot{};
   for (int i = 0; i < 20; ++i) {
     ctl.step(test::quiet(), in, i * kDt_ns, o);

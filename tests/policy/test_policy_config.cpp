@@ -40,11 +40,15 @@ TEST(PolicyConfig, shipped_settings_carry_the_thesis_thresholds) {
   EXPECT_EQ(c.limits.servo_speed_radps, 9.5);
   EXPECT_EQ(c.controller, "poise");
   EXPECT_EQ(test::setup().joints.nq, 13);
-  // 1.6x the roll servos' deadband (2 us at 636.62 us/rad), and none when the section is absent.
-  EXPECT_EQ(c.stance.sway_preload_rad, 0.005);
+  // Shipped without the preload (it costs the estimator), and none when the section is absent;
+  // the step answers' 1.6 deadbands (2 us at 636.62 us/rad) read as given.
+  EXPECT_EQ(c.stance.sway_preload_rad, 0.0);
   const std::string p = write_config("");
   EXPECT_EQ(load_policy_config(p).stance.sway_preload_rad, 0.0);
   std::filesystem::remove(p);
+  const std::string q = write_config("stance: {sway_preload_rad: 0.005}\n");
+  EXPECT_EQ(load_policy_config(q).stance.sway_preload_rad, 0.005);
+  std::filesystem::remove(q);
 }
 
 TEST(PolicyConfig, thresholds_are_configurable) {

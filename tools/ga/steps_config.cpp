@@ -14,6 +14,7 @@ StepsConfig load_steps_config(const std::string& path) {
   root.known({"sim",
               "estimator",
               "policy",
+              "sway_preload_rad",
               "settle_s",
               "evals",
               "seed",
@@ -44,6 +45,10 @@ StepsConfig load_steps_config(const std::string& path) {
   // Open loop only the gyro's axes and sign are read; closed loop the estimator runs, trained.
   c.est = est::load_estimator_config(root.file_path("estimator"), c.s.closed_loop);
   c.policy = policy::load_policy_config(root.file_path("policy"));
+  // The stance the answers are found in: the step answers play on the sway preload (the shipped
+  // poise.yaml stands without it; docs/policy.md, "The sway preload").
+  c.policy.stance.sway_preload_rad =
+      root.number("sway_preload_rad", 0.0, 0.05, c.policy.stance.sway_preload_rad);
   c.pj = policy::load_policy_joints(c.sim.robot.file);
   root.opt("evals", c.evals);
   root.opt("seed", c.seed);

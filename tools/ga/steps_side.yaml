@@ -8,6 +8,7 @@
 sim: ../../config/sim/tigerbot_sim.yaml             # relative to this file
 estimator: ../../config/estimators/tigerbot_estimator.yaml   # the gyro's axes and sign
 policy: ../../config/policy/poise.yaml              # the joint limiter's settings
+sway_preload_rad: 0.005  # the stance the answers play on (docs/policy.md, "The sway preload")
 settle_s: 12.0         # the sim's own: a robot settled shorter still moves, and the estimator
                        # reads its settling as pushes
 closed_loop: true

@@ -36,8 +36,8 @@ health:                         # what a sensor can hide (rt/sensor_health.hpp, 
   current_frozen_frames: 8      # every current channel off the rails repeats exactly: frozen
   imu_frozen_samples: 4         # the IMU's six values repeat exactly: frozen
   limp_learn_s: 1.0             # each channel's standing draw, learned over the first second
-  limp_min_load_A: 0.1          # only channels standing this far over idle are judged (the roll
-                                # servos stand at 0.07 A: the sway preload, not the body's weight)
+  limp_min_load_A: 0.1          # only channels standing this far over idle are judged (not the
+                                # roll servos: 0.01 A, 0.07 A with the sway preload's squeeze)
   limp_idle_margin_A: 0.012     # within this of the idle draw a channel is at idle (4 counts)
   limp_partner_rise_A: 0.03     # its partner (the other leg's same joint) loaded: this much more
   limp_hold_s: 0.6              # at idle this long where the joint must carry load (below), the

@@ -41,6 +41,17 @@ HealthChannels channels() {
 constexpr std::array<double, kCh> kModelTau{0.1, 0.1, 0.1, 0.1};
 const std::span<const double> kModel(kModelTau.data(), kModelTau.size());
 
+// A frame at cycle k that carries only currents (no joints, no IMU), its counts left to fill.
+SensorFrame currents_only_frame(int64_t k) {
+  SensorFrame f{};
+  f.current.t_rx_ns = f.imu.t_rx_ns = k * kMs;
+  f.current.seq = static_cast<uint32_t>(k);
+  f.current.n_channels = kCh;
+  f.current.flags = 0;
+  f.joints.flags = f.imu.flags = poise::kSampleMissing;
+  return f;
+}
+
 // A healthy frame at cycle k: counts around a standing load with half a count of noise, an
 // IMU with noise, fresh time stamps.
 struct Robot {
@@ -530,12 +541,7 @@ TEST(SensorHealth, the_servos_load_steps_through_either_boards_filter_are_not_no
     const double adc_sigma = fast ? 2.0 : 0.5;  // counts: 16 conversions of half a count each
     SensorFrame f, checked;
     for (int64_t k = 0; k < 4000; ++k) {
-      f = SensorFrame{};
-      f.current.t_rx_ns = f.imu.t_rx_ns = k * kMs;
-      f.current.seq = static_cast<uint32_t>(k);
-      f.current.n_channels = kCh;
-      f.current.flags = 0;
-      f.joints.flags = f.imu.flags = poise::kSampleMissing;
+      f = currents_only_frame(k);
       if (k % 3 == 0) {
         for (double& l : load_A) l = std::clamp(l + 0.5 * rng.gaussian(), 0.05, 1.5);
       }
@@ -562,12 +568,7 @@ TEST(SensorHealth, a_noise_burst_on_the_fast_board_is_noisy_within_the_window) {
   SensorFrame f, checked;
   int first = -1;
   for (int64_t k = 0; k < 400; ++k) {
-    f = SensorFrame{};
-    f.current.t_rx_ns = f.imu.t_rx_ns = k * kMs;
-    f.current.seq = static_cast<uint32_t>(k);
-    f.current.n_channels = kCh;
-    f.current.flags = 0;
-    f.joints.flags = f.imu.flags = poise::kSampleMissing;
+    f = currents_only_frame(k);
     for (int c = 0; c < kCh; ++c) {
       double v = 1.5 * ch.counts_per_A[c] + 2.0 * rng.gaussian();
       if (k >= 200) v += 0.8 * ch.counts_per_A[c] * burst.gaussian();
@@ -597,12 +598,7 @@ int fast_board_burst_found_at(double sigma_A, int64_t burst_from, uint64_t seed,
   const double pass = 1 - std::exp(-1e-3 / ch.filter_tau_s[0]);
   SensorFrame f, checked;
   for (int64_t k = 0; k < burst_from + 100; ++k) {
-    f = SensorFrame{};
-    f.current.t_rx_ns = f.imu.t_rx_ns = k * kMs;
-    f.current.seq = static_cast<uint32_t>(k);
-    f.current.n_channels = kCh;
-    f.current.flags = 0;
-    f.joints.flags = f.imu.flags = poise::kSampleMissing;
+    f = currents_only_frame(k);
     if (k % 3 == 0) {
       for (double& l : load_A) l = std::clamp(l + 0.5 * rng.gaussian(), 0.05, 1.5);
     }
@@ -648,12 +644,7 @@ TEST(SensorHealth, half_the_channels_alternating_frame_to_frame_are_not_noise) {
   poise::sim::SimRng rng(5);
   SensorFrame f, checked;
   for (int64_t k = 0; k < 1000; ++k) {
-    f = SensorFrame{};
-    f.current.t_rx_ns = f.imu.t_rx_ns = k * kMs;
-    f.current.seq = static_cast<uint32_t>(k);
-    f.current.n_channels = kCh;
-    f.current.flags = 0;
-    f.joints.flags = f.imu.flags = poise::kSampleMissing;
+    f = currents_only_frame(k);
     for (int c = 0; c < kCh; ++c) {
       double v_A = 0.5;
       if (c == 1 || c == 2) v_A += (k % 2 == 0 ? 0.2 : -0.2);

@@ -40,7 +40,7 @@ health:                         # what a sensor can hide (rt/sensor_health.hpp, 
                                 # roll servos: 0.01 A, 0.07 A with the sway preload's squeeze)
   limp_idle_margin_A: 0.012     # within this of the idle draw a channel is at idle (4 counts)
   limp_partner_rise_A: 0.03     # its partner (the other leg's same joint) loaded: this much more
-  limp_hold_s: 0.6              # at idle this long where the joint must carry load (below), the
+  limp_hold_s: 0.75             # at idle this long where the joint must carry load (below), the
   limp_partner_share: 0.5       # partner loaded in this share of the frames at least, and carrying
   limp_partner_take: 0.5        # on average this share of the servo's standing draw more: limp
   limp_gap_s: 0.02              # (a break this short does not end the spell)

@@ -401,8 +401,8 @@ TEST(SensorHealth, a_limp_hip_in_a_countering_pose_is_limp_where_its_leg_bears_w
 
 // Under the same loads and the same small model torque: a healthy hip in the countering pose
 // draws over idle (the push's force and the legs' squeeze on it), a hip whose leg is off the
-// floor (its knee near idle too) carries nothing, and a spell shorter than the hold is a push's.
-// None is limp.
+// floor (its knee near idle too) carries nothing, and a spell shorter than the hold is a push's,
+// the longest measured one included. None is limp.
 TEST(SensorHealth, a_healthy_hip_under_the_same_loads_is_never_limp) {
   HealthConfig cfg;
   const auto hold = static_cast<int64_t>(cfg.limp_hold_s * 1000);
@@ -413,7 +413,10 @@ TEST(SensorHealth, a_healthy_hip_under_the_same_loads_is_never_limp) {
   };
   for (const Case& c : {Case{"loaded hip, 0.05 A over idle", 2 + 0.05 * 327.7, 280, 3000},
                         Case{"leg off the floor", 2, 30, 3000},
-                        Case{"an unloading shorter than the hold", 2, 280, hold - 20}}) {
+                        Case{"an unloading shorter than the hold", 2, 280, hold - 20},
+                        // The longest a healthy push has been seen to leave a servo at idle
+                        // with its partner loaded (0.627 s, fast board; docs/faults.md).
+                        Case{"the longest healthy unloading measured", 2, 280, 640}}) {
     SensorHealth h;
     h.init(cfg, legs());
     Robot r;

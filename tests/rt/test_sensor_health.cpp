@@ -75,6 +75,24 @@ struct Robot {
   }
 };
 
+// Runs `cycles` cycles of r from cycle k on (k advances), each first loaded by load(cycle since
+// the start): the first cycle since the start at which a servo is limp, -1 when none is.
+template <typename Load>
+int64_t first_limp_cycle(SensorHealth& h, Robot& r, std::span<const double> model, int64_t& k,
+                         int64_t cycles, Load load) {
+  SensorFrame f, checked;
+  const int64_t start = k;
+  int64_t limp_at = -1;
+  for (const int64_t end = start + cycles; k < end; ++k) {
+    load(k - start);
+    r.frame(k, f);
+    if ((h.step(f, model, k * kMs, checked) & poise::rt::kHealthServoLimp) && limp_at < 0)
+      limp_at = k - start;
+  }
+  return limp_at;
+}
+const auto kSameLoad = [](int64_t) {};
+
 TEST(SensorHealth, healthy_noisy_frames_are_never_frozen) {
   SensorHealth h;
   h.init(HealthConfig{}, channels());
@@ -183,11 +201,9 @@ TEST(SensorHealth, a_loaded_channel_at_idle_while_its_partner_loads_up_is_limp) 
   }
   // Channel 0 goes to idle, channel 1 (its partner) takes the load.
   r.load = {2, 200, 4, 4};
-  int64_t limp_at = -1;
-  for (int64_t k = learn; k < learn + static_cast<int64_t>(cfg.limp_hold_s * 1000) + 200; ++k) {
-    r.frame(k, f);
-    if ((h.step(f, kModel, k * kMs, checked) & poise::rt::kHealthServoLimp) && limp_at < 0) limp_at = k - learn;
-  }
+  int64_t k = learn;
+  const int64_t limp_at = first_limp_cycle(
+      h, r, kModel, k, static_cast<int64_t>(cfg.limp_hold_s * 1000) + 200, kSameLoad);
   EXPECT_EQ(h.limp_channel(), 0);
   // The load moves here in one frame, which no current through the board's input filter can do:
   // the noise test holds the frames out while the jump is in its window (noise_window + 1
@@ -283,15 +299,10 @@ TEST(SensorHealth, a_short_break_keeps_the_limp_spell_a_longer_one_starts_it_aga
       ASSERT_EQ(h.step(f, kModel, k * kMs, checked), 0u) << "cycle " << k;
     }
     r.load = {2, 200, 4, 4};
-    const int64_t start = k;
-    int64_t limp_at = -1;
-    for (int64_t end = start + 2 * hold; k < end; ++k) {
-      // 8 counts over idle (beyond limp_idle_margin_A's 4) for brk frames, 100 ms in.
-      r.load[0] = (k >= start + 100 && k < start + 100 + brk) ? 10 : 2;
-      r.frame(k, f);
-      if ((h.step(f, kModel, k * kMs, checked) & poise::rt::kHealthServoLimp) && limp_at < 0)
-        limp_at = k - start;
-    }
+    // 8 counts over idle (beyond limp_idle_margin_A's 4) for brk frames, 100 ms in.
+    const int64_t limp_at = first_limp_cycle(h, r, kModel, k, 2 * hold, [&](int64_t i) {
+      r.load[0] = (i >= 100 && i < 100 + brk) ? 10 : 2;
+    });
     const int64_t expected = brk <= gap ? hold : 100 + brk + hold;
     EXPECT_NEAR(static_cast<double>(limp_at), static_cast<double>(expected), 3) << "break " << brk;
   }
@@ -317,15 +328,11 @@ TEST(SensorHealth, the_partner_need_carry_the_load_in_only_a_share_of_the_spell)
       r.frame(k, f);
       h.step(f, kModel, k * kMs, checked);
     }
-    const int64_t start = k, loaded = static_cast<int64_t>(share * static_cast<double>(hold));
-    int64_t limp_at = -1;
-    for (int64_t end = start + 3 * hold; k < end; ++k) {
-      // At idle from here on; the partner loaded for the first `loaded` frames, then not.
-      r.load = {2, k - start < loaded ? 200.0 : 100.0, 4, 4};
-      r.frame(k, f);
-      if ((h.step(f, kModel, k * kMs, checked) & poise::rt::kHealthServoLimp) && limp_at < 0)
-        limp_at = k - start;
-    }
+    const auto loaded = static_cast<int64_t>(share * static_cast<double>(hold));
+    // At idle from here on; the partner loaded for the first `loaded` frames, then not.
+    const int64_t limp_at = first_limp_cycle(h, r, kModel, k, 3 * hold, [&](int64_t i) {
+      r.load = {2, i < loaded ? 200.0 : 100.0, 4, 4};
+    });
     if (share >= cfg.limp_partner_share) {
       EXPECT_NEAR(static_cast<double>(limp_at), static_cast<double>(hold), 3) << "share " << share;
     } else {
@@ -382,13 +389,7 @@ TEST(SensorHealth, a_limp_hip_in_a_countering_pose_is_limp_where_its_leg_bears_w
     const double knee = 2 + knee_share * (kLegsStanding[2] - 2);
     int64_t k = learn_and_unload_left_hip(h, r, 2, knee);
     SensorFrame f, checked;
-    const int64_t start = k;
-    int64_t limp_at = -1;
-    for (int64_t end = start + 3 * hold; k < end; ++k) {
-      r.frame(k, f);
-      if ((h.step(f, kCounter, k * kMs, checked) & poise::rt::kHealthServoLimp) && limp_at < 0)
-        limp_at = k - start;
-    }
+    const int64_t limp_at = first_limp_cycle(h, r, kCounter, k, 3 * hold, kSameLoad);
     if (knee_share >= cfg.limp_leg_load_share) {
       // At idle (4 counts over it, the margin) from about 2 frames before the fall's end.
       EXPECT_NEAR(static_cast<double>(limp_at), static_cast<double>(hold), 4) << knee_share;
@@ -462,13 +463,7 @@ TEST(SensorHealth, a_partner_that_took_less_than_the_servos_standing_load_does_n
       r.frame(k, f);
       h.step(f, kCounter, k * kMs, checked);
     }
-    const int64_t start = k;
-    int64_t limp_at = -1;
-    for (int64_t end = start + 3 * hold; k < end; ++k) {
-      r.frame(k, f);
-      if ((h.step(f, kCounter, k * kMs, checked) & poise::rt::kHealthServoLimp) && limp_at < 0)
-        limp_at = k - start;
-    }
+    const int64_t limp_at = first_limp_cycle(h, r, kCounter, k, 3 * hold, kSameLoad);
     if (take >= cfg.limp_partner_take) {
       EXPECT_GE(limp_at, 0) << "take " << take;
       EXPECT_LE(limp_at, hold) << "take " << take;  // the spell began before the partner eased

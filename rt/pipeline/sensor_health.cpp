@@ -77,11 +77,7 @@ uint32_t SensorHealth::step(const SensorFrame& in, std::span<const double> tau_m
   const CurrentCounts& c = in.current;
   const bool usable_current = (c.flags & (kSampleMissing | kSampleCorrupt)) == 0;
   const int w = cfg_.noise_window;
-  if (!usable_current || (c.flags & kSampleStale) != 0) {
-    current_frames_.reset();
-    current_noise_.reset();
-    reset_sigma();
-  }
+  if (!usable_current || (c.flags & kSampleStale) != 0) reset_current_noise();
   if (usable_current) {
     const bool fresh = !have_current_ || c.seq != last_seq_ || c.t_rx_ns != last_current_rx_ns_;
     if (fresh && (c.flags & kSampleStale) == 0) {
@@ -139,9 +135,7 @@ uint32_t SensorHealth::step(const SensorFrame& in, std::span<const double> tau_m
     if (current_repeats_ >= cfg_.current_frozen_frames) {
       bits |= kHealthCurrentFrozen;
       checked.current.flags |= kSampleStale;
-      current_frames_.reset();
-      current_noise_.reset();
-      reset_sigma();
+      reset_current_noise();
     }
   }
 

@@ -215,7 +215,12 @@ class SensorHealth final {
   std::array<std::array<double, kMaxCurrentChannels>, kMaxNoiseWindow> anti_A2_{};
   int anti_head_ = 0, anti_filled_ = 0;
   double sigma_level_ = 0, sigma_peak_ = 0;
-  void reset_sigma() { anti_head_ = anti_filled_ = 0, sigma_level_ = 0; }
+  // The current board's noise tests start again: their frames no longer follow on.
+  void reset_current_noise() {
+    current_frames_.reset();
+    current_noise_.reset();
+    anti_head_ = anti_filled_ = 0, sigma_level_ = 0;
+  }
   void add_sigma(const std::array<double, kMaxCurrentChannels>& frame, int n, int window);
   // Limp.
   bool started_ = false;
